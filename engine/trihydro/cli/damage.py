@@ -86,23 +86,29 @@ def cmd_damage(args):
     openings = _openings(args, cf)
     from ..damage.solve import _Source
     src = _Source(body, loading, getattr(args, "fluids", None))
-    intact = solve_equilibrium(body, src.load(body), rho=args.rho)
+    from ..hydro.references import perpendiculars
+    # The intact commands' rule for the draft marks; its note (waterline ends) said once.
+    ap, fp, how = perpendiculars(body, args.ap, args.fp)
+    intact = solve_equilibrium(body, src.load(body), rho=args.rho, ap=ap, fp=fp)
     if args.stage_gz and args.method != "added-weight":
         raise TrihydroError("--stage-gz needs --method added-weight")
     kw = dict(criteria=rules, method=args.method, stages=args.stages, heels=heels,
-              openings=openings, rho=args.rho, intact=intact, stage_gz=args.stage_gz)
+              openings=openings, rho=args.rho, intact=intact, stage_gz=args.stage_gz,
+              x_ap=args.ap, x_fp=args.fp)
     out = sweep_map(args, _solve_case, body, [(src.loading, c, kw) for c in cf.cases],
                     desc="damage cases")
     js = {"model": body.source, "cases_file": cf.source, "rho": args.rho,
           "method": args.method, "criteria": args.criteria,
+          "perpendiculars": {"ap": ap, "fp": fp, "lpp": fp - ap, "source": how},
           "intact": to_json(out[0]["intact"]) if out else None,
           "cases": [dict(to_json(r), intact=None) for r in out]}
     for c in js["cases"]:
         c.pop("intact", None)
     rows = [_case_row(r) for r in out]
     title = ("%s: damage stability, %s (%s); intact draft %.4f m, heel %.3f deg, trim "
-             "%.3f deg, GM %.4f m" % (body.source, cf.source, args.method,
-                                      intact.draft, intact.heel, intact.trim, intact.gmt))
+             "%.3f deg, GM %.4f m; drafts at AP x = %.4g m, FP x = %.4g m (%s)"
+             % (body.source, cf.source, args.method, intact.draft, intact.heel, intact.trim,
+                intact.gmt, ap, fp, how))
     render(args, rows, CASE_KEYS, CASE_UNITS, json_obj=js, title=title)
     if args.plot:
         from ..plots.damage import plot_damage
@@ -136,6 +142,7 @@ def cmd_damage_cases(args):
 
 
 def register(sub):
+    from .stability import add_perpendicular_arguments
     p = sub.add_parser(
         "damage", help="damage stability: lost buoyancy, added-weight stages, residual criteria",
         description="Damage stability of each case of a cases file: the final stage by lost "
@@ -171,6 +178,7 @@ def register(sub):
                    help="openings from a .json, .toml or .csv file")
     p.add_argument("--check", action="store_true",
                    help="exit status 1 if a case fails, 3 if not all were judged")
+    add_perpendicular_arguments(p)
     add_loading_arguments(p)
     add_rho_argument(p)
     add_parallel_arguments(p)

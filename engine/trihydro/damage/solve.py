@@ -37,6 +37,7 @@ from ..geometry.plane import Plane
 from ..constants import RHO_SEA
 from ..hydro.body import Body
 from ..hydro.kernel import wet_state
+from ..hydro.references import draft_marks, perpendiculars
 from ..jsonable import plain
 from ..hydro.tanks import Tank, TankGroup
 from ..stability.equilibrium import solve_equilibrium, virtual_rise
@@ -192,18 +193,18 @@ def _wet(solid, plane):
     return st.volume, st.cob
 
 
-def _drafts(plane, x_ap, x_fp, x_ref):
-    return {"draft": plane.draft_at(x_ref), "draft_ap": plane.draft_at(x_ap),
-            "draft_fp": plane.draft_at(x_fp)}
-
-
 def _equilibrium_dict(eq, x_ap, x_fp):
+    """An equilibrium's JSON, with the draft marks of the intact commands
+    (:func:`trihydro.hydro.references.draft_marks`: at AP, FP, (AP + FP)/2 and the LCF,
+    and the trim by the stern in metres)."""
+    lcf = getattr(getattr(eq, "hydrostatics", None), "lcf", None)
     d = {"draft": eq.draft, "heel": eq.heel, "trim": eq.trim,
-         "waterplane": eq.plane.as_dict(), "draft_ap": eq.plane.draft_at(x_ap),
-         "draft_fp": eq.plane.draft_at(x_fp), "displacement": eq.displacement,
+         "waterplane": eq.plane.as_dict()}
+    d.update(draft_marks(eq.plane, x_ap, x_fp, None if lcf is None else float(lcf)))
+    d.update({"displacement": eq.displacement,
          "volume": eq.volume, "cob": [float(x) for x in eq.cob],
          "cog": [float(x) for x in eq.cog], "gmt": eq.gmt, "gml": eq.gml,
-         "residual": dict(eq.residual), "iterations": eq.iterations, "stable": eq.stable}
+         "residual": dict(eq.residual), "iterations": eq.iterations, "stable": eq.stable})
     return d
 
 
@@ -278,7 +279,10 @@ def solve(body, loading, case, criteria=None, method="lost-buoyancy", stages=5, 
     fluids : {"fsm", "shift"}, optional
         Fluid method of the loading (default the loading's).
     x_ap, x_fp : float, optional
-        Stations of the aft and forward perpendiculars (default the hulls' ends).
+        Stations (m) of the aft and forward perpendiculars of the draft marks; each one
+        not given is the model's document text ``trihydro.ap``/``trihydro.fp``, else the
+        end of the design waterline, with a note
+        (:func:`trihydro.hydro.references.perpendiculars`, the intact commands' rule).
     intact : Equilibrium, optional
         The intact equilibrium, if already solved (a batch of cases shares it).
     stage_gz : bool
@@ -299,13 +303,16 @@ def solve(body, loading, case, criteria=None, method="lost-buoyancy", stages=5, 
     case.check(body)
     notes = list(check_compartments(body))
     x_ref = body.x_mid if x_ref is None else float(x_ref)
-    x_ap = float(body.lo[0]) if x_ap is None else float(x_ap)
-    x_fp = float(body.hi[0]) if x_fp is None else float(x_fp)
+    # The draft marks' perpendiculars: the intact commands' rule, on the intact model (the
+    # note, when the waterline's ends stand in, goes to the case's notes; the CLI logs it
+    # once for all cases).
+    x_ap, x_fp, perp_how = perpendiculars(body, x_ap, x_fp, notes=notes, say=False)
     ops = [o if isinstance(o, Opening) else Opening(str(o[0]), np.asarray(o[1], float))
            for o in openings]
     src = _Source(body, loading, fluids)
     if intact is None:
-        intact = solve_equilibrium(body, src.load(body), rho=rho, x_ref=x_ref)
+        intact = solve_equilibrium(body, src.load(body), rho=rho, x_ref=x_ref, ap=x_ap,
+                                   fp=x_fp)
     names = _flooded_set(body, case, intact.plane, notes)
     comps = {c.name: c for c in spaces_of(body)}
     cands = [permeabilities(comps[n], case.permeability.get(n), case.cargo) for n in names]
@@ -324,6 +331,7 @@ def solve(body, loading, case, criteria=None, method="lost-buoyancy", stages=5, 
                 ", ".join("%s %g" % (f["name"], f["permeability"]) for f in res["flooded"])
                 or "none flooded (0)"))
     res["intact"] = _intact_dict(intact, x_ap, x_fp)
+    res["perpendiculars"] = {"ap": x_ap, "fp": x_fp, "lpp": x_fp - x_ap, "source": perp_how}
     return res
 
 
@@ -385,7 +393,7 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
         return res
     try:
         eq = solve_equilibrium(dbody, load, rho=rho, x_ref=x_ref, normal0=intact.plane.normal,
-                               tol_lever=TOL_LEVER)
+                               tol_lever=TOL_LEVER, ap=x_ap, fp=x_fp)
     except ConvergenceError as exc:
         res["status"] = "no equilibrium"
         res["passed"] = False
@@ -432,7 +440,8 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
         hs = np.append(hs, te)
     hs = np.unique(hs)
     flood = [(o.name, o.point) for o in ops if o.progressive]
-    gz = gz_curve(dbody, load, side * hs, rho=rho, downflooding=flood or None, x_ref=x_ref)
+    gz = gz_curve(dbody, load, side * hs, rho=rho, downflooding=flood or None, x_ref=x_ref,
+                  ap=x_ap, fp=x_fp)
     res.gz = gz
     notes.extend(n for n in gz.notes if n not in notes)
     pts = sorted(gz.points, key=lambda p: abs(p.heel))
@@ -554,7 +563,7 @@ def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap,
                "cargo_remaining": sum(contents[t][0] * (1 - f) for t in lost)}
         try:
             eq = solve_equilibrium(body, load, rho=rho, x_ref=x_ref, normal0=prev,
-                                   tol_lever=TOL_LEVER)
+                                   tol_lever=TOL_LEVER, ap=x_ap, fp=x_fp)
         except (ConvergenceError, TrihydroError) as exc:
             row["status"] = "no equilibrium"
             note(notes, "added weight, stage %d of %d: %s" % (i, n, exc))
@@ -566,12 +575,13 @@ def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap,
         row["gm"] = eq.gmt
         row["displacement"] = eq.displacement
         if heels is not None:
-            row["gz"] = _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n)
+            row["gz"] = _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n,
+                                     x_ap, x_fp)
         out.append(row)
     return out
 
 
-def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n):
+def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp=None):
     """An intermediate stage's GZ curve (fixed floodwater, free surfaces, free trim)."""
     side = -1.0 if eq.heel < -1e-9 else 1.0
     te = abs(eq.heel) if abs(eq.heel) >= 1e-9 else 0.0
@@ -580,7 +590,7 @@ def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n):
         hs = np.append(hs, te)
     hs = np.unique(hs)
     try:
-        g = gz_curve(body, load, side * hs, rho=rho, x_ref=x_ref)
+        g = gz_curve(body, load, side * hs, rho=rho, x_ref=x_ref, ap=x_ap, fp=x_fp)
     except (ConvergenceError, TrihydroError) as exc:
         note(notes, "added weight, stage %d of %d: no GZ curve (%s)" % (i, n, exc))
         return None
