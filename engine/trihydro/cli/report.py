@@ -18,7 +18,21 @@ def options_from_args(args):
 
     def opt_list(v, what):
         return tuple(parse_numbers(v, what)) if v else None
-    return BookletOptions(rho=args.rho, heels=tuple(heels), criteria=args.criteria,
+    if args.damage_cases is None and (args.damage_criteria is not None
+                                      or args.damage_method != "lost-buoyancy"):
+        raise TrihydroError("report: --damage-criteria and --damage-method need "
+                            "--damage-cases FILE")
+    dheels = None
+    if args.damage_heel is not None:
+        dheels = tuple(parse_numbers(args.damage_heel, "--damage-heel"))
+        if min(dheels) < 0:
+            raise TrihydroError("--damage-heel: heels on the side the ship heels to, >= 0 deg")
+    if args.damage_stages < 1:
+        raise TrihydroError("--damage-stages must be at least 1 (got %d)" % args.damage_stages)
+    return BookletOptions(damage_cases=args.damage_cases, damage_criteria=args.damage_criteria,
+                          damage_method=args.damage_method, damage_stages=args.damage_stages,
+                          damage_heels=dheels,
+                          rho=args.rho, heels=tuple(heels), criteria=args.criteria,
                           weather=args.weather, downflooding=tuple(_downflooding(args)),
                           drafts=opt_list(args.drafts, "--drafts"),
                           kn_masses=opt_list(args.kn_masses, "--kn-masses"),
@@ -41,6 +55,9 @@ def cmd_report(args):
         print("trihydro: %s: %s (Δ %.6g t, GM_T corr. %.4f m)" % (
             c.name, c.summary["verdict"], c.summary["displacement"], c.summary["gm"]),
             file=sys.stderr)
+    for d in booklet.damage:
+        print("trihydro: %s, damage case %s: %s" % (d.condition, d.name, d.verdict),
+              file=sys.stderr)
     print("trihydro: wrote %s" % args.output, file=sys.stderr)
     return 0
 
@@ -53,7 +70,9 @@ def register(sub):
                     "tank sounding tables, each loading condition (items with moments, free "
                     "surfaces, equilibrium, GZ curve on common scales, GZ at the standard "
                     "heels, criteria with margins), a summary, the limiting KG curve and the "
-                    "downflooding points.")
+                    "downflooding points; with --damage-cases a damage stability chapter "
+                    "(each case of each condition: flooded spaces, equilibrium, GM, residual "
+                    "GZ/RM, criteria, openings) and its summary.")
     add_model_arguments(p)
     p.add_argument("--loading", action="append", required=True, metavar="FILE",
                    help="a loading condition (.toml or .json); repeat for each condition")
@@ -81,5 +100,19 @@ def register(sub):
     p.add_argument("--x-ref", type=float, default=None, metavar="X",
                    help="the amidships station (m; default the middle of the hulls' length)")
     p.add_argument("--title", default=None, help="the booklet's title")
+    p.add_argument("--damage-cases", default=None, metavar="FILE",
+                   help="damage cases file (.toml/.json, docs/damage.md): adds the damage "
+                        "stability chapter, every case for every condition")
+    p.add_argument("--damage-criteria", default=None, metavar="FILE|NAME",
+                   help="residual criteria of the damage chapter: a file, or marpol, ibc, "
+                        "igc, icll, solas90")
+    p.add_argument("--damage-method", choices=("lost-buoyancy", "added-weight"),
+                   default="lost-buoyancy",
+                   help="damage: added-weight adds the intermediate stages (default "
+                        "lost-buoyancy)")
+    p.add_argument("--damage-stages", type=int, default=5, metavar="N",
+                   help="damage, added weight: stages of equal floodwater (default 5)")
+    p.add_argument("--damage-heel", default=None, metavar="LIST|START:STOP:STEP",
+                   help="heels of the residual GZ curves (deg, >= 0; default 0:60:2.5)")
     add_rho_argument(p)
     p.set_defaults(func=cmd_report)

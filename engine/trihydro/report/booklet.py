@@ -14,7 +14,10 @@ Contents follow the 2008 IS Code, Part B, 2.1.3 and the class societies' booklet
    the criteria with margins;
 7. the summary of all conditions;
 8. the limiting KG (maximum VCG) curve for the criteria set;
-9. the downflooding points.
+9. the downflooding points;
+10. damage stability, when damage cases are given (:mod:`trihydro.report.damage`): each
+    case of each condition (flooded spaces, method, equilibrium, GM, the GZ/RM table and
+    figure, the residual criteria, openings, stages, notes) and a summary, a line a case.
 
 A table is ``{"id", "title", "columns": [(key, label, unit)], "rows": [dict], "note"}``,
 numbers as floats (``None`` where there is none): the HTML, PDF and XLSX renderers print
@@ -48,7 +51,10 @@ class BookletOptions:
     ((name, (3,)), ...); ``drafts``: the hydrostatic table's drafts (default 13 drafts
     around the conditions'); ``kn_masses``, ``lkg_displacements``: the KN and limiting-KG
     displacements (default around the conditions'); ``lkg_tol``: the KG resolution;
-    ``tank_rows``: soundings per tank table.
+    ``tank_rows``: soundings per tank table. ``damage_cases``: a damage cases file (the
+    damage chapter, for every condition); ``damage_criteria``: its residual criteria (a
+    file or a bundled name); ``damage_method``, ``damage_stages``, ``damage_heels``: as
+    :func:`trihydro.damage.solve`'s ``method``, ``stages``, ``heels``.
     """
 
     rho: float = RHO_SEA
@@ -63,6 +69,11 @@ class BookletOptions:
     lkg_tol: float = 0.005
     tank_rows: int = 11
     x_ref: Optional[float] = None
+    damage_cases: Any = None
+    damage_criteria: Any = None
+    damage_method: str = "lost-buoyancy"
+    damage_stages: int = 5
+    damage_heels: Optional[tuple] = None
 
 
 def table(tid, title, columns, rows, note=""):
@@ -97,15 +108,19 @@ class Booklet:
     conditions: List[Condition]
     figures: dict
     notes: List[str] = field(default_factory=list)
+    damage: List[Any] = field(default_factory=list)
 
     def tables(self):
-        """Every table, in order (section tables, then each condition's)."""
+        """Every table, in order (section tables, then each condition's or damage case's)."""
         out = []
         for s in self.sections:
             out.extend(s.get("tables", []))
             if s.get("conditions"):
                 for c in self.conditions:
                     out.extend(c.tables)
+            if s.get("damage"):
+                for d in self.damage:
+                    out.extend(d.tables)
         return out
 
 
@@ -412,10 +427,26 @@ def build_booklet(body, loadings, options=None, title=None):
                  [("point", "opening", ""), ("x", "x", "m"), ("y", "y", "m"), ("z", "z", "m")]
                  + [("angle_%d" % (i + 1), "θf %s" % c.name, "deg")
                     for i, c in enumerate(conds)], drows, note=df_note)
+    # Damage stability.
+    damage, dmg_section = [], None
+    if opt.damage_cases is not None:
+        from .damage import damage_chapter, summary_table
+        damage, dcrit, dsrc = damage_chapter(body, conds, opt, x_ap, x_fp, x_ref, table)
+        dmg_section = {
+            "id": "damage", "title": "10. Damage stability", "damage": True,
+            "tables": [summary_table(damage, table)],
+            "text": "Cases of %s for every loading condition; residual criteria: %s. The "
+                    "final stage by lost buoyancy (constant displacement, MSC.1/Circ.1461 "
+                    "§6), free sinkage, heel and trim%s. Drafts at the perpendiculars above "
+                    "(%s)." % (dsrc, dcrit or "none given (reported, not judged)",
+                               "; intermediate stages by added weight (%d stages)"
+                               % opt.damage_stages if opt.damage_method == "added-weight"
+                               else "", perp_source)}
     figs = {"hydrostatics": figures.hydrostatics_svg(hyd),
             "kn": figures.kn_svg(kn),
             "gz": figures.gz_svgs(conds),
-            "limiting_kg": figures.limiting_kg_svg(lkg, conds)}
+            "limiting_kg": figures.limiting_kg_svg(lkg, conds),
+            "damage": figures.damage_svgs(damage) if damage else []}
     sections = [
         {"id": "particulars", "title": "1. Particulars and general description",
          "tables": [table("particulars", "Particulars", [("item", "item", ""),
@@ -436,10 +467,12 @@ def build_booklet(body, loadings, options=None, title=None):
          "figure": "limiting_kg"},
         {"id": "downflooding", "title": "9. Downflooding points", "tables": [df_t]},
     ]
+    if dmg_section:
+        sections.append(dmg_section)
     notes = []
     for c in conds:
         notes.extend("%s: %s" % (c.name, n) for n in c.notes)
     return Booklet(title=title or "Stability booklet: %s" % model, model=model,
                    program="trihydro %s" % __version__, date=now, units=UNITS_LINE,
                    criteria=rules.source, sections=sections, conditions=conds, figures=figs,
-                   notes=notes)
+                   notes=notes, damage=damage)

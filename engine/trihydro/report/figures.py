@@ -134,3 +134,64 @@ def limiting_kg_svg(lkg, conds):
     ax.set_title("Limiting KG (maximum VCG): a condition passes below the curve", fontsize=10)
     fig.tight_layout()
     return svg(fig)
+
+
+def damage_svgs(reports):
+    """One residual GZ figure per damage case, all on the same axes limits: GZ by lost
+    buoyancy and by added weight, θe, θf, the range beyond θe shaded, the required GZmax.
+    A case that does not float gets no curve (an empty string)."""
+    plt = _plt()
+    curves = [r.result.get("gz") for r in reports]
+    drawn = [g for g in curves if g and g.get("points")]
+    if not drawn:
+        return ["" for _ in reports]
+    hmax = max(max(p["heel"] for p in g["points"]) for g in drawn)
+    vals = [v for g in drawn for p in g["points"] for v in (p["gz"], p["gz_aw"])]
+    lo, top = min(0.0, min(vals)), max(max(vals), 0.1)
+    ylim = (lo - 0.05 * (top - lo), 1.12 * top)
+    out = []
+    for rep, g in zip(reports, curves):
+        if not g or not g.get("points"):
+            out.append("")
+            continue
+        res = rep.result
+        h = np.array([p["heel"] for p in g["points"]])
+        lb = np.array([p["gz"] for p in g["points"]])
+        aw = np.array([p["gz_aw"] for p in g["points"]])
+        fig, ax = plt.subplots(figsize=(10, 4.0))
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.plot(h, lb, "-", color="C0", lw=2,
+                label="GZ, lost buoyancy (Δ = %.1f t)" % g["displacement"])
+        ax.plot(h, aw, "--", color="C1", lw=1.3, label="GZ, added weight (the same RM)")
+        te = g["theta_e"]
+        ax.axvline(te, color="C3", lw=1.2, label="θe = %.2f°" % te)
+        end = te + (g.get("range") or 0.0)
+        if g.get("theta_f") is not None and g["theta_f"] <= hmax:
+            ax.axvline(g["theta_f"], color="C4", ls=":", lw=1.4,
+                       label="θf = %.1f° (opening to progressive flooding)" % g["theta_f"])
+            end = min(end, g["theta_f"])
+        if end > te:
+            xs = np.linspace(te, end, 80)
+            ax.fill_between(xs, 0, np.clip(np.interp(xs, h, lb), 0, None), color="C2",
+                            alpha=0.25, label="range %.1f° beyond θe" % (end - te))
+        req = [c for c in res.get("criteria") or [] if c["unit"] == "m"
+               and c["id"].startswith("gz") and c.get("required") is not None]
+        if req:
+            c = max(req, key=lambda c: c["required"])
+            ax.axhline(c["required"], color="0.35", lw=0.9, ls="--",
+                       label="GZmax required %.3f m (%s)" % (c["required"], c["id"]))
+        failed = [c["id"] for c in res.get("criteria") or [] if c["passed"] is False]
+        ax.set_xlim(0, hmax)
+        ax.set_ylim(*ylim)
+        ax.set_xticks(np.arange(0, hmax + 0.1, 5 if hmax <= 60 else 10))
+        ax.set_xlabel("heel to %s [deg]" % g.get("side", "starboard"))
+        ax.set_ylabel("GZ [m]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+        ax.set_title("%s, case %s: residual righting levers — %s%s (same scales for every "
+                     "case)" % (rep.condition, rep.name, rep.verdict,
+                                " (%s)" % ", ".join(failed) if failed else ""),
+                     fontsize=10, color="C3" if res.get("passed") is False else "k")
+        fig.tight_layout()
+        out.append(svg(fig))
+    return out
