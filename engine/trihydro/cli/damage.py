@@ -8,10 +8,41 @@ from .common import check_rho, emit, load_model, parse_heels, parse_vector, rend
     write_plot
 
 CASE_KEYS = ("case", "status", "compartments", "flooded_volume", "draft", "heel", "trim",
-             "draft_ap", "draft_fp", "gm", "gz_max", "range", "s", "passed")
+             "draft_ap", "draft_fp", "gm", "gz_max", "range", "s", "stages", "passed")
 CASE_UNITS = {"case": "", "status": "", "compartments": "", "flooded_volume": "m3",
               "draft": "m", "heel": "deg", "trim": "deg", "draft_ap": "m", "draft_fp": "m",
-              "gm": "m", "gz_max": "m", "range": "deg", "s": "-", "passed": ""}
+              "gm": "m", "gz_max": "m", "range": "deg", "s": "-", "stages": "",
+              "passed": ""}
+STAGE_KEYS = ("case", "stage", "fraction", "floodwater_mass", "status", "draft", "heel",
+              "trim", "gm", "gz_max", "range", "s_intermediate", "passed", "failed")
+STAGE_UNITS = {"case": "", "stage": "", "fraction": "-", "floodwater_mass": "t", "status": "",
+               "draft": "m", "heel": "deg", "trim": "deg", "gm": "m", "gz_max": "m",
+               "range": "deg", "s_intermediate": "-", "passed": "", "failed": ""}
+VERDICTS = {True: "pass", False: "FAIL", None: "-"}
+
+
+def _stage_rows(r):
+    """One row per added-weight stage of a case, with its verdict on the intermediate
+    criteria (when the criteria file has them)."""
+    out = []
+    for st in r.get("stages") or []:
+        eq = st.get("equilibrium") or {}
+        crit = st.get("criteria") or []
+
+        def val(cid):
+            return next((c["actual"] for c in crit if c["id"] == cid), None)
+        g = st.get("gz") or {}
+        gmax = max([p["gz"] for p in g.get("points") or []
+                    if p["heel"] >= g.get("theta_e", 0.0)] or [None], key=lambda v: v or 0)
+        out.append({"case": r["name"], "stage": st["stage"], "fraction": st["fraction"],
+                    "floodwater_mass": st["floodwater_mass"], "status": st["status"],
+                    "draft": eq.get("draft"), "heel": eq.get("heel"), "trim": eq.get("trim"),
+                    "gm": st.get("gm"), "gz_max": val("stage_gz_max") if crit else gmax,
+                    "range": val("stage_range") if crit else g.get("range"),
+                    "s_intermediate": st.get("s_intermediate"),
+                    "passed": VERDICTS[st.get("passed")] if "passed" in st else "-",
+                    "failed": " ".join(c["id"] for c in crit if c["passed"] is False)})
+    return out
 
 
 def _case_row(r):
@@ -30,6 +61,7 @@ def _case_row(r):
             "heel": clean(eq.get("heel")), "trim": clean(eq.get("trim")), "draft_ap": eq.get("draft_ap"),
             "draft_fp": eq.get("draft_fp"), "gm": r.get("gm"), "gz_max": gmax,
             "range": gz.get("range"), "s": (r.get("s_factor") or {}).get("s"),
+            "stages": VERDICTS[r["stages_passed"]] if "stages_passed" in r else "-",
             "passed": verdict}
 
 
@@ -109,7 +141,16 @@ def cmd_damage(args):
              "%.3f deg, GM %.4f m; drafts at AP x = %.4g m, FP x = %.4g m (%s)"
              % (body.source, cf.source, args.method, intact.draft, intact.heel, intact.trim,
                 intact.gmt, ap, fp, how))
-    render(args, rows, CASE_KEYS, CASE_UNITS, json_obj=js, title=title)
+    srows = [x for r in out for x in _stage_rows(r)]
+    text = None
+    if srows and args.format == "table":
+        from ..io.output import format_table
+        text = (format_table(rows, CASE_KEYS, CASE_UNITS, title=title) + "\n"
+                + format_table(srows, STAGE_KEYS, STAGE_UNITS,
+                               title="intermediate stages (added weight)%s" % (
+                                   "; judged by %s" % rules["source"]
+                                   if rules and rules.get("intermediate") else "")))
+    render(args, rows, CASE_KEYS, CASE_UNITS, json_obj=js, title=title, table_text=text)
     if args.plot:
         from ..plots.damage import plot_damage
         write_plot(args, plot_damage(js["cases"], title="%s, %s" % (body.source, cf.source)))

@@ -27,9 +27,15 @@ equilibrium; ``to_by_count`` = [one, two, ...] adds an angle by the number of co
 flooded. ``[s_factor]`` (``theta_min``, ``theta_max``) asks for the SOLAS 2009 factor
 s = K·[(min(GZmax, 0.12)/0.12)·(min(Range, 16)/16)]^¼, reported as a figure.
 
+``[intermediate]`` (``verdict``, ``s_factor``, ``reference``, ``description`` and its own
+``[[intermediate.criterion]]`` entries of the same types) judges each added-weight stage on
+that stage's own GZ curve, from its own equilibrium heel; ``verdict = true`` makes the
+case's pass/fail include the stages (else they are reported), ``s_factor = true`` reports
+SOLAS 2009's s_intermediate (:func:`s_intermediate`).
+
 The primitives used from :mod:`trihydro.stability.criteria` are ``area_under`` and
-``gz_max_between``; new here are :func:`range_beyond_equilibrium` and
-:func:`s_factor` (a rule needs them).
+``gz_max_between``; new here are :func:`range_beyond_equilibrium`, :func:`s_factor` and
+:func:`s_intermediate` (a rule needs them).
 """
 from __future__ import annotations
 
@@ -57,6 +63,8 @@ TYPES = {"heel": ("deg", "<="), "range": ("deg", ">="), "gz_max": ("m", ">="),
 _KEYS = {"heel": ("required_deck_dry",), "range": ("to", "to_by_count"),
          "gz_max": ("to", "to_by_count", "moment", "plus"),
          "area": ("to", "to_by_count"), "gm": (), "openings": ()}
+#: Keys of the ``[intermediate]`` table.
+INTERMEDIATE_KEYS = ("verdict", "s_factor", "reference", "description", "criterion")
 _COMMON = ("id", "type", "description", "reference", "required", "required_by_count")
 _BOUND = re.compile(r"^\s*(theta_e|theta_f|theta_v|theta_d)\s*(?:\+\s*([0-9.]+))?\s*$")
 
@@ -107,6 +115,51 @@ def s_factor(gz_max, rng, theta_e, theta_min, theta_max):
     return K * (g * r) ** 0.25
 
 
+def s_intermediate(gz_max, rng, heel, heel_max=15.0):
+    """SOLAS 2009 (II-1 Reg. 7-2.2, passenger ships) survival factor of an intermediate stage.
+
+    s_intermediate = [(min(GZmax, 0.05)/0.05)·(min(Range, 7)/7)]^¼, and 0 when the stage's
+    heel exceeds ``heel_max`` (15°); GZ in m, angles in deg. (:func:`evaluate_stage` takes
+    Range and GZmax from θe to the first of θv and θf.)
+    """
+    if abs(heel) > heel_max:
+        return 0.0
+    g = max(0.0, min(gz_max, 0.05)) / 0.05
+    r = max(0.0, min(rng, 7.0)) / 7.0
+    return (g * r) ** 0.25
+
+
+def evaluate_stage(inter, curve):
+    """An intermediate stage judged by the ``[intermediate]`` criteria of a file.
+
+    Parameters
+    ----------
+    inter : dict
+        ``rules["intermediate"]`` from :func:`load_damage_criteria`.
+    curve : dict
+        The stage's curve, as :func:`evaluate` takes it (the stage's θe, GM, openings).
+
+    Returns
+    -------
+    (list of CriterionResult, s_intermediate or None)
+        s_intermediate when the table asks for it (``s_factor = true``).
+    """
+    out, _ = evaluate({"criteria": inter["criteria"], "s_factor": None}, curve)
+    si = None
+    if inter.get("s_factor"):
+        h, g = np.asarray(curve["heel"], float), np.asarray(curve["gz"], float)
+        te = float(curve["theta_e"])
+        tv, _ = range_beyond_equilibrium(h, g, te)
+        # The range ends where GZ vanishes or an opening to progressive flooding goes
+        # under (θf), whichever comes first.
+        end = min(float(h[-1]), math.inf if tv is None else tv,
+                  math.inf if curve.get("theta_f") is None else float(curve["theta_f"]))
+        rng = max(0.0, end - te)
+        gmax = gz_max_between(h, g, te, end)[0] if rng > 0 else 0.0
+        si = s_intermediate(gmax, rng, te)
+    return out, si
+
+
 def _bound(v, where):
     items = v if isinstance(v, list) else [v]
     out = []
@@ -122,34 +175,13 @@ def _bound(v, where):
     return out
 
 
-def load_damage_criteria(source):
-    """Read a damage criteria file (path, bundled short name, or mapping)."""
-    if isinstance(source, dict):
-        data, name = source, "<criteria>"
-    else:
-        path = os.fspath(source)
-        if path.lower() in BUNDLED:
-            path = os.path.join(DATA, BUNDLED[path.lower()])
-        name = os.path.basename(path)
-        if not os.path.exists(path):
-            raise TrihydroError("%s: no such file (or use one of %s)"
-                                % (path, ", ".join(sorted(BUNDLED))))
-        try:
-            with open(path, "rb") as fh:
-                raw = fh.read().decode("utf-8")
-            import json
-            data = json.loads(raw) if path.lower().endswith(".json") else _toml.loads(raw)
-        except (ValueError, OSError) as exc:
-            raise TrihydroError("%s: cannot read the criteria (%s)" % (name, exc))
-    if not isinstance(data, dict):
-        raise TrihydroError("%s: the top level must be a table" % name)
-    for k in data:
-        if k not in ("meta", "criterion", "s_factor"):
-            raise TrihydroError('%s: unknown top-level key "%s" (known: meta, criterion, '
-                                's_factor)' % (name, k))
+def _criteria_list(entries, name, section):
+    """The checked ``[[criterion]]`` entries of a damage criteria file."""
+    if entries is not None and not isinstance(entries, list):
+        raise TrihydroError("%s: [[%s]] must be a list of tables" % (name, section))
     crits = []
-    for i, e in enumerate(data.get("criterion") or [], 1):
-        where = "%s: [[criterion]] #%d" % (name, i)
+    for i, e in enumerate(entries or [], 1):
+        where = "%s: [[%s]] #%d" % (name, section, i)
         if not isinstance(e, dict):
             raise TrihydroError("%s: must be a table" % where)
         t = e.get("type")
@@ -178,16 +210,69 @@ def load_damage_criteria(source):
             if not (isinstance(r, list) and r and all(isinstance(x, (int, float)) for x in r)):
                 raise TrihydroError('%s: to_by_count must be a list of angles (deg)' % where)
         crits.append(c)
+    return crits
+
+
+def _intermediate(d, name):
+    """The ``[intermediate]`` table: criteria on each added-weight stage's curve."""
+    if d is None:
+        return None
+    if not isinstance(d, dict):
+        raise TrihydroError("%s: [intermediate] must be a table" % name)
+    for k in d:
+        if k not in INTERMEDIATE_KEYS:
+            raise TrihydroError('%s: [intermediate]: unknown key "%s" (known: %s)'
+                                % (name, k, ", ".join(INTERMEDIATE_KEYS)))
+    for k in ("verdict", "s_factor"):
+        if k in d and not isinstance(d[k], bool):
+            raise TrihydroError("%s: [intermediate] %s must be true or false" % (name, k))
+    crits = _criteria_list(d.get("criterion"), name, "intermediate.criterion")
+    if not crits and not d.get("s_factor"):
+        raise TrihydroError("%s: [intermediate] has no [[intermediate.criterion]] entries"
+                            % name)
+    return {"verdict": bool(d.get("verdict", False)), "s_factor": bool(d.get("s_factor", False)),
+            "reference": str(d.get("reference", "")),
+            "description": str(d.get("description", "intermediate stages of flooding")),
+            "criteria": crits}
+
+
+def load_damage_criteria(source):
+    """Read a damage criteria file (path, bundled short name, or mapping)."""
+    if isinstance(source, dict):
+        data, name = source, "<criteria>"
+    else:
+        path = os.fspath(source)
+        if path.lower() in BUNDLED:
+            path = os.path.join(DATA, BUNDLED[path.lower()])
+        name = os.path.basename(path)
+        if not os.path.exists(path):
+            raise TrihydroError("%s: no such file (or use one of %s)"
+                                % (path, ", ".join(sorted(BUNDLED))))
+        try:
+            with open(path, "rb") as fh:
+                raw = fh.read().decode("utf-8")
+            import json
+            data = json.loads(raw) if path.lower().endswith(".json") else _toml.loads(raw)
+        except (ValueError, OSError) as exc:
+            raise TrihydroError("%s: cannot read the criteria (%s)" % (name, exc))
+    if not isinstance(data, dict):
+        raise TrihydroError("%s: the top level must be a table" % name)
+    for k in data:
+        if k not in ("meta", "criterion", "s_factor", "intermediate"):
+            raise TrihydroError('%s: unknown top-level key "%s" (known: meta, criterion, '
+                                's_factor, intermediate)' % (name, k))
+    crits = _criteria_list(data.get("criterion"), name, "criterion")
+    inter = _intermediate(data.get("intermediate"), name)
     sf = data.get("s_factor")
     if sf is not None:
         if not (isinstance(sf, dict) and all(isinstance(sf.get(k), (int, float))
                                               for k in ("theta_min", "theta_max"))):
             raise TrihydroError("%s: [s_factor] needs theta_min and theta_max (deg)" % name)
-    if not crits and sf is None:
+    if not crits and sf is None and inter is None:
         raise TrihydroError("%s: no [[criterion]] entries" % name)
     meta = data.get("meta") or {}
     return {"name": str(meta.get("name", name)), "source": name, "criteria": crits,
-            "s_factor": sf}
+            "s_factor": sf, "intermediate": inter}
 
 
 def evaluate(rules, curve):

@@ -490,6 +490,7 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
         if o["submerged"]:
             note(notes, 'opening "%s" is under water at the damaged equilibrium (%.3f m): '
                  "progressive flooding" % (o["name"], o["height"]))
+    rules = None
     if criteria is not None:
         rules = criteria if isinstance(criteria, dict) and "criteria" in criteria else \
             dcrit.load_damage_criteria(criteria)
@@ -503,10 +504,16 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
         res["criteria_source"] = rules["source"]
         res["s_factor"] = sf
         res["passed"] = all(r.passed for r in out)
+    inter = (rules or {}).get("intermediate")
     if method == "added-weight":
+        judge = None
+        if inter is not None:
+            judge = {"rules": inter, "count": len(case.compartments), "openings": ops}
         res["stages"] = _stages(body, src, flooded, lost, contents, stages, fm, rho, x_ref,
                                 x_ap, x_fp, intact, notes, res,
-                                hs if stage_gz else None)
+                                hs if (stage_gz or judge) else None, judge)
+        if judge is not None:
+            _judge_stages(res, inter, notes)
         last = res["stages"][-1] if res["stages"] else None
         if last and last.get("equilibrium"):
             res["methods"]["equilibrium"] = ("added weight, stage %d of %d (floodwater as a "
@@ -516,7 +523,40 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
             res["equilibrium"] = last["equilibrium"]
             res["gm_lost_buoyancy"] = res["gm"]
             res["gm"] = last["gm"]
+    elif inter is not None and inter["verdict"]:
+        res["stages_passed"] = None
+        note(notes, "%s judges the intermediate stages of flooding too: they need --method "
+             "added-weight (this verdict is the final stage's alone)" % rules["source"])
     return res
+
+
+def _judge_stages(res, inter, notes):
+    """The case's verdict on its stages: ``stages_passed`` (all stages pass; a stage with
+    no equilibrium fails), folded into ``passed`` when the criteria say so
+    (``[intermediate] verdict = true``); the least s_intermediate beside the s-factor."""
+    st = res["stages"]
+    if not st:
+        return
+    verdicts = [row.get("passed", False) if row["status"] == "floats" else False
+                for row in st]
+    ok = all(v is True for v in verdicts)
+    res["stages_passed"] = ok
+    res["stages_judged"] = "verdict" if inter["verdict"] else "reported"
+    bad = [row["stage"] for row, v in zip(st, verdicts) if v is not True]
+    if bad:
+        note(notes, "intermediate stage%s %s fail%s the intermediate criteria%s"
+             % ("s" if len(bad) > 1 else "", ", ".join(str(b) for b in bad),
+                "" if len(bad) > 1 else "s",
+                "" if inter["verdict"] else " (reported; the criteria leave them to the "
+                "Administration)"))
+    if inter["verdict"] and res["passed"] is not None:
+        res["passed"] = bool(res["passed"] and ok)
+    si = [row.get("s_intermediate") for row in st]
+    if inter.get("s_factor") and res.get("s_factor") is not None:
+        vals = [v if v is not None else 0.0 for v in si]
+        res["s_factor"]["s_intermediate"] = min(vals)
+        # SOLAS II-1 Reg. 7-2.1: s = min(s_intermediate, s_final · s_mom), s_mom = 1 here.
+        res["s_factor"]["s_with_stages"] = min(min(vals), res["s_factor"]["s"])
 
 
 def _added_weight_point(body, solids, flooded, p, rho, mass, side):
@@ -545,9 +585,11 @@ def _added_weight_point(body, solids, flooded, p, rho, mass, side):
 
 
 def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap, x_fp,
-            intact, notes, res, heels=None):
+            intact, notes, res, heels=None, judge=None):
     """Added-weight stages i = 1..n: floodwater i/n of the final, cargo (1 − i/n); with
-    ``heels`` (deg, ≥ 0) each stage's GZ curve too, on the side the stage heels to."""
+    ``heels`` (deg, ≥ 0) each stage's GZ curve too, on the side the stage heels to; with
+    ``judge`` ({"rules": the criteria's ``[intermediate]``, "count", "openings"}) each
+    stage judged on its own curve (``criteria``, ``passed``, ``s_intermediate``)."""
     if not flooded:
         return []
     base = src.load(body, without=lost)
@@ -566,6 +608,8 @@ def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap,
                                    tol_lever=TOL_LEVER, ap=x_ap, fp=x_fp)
         except (ConvergenceError, TrihydroError) as exc:
             row["status"] = "no equilibrium"
+            if judge is not None:
+                row["passed"] = False
             note(notes, "added weight, stage %d of %d: %s" % (i, n, exc))
             out.append(row)
             break
@@ -575,14 +619,43 @@ def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap,
         row["gm"] = eq.gmt
         row["displacement"] = eq.displacement
         if heels is not None:
+            flood = ([(o.name, o.point) for o in judge["openings"] if o.progressive]
+                     if judge is not None else [])
             row["gz"] = _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n,
-                                     x_ap, x_fp)
+                                     x_ap, x_fp, flood)
+        if judge is not None:
+            _judge_stage(body, row, eq, judge)
         out.append(row)
     return out
 
 
-def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp=None):
-    """An intermediate stage's GZ curve (fixed floodwater, free surfaces, free trim)."""
+def _judge_stage(body, row, eq, judge):
+    """One stage against the intermediate criteria, on its own GZ curve from its own
+    equilibrium heel (openings and the deck edge at the stage's waterplane)."""
+    g = row.get("gz")
+    if not g:
+        row["passed"] = False
+        row["criteria"] = []
+        return
+    prog = [o for o in judge["openings"] if o.progressive]
+    under = [o.name for o in prog if float(eq.plane.heights(o.point)) < 0]
+    deck = deck_edge_points(body)[0]
+    curve = {"heel": [q["heel"] for q in g["points"]], "gz": [q["gz"] for q in g["points"]],
+             "theta_e": g["theta_e"], "theta_f": g.get("theta_f"), "theta_d": None,
+             "gm": eq.gmt, "displacement": eq.displacement, "count": judge["count"],
+             "openings_under": under,
+             "deck_dry": not len(deck) or float(eq.plane.heights(deck).min()) >= 0}
+    out, si = dcrit.evaluate_stage(judge["rules"], curve)
+    row["criteria"] = dcrit.rows(out)
+    row["passed"] = all(r.passed for r in out)
+    if si is not None:
+        row["s_intermediate"] = si
+
+
+def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp=None,
+                 flood=()):
+    """An intermediate stage's GZ curve (fixed floodwater, free surfaces, free trim), with
+    θf of the openings ``flood`` ((name, (3,)), ...) to progressive flooding."""
     side = -1.0 if eq.heel < -1e-9 else 1.0
     te = abs(eq.heel) if abs(eq.heel) >= 1e-9 else 0.0
     hs = np.asarray(heels, float)
@@ -590,7 +663,8 @@ def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp
         hs = np.append(hs, te)
     hs = np.unique(hs)
     try:
-        g = gz_curve(body, load, side * hs, rho=rho, x_ref=x_ref, ap=x_ap, fp=x_fp)
+        g = gz_curve(body, load, side * hs, rho=rho, x_ref=x_ref, ap=x_ap, fp=x_fp,
+                     downflooding=list(flood) or None)
     except (ConvergenceError, TrihydroError) as exc:
         note(notes, "added weight, stage %d of %d: no GZ curve (%s)" % (i, n, exc))
         return None
@@ -601,7 +675,7 @@ def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp
     at = min(range(len(hh)), key=lambda j: abs(hh[j] - te))
     tv, rng = dcrit.range_beyond_equilibrium(hh, [q["gz"] for q in out], hh[at])
     return {"side": "starboard" if side > 0 else "port", "theta_e": hh[at], "theta_v": tv,
-            "range": rng, "points": out}
+            "theta_f": g.summary.get("theta_f"), "range": rng, "points": out}
 
 
 # ---------------------------------------------------------------------------------------

@@ -212,7 +212,9 @@ def case_report(res, condition, index, table):
                           "trim": _clean(e.get("trim")), "draft_ap": e.get("draft_ap"),
                           "draft_fp": e.get("draft_fp"), "gm": s.get("gm"),
                           "range": (s.get("gz") or {}).get("range"),
-                          "verdict": VERDICT[s["passed"]] if "passed" in s else "-"})
+                          "verdict": VERDICT[s["passed"]] if "passed" in s else "-",
+                          "failed": " ".join(c["id"] for c in s.get("criteria") or []
+                                             if c["passed"] is False)})
         rep.tables.append(table(
             slug + "_stages", "%s: intermediate stages (added weight)" % title,
             [("stage", "stage", ""), ("fraction", "floodwater fraction", "-"),
@@ -220,7 +222,11 @@ def case_report(res, condition, index, table):
              ("status", "status", ""), ("draft", "draft", "m"), ("heel", "heel", "deg"),
              ("trim", "trim", "deg"), ("draft_ap", "T AP", "m"), ("draft_fp", "T FP", "m"),
              ("gm", "GM_T (free surface)", "m"), ("range", "range", "deg"),
-             ("verdict", "verdict", "")], srows))
+             ("verdict", "verdict", ""), ("failed", "failed", "")], srows,
+            note=("Each stage judged on its own GZ curve from its own equilibrium heel; "
+                  "the stages %s the case's verdict." % (
+                      "count in" if res.get("stages_judged") == "verdict" else
+                      "are reported beside")) if "stages_passed" in res else ""))
     seen = []
     for n in res.get("notes") or []:
         if n not in seen:
