@@ -126,7 +126,7 @@ def cmd_damage(args):
         raise TrihydroError("--stage-gz needs --method added-weight")
     kw = dict(criteria=rules, method=args.method, stages=args.stages, heels=heels,
               openings=openings, rho=args.rho, intact=intact, stage_gz=args.stage_gz,
-              x_ap=args.ap, x_fp=args.fp)
+              x_ap=args.ap, x_fp=args.fp, heeling=cf.heeling)
     out = sweep_map(args, _solve_case, body, [(src.loading, c, kw) for c in cf.cases],
                     desc="damage cases")
     js = {"model": body.source, "cases_file": cf.source, "rho": args.rho,

@@ -19,6 +19,9 @@ A cases file::
     point = [52.0, 6.5, 9.0]
     progressive = true            # default true (false: weathertight, reported only)
 
+    [heeling]                     # optional: passenger ships' heeling moments
+    passengers = 400              # (:mod:`trihydro.damage.heeling`)
+
 The generator (:func:`generate`) lists every set of up to N adjacent compartments
 (connected in the adjacency graph of shared faces) and, with an extent box, the spaces that
 a box of that length, penetration and height swept along the hull reaches.
@@ -33,6 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import TrihydroError
+from ..geometry.clip import clip_below
 from .model import CARGO_STATES, adjacency, check_permeability, spaces, _key, spaces_of
 
 try:  # Python 3.11+
@@ -106,6 +110,7 @@ class CaseFile:
     cases: list
     openings: list = field(default_factory=list)
     source: str = "cases"
+    heeling: dict = None
 
 
 def _names(v, where):
@@ -155,9 +160,9 @@ def parse_cases(data, source="cases"):
     if not isinstance(data, dict):
         raise TrihydroError("%s: the top level must be a table" % source)
     for k in data:
-        if k not in ("defaults", "case", "cross_flooding", "opening", "meta"):
+        if k not in ("defaults", "case", "cross_flooding", "opening", "meta", "heeling"):
             raise TrihydroError('%s: unknown top-level key "%s" (known: defaults, case, '
-                                'cross_flooding, opening, meta)' % (source, k))
+                                'cross_flooding, opening, heeling, meta)' % (source, k))
     defaults = data.get("defaults") or {}
     cargo = defaults.get("cargo")
     if cargo is not None and cargo not in CARGO_STATES:
@@ -192,7 +197,9 @@ def parse_cases(data, source="cases"):
             raise TrihydroError("%s: point must be finite" % w)
         openings.append(Opening(str(o.get("name") or "opening %d" % i), p,
                                 bool(o.get("progressive", True))))
-    return CaseFile(cases, openings, source)
+    from .heeling import parse_heeling
+    heeling = parse_heeling(data.get("heeling"), "%s: [heeling]" % source)
+    return CaseFile(cases, openings, source, heeling)
 
 
 def read_cases(path):
@@ -268,8 +275,9 @@ def generate(body, adjacent=1, side="both", extent=None, step=None):
         Damage from one side only leaves out sets with a compartment wholly on the other.
     extent : (L, B, H), optional
         A box of length L, penetration B inward from the side shell and height H above the
-        baseline, swept along the hull: every distinct set of spaces whose boxes the damage
-        box cuts with a positive volume is a case (instead of the adjacent sets).
+        baseline, swept along the hull: every distinct set of spaces whose closed solids
+        the damage box cuts with a positive volume (:func:`reaches`, exact on the meshes)
+        is a case (instead of the adjacent sets).
 
     Returns
     -------
@@ -302,29 +310,85 @@ def generate(body, adjacent=1, side="both", extent=None, step=None):
     return out
 
 
+def reaches(tris, lo, hi, tol):
+    """Whether the box [lo, hi] cuts the closed solid bounded by ``tris`` with a positive
+    volume (exactly, on the mesh; not by the solid's bounding box).
+
+    The open box (shrunk by ``tol`` on every side, so that faces coplanar with the box's
+    and contacts along a line or a point do not count) meets the solid's interior if and
+    only if a part of the solid's surface with a positive area lies in it (the solid is on
+    one side of that part) or, with no surface in it, the box lies inside the solid (its
+    centre has winding number 1). The surface part is the triangles clipped successively
+    by the box's six planes.
+
+    Parameters
+    ----------
+    tris : ndarray, shape (T, 3, 3)
+        The closed mesh's triangles.
+    lo, hi : ndarray, shape (3,)
+        The box's corners.
+    tol : float
+        Length tolerance (m).
+    """
+    from ..geometry.topology import winding_numbers
+    a = np.asarray(lo, float) + tol
+    b = np.asarray(hi, float) - tol
+    if np.any(b <= a):
+        return False
+    t = np.asarray(tris, float)
+    # Triangles wholly outside a face's plane first (cheap), then the exact clips.
+    keep = np.all(t.max(axis=1) > a, axis=1) & np.all(t.min(axis=1) < b, axis=1)
+    t = _clip_window(t[keep], (0, 1, 2), a, b)
+    if len(t):
+        area = 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
+        if area.sum() > tol * tol:
+            return True
+    centre = 0.5 * (a + b)[None, :]
+    return bool(abs(winding_numbers(centre, np.asarray(tris, float))[0] - 1.0) < 0.5)
+
+
+def _clip_window(t, axes, a, b):
+    """Triangles ``t`` (T, 3, 3) clipped to a_i <= x_ax <= b_i for each listed axis."""
+    for ax, lo, hi in zip(axes, a, b):
+        if not len(t):
+            break
+        t = clip_below(t, t[..., ax] - hi)[0]
+        if len(t):
+            t = clip_below(t, lo - t[..., ax])[0]
+    return t
+
+
 def _swept(body, comps, extent, side, tol):
     L, B, H = extent
     boxes = [(c.vertices.min(0), c.vertices.max(0)) for c in comps]
+    tris = [c.vertices[c.faces] for c in comps]
     order = {c.name: i for i, c in enumerate(comps)}
     x0, x1 = float(body.lo[0]), float(body.hi[0])
-    # The sets change only where the box's ends pass a compartment's end: try those.
-    starts = {x0, max(x0, x1 - L)}
-    for lo, hi in boxes:
-        for x in (lo[0], hi[0], lo[0] - L, hi[0] - L):
-            starts.add(min(max(x, x0), max(x0, x1 - L)))
     zlo, zhi = float(body.lo[2]), float(body.lo[2]) + H
     found = []
     seen = set()
-    for s in sorted(starts):
-        for sd in (("port", "starboard") if side == "both" else (side,)):
-            if sd == "port":
-                ylo, yhi = float(body.hi[1]) - B, float(body.hi[1])
-            else:
-                ylo, yhi = float(body.lo[1]), float(body.lo[1]) + B
+    for sd in (("port", "starboard") if side == "both" else (side,)):
+        if sd == "port":
+            ylo, yhi = float(body.hi[1]) - B, float(body.hi[1])
+        else:
+            ylo, yhi = float(body.lo[1]), float(body.lo[1]) + B
+        # The set a box reaches changes only where one of its ends passes the x-extent of
+        # a piece of a solid within the box's (y, z) window, which is at a vertex of the
+        # solid's surface clipped to that window: those stations, and the placements
+        # between them, are all the box need try.
+        events = {x0, max(x0, x1 - L)}
+        for t in tris:
+            w = _clip_window(t, (1, 2), (ylo + tol, zlo + tol), (yhi - tol, zhi - tol))
+            for x in np.unique(w[..., 0]) if len(w) else ():
+                events.update((float(x), float(x) - L))
+        ev = sorted({min(max(x, x0), max(x0, x1 - L)) for x in events})
+        starts = sorted(set(ev) | {0.5 * (p + q) for p, q in zip(ev, ev[1:])})
+        for s in starts:
             box = (np.array([s, ylo, zlo]), np.array([s + L, yhi, zhi]))
-            hit = tuple(sorted((c.name for c, (lo, hi) in zip(comps, boxes)
-                                if np.all(np.minimum(hi, box[1]) - np.maximum(lo, box[0]) > tol)),
-                               key=order.get))
+            # The bounding boxes first (cheap), then the exact test on the mesh.
+            hit = tuple(sorted((c.name for c, (lo, hi), t in zip(comps, boxes, tris)
+                                if np.all(np.minimum(hi, box[1]) - np.maximum(lo, box[0]) > tol)
+                                and reaches(t, box[0], box[1], tol)), key=order.get))
             if hit and hit not in seen:
                 seen.add(hit)
                 found.append(hit)

@@ -11,8 +11,9 @@ the damaged ship on the side it heels to, from its equilibrium heel θe:
 ``range``
     the range of positive GZ beyond the equilibrium, min(θv, ``to``) − θe ≥ required (deg);
 ``gz_max``
-    GZmax over [θe, min(θv, ``to``)] ≥ required (m); ``moment`` (t·m) and ``plus`` (m)
-    raise it to max(required, M/Δ + plus) (a heeling moment: SOLAS-90);
+    GZmax over [θe, min(θv, ``to``)] ≥ required (m); ``heeling = true`` and ``plus`` (m)
+    raise it to max(required, M_heel/Δ + plus), M_heel the greatest heeling moment of
+    :mod:`trihydro.damage.heeling` (SOLAS-90); a typed ``moment`` (t·m) is M_heel instead;
 ``area``
     area under GZ over [θe, min(θv, ``to``)] ≥ required (m·rad);
 ``gm``
@@ -61,7 +62,7 @@ BUNDLED = {"marpol": "damage_marpol.toml", "ibc": "damage_marpol.toml",
 TYPES = {"heel": ("deg", "<="), "range": ("deg", ">="), "gz_max": ("m", ">="),
          "area": ("m·rad", ">="), "gm": ("m", ">="), "openings": ("-", "<=")}
 _KEYS = {"heel": ("required_deck_dry",), "range": ("to", "to_by_count"),
-         "gz_max": ("to", "to_by_count", "moment", "plus"),
+         "gz_max": ("to", "to_by_count", "moment", "plus", "heeling"),
          "area": ("to", "to_by_count"), "gm": (), "openings": ()}
 #: Keys of the ``[intermediate]`` table.
 INTERMEDIATE_KEYS = ("verdict", "s_factor", "reference", "description", "criterion")
@@ -196,6 +197,8 @@ def _criteria_list(entries, name, section):
             if t != "openings":
                 raise TrihydroError('%s: missing key "required"' % where)
             c["required"] = 0
+        if "heeling" in c and not isinstance(c["heeling"], bool):
+            raise TrihydroError('%s: key "heeling" must be true or false' % where)
         for k in ("required", "required_deck_dry", "moment", "plus"):
             if k in c and not (isinstance(c[k], (int, float)) and not isinstance(c[k], bool)):
                 raise TrihydroError('%s: key "%s" must be a number' % (where, k))
@@ -286,7 +289,8 @@ def evaluate(rules, curve):
         ``gz`` (m, > 0 righting), ``theta_e`` (deg, ≥ 0), ``theta_f``, ``theta_d``
         (deg or None), ``gm`` (m), ``displacement`` (t), ``count`` (compartments
         flooded), ``openings_under`` (openings to progressive flooding under water at
-        θe), ``deck_dry`` (bool: the deck edge is above water at θe).
+        θe), ``deck_dry`` (bool: the deck edge is above water at θe),
+        ``heeling_moment`` (t·m or None) and ``heeling_from`` (what gave it).
 
     Returns
     -------
@@ -337,7 +341,18 @@ def evaluate(rules, curve):
                 actual, at = gz_max_between(h, g, te, b)
                 details["angle"] = at
                 if "moment" in c:
-                    req = max(req, c["moment"] / curve["displacement"] + c.get("plus", 0.0))
+                    details["heeling_moment"] = float(c["moment"])
+                    details["heeling_moment_from"] = "typed in the criteria file"
+                elif c.get("heeling"):
+                    m = curve.get("heeling_moment")
+                    details["heeling_moment"] = 0.0 if m is None else float(m)
+                    details["heeling_moment_from"] = curve.get("heeling_from") or "none"
+                    if m is None:
+                        notes.append("no heeling-moment inputs ([heeling] in the cases file): "
+                                     "M_heel = 0")
+                if "heeling_moment" in details:
+                    req = max(req, details["heeling_moment"] / curve["displacement"]
+                              + c.get("plus", 0.0))
             else:
                 actual = area_under(h, g, te, b)
         elif t == "gm":

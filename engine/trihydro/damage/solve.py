@@ -253,7 +253,7 @@ def _flooded_set(body, case, intact_plane, notes):
 
 def solve(body, loading, case, criteria=None, method="lost-buoyancy", stages=5, heels=None,
           openings=(), fluids=None, rho=RHO_SEA, x_ref=None, x_ap=None, x_fp=None,
-          intact=None, stage_gz=False):
+          intact=None, stage_gz=False, heeling=None):
     """Damage stability of one case.
 
     Parameters
@@ -288,6 +288,10 @@ def solve(body, loading, case, criteria=None, method="lost-buoyancy", stages=5, 
     stage_gz : bool
         Added weight: also the GZ curve of every stage (floodwater of fixed mass, its free
         surface re-found at every heel), on the heels of the final curve.
+    heeling : dict, optional
+        Passenger ships' heeling-moment inputs (a cases file's ``[heeling]`` table, see
+        :mod:`trihydro.damage.heeling`): the moments of crowding, survival craft and wind
+        at the damaged equilibrium, for the criteria's ``heeling = true``.
 
     Returns
     -------
@@ -322,7 +326,7 @@ def solve(body, loading, case, criteria=None, method="lost-buoyancy", stages=5, 
         mus = [c[min(j, len(c) - 1)] for c in cands]
         results.append(_solve_one(body, src, case, names, mus, criteria, method, stages,
                                   heels, ops, rho, x_ref, x_ap, x_fp, intact, list(notes),
-                                  stage_gz))
+                                  stage_gz, heeling))
     res = results[0]
     if len(results) > 1:
         res = min(results, key=_severity)
@@ -353,7 +357,7 @@ def _intact_dict(eq, x_ap, x_fp):
 
 
 def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops, rho,
-               x_ref, x_ap, x_fp, intact, notes, stage_gz=False):
+               x_ref, x_ap, x_fp, intact, notes, stage_gz=False, heeling=None):
     comps = {c.name: c for c in spaces_of(body)}
     flooded = [(comps[n], mu) for n, mu in zip(names, mus) if mu > 0]
     dry = [n for n, mu in zip(names, mus) if mu <= 0]
@@ -490,6 +494,11 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
         if o["submerged"]:
             note(notes, 'opening "%s" is under water at the damaged equilibrium (%.3f m): '
                  "progressive flooding" % (o["name"], o["height"]))
+    if heeling is not None:
+        from .heeling import heeling_moments, parse_heeling
+        spec = parse_heeling(heeling)           # idempotent: a checked table passes again
+        res["heeling"] = heeling_moments(spec, body, plane, eq.draft,
+                                         0.0 if te == 0.0 else side, notes)
     rules = None
     if criteria is not None:
         rules = criteria if isinstance(criteria, dict) and "criteria" in criteria else \
@@ -499,11 +508,23 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
                  "displacement": disp, "count": len(case.compartments),
                  "openings_under": [o["name"] for o in prog if o["submerged"]],
                  "deck_dry": deck_dry}
+        if res.get("heeling") is not None:
+            hm = res["heeling"]
+            curve["heeling_moment"] = hm["moment"]
+            curve["heeling_from"] = "%s (%s)" % (hm["governing"] or "none", "typed in" if (
+                hm["governing"] in hm["typed"]) else "computed")
         out, sf = dcrit.evaluate(rules, curve)
         res["criteria"] = dcrit.rows(out)
         res["criteria_source"] = rules["source"]
         res["s_factor"] = sf
         res["passed"] = all(r.passed for r in out)
+        hm = res.get("heeling")
+        if sf is not None and hm is not None and hm["moment"] > 0:
+            # SOLAS II-1 Reg. 7-2.4.1.1: s_mom = (GZmax − 0.04)·Δ/M_heel, at most 1 (Δ the
+            # intact displacement).
+            sf["s_mom"] = min(1.0, max(0.0, (sf["gz_max"] - 0.04) * intact.displacement
+                                       / hm["moment"]))
+            sf["s_final_mom"] = sf["s"] * sf["s_mom"]
     inter = (rules or {}).get("intermediate")
     if method == "added-weight":
         judge = None
@@ -555,8 +576,10 @@ def _judge_stages(res, inter, notes):
     if inter.get("s_factor") and res.get("s_factor") is not None:
         vals = [v if v is not None else 0.0 for v in si]
         res["s_factor"]["s_intermediate"] = min(vals)
-        # SOLAS II-1 Reg. 7-2.1: s = min(s_intermediate, s_final · s_mom), s_mom = 1 here.
-        res["s_factor"]["s_with_stages"] = min(min(vals), res["s_factor"]["s"])
+        # SOLAS II-1 Reg. 7-2.1: s = min(s_intermediate, s_final · s_mom) (s_mom = 1
+        # without heeling moments).
+        sf = res["s_factor"]
+        sf["s_with_stages"] = min(min(vals), sf.get("s_final_mom", sf["s"]))
 
 
 def _added_weight_point(body, solids, flooded, p, rho, mass, side):

@@ -199,6 +199,22 @@ def case_report(res, condition, index, table):
          ("angle", "immersion angle", "deg")], orows,
         note="" if orows else "No openings were given (the cases file's [[opening]]s or "
                               "--downflooding)."))
+    # Heeling moments (passenger ships).
+    hm = res.get("heeling")
+    if hm:
+        names = {"passenger": "passenger crowding", "survival_craft": "launching of survival "
+                 "craft", "wind": "wind"}
+        hrows = [{"moment_of": names[k], "moment": (hm[k] or {}).get("moment"),
+                  "from": "typed in" if (hm[k] or {}).get("typed") else
+                  (hm[k] or {}).get("method", "no inputs"),
+                  "governs": "governs" if hm["governing"] == k else ""}
+                 for k in ("passenger", "survival_craft", "wind")]
+        rep.tables.append(table(
+            slug + "_heeling", "%s: heeling moments (SOLAS II-1 Reg. 7-2.4.1.2)" % title,
+            [("moment_of", "heeling moment of", ""), ("moment", "moment", "t·m"),
+             ("from", "computed by", ""), ("governs", "", "")], hrows,
+            note="M_heel = %.4f t·m, the greatest; typed in: %s."
+            % (hm["moment"], ", ".join(hm["typed"]) or "none")))
     # Stages.
     if res.get("stages"):
         srows = []
@@ -273,6 +289,6 @@ def damage_chapter(body, conds, opt, x_ap, x_fp, x_ref, table):
             res = solve(body, cond.loading, case, criteria=rules, method=opt.damage_method,
                         stages=opt.damage_stages, heels=opt.damage_heels, openings=openings,
                         rho=opt.rho, x_ref=x_ref, x_ap=x_ap, x_fp=x_fp,
-                        intact=cond.equilibrium)
+                        intact=cond.equilibrium, heeling=cf.heeling)
             reports.append(case_report(res, cond.name, len(reports) + 1, table))
     return reports, (rules["name"] if rules else None), os.path.basename(cf.source)
