@@ -7,7 +7,7 @@ PY39   ?= $(shell for p in python3.9 $$HOME/.pyenv/versions/3.9*/bin/python3.9 /
             $$p -c 'import sys; assert sys.version_info[:2] == (3, 9)' 2>/dev/null && echo $$p && break; done)
 export PY39
 
-.PHONY: system-test-deps demo test install install-demo install-test check39 typecheck wheel bench samples clean
+.PHONY: system-test-deps demo test install install-demo install-test check39 typecheck wheel bench bench-compare samples clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -55,8 +55,9 @@ check39: install-test
 typecheck: install-test
 	$(BIN)/pyright --pythonpath $(BIN)/python
 
+# The suite on every core (pytest-xdist); tests never share files or ports.
 test: check39 typecheck
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --dist worksteal
 
 # The sdist and the wheel in dist/, checked by twine. The wheel is what Rhino's Python
 # installs (plugin/README.md).
@@ -73,6 +74,11 @@ bench: install-test
 	$(BIN)/python benchmarks/bench_scale.py
 	$(BIN)/python benchmarks/bench_startup.py
 	$(BIN)/python benchmarks/bench_batch.py
+
+# The kernel's benchmarks of this tree and of the commit before the layer subpackages,
+# side by side in one run (benchmarks/side_by_side.py --help).
+bench-compare: install-test
+	$(BIN)/python benchmarks/side_by_side.py
 
 samples: install-test
 	$(BIN)/python samples/build.py

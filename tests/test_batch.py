@@ -74,12 +74,22 @@ def test_one_and_two_workers_and_a_thread_pool_give_identical_records(ref24):
 @pytest.mark.slow
 @pytest.mark.skipif(sys.version_info < (3, 10), reason="Dask needs Python 3.10")
 def test_a_dask_local_cluster_gives_identical_records(ref24):
-    import distributed
+    """What ``--scheduler local-dask`` starts: a LocalCluster of 2 processes, with the
+    worker settings that keep Dask's own threads off the cases' CPU time."""
+    import os
+
+    import dask
+
+    from trihydro.batch import executors
     cases, ref = ref24
-    with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
-                                  dashboard_address=":0") as cluster, \
-            distributed.Client(cluster) as client:
-        got = run(cases, executor=client.get_executor(pure=False))
+    with executors.make("local-dask", 2) as dx:
+        assert len(dx.client.scheduler_info()["workers"]) == 2
+        settings = dx.client.run(lambda: (
+            os.environ.get("MALLOC_TRIM_THRESHOLD_"),
+            dask.config.get("distributed.worker.profile.enabled"),
+            dask.config.get("distributed.admin.tick.interval")))
+        got = run(cases, executor=dx.executor)
+    assert list(settings.values()) == [(None, False, "1s")] * 2
     assert strip(got) == strip(ref)
 
 

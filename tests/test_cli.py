@@ -101,6 +101,28 @@ def test_help_everywhere():
     assert r.returncode == 2 and "usage: trihydro" in r.stdout
 
 
+def test_a_run_builds_only_its_command_family():
+    """``COMMANDS`` names, for every command, the family that registers it; a run parses
+    its arguments with that family alone exactly as with the whole parser."""
+    import argparse
+    import importlib
+    cli = importlib.import_module("trihydro.cli.main")   # trihydro.cli.main is also a function
+    owners = {}
+    for family in cli.COMMAND_FAMILIES:
+        sub = argparse.ArgumentParser().add_subparsers()
+        family.register(sub)
+        owners.update({name: family for name in sub.choices})
+    assert owners == cli.COMMANDS
+    full = cli.build_parser()
+    argv = ["-q", "gz", "m.stl", "--mass", "10", "--cog", "1,0,2", "--heel", "0:30:5"]
+    assert vars(cli.build_parser(cli._command_of(argv)).parse_args(argv)) == \
+        vars(full.parse_args(argv))
+    # An unknown command is answered by the whole parser: its usage lists every command.
+    r = run("nosuch", "m.stl")
+    assert r.returncode == 2 and "invalid choice: 'nosuch'" in r.stderr
+    assert "ballast-sweep" in r.stderr
+
+
 def test_a_real_process_end_to_end(wigley_stl, tmp_path):
     """The whole path in a new process: a table written with -o, and a mistake that ends
     with one line and status 2 (the in-process runner catches neither exit nor output)."""

@@ -13,6 +13,24 @@ from ..errors import TrihydroError, require
 
 
 
+# The settings of the workers that --scheduler local-dask starts. On a machine whose cores
+# all run cases, every CPU second a worker spends beside its case is taken from a case:
+# - Dask sets MALLOC_TRIM_THRESHOLD_=65536, so glibc gives memory back to the system at
+#   every free, and a case (many arrays allocated and freed) ran 35 % slower. Unset, glibc
+#   keeps its own rule.
+# - The statistical profiler samples every thread each 10 ms, the event-loop tick runs
+#   every 20 ms and the system and memory monitors every 0.5 s and 0.1 s: together 11 % of
+#   CPU beside a 0.2 s case, measured by process CPU time against the task thread's. The
+#   batch shows no dashboard profile; the monitors still run, each second.
+LOCAL_DASK_CONFIG = {
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+
+
 class Executor:
     """What :func:`make` yields: ``executor`` (None: the runner's own process pool),
     ``kind`` (``"local"``, ``"local-dask"`` or ``"dask"``) and ``client`` (Dask only)."""
@@ -58,11 +76,7 @@ def make(scheduler=None, workers=None, timeout=10.0):
     if scheduler == "local-dask":
         import dask
         n = workers or os.cpu_count() or 1
-        # Dask sets MALLOC_TRIM_THRESHOLD_=65536 in its workers, so glibc gives memory back
-        # to the system at every free: a case, which allocates and frees many arrays, then
-        # runs 35 % slower than in a plain process. Unset, glibc keeps its own rule.
-        with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_":
-                              None}):
+        with dask.config.set(LOCAL_DASK_CONFIG):
             cluster = distributed.LocalCluster(n_workers=n, threads_per_worker=1,
                                                processes=True, dashboard_address=":0")
         client = distributed.Client(cluster)

@@ -21,6 +21,20 @@ from .common import LIMITS, check_outputs
 # Their heavy imports stay inside the command functions, so ``--help`` stays fast.
 COMMAND_FAMILIES = (hydrostatics, stability, tanks, draw, damage, batch, limiting, compare, report)
 
+# Which family registers each command, so that a run builds only its own family's
+# arguments (tests/test_cli.py holds this to what the families register).
+COMMANDS = {
+    "hydrostatics": hydrostatics,
+    "equilibrium": stability, "gz": stability, "kn": stability, "criteria": stability,
+    "tank": tanks, "loading": tanks, "ballast-sweep": tanks,
+    "draw": draw, "run": draw,
+    "damage": damage, "damage-cases": damage,
+    "batch": batch,
+    "limiting-kg": limiting,
+    "compare": compare, "export": compare,
+    "report": report,
+}
+
 
 class _Parser(argparse.ArgumentParser):
     """argparse with the one-line error of the other user mistakes: the usage, then
@@ -33,16 +47,24 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def build_parser():
+def build_parser(command=None):
+    """The ``trihydro`` parser: every command, or only the family of ``command`` (a run
+    needs no other command's arguments; the listing and unknown names need them all)."""
     parser = _Parser(
         prog="trihydro",
         description="Exact triangle hydrostatics and intact stability of floating bodies.")
     parser.add_argument("--version", action="version", version="trihydro " + __version__)
     parser.add_argument("-q", "--quiet", action="store_true", help="do not print notes")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for family in COMMAND_FAMILIES:
-        family.register(sub)
+    family = COMMANDS.get(command)
+    for f in (family,) if family else COMMAND_FAMILIES:
+        f.register(sub)
     return parser
+
+
+def _command_of(argv):
+    """The command named in ``argv`` (the first word that is not an option), or None."""
+    return next((a for a in argv if not a.startswith("-")), None)
 
 
 class _NoteHandler(logging.Handler):
@@ -74,10 +96,10 @@ def _join_negative_ranges(argv):
 
 
 def main(argv=None):
-    parser = build_parser()
+    argv = _join_negative_ranges(sys.argv[1:] if argv is None else list(argv))
+    parser = build_parser(_command_of(argv))
     try:
-        args = parser.parse_args(_join_negative_ranges(sys.argv[1:] if argv is None
-                                                       else list(argv)))
+        args = parser.parse_args(argv)
     except SystemExit as exc:         # --help, --version, or a mistake argparse found
         return exc.code if isinstance(exc.code, int) else 2
     if not getattr(args, "func", None):
