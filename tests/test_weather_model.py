@@ -184,3 +184,88 @@ def test_the_service_evaluates_the_weather_from_the_models_windage():
                  "heels": list(range(0, 61, 2)), "weather": "none"}, body=body)
     d2 = d2.get("result", d2)
     assert any(r["passed"] is None for r in d2["criteria"])
+
+
+# ---------------------------------------------------------------------------------------
+# A listed condition: the weather criterion's inputs at the list, its curve on both sides
+
+LB_L, LB_B, LB_D, LB_M, LB_G = 60.0, 10.0, 6.0, 1230.0, (30.0, -0.5, 3.0)
+
+
+def _listed_box():
+    v, f = shapes.box(LB_L, LB_B, LB_D)
+    return Body([Component("hull", "hull", v, f)], source="box")
+
+
+def _wall_sided_list():
+    """The list of the box: tan φ (GM + BM/2 tan² φ) = TCG offset (wall-sided, exact
+    while the waterline meets both sides), by bisection on tan φ."""
+    T = LB_M / (RHO * LB_L * LB_B)
+    bm = LB_B ** 2 / (12.0 * T)
+    gm = T / 2 + bm - LB_G[2]
+    lo, hi = 0.0, 1.0
+    for _ in range(200):
+        t = 0.5 * (lo + hi)
+        lo, hi = (t, hi) if t * (gm + 0.5 * bm * t * t) < -LB_G[1] else (lo, t)
+    return math.atan(0.5 * (lo + hi)), T
+
+
+def test_weather_inputs_come_from_the_listed_equilibrium():
+    """Δ, d, KG, B, C_B, A and Z at the list, against the heeled box's closed forms (the
+    upright values differ: B 10 m, C_B 1, A = L (D − T), Z = D/2)."""
+    from trihydro.stability.gz import gz_curve
+    from trihydro.stability.loads import FixedWeight
+    from trihydro.stability.windage import condition_weather
+    body = _listed_box()
+    res = gz_curve(body, FixedWeight(LB_M, LB_G), np.arange(0.0, 31.0, 2.0), deck_edge=None)
+    phi, T = _wall_sided_list()
+    assert math.radians(res.summary["list_angle"]) == pytest.approx(phi, abs=1e-9)
+    eq = res.equilibrium_point()
+    assert eq.heel == res.summary["list_angle"]
+    c = condition_weather(body, res, RHO)
+    d = c["defaults"]
+    assert c["heel"] == res.summary["list_angle"]
+    assert d["displacement"] == pytest.approx(LB_M, rel=1e-12)
+    assert d["draft"] == pytest.approx(T, abs=1e-12)          # the centreline draught
+    assert d["kg"] == LB_G[2]
+    assert d["breadth"] == pytest.approx(LB_B / math.cos(phi), rel=1e-9)
+    assert d["length_wl"] == pytest.approx(LB_L, rel=1e-12)
+    assert d["block_coefficient"] == pytest.approx(math.cos(phi), rel=1e-9)
+    assert d["gm"] == res.summary["gm0"]
+    # The heeled section's corners: the port deck edge is highest above the water, the
+    # starboard bilge deepest; the projections are rectangles of length L.
+    w_top = LB_B / 2 * math.sin(phi) + (LB_D - T) * math.cos(phi)
+    w_bot = -LB_B / 2 * math.sin(phi) - T * math.cos(phi)
+    assert c["wind"]["area"] == pytest.approx(LB_L * w_top, rel=1e-9)
+    assert c["wind"]["lever"] == pytest.approx((w_top - w_bot) / 2, rel=1e-9)
+    assert any("equilibrium heel" in n for n in c["notes"])
+
+
+def test_listed_weather_curve_runs_on_both_sides_of_the_list(tmp_path, capsys):
+    """The service (the plugin's and the components' path) and the CLI both compute the
+    other side of a listed curve, so that the weather criterion is evaluated: no mirror of
+    an asymmetric curve, no "not evaluated"."""
+    from trihydro.service.transport import handle
+    body = _listed_box()
+    out = handle({"command": "gz", "mass": LB_M, "cog": list(LB_G),
+                  "heels": list(range(0, 61, 2))}, body=body)
+    assert out["ok"], out
+    d = out["result"]
+    assert all(r["passed"] is not None for r in d["criteria"]), d["criteria"]
+    assert min(d["curve"]["heel"]) == -50.0
+    assert any("other side of the list" in n for n in out["notes"])
+    w = d["weather"]
+    phi, T = _wall_sided_list()
+    assert w["inputs"]["breadth"]["value"] == pytest.approx(LB_B / math.cos(phi), rel=1e-9)
+    # φ0 − φ1 is beyond upright: the area a reaches into the computed other side.
+    assert w["phi_start"] < 0.0
+    # The CLI gives the same weather numbers.
+    path = tmp_path / "box.json"
+    path.write_text(json.dumps(body.to_payload()))
+    capsys.readouterr()
+    assert main(["criteria", str(path), "--mass", repr(LB_M), "--cog", "30,-0.5,3",
+                 "--heel", "0:60:2", "--weather", "--format", "json"]) == 0
+    c = json.loads(capsys.readouterr().out)
+    for key in ("lw1", "phi0", "phi1", "phi2", "area_a", "area_b"):
+        assert c["weather"][key] == pytest.approx(w[key], rel=1e-9, abs=1e-12), key
+    assert c["weather_defaults"]["breadth"] == pytest.approx(LB_B / math.cos(phi), rel=1e-9)

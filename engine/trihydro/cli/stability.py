@@ -361,7 +361,6 @@ def _weather_inputs(args, body, res):
 
 
 def cmd_criteria(args):
-    import numpy as np
     from ..stability.criteria import evaluate, load_criteria, results_to_rows
     check_rho(args.rho)
     heels = parse_heels(args.heel)
@@ -370,17 +369,12 @@ def cmd_criteria(args):
     load = load_from_args(args, body)
     res = _run_gz(args, body, load, heels)
     notes = list(res.notes)
-    if args.weather and abs(res.upright.gz) > 1e-6:
-        # The weather criterion rolls back to windward, the other side of the list; an
-        # asymmetric curve cannot be mirrored, so compute that side too.
-        side = res.side
-        base = [side * float(h) for h in heels] if min(heels) >= 0 else list(heels)
-        if min(side * h for h in base) > -50.0:
-            notes.append("GZ(0) = %.4g m is not zero: heels to 50 deg on the other side of "
-                         "the list were added for the weather criterion" % res.upright.gz)
-            extra = {-side * float(h) for h in np.arange(1.0, 51.0)}
-            res = _run_gz(args, body, load, sorted(set(base) | extra))
-            notes = list(res.notes) + notes[-1:]
+    if args.weather:
+        # The weather criterion rolls back to windward, the other side of the list.
+        from ..stability.windage import curve_for_weather
+        res, more = curve_for_weather(lambda hs: _run_gz(args, body, load, hs), res, heels)
+        if more:
+            notes = list(res.notes) + [more]
     curve = res.curve()
     wsrc, wind, cond, wnotes = _weather_inputs(args, body, res)
     notes.extend(wnotes)

@@ -274,9 +274,20 @@ def _gz(body, req):
                                 "\"point\": [x, y, z]}" % i)
     fixed = req.get("fixed_trim")
     areas_from = req.get("areas_from", "equilibrium")
-    res = gz_curve(body, load, heels, rho=rho, fixed_trim=fixed, downflooding=flood or None,
-                   x_ref=_number(req, "x_ref"), areas_from=areas_from, to_list_side=True)
+    def run(hs):
+        return gz_curve(body, load, hs, rho=rho, fixed_trim=fixed, downflooding=flood or None,
+                        x_ref=_number(req, "x_ref"), areas_from=areas_from,
+                        to_list_side=True)
+
+    res = run(heels)
+    more = None
+    if req.get("criteria") != "none" and req.get("weather", "model") not in (None, "none"):
+        # The weather criterion rolls back to windward: a listed curve needs its other side.
+        from ..stability.windage import curve_for_weather
+        res, more = curve_for_weather(run, res, heels)
     d = res.as_dict()
+    if more:
+        d["notes"].append(more)
     d["curve"] = {"heel": [p.heel for p in res.curve_points],
                   "gz": [p.gz for p in res.curve_points]}
     d["bbox"] = _bbox(body)

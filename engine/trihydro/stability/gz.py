@@ -364,6 +364,17 @@ class GZResult:
     def kn(self):
         return np.array([p.kn for p in self.points])
 
+    def equilibrium_point(self):
+        """The :class:`GZPoint` of the condition's own equilibrium: at the list (or the
+        angle of loll) when the body lists and its equilibrium heel was found, else the
+        0° point."""
+        phi = self.summary.get("list_angle") or 0.0
+        if phi and self.summary.get("list_side") is not None:
+            for p in self.curve_points:
+                if p.heel == phi:
+                    return p
+        return self.upright
+
     def side_curve(self):
         """(heel, gz) arrays on the side of the list, increasing: φ' = s φ, GZ' = s GZ with
         s = ``side`` (−1 when the body lists to port)."""

@@ -31,7 +31,8 @@ import numpy as np
 from ..errors import TrihydroError, require
 from ..geometry.clip import clip_below
 
-__all__ = ["LateralAreas", "lateral_areas", "project_union"]
+__all__ = ["LateralAreas", "lateral_areas", "project_union", "condition_weather",
+           "curve_for_weather"]
 
 
 def _shapely():
@@ -188,10 +189,12 @@ def lateral_areas(body, plane, lever="centroid", draft=None):
 def condition_weather(body, result, rho, lever="centroid", windage=True):
     """The weather criterion's inputs from a loading condition's own GZ result.
 
-    Δ, d, KG, B, L_wl and C_B come from the hydrostatics at the condition's 0° point (the
-    free-floating attitude at zero heel: its sinkage and trim), GM from the curve's
-    summary (at the equilibrium heel, corrected for free surfaces), OG = KG − d; C_B is
-    the overall one for a monohull and the main hull's for a multihull
+    Δ, d, KG, B, L_wl and C_B come from the hydrostatics at the condition's own
+    equilibrium (:meth:`~trihydro.stability.gz.GZResult.equilibrium_point`: the listed
+    waterplane when the body lists or lolls, its sinkage and trim included; the 0° point
+    of an upright body), GM from the curve's summary (the slope at that heel, corrected
+    for free surfaces), OG = KG − d; C_B is the overall one for a monohull and the main
+    hull's for a multihull
     (:func:`trihydro.stability.coefficients.criteria_block_coefficient`). With
     ``windage``, A and Z come from the model at the same waterplane (:func:`lateral_areas`).
 
@@ -208,21 +211,70 @@ def condition_weather(body, result, rho, lever="centroid", windage=True):
     dict
         ``defaults`` (for :func:`~trihydro.stability.criteria.load_weather`), ``wind``
         (``area``, ``lever``, ``windage``; or None), ``hulls`` (per-hull coefficients),
-        ``block_coefficient_from`` and ``notes``.
+        ``block_coefficient_from``, ``heel`` (deg, the heel of the waterplane used) and
+        ``notes``.
     """
     from ..hydro.kernel import hydrostatics
     from .coefficients import criteria_block_coefficient
 
-    up = result.upright
-    h = hydrostatics(body, plane=up.plane, rho=rho, x_ref=result.x_ref)
-    cb, cb_from, hulls, notes = criteria_block_coefficient(body, up.plane, h.cb, rho)
+    eq = result.equilibrium_point()
+    h = hydrostatics(body, plane=eq.plane, rho=rho, x_ref=result.x_ref)
+    cb, cb_from, hulls, notes = criteria_block_coefficient(body, eq.plane, h.cb, rho)
     d = {"length_wl": h.lwl, "breadth": h.bwl, "draft": h.draft, "block_coefficient": cb,
          "displacement": h.displacement, "gm": result.summary["gm0"],
-         "kg": float(up.cog[2])}
+         "kg": float(eq.cog[2])}
     d = {k: (float(v) if v is not None and math.isfinite(v) else None) for k, v in d.items()}
+    if eq.heel != 0.0:
+        notes.append("weather criterion: Δ, d, KG, B, C_B%s taken at the equilibrium heel "
+                     "%.4f deg (the list), not upright" % (", A and Z" if windage else "",
+                                                          eq.heel))
     wind = None
     if windage:
-        la = lateral_areas(body, up.plane, lever=lever, draft=d["draft"])
+        la = lateral_areas(body, eq.plane, lever=lever, draft=d["draft"])
         wind = {"area": la.windage_area, "lever": la.lever_z, "windage": la.as_dict()}
     return {"defaults": d, "wind": wind, "hulls": hulls, "block_coefficient_from": cb_from,
-            "notes": notes}
+            "heel": float(eq.heel), "notes": notes}
+
+
+#: How far beyond upright, on the other side of the list, the weather criterion's curve
+#: reaches (deg): φ0 − φ1 lies there, and an asymmetric curve cannot be mirrored.
+OTHER_SIDE_REACH = 50.0
+
+
+def curve_for_weather(run, result, heels, reach=OTHER_SIDE_REACH):
+    """The GZ result the weather criterion needs: on both sides of the list.
+
+    The criterion rolls the ship back to windward, to φ0 − φ1, usually beyond upright on
+    the other side of the list. A curve with GZ(0) = 0 (an upright, symmetric condition,
+    or an angle of loll) is mirrored there, GZ(−φ) = −GZ(φ); a listed one (G off the
+    centreplane, an asymmetric hull) is not symmetric, so its other side is computed: the
+    heels 1, 2, ..., ``reach`` deg to the other side are added and the curve run again.
+
+    Parameters
+    ----------
+    run : callable
+        ``run(heels) -> GZResult``, the same condition and options as ``result``.
+    result : GZResult
+        The curve at ``heels``.
+    heels : sequence of float
+        The heels (deg) that ``result`` was asked for.
+
+    Returns
+    -------
+    (GZResult, str or None)
+        ``result`` itself and None when nothing was missing; else the new curve and the
+        note that says so.
+    """
+    g0 = float(result.upright.gz)
+    if abs(g0) <= 1e-6:
+        return result, None
+    side = result.side
+    hs = [float(h) for h in heels]
+    # gz_curve takes all-positive heels to the side of the list (to_list_side).
+    base = [side * h for h in hs] if min(hs) >= 0 else hs
+    if min(side * h for h in base) <= -reach:
+        return result, None
+    extra = {-side * float(k) for k in range(1, int(reach) + 1)}
+    return run(sorted(set(base) | extra)), (
+        "GZ(0) = %.4g m is not zero: heels to %g deg on the other side of the list were "
+        "added for the weather criterion" % (g0, reach))
