@@ -290,3 +290,33 @@ def test_drafts_at_the_perpendiculars_of_a_trimmed_box(box_stl, capsys):
     d = json.loads(out.out)
     assert (d["perpendiculars"]["ap"], d["perpendiculars"]["fp"]) == (0.0, 60.0)
     assert "AP and FP not given" in out.err
+
+
+def _box_payload(tmp_path, L=20.0, B=10.0, D=8.0):
+    from trihydro.hydro.body import Body, Component
+    v, f = shapes.box(L, B, D)
+    path = tmp_path / "box.json"
+    path.write_text(json.dumps(Body([Component("hull", "hull", v, f)],
+                                    source="box").to_payload()))
+    return str(path)
+
+
+def test_kn_says_no_gm_note_and_each_note_once(tmp_path):
+    """Cross curves report no GM, and no heel grid changes a KN value: a box floating
+    with zero freeboard (a real kink of GZ at 0°, which gz notes once) gives kn no GM
+    note at all, at any number of displacements."""
+    path = _box_payload(tmp_path)
+    m = 1.025 * 200 * 8 * (1 - 1e-6)
+    r = run("gz", path, "--mass", repr(m), "--cog", "10,0,1", "--heel", "0,10,20")
+    assert r.returncode == 0
+    said = (r.stdout + r.stderr).count("the curve has a kink there")
+    assert said == 1, (r.stdout, r.stderr)                        # once: stderr, not the table
+    r = run("kn", path, "--mass", "%r,%r,%r" % (m, m * (1 - 1e-7), m * (1 - 2e-7)),
+            "--heel", "0,10,20")
+    assert r.returncode == 0
+    assert "GM" not in r.stdout + r.stderr and "kink" not in r.stdout + r.stderr
+    # A table written to a file keeps its notes, as its record.
+    out = tmp_path / "gz.txt"
+    r = run("gz", path, "--mass", repr(m), "--cog", "10,0,1", "--heel", "0,10,20",
+            "-o", str(out))
+    assert r.returncode == 0 and "kink" in out.read_text() and "kink" in r.stderr

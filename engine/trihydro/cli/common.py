@@ -214,7 +214,21 @@ def emit(args, text):
         write_output(args.output, text, what="-o")
         print("trihydro: wrote %s" % args.output, file=sys.stderr)
     else:
-        sys.stdout.write(text)
+        sys.stdout.write(_unsaid(text))
+
+
+def _unsaid(text):
+    """``text`` less its ``note: ...`` lines that the run already printed on standard
+    error (``trihydro: note: ...``): on a terminal each note is said once. A table
+    written to ``-o FILE`` keeps them all, as its record."""
+    import logging
+    said = set()
+    for h in logging.getLogger("trihydro").handlers:
+        said |= set(getattr(h, "seen", ()))
+    if not said:
+        return text
+    return "".join(ln for ln in text.splitlines(True)
+                   if not (ln.startswith("note: ") and ln[6:].rstrip("\n") in said))
 
 
 def render(args, rows, keys, units, json_obj=None, title=None, table_text=None):

@@ -750,7 +750,7 @@ def _point(sw, heel, r, x_ref, deck, flood):
 def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
              deck_edge="auto", x_ref=None, tol_force=TOL_FORCE, tol_lever=TOL_LEVER,
              max_iter=30, max_gap=5.0, progress=None, areas_from="equilibrium",
-             to_list_side=False, ap=None, fp=None):
+             to_list_side=False, ap=None, fp=None, gm_slope=True):
     """GZ curve of ``body`` under ``load`` at the given heels, free or fixed trim.
 
     A body that lists (GZ(0) ≠ 0: G off the centreplane, or an asymmetric hull) or lolls
@@ -797,6 +797,10 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
         A body that lists to port and heels that are all >= 0: compute the curve at the
         negated heels, on the side of the list (the commands do). Otherwise the figures
         are read to starboard from 0°, with a note.
+    gm_slope : bool
+        Compare GM with the exact slopes of the curve beside the equilibrium (two more
+        solves; a note at a kink). The cross curves leave it out: G on the baseline has
+        no GM to report, and no heel grid changes a KN value.
 
     Returns
     -------
@@ -972,7 +976,8 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     # Upright, GM0 is the hydrostatic GM_T (the coupling I_xy vanishes for a symmetric
     # hull); at a list it is the stiffness about the waterplane's axis, trim following.
     gm0 = stiff if listed and list_angle is not None else pe.gmt
-    slope, slope_l, slope_r = _slope_at(sw, float(h_all[ie]), re_, theta)
+    slope, slope_l, slope_r = (_slope_at(sw, float(h_all[ie]), re_, theta) if gm_slope
+                               else (None, None, None))
     if slope is not None and abs(expect) > 1e-12 * L:
         # Only a kink at the equilibrium itself (a waterplane that jumps there) makes GM
         # disagree with the slope of the exact curve just beside it; the sampling grid
@@ -1199,7 +1204,8 @@ def kn_curves(body, masses, heels, rho=RHO_SEA, lcg=None, x_ref=None, tol_force=
     for i in it:
         xg = upright_lcb(body, float(m[i]), rho) if lcg is None else float(lcg)
         res = gz_curve(body, FixedWeight(float(m[i]), [xg, 0.0, 0.0]), heels, rho=rho,
-                       x_ref=x_ref, deck_edge=None, tol_force=tol_force, tol_lever=tol_lever)
+                       x_ref=x_ref, deck_edge=None, tol_force=tol_force, tol_lever=tol_lever,
+                       gm_slope=False)
         rows.append(res.points)
         lcgs.append(xg)
         notes.extend(n for n in res.notes if n not in notes)
