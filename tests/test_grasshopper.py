@@ -113,7 +113,7 @@ def box_body(models):
         body, meshes, info = comp.RunScript(geo, roles, names, [None, 1.025], None)
         assert warnings(comp) == []
         yield {"body": body, "meshes": meshes, "info": info, "doc": doc, "Rhino": Rhino,
-               "engine": load_3dm(models["m"])}
+               "engine": load_3dm(models["m"]), "path": models["m"]}
 
 
 def test_body_from_breps_is_the_loaders_body(box_body):
@@ -231,17 +231,67 @@ def test_criteria_table_from_the_gz_result(box_body):
     heels = list(range(0, 61, 5))
     result = load("TH_GZ").RunScript(box_body["body"], None, None, heels, None, None, None,
                                      None)[5]
-    comp = load("TH_Criteria")
-    table, passed, ids, actual, required, margin, written = comp.RunScript(
-        result, None, None, None, None)
-    assert written is None
-    assert warnings(comp) == []
+    # The weather criterion by default: from the condition and the model's own windage
+    # that the GZ result carries (the same as trihydro criteria --weather).
     ref = evaluate(None, gz_curve_mass(box_body["engine"], 1000.0, [20.0, 0.0, 3.0],
                                        heels).curve())
-    assert ids == [r.id for r in ref] and passed == ref.passed
+    comp = load("TH_Criteria")
+    table, passed, ids, actual, required, margin, written = comp.RunScript(
+        result, None, None, None, None, None, None)
+    assert written is None
+    assert warnings(comp) == []
+    assert ids == [r.id for r in ref]
+    assert None not in actual and passed is not None
+    own = {r["id"]: r for r in result.data["criteria"]}
+    for i, a in zip(ids, actual):
+        assert a == pytest.approx(own[i]["actual"], rel=1e-12), i
     for a, r in zip(actual, ref):
-        assert (a is None and r.actual is None) or a == pytest.approx(r.actual, rel=1e-9)
+        if r.actual is not None:
+            assert a == pytest.approx(r.actual, rel=1e-9)
     assert len(table) == len(ref) and table[0].split()[0] in ("PASS", "FAIL", "n/a")
+    # weather "none": the weather checks are left out, as asked.
+    comp = load("TH_Criteria")
+    out = comp.RunScript(result, None, None, None, None, None, "none")
+    assert out[1] is None and out[3] == [r.actual for r in ref]
+
+
+def test_criteria_of_a_listed_loading_condition_with_tanks(box_body, tmp_path):
+    """A loading file with a half-full tank and G off the centreline, judged with the
+    weather criterion from the model: every criterion evaluated, the very numbers of
+    ``trihydro criteria --loading --weather`` on the same model."""
+    cond = tmp_path / "cond.toml"
+    cond.write_text('[lightship]\nmass = 1000.0\ncog = [20.0, 0.3, 3.0]\n'
+                    '[tanks.WB1]\nfill = 0.5\nfluid = "sea water"\n')
+    heels = [float(h) for h in range(0, 61, 2)]
+    gz = load("TH_GZ").RunScript(box_body["body"], None, None, heels, None, None,
+                                 str(cond), None)[5]
+    comp = load("TH_Criteria")
+    table, passed, ids, actual, required, margin, written = comp.RunScript(
+        None, None, box_body["body"], None, None, str(cond), None)
+    assert warnings(comp) == [] and None not in actual and passed is not None
+    # The same through the GZ result of the same condition (its list to port included).
+    comp = load("TH_Criteria")
+    out = comp.RunScript(gz, None, None, None, None, None, None)
+    assert warnings(comp) == []
+    assert out[3] == pytest.approx(actual, rel=1e-9)
+    import io
+    import contextlib
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(io.StringIO()):
+        from trihydro.cli.main import main
+        from trihydro.service.transport import DEFAULT_HEELS
+        assert main(["criteria", box_body["path"], "--loading", str(cond), "--weather",
+                     "--heel", ",".join("%g" % h for h in DEFAULT_HEELS),
+                     "--format", "json"]) == 0
+    cli = json.loads(buf.getvalue())
+    assert cli["summary"]["list_side"] == "port"
+    assert ids == [r["id"] for r in cli["results"]]
+    assert actual == pytest.approx([r["actual"] for r in cli["results"]], rel=1e-9)
+    assert passed == cli["passed"]
+    # A loading without the body: a warning that says so.
+    comp = load("TH_Criteria")
+    assert comp.RunScript(None, None, None, None, None, str(cond), None) == (None,) * 7
+    assert "body" in warnings(comp)[0]
 
 
 def test_damage_matches_the_engine(box_body):
@@ -315,7 +365,8 @@ BAD = [
     ("TH_Equilibrium", (None, 1.0, None, None), "connect a body"),
     ("TH_GZ", (None,) * 8, "connect a body"),
     ("TH_Tank", (None, None, 0.5, None, None, None), "connect a body"),
-    ("TH_Criteria", ({"oops": 1}, None, None, None, None), "connect the result output of TH GZ"),
+    ("TH_Criteria", ({"oops": 1}, None, None, None, None, None, None),
+     "connect the result output of TH GZ"),
 ]
 
 
@@ -486,11 +537,12 @@ def test_criteria_writes_the_booklet(box_body, tmp_path):
                     'cog = [20.0, 0.0, 3.0]\n')
     out = tmp_path / "booklet.xlsx"
     comp = load("TH_Criteria")
-    res = comp.RunScript(result, None, box_body["body"], [str(cond)], str(out))
+    res = comp.RunScript(result, None, box_body["body"], [str(cond)], str(out), None, None)
     assert warnings(comp) == [] and res[6] == str(out)
     wb = openpyxl.load_workbook(str(out))
     assert wb["summary"].cell(row=3, column=1).value == "Box light"
     # A booklet without loading files: a warning, not a traceback.
     comp = load("TH_Criteria")
-    assert comp.RunScript(result, None, box_body["body"], [], str(out)) == (None,) * 7
+    assert comp.RunScript(result, None, box_body["body"], [], str(out), None,
+                          None) == (None,) * 7
     assert "loading files" in warnings(comp)[0]

@@ -92,7 +92,8 @@ def trimaran_both(tmp_path_factory):
             scriptcontext.doc = doc
             results = [run_command(Rhino, "TriHydroHydrostatics", [[]], ["1:4:0.5"]),
                        run_command(Rhino, "TriHydroEquilibrium", [[]], [None, None]),
-                       run_command(Rhino, "TriHydroGZ", [[]], [None, None, "0:60:5"])]
+                       run_command(Rhino, "TriHydroGZ", [[]],
+                                   [None, None, None, "0:60:5", None])]
             lines = list(Rhino.RhinoApp.lines)
             objs = doc_objects(doc)
     finally:
@@ -211,7 +212,8 @@ def test_gz_command_finds_downflooding_points_in_the_document(tmp_path):
     path = box_model(str(tmp_path / "f.3dm"), flood=[("vent", (20.0, -4.5, 5.0))])
     with rhino_host() as Rhino:
         doc = _fresh_doc(Rhino, path)
-        assert run_command(Rhino, "TriHydroGZ", [[]], [None, None, "0:60:2"]) == "Success"
+        assert run_command(Rhino, "TriHydroGZ", [[]],
+                           [None, None, None, "0:60:2", None]) == "Success"
         assert "theta_f = " in Rhino.RhinoApp.lines[-1] and "(vent)" in Rhino.RhinoApp.lines[-1]
         marks = [o for o in doc_objects(doc) if o["user_text"].get("trihydro.quantity") ==
                  "theta_f" and o["kind"] == "polyline"]
@@ -221,6 +223,55 @@ def test_gz_command_finds_downflooding_points_in_the_document(tmp_path):
     mark = [o for o in read_objects(str(out))[0]
             if o["user_text"].get("trihydro.quantity") == "theta_f" and o["kind"] == "polyline"]
     assert mark[0]["user_text"]["trihydro.heel"] == marks[0]["user_text"]["trihydro.heel"]
+
+
+def test_gz_command_runs_a_loading_condition_with_tanks_and_the_weather(tmp_path):
+    """A listed condition with a half-full tank, from a loading file, and the weather
+    criterion from the model's own windage: every criterion evaluated, the same numbers
+    as ``trihydro criteria --loading --weather`` on the same file."""
+    path = box_model(str(tmp_path / "w.3dm"),
+                     windage=[("house", (10.0, -3.0, 6.0), (20.0, 3.0, 9.0))])
+    cond = tmp_path / "cond.toml"
+    cond.write_text('[lightship]\nmass = 1000.0\ncog = [20.0, -0.3, 3.0]\n'
+                    '[tanks.WB1]\nfill = 0.5\nfluid = "sea water"\n')
+    with rhino_host() as Rhino:
+        doc = _fresh_doc(Rhino, path)
+        assert run_command(Rhino, "TriHydroGZ", [[]], [str(cond), "0:60:2", None]) == \
+            "Success"
+        lines = list(Rhino.RhinoApp.lines)
+        assert doc.Strings.GetValue("trihydro.gz.loading") == str(cond)
+        assert doc.Strings.GetValue("trihydro.gz.weather") == "model"
+        # The answers are kept: Enter takes them again.
+        assert run_command(Rhino, "TriHydroGZ", [[]], [None, "0:60:2", None]) == "Success"
+        again = list(Rhino.RhinoApp.lines)[len(lines):]
+    text = "\n".join(lines)
+    assert "all criteria pass" in lines[-1] or "a criterion fails" in lines[-1], lines[-1]
+    assert "list " in lines[-1]
+    assert " n/a " not in text and "not all criteria" not in text
+    assert again[-1] == lines[-1]
+    weather = [ln for ln in lines if ln.strip().startswith("weather: ")][0]
+    assert "(model)" in weather
+    import io
+    import contextlib
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+        assert main(["criteria", path, "--loading", str(cond), "--weather", "--heel",
+                     "0:60:2", "--format", "json"]) == 0
+    w = json.loads(out.getvalue())["weather"]
+    for key, label in (("windage_area", "A"), ("lever_z", "Z"), ("lw1", "lw1"),
+                       ("phi0", "phi0"), ("area_a", "a"), ("area_b", "b")):
+        m = re.search(r"\b%s = ([-0-9.e+]+)" % re.escape(label), weather)
+        assert m, (label, weather)
+        assert float(m.group(1)) == pytest.approx(w[key], rel=1e-3), key
+    # A weather file with its own area and lever: its values, said so.
+    wf = tmp_path / "w.toml"
+    wf.write_text("[wind]\narea = 250.0\nlever = 5.0\n")
+    with rhino_host() as Rhino:
+        _fresh_doc(Rhino, path)
+        assert run_command(Rhino, "TriHydroGZ", [[]], [str(cond), "0:60:2", str(wf)]) == \
+            "Success"
+        weather = [ln for ln in Rhino.RhinoApp.lines if ln.strip().startswith("weather: ")]
+    assert "A = 250 m2 (file w.toml)" in weather[-1] and "Z = 5 m (file w.toml)" in weather[-1]
 
 
 def test_tanks_command_draws_free_surfaces(box):

@@ -187,21 +187,100 @@ def gz():
     return _run("TriHydroGZ", _gz)
 
 
+def _document_file(doc, text):
+    """A file typed at a prompt: as typed, or beside the document when it is a relative
+    name found there."""
+    import os
+    here = getattr(doc, "Path", None) or ""
+    if text and not os.path.isabs(text) and here:
+        near = os.path.join(os.path.dirname(here), text)
+        if os.path.exists(near):
+            return near
+    return text
+
+
+def _ask_condition(doc, units, key):
+    """The GZ request's load: a loading-condition file (its tanks and their free
+    surfaces), or else a mass and centre of gravity (Enter keeps the light ship); the
+    answer is kept in the document text ``key``."""
+    from .rhinodoc import TrihydroError
+    last = doc.Strings.GetValue(key) or ""
+    text = ui.get_text("Loading condition file (.toml/.json, with tanks; Enter: a mass and "
+                       "centre of gravity)", last)
+    if text and text.lower() not in ("none", "-"):
+        if not text.lower().endswith((".toml", ".json")):
+            raise TrihydroError("give a loading-condition file (.toml or .json; see "
+                                "docs/tanks.md), or press Enter for a mass and centre of "
+                                "gravity")
+        doc.Strings.SetString(key, text)
+        return {"loading_file": _document_file(doc, text)}
+    doc.Strings.SetString(key, "")
+    return _ask_load(doc, units)
+
+
+def _ask_weather(doc, key):
+    """The weather criterion's input: "model" (the condition and the model's own windage,
+    the hull above water and the windage components), a weather file (.toml/.json, its
+    values override), or "none"; kept in the document text ``key``."""
+    from .rhinodoc import TrihydroError
+    last = doc.Strings.GetValue(key) or "model"
+    text = ui.get_text("Weather criterion: model (its own windage), a weather file "
+                       "(.toml/.json), or none", last)
+    low = text.lower()
+    if low not in ("model", "none") and not low.endswith((".toml", ".json")):
+        raise TrihydroError("the weather input is model, none or a .toml/.json weather file "
+                            "(got %r)" % text)
+    doc.Strings.SetString(key, text)
+    return low if low in ("model", "none") else _document_file(doc, text)
+
+
+def criteria_lines(res, units=None):
+    """The command-line lines of a GZ result's criteria: one per check, then the weather
+    criterion's inputs and where they came from."""
+    draw = modules()[0]
+    out = []
+    verdict = {True: "pass", False: "FAIL", None: "n/a"}
+    for r in res.get("criteria") or []:
+        out.append("  %-4s %s: %s %s %s %s" % (
+            verdict[r.get("passed")], r["id"], draw.fmt(r.get("actual"), digits=4),
+            r.get("compare") or "", draw.fmt(r.get("required"), digits=4), r.get("unit") or ""))
+    w = res.get("weather")
+    if w:
+        src = w.get("inputs", {})
+        out.append("  weather: A = %s m2 (%s), Z = %s m (%s), lw1 = %s m, phi0 = %s deg, "
+                   "phi1 = %s deg, a = %s, b = %s m.rad" % (
+                       draw.fmt(w.get("windage_area"), digits=5),
+                       src.get("area", {}).get("source", "-"),
+                       draw.fmt(w.get("lever_z"), digits=4),
+                       src.get("lever", {}).get("source", "-"),
+                       draw.fmt(w.get("lw1"), digits=4), draw.fmt(w.get("phi0"), digits=4),
+                       draw.fmt(w.get("phi1"), digits=4), draw.fmt(w.get("area_a"), digits=4),
+                       draw.fmt(w.get("area_b"), digits=4)))
+    if res.get("criteria_error"):
+        out.append("  criteria not evaluated: %s" % res["criteria_error"])
+    return out
+
+
 def _gz(doc, settings):
     from .rhinodoc import document_units
     draw = modules()[0]
     units = document_units(doc)
     pay = _body(doc, settings)
-    load = _ask_load(doc, units)
+    load = _ask_condition(doc, units, "trihydro.gz.loading")
     text = ui.get_text("Heels in deg (START:STOP:STEP or a list; Enter: 0 to 90)", "auto")
     req: Dict[str, Any] = dict(load, command="gz", rho=settings.rho)
     if text.lower() != "auto":
         req["heels"] = parse_numbers(text, "heels")
+    req["weather"] = _ask_weather(doc, "trihydro.gz.weather")
     from .model import downflooding
     flood = downflooding(doc)
     if flood:
         req["downflooding"] = flood
-    res = _engine(settings).run(req, payload=pay)
+    env = _engine(settings).envelope(req, payload=pay)
+    res = modules()[1].unwrap(env)
+    for n in env.get("notes") or []:
+        if "weather" in n or "other side" in n:
+            ui.message("TriHydro: note: %s" % n)
     draw.draw_gz(_drawing(doc), res)
     s = res["summary"]
     verdict = {True: "all criteria pass", False: "a criterion fails"}.get(
@@ -209,9 +288,13 @@ def _gz(doc, settings):
     flood = ("; theta_f = %s deg (%s)" % (draw.fmt(s["theta_f"], digits=4),
                                           s.get("theta_f_point"))
              if s.get("theta_f") is not None else "")
-    ui.message("TriHydroGZ: GZmax = %s %s at %s deg%s; %s" % (
+    listed = ("; list %s deg" % draw.fmt(s["list_angle"], digits=4)
+              if s.get("list_side") else "")
+    for ln in criteria_lines(res, units):
+        ui.message(ln)
+    ui.message("TriHydroGZ: GZmax = %s %s at %s deg%s%s; %s" % (
         draw.fmt(units.length(s.get("gz_max")), digits=4), units.unit,
-        draw.fmt(s.get("theta_max"), digits=4), flood, verdict))
+        draw.fmt(s.get("theta_max"), digits=4), flood, listed, verdict))
     return res
 
 

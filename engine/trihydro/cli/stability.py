@@ -322,42 +322,15 @@ def weather_defaults(body, res, rho):
 
 
 def _weather_inputs(args, body, res):
-    """(weather source for evaluate, wind dict or None, the condition's record, notes)."""
-    from ..stability.criteria.files import read_file
-    from ..stability.windage import condition_weather
-    from pathlib import Path
+    """(weather source for evaluate, wind dict or None, the condition's record, notes):
+    :func:`trihydro.stability.windage.weather_input`."""
+    from ..stability.windage import weather_input
     if args.weather is None:
         return None, None, None, []
-    data, name = {}, "<weather>"
-    if args.weather != "model":
-        data, name = read_file(args.weather), Path(args.weather).name
-        if not isinstance(data, dict):
-            raise TrihydroError("%s: the top level must be a table" % name)
-    wind_t = data.get("wind") if isinstance(data.get("wind"), dict) else {}
-    need = not ("area" in wind_t and ("lever" in wind_t or "centroid_height" in wind_t))
-    try:
-        cond = condition_weather(body, res, args.rho, lever=args.windage_lever, windage=True)
-    except TrihydroError:
-        if need:
-            raise
-        cond = condition_weather(body, res, args.rho, windage=False)
-        cond["notes"].append("the model's windage could not be computed; the weather file's "
-                             "[wind] area and lever are used unchecked")
-    ship = dict(data.get("ship") or {})
-    for key, v in (("bilge", args.bilge), ("bilge_keel_area", args.bilge_keel_area)):
-        if v is not None:
-            if key in ship and ship[key] != v:
-                raise TrihydroError("--%s %s contradicts [ship] %s = %r in %s" % (
-                    key.replace("_", "-"), v, key, ship[key], name))
-            ship[key] = v
-    if ship:
-        data = dict(data, ship=ship)
-    from ..stability.criteria import load_weather
-    defaults = dict({"displacement": res.summary["displacement"], "gm": res.summary["gm0"]},
-                    **cond["defaults"])
-    src = load_weather(data, defaults, cond["wind"],
-                       name=name)
-    return src, cond["wind"], cond, list(cond["notes"])
+    src, cond, notes = weather_input(body, res, args.rho, source=args.weather,
+                                     lever=args.windage_lever, bilge=args.bilge,
+                                     bilge_keel_area=args.bilge_keel_area)
+    return src, cond["wind"], cond, notes
 
 
 def cmd_criteria(args):

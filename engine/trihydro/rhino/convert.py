@@ -234,6 +234,45 @@ def load_request(units, mass, cog):
     return {"mass": float(mass), "cog": [c * s for c in point_from_rhino(cog)]}
 
 
+def criteria_request(gz, rules=None, loading=None, weather=None, have_body=False):
+    """The engine request of TH Criteria (pure: dicts in, a dict out).
+
+    With a ``loading`` file, the condition itself: a criteria request that the engine
+    answers by computing the condition's GZ curve (at the heels of ``gz``, when given)
+    and its weather inputs on the body (``have_body`` must be true). Without one, the
+    criteria of the TH GZ result ``gz``: its curve (read on the side of its list, areas
+    from the list), and for the weather criterion the condition's own data and the
+    model's windage that the GZ result carries.
+
+    ``weather``: "model" (the default), "none", or a weather file (its values override).
+    """
+    weather = (weather or "model").strip() if isinstance(weather, str) or weather is None \
+        else weather
+    if loading:
+        if not have_body:
+            raise TrihydroError("a loading condition needs the body of TH Body")
+        req = {"command": "criteria", "rules": rules, "weather": weather,
+               "loading_file": str(loading)}
+        if gz is not None:
+            req["heels"] = [float(p["heel"]) for p in gz.get("points", [])]
+            if gz.get("rho") is not None:
+                req["rho"] = gz["rho"]
+        return req
+    if gz is None:
+        raise TrihydroError("connect the result output of TH GZ (or a loading file and the "
+                            "body of TH Body)")
+    s = gz.get("summary") or {}
+    curve = dict(gz["curve"], gm0=s.get("gm0"), theta_f=s.get("theta_f"),
+                 theta_d=s.get("theta_d"), displacement=s.get("displacement"),
+                 list_angle=s.get("list_angle") or 0.0, side=gz.get("side", 1))
+    req = {"command": "criteria", "curve": curve, "rules": rules, "weather": weather}
+    if gz.get("weather_defaults") is not None:
+        req["weather_defaults"] = gz["weather_defaults"]
+    if gz.get("model_wind") is not None:
+        req["wind"] = gz["model_wind"]
+    return req
+
+
 def guarded(warn, fn, outputs, *args):
     """Run ``fn(*args)``; on a user mistake call ``warn(message)`` and return Nones.
 

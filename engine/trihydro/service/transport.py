@@ -10,6 +10,8 @@ JSON body contract of :func:`trihydro.io.loaders.body_from_payload`) and a **req
                                           # or "loading_file": "condition.toml"
     {"command": "tank", "tank": "WB1", "fill": 0.5, "heel": 0, "trim": 0}
     {"command": "criteria", "curve": {"heel": [...], "gz": [...], "gm0": ...}}
+    {"command": "criteria", "rules": null, "weather": "model" | "none" | "w.toml",
+     "loading_file": "condition.toml" | "mass", "cog", "heels": [...]}   # with the model
     {"command": "damage", "cases": [{"name", "compartments", ...}] | "cases_file": "c.toml",
      "loading": {...} | "loading_file" | "mass", "cog", "criteria": "marpol", "method",
      "stages", "heels", "openings": [{"name", "point", "progressive"}]}
@@ -286,6 +288,7 @@ def _gz(body, req):
         from ..stability.windage import curve_for_weather
         res, more = curve_for_weather(run, res, heels)
     d = res.as_dict()
+    d["side"] = res.side
     if more:
         d["notes"].append(more)
     d["curve"] = {"heel": [p.heel for p in res.curve_points],
@@ -318,25 +321,31 @@ def _gz(body, req):
 
 
 def _weather_input(body, res, rho, req, d):
-    """The weather criterion's inputs for a GZ request: ``weather`` is "model" (the
+    """The weather criterion's inputs for a GZ request
+    (:func:`trihydro.stability.windage.weather_input`): ``weather`` is "model" (the
     default: the condition and the model's own windage), "none", a file path or a
-    mapping in the weather-file layout (its values override). None where it cannot be
-    had (no shapely in this Python, say), with a note in ``d["notes"]``."""
-    from ..stability.criteria import load_weather
-    from ..stability.windage import condition_weather
+    mapping in the weather-file layout (its values override); ``bilge`` and
+    ``bilge_keel_area`` as on the command line. None where they cannot be had (no
+    shapely in this Python and no file with the area and lever), with a note in
+    ``d["notes"]``."""
+    from ..stability.windage import weather_input
     src = req.get("weather", "model")
     if src is None or src == "none":
         return None
     try:
-        cond = condition_weather(body, res, rho, lever=req.get("windage_lever", "centroid"))
-        defaults = dict({"displacement": res.summary["displacement"],
-                         "gm": res.summary["gm0"]}, **cond["defaults"])
-        d["weather_defaults"] = dict(cond["defaults"], per_hull=cond["hulls"],
-                                     block_coefficient_from=cond["block_coefficient_from"])
-        return load_weather(None if src == "model" else src, defaults, cond["wind"])
+        bka = _number(req, "bilge_keel_area")
+        winput, cond, notes = weather_input(
+            body, res, rho, source=src, lever=req.get("windage_lever", "centroid"),
+            bilge=req.get("bilge"), bilge_keel_area=bka)
     except TrihydroError as exc:
         d.setdefault("notes", []).append("weather criterion not evaluated: %s" % exc)
         return None
+    d["weather_defaults"] = dict(cond["defaults"], per_hull=cond["hulls"],
+                                 block_coefficient_from=cond["block_coefficient_from"])
+    # The condition's own data, for criteria of this curve evaluated later (TH Criteria).
+    d["model_wind"] = cond["wind"]
+    d.setdefault("notes", []).extend(n for n in notes if n not in d.get("notes", []))
+    return winput
 
 
 def _criteria_rows(results):
@@ -349,16 +358,71 @@ def _criteria_rows(results):
 
 
 def _criteria(req):
-    from ..stability.criteria import GZCurve, evaluate
+    """Criteria of a finished curve. ``curve`` has ``heel``, ``gz`` (body axes), ``gm0``,
+    ``theta_f``, ``theta_d``, ``displacement``, and for a listed body ``list_angle`` and
+    ``side`` (−1 when it lists to port: the curve is read on that side). The weather
+    criterion gets ``weather_defaults`` and ``wind`` (a GZ result's own, from the
+    condition and the model's windage) and the optional ``weather`` file or mapping (its
+    values override)."""
+    from ..stability.criteria import GZCurve, evaluate, load_weather
 
     c = req.get("curve")
     if not isinstance(c, dict):
         raise TrihydroError("request 'criteria': \"curve\" must be {\"heel\": [...], \"gz\": "
                             "[...], \"gm0\": ..., \"theta_f\": ..., \"displacement\": ...}")
-    curve = GZCurve(c.get("heel"), c.get("gz"), gm0=c.get("gm0"), theta_f=c.get("theta_f"),
-                    theta_d=c.get("theta_d"), displacement=c.get("displacement"))
-    res = evaluate(req.get("rules"), curve)
-    return {"criteria": _criteria_rows(res), "passed": res.passed, "criteria_source": res.source}
+    heel, gz = _numbers(dict(c, command="criteria"), "heel"), \
+        _numbers(dict(c, command="criteria"), "gz")
+    side = -1 if c.get("side") == -1 else 1
+    if heel is not None and gz is not None and len(heel) == len(gz):
+        pairs = sorted(zip((side * h for h in heel), (side * g for g in gz)))
+        heel, gz = [h for h, _ in pairs], [g for _, g in pairs]
+    curve = GZCurve(heel, gz, gm0=c.get("gm0"), theta_f=c.get("theta_f"),
+                    theta_d=c.get("theta_d"), displacement=c.get("displacement"),
+                    list_angle=abs(_number(dict(c, command="criteria"), "list_angle", 0.0)))
+    out, winput = {"notes": []}, None
+    src = req.get("weather")
+    wd = req.get("weather_defaults")
+    if src not in (None, "none") and (isinstance(wd, dict) or src != "model"):
+        keys = ("length_wl", "breadth", "draft", "block_coefficient", "displacement", "gm",
+                "kg")
+        defaults = {k: wd.get(k) for k in keys} if isinstance(wd, dict) else \
+            {"displacement": c.get("displacement"), "gm": c.get("gm0")}
+        try:
+            winput = load_weather(None if src == "model" else src, defaults,
+                                  req.get("wind") if isinstance(req.get("wind"), dict)
+                                  else None)
+        except TrihydroError as exc:
+            out["notes"].append("weather criterion not evaluated: %s" % exc)
+    elif src not in (None, "none"):
+        out["notes"].append("weather criterion not evaluated: the curve carries no condition "
+                            "data (weather_defaults): compute it with the weather input "
+                            "(model), or give the loading and the model")
+    try:
+        res = evaluate(req.get("rules"), curve, weather=winput)
+    except TrihydroError as exc:
+        if winput is None:
+            raise
+        out["notes"].append("weather criterion not evaluated: %s" % exc)
+        res = evaluate(req.get("rules"), curve)
+    out.update({"criteria": _criteria_rows(res), "passed": res.passed,
+                "criteria_source": res.source})
+    if res.weather is not None:
+        out["weather"] = res.weather.as_dict()
+    return out
+
+
+#: What a condition's criteria request returns of the GZ result.
+CRITERIA_KEYS = ("criteria", "passed", "criteria_source", "criteria_error", "weather",
+                 "weather_defaults", "summary", "curve", "load", "loading", "notes")
+
+
+def _criteria_condition(body, req):
+    """Criteria of a condition, not of a finished curve: the GZ of the request's load
+    (``loading_file``, ``loading`` or ``mass``/``cog``, at ``heels``) with ``rules`` and
+    ``weather`` as in a GZ request (the model's own windage by default), so that the
+    weather criterion gets its inputs from the condition and the model."""
+    d = _gz(body, dict(req, command="gz", criteria=req.get("rules")))
+    return {k: d[k] for k in CRITERIA_KEYS if k in d}
 
 
 def _fluid_dict(st, tank_name, fill):
@@ -495,7 +559,7 @@ def handle(request, payload=None, body=None):
         cmd = req["command"]
         if cmd == "ping":
             result = _ping(req)
-        elif cmd == "criteria":
+        elif cmd == "criteria" and "curve" in req:
             result = _criteria(req)
         else:
             if body is None:
@@ -506,7 +570,8 @@ def handle(request, payload=None, body=None):
                                                              "payload")
                                          if isinstance(payload, dict) else "payload")
             result = {"hydrostatics": _hydrostatics, "equilibrium": _equilibrium,
-                      "gz": _gz, "tanks": _tanks, "tank": _tank,
+                      "gz": _gz, "criteria": _criteria_condition, "tanks": _tanks,
+                      "tank": _tank,
                       "damage": _damage}[cmd](body, req)
         result["command"] = cmd
         notes = list(getattr(body, "notes", None) or []) + list(result.pop("notes", None) or [])

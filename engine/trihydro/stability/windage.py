@@ -32,7 +32,7 @@ from ..errors import TrihydroError, require
 from ..geometry.clip import clip_below
 
 __all__ = ["LateralAreas", "lateral_areas", "project_union", "condition_weather",
-           "curve_for_weather"]
+           "curve_for_weather", "weather_input"]
 
 
 def _shapely():
@@ -278,3 +278,68 @@ def curve_for_weather(run, result, heels, reach=OTHER_SIDE_REACH):
     return run(sorted(set(base) | extra)), (
         "GZ(0) = %.4g m is not zero: heels to %g deg on the other side of the list were "
         "added for the weather criterion" % (g0, reach))
+
+
+def weather_input(body, result, rho, source="model", lever="centroid", bilge=None,
+                  bilge_keel_area=None):
+    """The weather criterion's inputs for a condition: one rule for the command line, the
+    plugin and the components.
+
+    Every input comes from the condition (:func:`condition_weather`, at its own
+    equilibrium) and A and Z from the model's windage; a weather file (or mapping, in the
+    weather-file layout) overrides what it gives, each override listed. A file with
+    ``[wind] area`` and ``lever`` (or ``centroid_height``) needs no windage from the model:
+    where that cannot be computed (no shapely), its values are used, with a note.
+
+    Parameters
+    ----------
+    body : Body
+    result : GZResult
+        The condition's curve.
+    rho : float
+    source : "model", str, Path or Mapping
+        "model": no file. Else a .toml/.json weather file or its mapping.
+    lever : {"centroid", "half_draught"}
+    bilge : {"round", "sharp"}, optional
+    bilge_keel_area : float, optional
+        Given on the command line or by a component; a file that says otherwise is an error.
+
+    Returns
+    -------
+    (WeatherInput, dict, list of str)
+        The inputs, the condition's record (:func:`condition_weather`) and the notes.
+    """
+    from pathlib import Path
+    from collections.abc import Mapping
+    from .criteria import load_weather
+    from .criteria.files import read_file
+    data, name = {}, "<weather>"
+    if isinstance(source, Mapping):
+        data = dict(source)
+    elif source is not None and source != "model":
+        data, name = read_file(source), Path(source).name
+        if not isinstance(data, Mapping):
+            raise TrihydroError("%s: the top level must be a table" % name)
+    wind_t = data.get("wind") if isinstance(data.get("wind"), Mapping) else {}
+    need = not ("area" in wind_t and ("lever" in wind_t or "centroid_height" in wind_t))
+    try:
+        cond = condition_weather(body, result, rho, lever=lever, windage=True)
+    except TrihydroError:
+        if need:
+            raise
+        cond = condition_weather(body, result, rho, windage=False)
+        cond["notes"].append("the model's windage could not be computed; the weather file's "
+                             "[wind] area and lever are used unchecked")
+    ship = dict(data.get("ship") or {})
+    for key, v in (("bilge", bilge), ("bilge_keel_area", bilge_keel_area)):
+        if v is not None:
+            if key in ship and ship[key] != v:
+                raise TrihydroError("--%s %s contradicts [ship] %s = %r in %s" % (
+                    key.replace("_", "-"), v, key, ship[key], name))
+            ship[key] = v
+    if ship:
+        data = dict(data, ship=ship)
+    defaults = dict({"displacement": result.summary["displacement"],
+                     "gm": result.summary["gm0"]}, **cond["defaults"])
+    src = load_weather(data, defaults, cond["wind"], name=name)
+    return src, cond, list(cond["notes"])

@@ -1,16 +1,25 @@
 #! python 3
 # r: numpy
 # r: tomli
-"""TH Criteria: the intact-stability criteria of a GZ curve, as a table.
+"""TH Criteria: the intact-stability criteria of a condition, as a table.
 
     Args:
-        gz: The result output of TH GZ.
+        gz: The result output of TH GZ (its curve, its condition and the model's
+            windage); optional with a loading and a body.
         rules: A criteria file (.toml or .json, see docs/criteria.md); default the 2008
-            IS Code, Part A, 2.2 and 2.3 (the weather criterion needs its own input).
-        body: Optional: the body output of TH Body, for the stability booklet.
-        loadings: Optional: loading-condition files (.toml/.json), one per condition.
+            IS Code, Part A, 2.2 and 2.3.
+        body: Optional: the body output of TH Body, for a loading condition and for the
+            stability booklet.
+        loadings: Optional: loading-condition files (.toml/.json), one per condition, for
+            the booklet.
         booklet: Optional: the booklet file to write (.html, .pdf or .xlsx), with body
             and loadings (trihydro report: every condition against the same rules).
+        loading: Optional: the loading-condition file (.toml/.json, with tanks) to judge,
+            with the body: its GZ curve (at the heels of gz, if given) and its weather
+            inputs are computed from the condition.
+        weather: The weather criterion's input: "model" (the default: the condition's
+            own Δ, d, KG, B, C_B and the model's windage A and Z), a weather file
+            (.toml/.json, its values override, each listed), or "none".
     Returns:
         table: One line per criterion: verdict, id, actual, required, unit.
         passed: True if every criterion passed, False if one failed, None if some could
@@ -33,22 +42,23 @@ def _warn(text):
 
 class THCriteria(Grasshopper.Kernel.GH_ScriptInstance):
     def RunScript(self, gz, rules: str, body, loadings: System.Collections.Generic.List[str],
-                  booklet: str):
+                  booklet: str, loading: str, weather: str):
         from trihydro.rhino import convert as rc
-        return rc.guarded(_warn, self._run, 7, gz, rules, body, loadings, booklet)
+        return rc.guarded(_warn, self._run, 7, gz, rules, body, loadings, booklet, loading,
+                          weather)
 
-    def _run(self, gz, rules, body, loadings, booklet):
+    def _run(self, gz, rules, body, loadings, booklet, loading=None, weather=None):
         from trihydro.rhino import convert as rc
         from trihydro.errors import TrihydroError
-        from trihydro.service.transport import InProcessTransport
-        gz = rc.result_data(gz, "gz")
-        if gz is None:
-            raise TrihydroError("connect the result output of TH GZ")
-        s = gz["summary"]
-        curve = dict(gz["curve"], gm0=s.get("gm0"), theta_f=s.get("theta_f"),
-                     theta_d=s.get("theta_d"), displacement=s.get("displacement"))
-        res = InProcessTransport().run({"command": "criteria", "curve": curve,
-                                        "rules": rules or None})
+        from trihydro.service.transport import InProcessTransport, unwrap
+        req = rc.criteria_request(rc.result_data(gz, "gz"), rules or None, loading or None,
+                                  weather or None, isinstance(body, rc.RhinoBody))
+        env = InProcessTransport().envelope(req, body=body.body if "loading_file" in req
+                                            else None)
+        res = unwrap(env)
+        for n in env.get("notes") or []:
+            if "weather criterion not evaluated" in n:
+                _warn(n)
         rows = res["criteria"]
 
         def f(v):
