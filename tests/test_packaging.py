@@ -228,11 +228,16 @@ def test_the_requirement_lines_name_what_resolves():
     scripts += [os.path.join(ROOT, "grasshopper", "components", d, "code.py")
                 for d in os.listdir(os.path.join(ROOT, "grasshopper", "components"))]
     assert len(scripts) >= 11
+    # The GZ command and components also judge the weather criterion from the model's own
+    # windage by default, which needs the weather extra (shapely, on PyPI for 3.9).
+    weather = {"TriHydroGZ.py", "TH_GZ", "TH_Criteria"}
+    _, extras = _extras()
     for path in scripts:
         src = open(path, encoding="utf-8").read().splitlines()
         reqs = [ln[len("# r:"):].strip() for ln in src if ln.startswith("# r:")]
         assert src[0] == "#! python 3" and src[1:1 + len(reqs)] == ["# r: " + r for r in reqs]
-        assert sorted(reqs) == sorted(core), path
+        want = set(core) | (extras["weather"] if weather & set(path.split(os.sep)) else set())
+        assert sorted(reqs) == sorted(want), path
 
 
 # ---------------------------------------------------------------------------------------

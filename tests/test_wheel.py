@@ -176,15 +176,22 @@ with rhino_host() as Rhino:
     scriptcontext.doc = Rhino.RhinoDoc.from_3dm(%(model)r)
     import Rhino.Input as inp, Rhino.Input.Custom as custom
     custom.PICKS[:] = [[], []]
-    inp.ANSWERS[:] = ["1,2", None, None, "0:40:10"]
+    # GZ: Enter for the loading file, the mass and the centre (the light ship), heels,
+    # and a weather file with its own area and lever (no shapely in this venv).
+    inp.ANSWERS[:] = ["1,2", None, None, None, "0:60:5", %(weather)r]
     from trihydro_rhino import commands
     import trihydro
     print(trihydro.__file__)
     print(commands.hydrostatics(), commands.gz())
-""" % {"tests": os.path.join(ROOT, "tests"), "model": model})
+    print(Rhino.RhinoApp.lines[-1])
+""" % {"tests": os.path.join(ROOT, "tests"), "model": model,
+       "weather": str(tmp_path / "w.toml")})
+    (tmp_path / "w.toml").write_text("[wind]\narea = 120.0\nlever = 4.0\n")
     # The engine comes from the venv (the wheel); the plugin's library from plugin/.
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(r3dm), os.path.join(ROOT, "plugin")]),
                TRIHYDRO_RHINO_SETTINGS=str(tmp_path / "rhino.json"))
     out = run([py, str(script)], env=env, cwd=str(tmp_path)).split("\n")
-    assert out[-3].startswith(str(venv39))
-    assert out[-2].split() == ["Success", "Success"]
+    assert out[-4].startswith(str(venv39))
+    assert out[-3].split() == ["Success", "Success"]
+    # Every criterion evaluated, the weather one from the file's area and lever.
+    assert out[-2].startswith("TriHydroGZ: GZmax") and "not all" not in out[-2], out[-2]

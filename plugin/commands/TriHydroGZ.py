@@ -1,6 +1,7 @@
 #! python 3
 # r: numpy
 # r: tomli
+# r: shapely
 """TriHydroGZ: The GZ curve with GZmax, the downflooding angle and the IS 2008 criteria.
 
 A Rhino 8 Script Editor command of the TriHydro project (TriHydro.rhproj). The work is

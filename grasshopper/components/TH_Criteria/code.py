@@ -1,6 +1,7 @@
 #! python 3
 # r: numpy
 # r: tomli
+# r: shapely
 """TH Criteria: the intact-stability criteria of a condition, as a table.
 
     Args:

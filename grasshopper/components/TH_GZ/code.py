@@ -1,6 +1,7 @@
 #! python 3
 # r: numpy
 # r: tomli
+# r: shapely
 """TH GZ: the righting-lever curve of the body for a mass and centre of gravity.
 
 Free trim at every heel; the curve is drawn as a chart in a plane (default: beside the
