@@ -169,3 +169,71 @@ def test_negative_ranges_need_no_equals_sign():
         ["gz", "m.stl", "--heel=-30:90:5", "--mass", "3"]
     assert _join_negative_ranges(["--heel", "-10,0,10"]) == ["--heel=-10,0,10"]
     assert _join_negative_ranges(["--heel", "-5"]) == ["--heel", "-5"]     # argparse copes
+
+
+def _boxes_payload(tmp_path, boxes):
+    """A JSON payload of box hulls: (name, (x0, y0, z0), (x1, y1, z1))."""
+    import numpy as np
+    from trihydro.hydro.body import Body, Component
+    comps = []
+    for name, lo, hi in boxes:
+        v, f = shapes.box(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2])
+        v = np.asarray(v, float) + [lo[0], lo[1] + (hi[1] - lo[1]) / 2, lo[2]]
+        comps.append(Component(name, "hull", v, f))
+    path = tmp_path / "boxes.json"
+    path.write_text(json.dumps(Body(comps, source="boxes").to_payload()))
+    return str(path)
+
+
+def test_hydrostatics_reports_coefficients_per_hull(tmp_path):
+    """A catamaran of two box demihulls of different sizes and a pontoon wholly under
+    water: each demihull's own coefficients are exactly 1 (its own L, B, T), the overall
+    ones divide by the envelope; the criteria take the larger demihull's C_B; the pontoon
+    has no waterplane and no coefficients."""
+    path = _boxes_payload(tmp_path, [
+        ("big", (0.0, 4.0, 0.0), (40.0, 8.0, 6.0)),
+        ("small", (10.0, -6.0, 1.0), (30.0, -4.0, 6.0)),
+        ("pontoon", (5.0, -1.0, 0.0), (35.0, 1.0, 1.5))])
+    T = 3.0
+    r = run("hydrostatics", path, "--draft", repr(T), "--format", "json")
+    assert r.returncode == 0, r.stderr
+    row = json.loads(r.stdout)["rows"][0]
+    hulls = {h["name"]: h for h in row["hulls"]}
+    assert set(hulls) == {"big", "small", "pontoon"}
+    big, small, pon = hulls["big"], hulls["small"], hulls["pontoon"]
+    assert (big["lwl"], big["bwl"], big["draft"]) == pytest.approx((40.0, 4.0, 3.0), abs=1e-12)
+    assert (small["lwl"], small["bwl"], small["draft"]) == pytest.approx((20.0, 2.0, 2.0),
+                                                                         abs=1e-12)
+    for h in (big, small):
+        for k in ("cb", "cm", "cp", "cwp"):
+            assert h[k] == pytest.approx(1.0, abs=1e-12), (h["name"], k)
+        assert h["submerged"] is False
+    assert pon["submerged"] is True and pon["volume"] == pytest.approx(30 * 2 * 1.5)
+    assert all(pon[k] is None for k in ("cb", "cm", "cp", "cwp"))
+    # The overall coefficients on the envelope: L 40, B 14 (y -6..8), T 3 from z = 0.
+    V = 40 * 4 * 3 + 20 * 2 * 2 + 30 * 2 * 1.5
+    assert row["volume"] == pytest.approx(V, rel=1e-12)
+    assert row["cb"] == pytest.approx(V / (40 * 14 * 3), rel=1e-12)
+    assert row["cb_criteria"] == pytest.approx(1.0, abs=1e-12)
+    assert row["cb_criteria_from"] == 'hull "big"'
+    assert any("describe none" in n for n in row["coefficient_notes"])
+    # The JSON only adds keys.
+    from trihydro.hydro.kernel import ROW_KEYS
+    assert set(ROW_KEYS) <= set(row)
+    # The table says it, the CSV has a column per hull and coefficient.
+    t = run("hydrostatics", path, "--draft", repr(T))
+    assert "coefficients per hull" in t.stdout and 'Cb of hull "big"' in t.stdout
+    c = run("hydrostatics", path, "--draft", repr(T), "--format", "csv")
+    rows = list(csv.DictReader(io.StringIO(c.stdout)))
+    assert float(rows[0]["cb:small [-]"]) == pytest.approx(1.0, abs=1e-9)
+    assert rows[0]["cb:pontoon [-]"] in ("", "nan", "None", "-")
+    assert rows[0]["cb_criteria_from"] == 'hull "big"'
+
+
+def test_hydrostatics_of_one_hull_says_nothing_of_other_hulls(wigley_stl):
+    r = run("hydrostatics", wigley_stl, "--draft", "3")
+    assert r.returncode == 0 and "coefficients per hull" not in r.stdout
+    row = json.loads(run("hydrostatics", wigley_stl, "--draft", "3", "--format",
+                         "json").stdout)["rows"][0]
+    assert row["cb_criteria_from"] == "overall" and row["cb_criteria"] == row["cb"]
+    assert len(row["hulls"]) == 1 and row["coefficient_notes"] == []

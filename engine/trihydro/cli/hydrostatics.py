@@ -6,6 +6,7 @@ from .args import add_model_arguments, add_output_arguments, add_rho_argument, \
     add_x_origin_argument, heel_angle, number, trim_angle
 from .common import check_rho, origin_text, load_model, parse_numbers, parse_vector, \
     progress, render, write_plot
+from ..io.output import format_table
 
 HYDRO_TABLE_KEYS = ("draft", "heel", "trim", "displacement", "volume", "lcb", "tcb", "vcb",
                     "waterplane_area", "lcf", "tcf", "bmt", "bml", "kmt", "kml",
@@ -39,7 +40,7 @@ def cmd_hydrostatics(args):
             results = [hydrostatics(body, draft=d, heel=args.heel, trim=args.trim,
                                     rho=args.rho, x_ref=x_ref)
                        for d in progress(drafts, desc="drafts")]
-    from ..hydro.references import MARK_KEYS, draft_marks, perpendiculars
+    from ..hydro.references import MARK_KEYS, draft_marks, perpendiculars, shift_rows, x_origin
     ap, fp, how = perpendiculars(body, args.ap, args.fp, say=False)
     rows = [r.as_row() for r in results]
     for r, h in zip(rows, results):
@@ -47,23 +48,78 @@ def cmd_hydrostatics(args):
     if args.loops:
         for r, h in zip(rows, results):
             r["loops"] = [lp.tolist() for lp in h.loops()]
+    # Coefficients per hull beside the overall ones, and the C_B the criteria take.
+    from ..stability.coefficients import (HULL_KEYS, criteria_block_coefficient,
+                                          hull_coefficient_rows, overall_coefficient_notes)
+    per = hull_coefficient_rows(body, [h.plane for h in results], args.rho)
+    names = [c.name for c in body.hulls]
+    for r, h, hulls in zip(rows, results, per):
+        cb, cb_from = criteria_block_coefficient(body, h.plane, r.get("cb"), args.rho,
+                                                 hulls=hulls, say=False)[:2]
+        r["hulls"] = [{k: x[k] for k in HULL_KEYS} for x in hulls]
+        r["cb_criteria"], r["cb_criteria_from"] = cb, cb_from
+        r["coefficient_notes"] = overall_coefficient_notes(dict(r, x_ref=h.x_ref), hulls)
     if args.plot:
         from ..plots.common import plot_hydrostatics
         write_plot(args, plot_hydrostatics(rows, title=body.source))
-    keys = HYDRO_TABLE_KEYS if args.format == "table" else tuple(ROW_KEYS) + MARK_KEYS
+    # The CSV has one column per hull and coefficient ("cb:Main hull"); the JSON the list.
+    shown = shift_rows(rows, x_origin(args.x_origin, ap, fp)["x"])
+    for r in shown:
+        for x in r["hulls"]:
+            r.update({"%s:%s" % (k, x["name"]): x[k] for k in ("cb", "cm", "cp", "cwp")})
+    per_hull_cols = tuple("%s:%s" % (k, n) for n in names for k in ("cb", "cm", "cp", "cwp")
+                          if any(("%s:%s" % (k, n)) in r for r in shown))
+    keys = HYDRO_TABLE_KEYS if args.format == "table" else (
+        tuple(ROW_KEYS) + MARK_KEYS + ("cb_criteria", "cb_criteria_from") + per_hull_cols)
     units = dict(UNITS, **{k: "m" for k in MARK_KEYS})
+    units.update({k: "-" for k in ("cb_criteria",) + per_hull_cols})
+    units["cb_criteria_from"] = ""
     title = "%s: hydrostatics, rho = %g t/m3, x_ref = %.4g m" % (
         body.source, args.rho, results[0].x_ref)
-    from ..hydro.references import shift_rows, x_origin
     origin = x_origin(args.x_origin, ap, fp)
     if origin["name"] != "model":
         title += "; LCB, LCF %s" % origin_text(origin, how)
+    table = None
+    if args.format == "table":
+        table = format_table(shown, keys, units, title=title) + hull_table(rows)
     # Table and CSV show the positions from the chosen origin; the JSON keeps body axes.
-    render(args, shift_rows(rows, origin["x"]), keys, units, title=title,
+    render(args, shown, keys, units, title=title, table_text=table,
            json_obj={"model": body.source, "rho": args.rho, "x_ref": results[0].x_ref,
                      "x_origin": origin,
                      "perpendiculars": {"ap": ap, "fp": fp, "lpp": fp - ap, "source": how},
                      "units": {k: units[k] for k in keys if k in units}, "rows": rows})
+
+
+HULL_UNITS = {"draft": "m", "hull": "", "volume": "m3", "lwl": "m", "bwl": "m",
+              "depth": "m", "cb": "-", "cm": "-", "cp": "-", "cwp": "-"}
+
+
+def hull_table(rows):
+    """The coefficients per hull (only where two or more hulls are in the water), which
+    C_B the criteria use, and the notes on the overall coefficients: text under the
+    hydrostatic table."""
+    multi = [r for r in rows if len(r.get("hulls") or ()) > 1]
+    notes = []
+    for r in rows:
+        notes.extend(n for n in r.get("coefficient_notes") or () if n not in notes)
+    if not multi and not notes:
+        return ""
+    text = ""
+    if multi:
+        lines = []
+        for r in multi:
+            for x in r["hulls"]:
+                lines.append({"draft": r["draft"], "hull": x["name"], "volume": x["volume"],
+                              "lwl": x["lwl"], "bwl": x["bwl"], "depth": x["draft"],
+                              "cb": x["cb"], "cm": x["cm"], "cp": x["cp"], "cwp": x["cwp"]})
+        text += "\n" + format_table(
+            lines, tuple(HULL_UNITS), HULL_UNITS,
+            title="coefficients per hull (each hull's own LWL, BWL and depth T below the "
+                  "waterplane; Cm and Cp at its own mid-length; '-' under water)")
+        used = sorted({r["cb_criteria_from"] for r in multi})
+        text += "the criteria (weather criterion, X2) use the Cb of %s\n" % ", ".join(used)
+    text += "".join("coefficients: %s\n" % n for n in notes)
+    return text
 
 
 def register(sub):

@@ -1,29 +1,57 @@
 """Form coefficients per hull: each demihull's own L, B and T beside the overall ones.
 
 The overall coefficients of a multihull divide by the envelope of all its hulls: a
-trimaran's C_B on its overall beam is 0.16, a semi-submersible's C_P 1.9. They describe
+trimaran's C_B on its overall beam is 0.16, a semi-submersible's C_P 1.7. They describe
 no hull. Per hull (one wet hull component at the condition's waterplane):
 
     C_B = ∇_i / (L_i B_i T_i),   C_WP = A_wp,i / (L_i B_i),
+    C_M = A_M,i / (B_i T_i),     C_P = ∇_i / (A_M,i L_i) = C_B / C_M,
 
-with L_i, B_i the hull's own waterline length and breadth (along the plane's axes) and
-T_i the depth of its deepest wet point below the waterplane. The weather criterion
-(2008 IS Code 2.3) uses C_B in its X2 table: for one wet hull the overall value, for
-several the main hull's (the largest displaced volume), and says so.
+with L_i, B_i the hull's own waterline length and breadth (along the plane's axes), T_i
+the depth of its deepest wet point below the waterplane and A_M,i its submerged section
+at its own mid-length. A hull wholly under water (a pontoon) has no waterplane: its
+coefficients are None. The weather criterion (2008 IS Code 2.3) uses C_B in its X2
+table: for one wet hull the overall value, for several the main hull's (the largest
+displaced volume among the hulls that cross the waterplane), and says so.
 """
 from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..errors import note
 from ..hydro.body import Body
-from ..hydro.kernel import RHO_SEA, hydrostatics
+from ..hydro.kernel import RHO_SEA, hydrostatics, upright_table
 
-__all__ = ["hull_coefficients", "criteria_block_coefficient"]
+__all__ = ["hull_coefficients", "hull_coefficient_rows", "criteria_block_coefficient",
+           "overall_coefficient_notes"]
+
+#: The keys of one hull's record.
+HULL_KEYS = ("name", "volume", "lwl", "bwl", "draft", "waterplane_area", "midship_area",
+             "cb", "cm", "cp", "cwp", "submerged")
+
+
+def _ratio(a, b):
+    return float(a / b) if b > 0 else None
+
+
+def _record(name, h, depth):
+    """One hull's record from its own hydrostatics ``h`` and its depth T_i (m)."""
+    lwl, bwl, am = float(h.lwl), float(h.bwl), float(h.midship_area)
+    wet = h.waterplane_area > 0 and lwl > 0 and bwl > 0
+    v = float(h.volume)
+    return {"name": name, "volume": v, "lwl": lwl, "bwl": bwl, "draft": float(depth),
+            "waterplane_area": float(h.waterplane_area), "midship_area": am,
+            "cb": _ratio(v, lwl * bwl * depth) if wet else None,
+            "cm": _ratio(am, bwl * depth) if wet else None,
+            "cp": _ratio(v, am * lwl) if wet else None,
+            "cwp": _ratio(h.waterplane_area, lwl * bwl) if wet else None,
+            "submerged": not wet}
 
 
 def hull_coefficients(body, plane, rho=RHO_SEA):
-    """Per wet hull component: ``name, volume, lwl, bwl, draft, cb, cwp, waterplane_area``.
+    """Per wet hull component at ``plane``: the keys of :data:`HULL_KEYS`.
 
     Parameters
     ----------
@@ -34,42 +62,105 @@ def hull_coefficients(body, plane, rho=RHO_SEA):
     Returns
     -------
     list of dict
-        One per hull component that is partly under water, in the body's order.
+        One per hull component that is at least partly under water, in the body's order.
     """
-    out = []
+    return hull_coefficient_rows(body, [plane], rho)[0]
+
+
+def hull_coefficient_rows(body, planes, rho=RHO_SEA):
+    """:func:`hull_coefficients` at many waterplanes, shape (P,) of lists.
+
+    Level planes (an upright table) go through one vectorised
+    :func:`~trihydro.hydro.kernel.upright_table` per hull over the drafts that cut it;
+    other planes (and hulls wholly under water) one hydrostatics each.
+    """
+    planes = list(planes)
+    out = [[] for _ in planes]
+    level = all(np.allclose(p.normal, (0.0, 0.0, 1.0), rtol=0.0, atol=0.0) for p in planes)
     for c in body.hulls:
-        s = plane.heights(c.vertices)
-        if s.min() >= 0.0:
-            continue
         sub = Body([c], source=body.source)
-        h = hydrostatics(sub, plane=plane, rho=rho, allow_submerged=True)
-        t = float(-s.min())
-        lwl, bwl = float(h.lwl), float(h.bwl)
-        cb = h.volume / (lwl * bwl * t) if lwl > 0 and bwl > 0 and t > 0 else math.nan
-        cwp = h.waterplane_area / (lwl * bwl) if lwl > 0 and bwl > 0 else math.nan
-        out.append({"name": c.name, "volume": float(h.volume), "lwl": lwl, "bwl": bwl,
-                    "draft": t, "cb": float(cb), "cwp": float(cwp),
-                    "waterplane_area": float(h.waterplane_area)})
+        xm = sub.x_mid
+        heights = [p.heights(c.vertices) for p in planes]
+        lo = np.array([s.min() for s in heights])
+        hi = np.array([s.max() for s in heights])
+        cut = np.nonzero((lo < 0.0) & (hi > 0.0))[0]
+        recs = {}
+        if level and len(cut):
+            z = np.array([planes[i].point[2] for i in cut])
+            for i, h in zip(cut, upright_table(sub, z, rho=rho, x_ref=xm)):
+                recs[int(i)] = _record(c.name, h, -lo[i])
+        for i in np.nonzero(lo < 0.0)[0]:
+            i = int(i)
+            if i not in recs:
+                h = hydrostatics(sub, plane=planes[i], rho=rho, x_ref=xm,
+                                 allow_submerged=True)
+                recs[i] = _record(c.name, h, -lo[i])
+        for i, r in recs.items():
+            out[i].append(r)
     return out
 
 
-def criteria_block_coefficient(body, plane, overall_cb, rho=RHO_SEA):
+def _main_hull(hulls):
+    """The hull whose C_B the criteria take: the largest volume among those that cross
+    the waterplane (a hull wholly under water has none)."""
+    cands = [h for h in hulls if h["cb"] is not None]
+    return max(cands, key=lambda h: h["volume"]) if cands else None
+
+
+def criteria_block_coefficient(body, plane, overall_cb, rho=RHO_SEA, hulls=None, say=True):
     """(C_B for the criteria, which one, per-hull list, notes).
 
-    One wet hull: the overall C_B. Several: the main hull's (largest volume), with a note
-    that the overall coefficient has no meaning for a multihull.
+    One wet hull: the overall C_B. Several: the main hull's (:func:`_main_hull`), with a
+    note that the overall coefficient has no meaning for a multihull (logged when
+    ``say``). ``hulls``: the per-hull records at ``plane``, if already computed.
     """
-    hulls = hull_coefficients(body, plane, rho)
+    if hulls is None:
+        hulls = hull_coefficients(body, plane, rho)
     notes = []
-    if len(hulls) <= 1:
+    main = _main_hull(hulls)
+    if len(hulls) <= 1 or main is None:
         return overall_cb, "overall", hulls, notes
-    main = max(hulls, key=lambda h: h["volume"])
     notes.append("%d hulls are in the water: the overall C_B = %.4f (on the envelope of all "
                  "hulls) describes none of them and has no meaning for a multihull; per hull "
                  "C_B = %s; the weather criterion uses the main hull \"%s\"'s C_B = %.4f"
                  % (len(hulls), overall_cb if overall_cb is not None else math.nan,
-                    ", ".join("%s %.4f" % (h["name"], h["cb"]) for h in hulls),
+                    ", ".join("%s %s" % (h["name"], "%.4f" % h["cb"] if h["cb"] is not None
+                                         else "- (under water)") for h in hulls),
                     main["name"], main["cb"]))
-    note(None, notes[-1])
+    if say:
+        note(None, notes[-1])
     return main["cb"], 'hull "%s"' % main["name"], hulls, notes
 
+
+def overall_coefficient_notes(row, hulls):
+    """Where the overall coefficients of a hydrostatics row have no meaning, and why.
+
+    Parameters
+    ----------
+    row : dict
+        The row's ``cb``, ``cm``, ``cp``, ``cwp``, ``midship_area``, ``x_ref``.
+    hulls : list of dict
+        Its per-hull records (:func:`hull_coefficients`).
+
+    Returns
+    -------
+    list of str
+    """
+    out = []
+    if len(hulls) > 1:
+        out.append("%d hulls in the water: the overall Cb, Cm, Cp and Cwp divide by the "
+                   "envelope of all of them (LWL x BWL of the whole waterplane) and describe "
+                   "none; see the coefficients per hull" % len(hulls))
+    over = [(k, row.get(k)) for k in ("cb", "cm", "cp", "cwp")
+            if row.get(k) is not None and row[k] > 1.0 + 1e-9]
+    for k, v in over:
+        why = {"cp": "the section at x_ref = %.4g m (Ax = %.4g m2) is smaller than the mean "
+                     "section V/LWL: it cuts %s" % (
+                         row.get("x_ref", math.nan), row.get("midship_area", math.nan),
+                         "only part of the hulls" if len(hulls) > 1 else "a narrow part"),
+               "cm": "Ax at x_ref exceeds BWL x T (T from z = 0)",
+               "cb": "V exceeds LWL x BWL x T (T from z = 0)",
+               "cwp": "the waterplane exceeds LWL x BWL"}[k]
+        out.append("overall %s = %.4g > 1 has no meaning as a fullness: %s"
+                   % (k.capitalize(), v, why))
+    return out
