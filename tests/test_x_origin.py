@@ -128,3 +128,70 @@ def test_equilibrium_and_gz_positions_from_the_ap(box_stl, capsys):
                                                               "--format", "csv"]))))
     for r, p in zip(rows, gj["points"]):
         assert float(r["lcb [m]"]) == p["cob"][0] - 0.5 * (AP + FP)
+
+
+def _same_but_origin(capsys, argv, origin, x0):
+    """The JSON of ``argv`` with ``--x-origin origin``: body axes, only ``x_origin`` added."""
+    js = json.loads(_out(capsys, argv + ["--format", "json"]))
+    jo = json.loads(_out(capsys, argv + ["--x-origin", origin, "--format", "json"]))
+    assert js.pop("x_origin") == {"name": "model", "x": 0.0}
+    assert jo.pop("x_origin") == {"name": origin, "x": x0}
+    assert jo == js
+    return js
+
+
+def test_kn_lcg_from_the_origin(box_stl, capsys):
+    x0 = 0.5 * (AP + FP)
+    argv = ["kn", box_stl, "--mass", "1230,1500", "--heel", "0,10", "--ap", str(AP),
+            "--fp", str(FP)]
+    js = _same_but_origin(capsys, argv, "amidships", x0)
+    lcg = [c["lcg"] for c in js["curves"]]
+    assert lcg == pytest.approx([30.0, 30.0], abs=1e-12)     # the box's upright LCB
+    rows = list(csv.DictReader(io.StringIO(_out(capsys, argv + ["--x-origin", "amidships",
+                                                              "--format", "csv"]))))
+    assert [float(r["lcg [m]"]) for r in rows] == [lcg[0] - x0] * 2 + [lcg[1] - x0] * 2
+    text = _out(capsys, argv + ["--x-origin", "amidships"])
+    assert _table(text, "Displacement")["LCG"] == _fmt(lcg[0] - x0)
+    assert "LCG from amidships" in text.splitlines()[0]
+
+
+def test_criteria_summary_lcg_from_the_origin(box_stl, capsys):
+    argv = ["criteria", box_stl, "--mass", "1230", "--cog", "27,0,3", "--heel", "0:60:5",
+            "--ap", str(AP), "--fp", str(FP)]
+    _same_but_origin(capsys, argv, "ap", AP)
+    text = _out(capsys, argv + ["--x-origin", "ap"])
+    line = next(ln for ln in text.splitlines() if "LCG from the AP" in ln)
+    assert line.split()[-2] == _fmt(27.0 - AP)
+    assert "x positions from the AP (model x = %.4f m" % AP in text
+
+
+def test_tank_loading_and_limiting_kg_lcg_from_the_origin(tmp_path, capsys):
+    """The tank's calibration table, the loading listing and the limiting-KG table (its
+    LCG column): from the AP, the JSON in body axes."""
+    from stubs.docs3dm import box_model
+    path = box_model(str(tmp_path / "t.3dm"))            # tank WB1 x 12..18 m
+    base = ["tank", path, "--soundings", "0,1,2", "--ap", str(AP), "--fp", str(FP)]
+    js = _same_but_origin(capsys, base, "ap", AP)
+    rows = list(csv.DictReader(io.StringIO(_out(capsys, base + ["--x-origin", "ap",
+                                                              "--format", "csv"]))))
+    body_lcg = [r["lcg"] for r in js["tanks"][0]["rows"]]
+    assert body_lcg[1] == pytest.approx(15.0, abs=1e-12)
+    assert [float(r["lcg [m]"]) for r in rows[1:]] == [x - AP for x in body_lcg[1:]]
+    text = _out(capsys, base + ["--x-origin", "ap"])
+    assert "x %s..%s" % ("%.4g" % (12 - AP), "%.4g" % (18 - AP)) in text
+    cond = tmp_path / "c.toml"
+    cond.write_text("[lightship]\nmass = 1000.0\ncog = [20.0, 0.0, 3.0]\n"
+                    "[tanks.WB1]\nfill = 0.5\n")
+    lo = ["loading", path, "--loading", str(cond), "--ap", str(AP), "--fp", str(FP)]
+    lj = _same_but_origin(capsys, lo, "ap", AP)
+    rows = list(csv.DictReader(io.StringIO(_out(capsys, lo + ["--x-origin", "ap",
+                                                            "--format", "csv"]))))
+    assert [float(r["lcg [m]"]) for r in rows] == [r["lcg"] - AP for r in lj["rows"]]
+    assert "LCG %.4f m" % (lj["loading"]["lcg"] - AP) in _out(capsys, lo + ["--x-origin",
+                                                                            "ap"])
+    lk = ["limiting-kg", path, "--displacements", "1000", "--heel", "0:60:10", "--tol",
+          "0.5", "--ap", str(AP), "--fp", str(FP)]
+    kj = _same_but_origin(capsys, lk, "ap", AP)
+    r = next(csv.DictReader(io.StringIO(_out(capsys, lk + ["--x-origin", "ap",
+                                                         "--format", "csv"]))))
+    assert float(r["lcg [m]"]) == kj["rows"][0]["lcg"] - AP

@@ -250,6 +250,20 @@ def render(args, rows, keys, units, json_obj=None, title=None, table_text=None):
     emit(args, text)
 
 
+def origin_from_args(args, body):
+    """(``x_origin`` record, how AP and FP were found or None) for ``--x-origin``: the
+    model origin needs no perpendiculars; ``ap`` and ``amidships`` take them from
+    ``--ap``/``--fp``, the document text, or the ends of the design waterline (said in the
+    title, :func:`origin_text`)."""
+    from ..hydro.references import perpendiculars, x_origin
+    name = getattr(args, "x_origin", "model") or "model"
+    if name == "model":
+        return x_origin("model"), None
+    ap, fp, how = perpendiculars(body, getattr(args, "ap", None), getattr(args, "fp", None),
+                                 say=False)
+    return x_origin(name, ap, fp), how
+
+
 def origin_text(origin, how=None):
     """'from the AP (model x = 2 m)': where the printed x positions are measured from."""
     name = {"ap": "the AP", "amidships": "amidships ((AP + FP)/2)"}.get(

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from .args import (add_model_arguments, add_output_arguments, add_parallel_arguments,
-                   add_rho_argument)
+                   add_rho_argument, add_x_origin_argument)
 from .common import check_positive, load_model, parse_numbers, render, sweep_map, write_plot
 from ..errors import TrihydroError
 from ..io.output import format_table
@@ -58,17 +58,24 @@ def cmd_limiting_kg(args):
         r["governing"] = r["governing"] or "-"
     title = ("%s: limiting KG (free trim, TCG 0) for %s, rho = %g t/m3, KG to %g m"
              % (body.source, rules.source, args.rho, args.tol))
+    # Table and CSV give LCG from the chosen origin; the JSON keeps body axes.
+    from ..hydro.references import shift_rows
+    from .common import origin_from_args, origin_text
+    origin, how = origin_from_args(args, body)
+    if origin["name"] != "model":
+        title += "; LCG %s" % origin_text(origin, how)
+    table = shift_rows(table, origin["x"])
     text = format_table(table, LKG_KEYS, LKG_UNITS, title=title)
     skipped = sorted({i for r in rows for i in r.not_evaluated})
     if skipped:
         text += ("not evaluated (not in the verdict): %s\n" % ", ".join(skipped))
-    obj = dict(result.as_dict(), model=body.source,
+    obj = dict(result.as_dict(), model=body.source, x_origin=origin,
                units={k: v for k, v in LKG_UNITS.items() if v})
     if args.plot:
         from ..plots.limiting import plot_limiting_kg
         write_plot(args, plot_limiting_kg(result, title=body.source))
-    render(args, [r.as_dict() for r in rows], LKG_KEYS, LKG_UNITS, json_obj=obj,
-           table_text=text)
+    render(args, shift_rows([r.as_dict() for r in rows], origin["x"]), LKG_KEYS, LKG_UNITS,
+           json_obj=obj, table_text=text)
 
 
 def register(sub):
@@ -102,6 +109,9 @@ def register(sub):
                    help="downflooding points from a .json, .toml or .csv file")
     p.add_argument("--no-deck-edge", action="store_true",
                    help="do not look for deck-edge immersion")
+    from .stability import add_perpendicular_arguments
+    add_perpendicular_arguments(p)
+    add_x_origin_argument(p)
     add_rho_argument(p)
     add_parallel_arguments(p)
     add_output_arguments(p)

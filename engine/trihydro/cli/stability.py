@@ -15,9 +15,10 @@ from ..io.output import format_table
 from .args import (add_loading_arguments, add_mass_arguments, add_model_arguments,
                    add_output_arguments, add_rho_argument, add_x_origin_argument, heel_angle,
                    number, trim_angle)
-from .common import (check_loading_options, check_rho, fmt as _fmt, origin_text,
-                     load_from_args, load_model, parse_heels, notes_text as _notes_text, parse_numbers, parse_vector,
-                     progress, render, resolve_loading, write_plot)
+from .common import (check_loading_options, check_rho, fmt as _fmt, origin_from_args,
+                     origin_text, load_from_args, load_model, parse_heels,
+                     notes_text as _notes_text, parse_numbers, parse_vector, progress, render,
+                     resolve_loading, write_plot)
 
 
 def _progress(desc):
@@ -191,17 +192,25 @@ SUMMARY_LINES = (
     ("area_40_theta_f", "area to min(40 deg, theta_f)", "m.rad"),
     ("theta_f", "downflooding angle theta_f", "deg"),
     ("theta_d", "deck-edge immersion angle", "deg"),
-    ("displacement", "displacement", "t"), ("kg", "KG", "m"), ("trim_0", "trim at 0 deg", "deg"),
+    ("displacement", "displacement", "t"), ("lcg", "LCG", "m"), ("kg", "KG", "m"),
+    ("trim_0", "trim at 0 deg", "deg"),
 )
 
 
-def _summary_text(summary):
+def _summary_text(summary, origin=None):
+    """The summary lines; LCG from ``origin`` (an ``x_origin`` record; default the model
+    origin)."""
     lines = []
+    x0 = origin["x"] if origin else 0.0
+    cog = summary.get("cog")
+    summary = dict(summary, lcg=(cog[0] - x0) if cog else None)
     for key, label, unit in SUMMARY_LINES:
         v = summary.get(key)
         s = _fmt(v) if not isinstance(v, str) else v
         if key == "theta_f" and summary.get("theta_f_point"):
             s += " (%s)" % summary["theta_f_point"]
+        if key == "lcg" and origin and origin["name"] != "model":
+            label = "LCG from %s" % {"ap": "the AP", "amidships": "amidships"}[origin["name"]]
         if key == "list_angle" and summary.get("list_side"):
             s += " (%s%s)" % (summary["list_side"], ", loll" if summary.get("loll") else "")
         lines.append("  %-32s %12s %s" % (label, s, unit if v is not None else ""))
@@ -233,7 +242,7 @@ def cmd_gz(args):
     if origin["name"] != "model":
         title += "; x positions %s" % origin_text(origin)
     text = format_table(rows, GZ_TABLE_KEYS, GZ_UNITS, title=title)
-    text += _summary_text(res.summary) + _notes_text(res.notes)
+    text += _summary_text(res.summary, origin) + _notes_text(res.notes)
     obj = dict(res.as_dict(), model=body.source, x_origin=origin)
     if args.plot:
         from ..plots.stability import plot_gz
@@ -296,12 +305,18 @@ def cmd_kn(args):
               "draft": "m"}
     title = ("%s: KN cross curves (G on the baseline at x = lcg, free trim), rho = %g t/m3"
              % (body.source, args.rho))
+    # Table and CSV show LCG from the chosen origin; the JSON keeps body axes.
+    from ..hydro.references import shift_rows
+    origin, how = origin_from_args(args, body)
+    if origin["name"] != "model":
+        title += "; LCG %s" % origin_text(origin, how)
+    wide, long_rows = shift_rows(wide, origin["x"]), shift_rows(long_rows, origin["x"])
     text = format_table(wide, keys, units, title=title) + _notes_text(res.notes)
     if args.plot:
         from ..plots.stability import plot_kn
         write_plot(args, plot_kn(res, title=body.source))
     render(args, long_rows, ("displacement", "lcg", "heel", "kn", "trim", "draft"), lunits,
-           json_obj=dict(res.as_dict(), model=body.source), table_text=text)
+           json_obj=dict(res.as_dict(), model=body.source, x_origin=origin), table_text=text)
 
 
 # ---------------------------------------------------------------------------------------
@@ -365,7 +380,12 @@ def cmd_criteria(args):
     text = format_table(rows, CRIT_KEYS, units, title=title)
     text += "overall: %s\n" % {True: "PASS", False: "FAIL",
                                None: "INCOMPLETE (some checks not evaluated)"}[overall]
-    text += _summary_text(res.summary)
+    from ..hydro.references import x_origin
+    pp = res.summary["perpendiculars"]
+    origin = x_origin(args.x_origin, pp["ap"], pp["fp"])
+    if origin["name"] != "model":
+        text += "x positions %s\n" % origin_text(origin, pp["source"])
+    text += _summary_text(res.summary, origin)
     for r in rows:
         for n in r["notes"]:
             notes.append("%s: %s" % (r["id"], n))
@@ -376,7 +396,7 @@ def cmd_criteria(args):
     obj = {"model": body.source, "criteria": rules.source, "passed": overall,
            "results": rows, "summary": res.summary, "load": res.load,
            "weather": results.weather.as_dict() if results.weather is not None else None,
-           "weather_defaults": wd, "notes": notes,
+           "weather_defaults": wd, "notes": notes, "x_origin": origin,
            "curve": {"heel": [p.heel for p in res.curve_points],
                      "gz": [p.gz for p in res.curve_points]}}
     if args.plot:
@@ -441,6 +461,8 @@ def register(sub):
                    help="x of G for every displacement (m); default the upright LCB")
     p.add_argument("--x-ref", type=number, default=None, metavar="X",
                    help="station of the reported drafts (m)")
+    add_perpendicular_arguments(p)
+    add_x_origin_argument(p)
     add_rho_argument(p)
     add_output_arguments(p)
     add_loading_arguments(p)
@@ -473,6 +495,7 @@ def register(sub):
                    help="exit with status 1 when a criterion fails, 3 when some could not be "
                         "evaluated (default: 0 whatever the verdict)")
     add_gz_arguments(p, "0:90:1")
+    add_x_origin_argument(p)
     add_rho_argument(p)
     add_output_arguments(p)
     add_loading_arguments(p)

@@ -8,7 +8,7 @@ from __future__ import annotations
 from ..errors import TrihydroError
 from ..io.output import format_table, to_json
 from .args import add_loading_arguments, add_model_arguments, add_output_arguments, \
-    add_rho_argument, heel_angle, number, trim_angle
+    add_rho_argument, add_x_origin_argument, heel_angle, number, trim_angle
 from .common import check_positive, check_rho, emit, load_model, method_text as _method_text, \
     parse_numbers, parse_vector, progress, render, resolve_loading, write_plot
 
@@ -64,18 +64,27 @@ def cmd_tank(args):
         from ..plots.tanks import plot_calibration
         write_plot(args, plot_calibration(tables, heel=args.heel, trim=args.trim))
     keys = [k for k in CALIBRATION_KEYS if k != "fsm_l"]
+    # Table and CSV give x (LCG, the tank's extent, the pipe) from the chosen origin; the
+    # JSON keeps body axes and says which origin the others use.
+    from ..hydro.references import shift_rows
+    from .common import origin_from_args, origin_text
+    origin, how = origin_from_args(args, body)
+    x0 = origin["x"]
 
     def head(t):
+        def c(v):            # round-off of a symmetric tank's centre is printed as 0
+            return 0.0 if abs(v) < 1e-12 * max(1.0, float(abs(t.hi - t.lo).max())) else v
         return ('%s: tank "%s", capacity %.6g m3 (x %.4g..%.4g, y %.4g..%.4g, z %.4g..%.4g), '
                 "density %g t/m3, permeability %g, heel %g deg, trim %g deg; sounding pipe at "
-                "x = %.4g, y = %.4g from z = %.4g to %.4g m"
-                % (body.source, t.name, t.capacity, t.lo[0], t.hi[0], t.lo[1], t.hi[1],
-                   t.lo[2], t.hi[2], t.density, t.permeability, args.heel, args.trim,
-                   t.pipe[0], t.pipe[1], t.foot, t.head))
+                "x = %.4g, y = %.4g from z = %.4g to %.4g m%s"
+                % (body.source, t.name, t.capacity, t.lo[0] - x0, t.hi[0] - x0, t.lo[1],
+                   t.hi[1], t.lo[2], t.hi[2], t.density, t.permeability, args.heel,
+                   args.trim, t.pipe[0] - x0, c(t.pipe[1]), t.foot, t.head,
+                   "" if origin["name"] == "model" else "; x %s" % origin_text(origin, how)))
 
     if args.format == "json":
         obj = {"model": body.source, "heel": args.heel, "trim": args.trim,
-               "units": dict(CALIBRATION_UNITS),
+               "x_origin": origin, "units": dict(CALIBRATION_UNITS),
                "tanks": [{"name": t.name, "capacity": t.capacity, "density": t.density,
                           "permeability": t.permeability, "centroid": t.centroid.tolist(),
                           "pipe": t.pipe.tolist(), "pipe_foot": t.foot, "pipe_head": t.head,
@@ -84,15 +93,14 @@ def cmd_tank(args):
     elif args.format == "csv":
         flat = []
         for t, rows in tables:
-            for r in rows:
-                r = dict(r)
+            for r in shift_rows(rows, x0):
                 r.pop("free_surface", None)
                 flat.append(dict(tank=t.name, **r))
         from ..io.output import format_csv
         emit(args, format_csv(flat, ["tank"] + list(CALIBRATION_KEYS), CALIBRATION_UNITS))
     else:
-        text = "\n".join(format_table(rows, keys, CALIBRATION_UNITS, title=head(t))
-                         for t, rows in tables)
+        text = "\n".join(format_table(shift_rows(rows, x0), keys, CALIBRATION_UNITS,
+                                      title=head(t)) for t, rows in tables)
         emit(args, text)
 
 
@@ -123,6 +131,9 @@ def register_tank(sub):
                    help="fluid density (t/m3), instead of the model's")
     p.add_argument("--permeability", type=number, default=None, metavar="MU",
                    help="permeability 0 < mu <= 1 (default the model's, 1)")
+    from .stability import add_perpendicular_arguments
+    add_perpendicular_arguments(p)
+    add_x_origin_argument(p)
     add_output_arguments(p)
     p.set_defaults(func=cmd_tank)
 
@@ -146,18 +157,27 @@ def cmd_loading(args):
     summ = loading.summary()
     if eq is not None:
         summ.update(eq)
+    # Table and CSV give the LCGs from the chosen origin; the JSON keeps body axes.
+    from ..hydro.references import shift_rows
+    from .common import origin_from_args, origin_text
+    origin, how = origin_from_args(args, body)
     if args.format == "json":
         emit(args, to_json({"model": body.source, "loading": summ, "rows": rows,
-                            "units": dict(LISTING_UNITS), "notes": loading.notes}))
+                            "x_origin": origin, "units": dict(LISTING_UNITS),
+                            "notes": loading.notes}))
         return
+    rows = shift_rows(rows, origin["x"])
     if args.format == "csv":
         render(args, rows, LISTING_KEYS, LISTING_UNITS)
         return
     title = "%s: loading condition %s%s, fluids at heel 0, trim %.4g deg" % (
         body.source, loading.condition.source,
         (' ("%s")' % loading.condition.name) if loading.condition.name else "", loading.trim)
+    if origin["name"] != "model":
+        title += "; LCG %s" % origin_text(origin, how)
     text = format_table(rows, LISTING_KEYS, LISTING_UNITS, title=title)
     g = [0.0 if abs(x) < 1e-10 else float(x) for x in loading.cog]      # no "-0.0000"
+    g[0] = 0.0 if abs(g[0] - origin["x"]) < 1e-10 else g[0] - origin["x"]
     lines = ["",
              "displacement %.6g t   LCG %.4f m   TCG %.4f m   KG %.4f m (fluids solid)"
              % (loading.mass, g[0], g[1], loading.kg),
@@ -184,6 +204,9 @@ def register_loading(sub):
     add_loading_arguments(p, required=True)
     p.add_argument("--equilibrium", action="store_true",
                    help="also solve the free-floating equilibrium and report KM, GM, GM_eff")
+    from .stability import add_perpendicular_arguments
+    add_perpendicular_arguments(p)
+    add_x_origin_argument(p)
     add_rho_argument(p)
     add_output_arguments(p, plot=False)
     p.set_defaults(func=cmd_loading)
