@@ -71,6 +71,42 @@ def test_one_and_two_workers_and_a_thread_pool_give_identical_records(ref24):
         assert strip(run(cases, executor=ex)) == strip(one)
 
 
+class _Counting(cf.ThreadPoolExecutor):
+    """A thread pool that counts its tasks and can make the chunked ones die."""
+
+    def __init__(self, die=False):
+        cf.ThreadPoolExecutor.__init__(self, 2)
+        self.tasks, self.die = [], die
+
+    def submit(self, fn, *args, **kw):
+        self.tasks.append(fn.__name__)
+        if self.die and fn.__name__ == "run_tasks":
+            f = cf.Future()
+            f.set_exception(cf.process.BrokenProcessPool("killed"))
+            return f
+        return cf.ThreadPoolExecutor.submit(self, fn, *args, **kw)
+
+
+def test_chunks_of_cases_give_the_same_records_and_die_together(ref24):
+    """Cases in chunks of 5 (never two models in one task): the same records in the same
+    order; a chunk whose worker dies fails each of its cases with the reason."""
+    import concurrent.futures.process  # noqa: F401  (cf.process)
+    cases, one = ref24
+    cases = sorted(cases, key=lambda c: c.options["model"])     # 12 of each model
+    ref = {r["case"]: r for r in strip(one)}
+    with _Counting() as ex:
+        got = run(cases, executor=ex, chunk=5)
+    assert strip(got) == [ref[c.name] for c in cases]
+    # 2 loads, then per model 5 + 5 + 2 cases: six tasks, each a chunk
+    assert ex.tasks.count("load_task") == 2
+    assert ex.tasks.count("run_tasks") == 6 and ex.tasks.count("run_task") == 0
+    with _Counting(die=True) as ex:
+        got = run(cases, executor=ex, chunk=5)
+    assert [r["case"] for r in got] == [c.name for c in cases]
+    assert not any(r["ok"] for r in got)
+    assert all("BrokenProcessPool" in r["error"] for r in got)
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(sys.version_info < (3, 10), reason="Dask needs Python 3.10")
 def test_a_dask_local_cluster_gives_identical_records(ref24):
@@ -89,8 +125,10 @@ def test_a_dask_local_cluster_gives_identical_records(ref24):
             dask.config.get("distributed.worker.profile.enabled"),
             dask.config.get("distributed.admin.tick.interval")))
         got = run(cases, executor=dx.executor)
+        chunked = run(cases, executor=dx.executor, chunk=4)
     assert list(settings.values()) == [(None, False, "1s")] * 2
     assert strip(got) == strip(ref)
+    assert strip(chunked) == strip(ref)
 
 
 def test_bad_cases_are_reported_and_the_rest_finish(tmp_path):

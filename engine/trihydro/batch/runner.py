@@ -119,7 +119,7 @@ def _resolve_runner(runner):
 
 
 def run(cases, executor=None, output=None, resume=False, workers=None, runner=None,
-        progress=None, timings=None):
+        progress=None, timings=None, chunk=None):
     """Run a batch of cases.
 
     Parameters
@@ -143,6 +143,12 @@ def run(cases, executor=None, output=None, resume=False, workers=None, runner=No
     timings : dict, optional
         Filled with the wall-clock seconds of the phases: ``models`` (how many were
         loaded), ``load`` (loading and sampling them) and ``cases`` (running the cases).
+    chunk : int, optional
+        Cases of one model per task on a given ``executor`` (a Dask scheduler costs about
+        a millisecond a task, which a study of 10⁵ short cases feels). Default: 1 on a
+        plain executor; on Dask, n / (4 × workers) for a model of n cases, between 1 and
+        16, so that every worker still gets four tasks of each model to balance. The
+        default process pool runs one case a task.
 
     Returns
     -------
@@ -190,7 +196,8 @@ def run(cases, executor=None, output=None, resume=False, workers=None, runner=No
                            t)
             else:
                 _run_on(executor, todo, mod, runner_name, finished,
-                        dask_bar=progress is not None and sys.stderr.isatty(), timings=t)
+                        dask_bar=progress is not None and sys.stderr.isatty(), timings=t,
+                        chunk=chunk)
     finally:
         results.close(names)
     return [results.records[n] for n in names if n in results.records]
@@ -278,7 +285,22 @@ def _groups(todo, mod):
     return groups
 
 
-def _run_on(executor, todo, mod, runner_name, finished, dask_bar=False, timings=None):
+CHUNK_MAX = 16
+
+
+def _chunks(jobs, size):
+    """Consecutive runs of at most ``size`` jobs of one model."""
+    out, cur = [], []
+    for job in jobs:
+        if cur and (len(cur) == size or cur[-1][1]["key"] != job[1]["key"]):
+            out.append(cur)
+            cur = []
+        cur.append(job)
+    return out + [cur] if cur else out
+
+
+def _run_on(executor, todo, mod, runner_name, finished, dask_bar=False, timings=None,
+            chunk=None):
     """Any concurrent.futures executor: models loaded on it, payloads shipped with cases.
 
     A Dask ``ClientExecutor`` keeps each model's payload on the cluster (its load is a
@@ -313,17 +335,32 @@ def _run_on(executor, todo, mod, runner_name, finished, dask_bar=False, timings=
         meta = {key: {k: v for k, v in d.items() if k != "blob"} for key, d in loaded.items()}
         blobs = {key: d.get("blob") for key, d in loaded.items()}
     t1 = time.perf_counter()
+    jobs = _case_jobs(groups, meta, mod, finished)
+    if chunk is None:
+        chunk = 1
+        if client is not None:
+            nw = max(1, len(client.scheduler_info().get("workers", {})))
+            most = max((len(cs) for cs in groups.values()), default=1)
+            chunk = max(1, min(CHUNK_MAX, most // (4 * nw)))
     futures = {}
-    for c, m, files in _case_jobs(groups, meta, mod, finished):
-        f = executor.submit(_worker.run_task, runner_name, c.as_dict(), m["digest"],
-                            blobs[m["key"]], files)
-        futures[f] = (c, m.get("notes", []))
+    for part in _chunks(jobs, max(1, int(chunk))):
+        m = part[0][1]
+        if len(part) == 1:
+            c, _, files = part[0]
+            f = executor.submit(_worker.run_task, runner_name, c.as_dict(), m["digest"],
+                                blobs[m["key"]], files)
+        else:
+            f = executor.submit(_worker.run_tasks, runner_name,
+                                [c.as_dict() for c, _, _ in part], m["digest"],
+                                blobs[m["key"]], [files for _, _, files in part])
+        futures[f] = ([c for c, _, _ in part], m.get("notes", []))
     if client is not None and dask_bar:
         from .executors import dask_progress
         dask_progress(executor._futures)          # distributed's own bar, for Dask
     for f in cf.as_completed(futures):
-        c, notes = futures[f]
-        finished(_merge(_result_or_failure(f, c), notes))
+        cs, notes = futures[f]
+        for rec in _records_or_failures(f, cs):
+            finished(_merge(rec, notes))
     if timings is not None:
         timings.update(models=len(groups), load=t1 - t0, cases=time.perf_counter() - t1)
 
@@ -362,11 +399,13 @@ def _result_or_error(f):
         return {"error": _died(exc)}
 
 
-def _result_or_failure(f, c):
+def _records_or_failures(f, cases):
+    """The records of a task of one or more cases; each case failed if the task died."""
     try:
-        return f.result()
+        out = f.result()
     except Exception as exc:
-        return _failure(c, _died(exc))
+        return [_failure(c, _died(exc)) for c in cases]
+    return out if isinstance(out, list) else [out]
 
 
 def _died(exc):

@@ -177,6 +177,12 @@ def run_task(runner_name, case, digest, blob, files, marker=None):
     return record
 
 
+def run_tasks(runner_name, cases, digest, blob, files):
+    """Several cases of one model in one task (see :func:`run_task`): their records, in
+    order. ``files`` is one dict per case."""
+    return [run_task(runner_name, c, digest, blob, f) for c, f in zip(cases, files)]
+
+
 def apply_task(fn, digest, blob, item):
     """``fn(body, item)`` on a payload's body (built once per process)."""
     return fn(body_for(digest, blob), item)

@@ -9,7 +9,7 @@ import json
 import sys
 
 from ..errors import TrihydroError
-from .args import number
+from .args import count, number
 
 def cmd_batch(args):
     from ..batch import command_lines, executors, read_jobs, run, summary, validate
@@ -45,7 +45,8 @@ def cmd_batch(args):
     with executors.make(args.scheduler, args.workers, timeout=args.timeout) as ex:
         try:
             records = run(cases, executor=ex.executor, output=out, resume=args.resume,
-                          workers=args.workers, progress=update, timings=timings)
+                          workers=args.workers, progress=update, timings=timings,
+                          chunk=args.chunk)
         finally:
             close()
     if out is None:
@@ -85,6 +86,9 @@ def register(sub):
                    help="run on Dask: 'local-dask' starts a LocalCluster of --workers "
                         "processes, tcp://host:8786 attaches to a running scheduler "
                         "(needs trihydro[dask], Python >= 3.10)")
+    p.add_argument("--chunk", type=count, default=None, metavar="N",
+                   help="cases of one model per Dask task (default: a model's cases / "
+                        "(4 x workers), 1 to 16); the process pool runs one case a task")
     p.add_argument("--timeout", type=number, default=10.0, metavar="S",
                    help="seconds to wait for a Dask scheduler (default 10)")
     p.add_argument("--resume", action="store_true",
