@@ -27,7 +27,9 @@ weight, computed independently from the intact hulls and the compartments' own c
 """
 from __future__ import annotations
 
+import contextlib
 import copy
+import logging
 import os
 
 import numpy as np
@@ -50,6 +52,38 @@ from .model import DamagedBody, check_compartments, permeabilities, space_solid,
 #: Lever residual of the damaged equilibrium, as a fraction of the length (Newton converges
 #: quadratically, so the tighter tolerance costs an iteration at most).
 TOL_LEVER = 1e-10
+#: The GZ curve's note when GM is not the slope of the curve beside the equilibrium
+#: (:func:`trihydro.stability.gz.gz_curve`). On a damaged body it comes from a waterplane
+#: lying in a horizontal face (a flooded compartment's top, a deck) and would repeat for
+#: every stage and permeability tried: the damage layer says it once per case, in its own
+#: words, where it matters.
+_KINK = "the curve has a kink there"
+
+
+class _NoKinkNotes(logging.Filter):
+    def filter(self, record):
+        return _KINK not in record.getMessage()
+
+
+@contextlib.contextmanager
+def _quiet_kinks():
+    """Keep the GZ curve's kink note off the log (it stays in the curve's notes)."""
+    f = _NoKinkNotes()
+    log = logging.getLogger("trihydro")
+    log.addFilter(f)
+    try:
+        yield
+    finally:
+        log.removeFilter(f)
+
+
+def _gm_note(gm, slope, where):
+    return ("GM_T = %.4g m %s is not the slope of its GZ curve there (%.4g m/rad): the "
+            "waterplane lies in a horizontal face or passes an edge of the damaged body "
+            "(a flooded compartment's top, a deck), so the waterplane changes with the "
+            "heel; the criteria judge the curve" % (gm, where, slope))
+
+
 #: Default heels of the final-stage GZ curve (deg, on the side the ship heels to).
 HEELS = tuple(2.5 * i for i in range(25))
 METHODS = ("lost-buoyancy", "added-weight")
@@ -444,10 +478,12 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
         hs = np.append(hs, te)
     hs = np.unique(hs)
     flood = [(o.name, o.point) for o in ops if o.progressive]
-    gz = gz_curve(dbody, load, side * hs, rho=rho, downflooding=flood or None, x_ref=x_ref,
-                  ap=x_ap, fp=x_fp)
+    with _quiet_kinks():
+        gz = gz_curve(dbody, load, side * hs, rho=rho, downflooding=flood or None,
+                      x_ref=x_ref, ap=x_ap, fp=x_fp)
     res.gz = gz
-    notes.extend(n for n in gz.notes if n not in notes)
+    notes.extend(n for n in gz.notes if n not in notes and _KINK not in n)
+    kink = any(_KINK in n for n in gz.notes)
     pts = sorted(gz.points, key=lambda p: abs(p.heel))
     disp = float(mass)
     gzp = []
@@ -481,7 +517,8 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
     deck_dry = res["deck_edge_height"] is None or res["deck_edge_height"] >= 0
     res["gz"] = {"side": "starboard" if side > 0 else "port", "points": gzp,
                  "theta_e": te, "theta_f": theta_f, "theta_d": s.get("theta_d"),
-                 "gm0": s.get("gm0"), "trim_mode": gz.trim_mode,
+                 "gm0": s.get("gm0"), "gm_slope": s.get("gm0_slope"),
+                 "trim_mode": gz.trim_mode,
                  "displacement": disp}
     te = float(at_e["heel"])
     res["gz"]["theta_e"] = te
@@ -525,6 +562,8 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
             sf["s_mom"] = min(1.0, max(0.0, (sf["gz_max"] - 0.04) * intact.displacement
                                        / hm["moment"]))
             sf["s_final_mom"] = sf["s"] * sf["s_mom"]
+    if kink and s.get("gm0_slope") is not None:
+        note(notes, _gm_note(eq.gmt, s["gm0_slope"], "at the damaged equilibrium"))
     inter = (rules or {}).get("intermediate")
     if method == "added-weight":
         judge = None
@@ -572,6 +611,13 @@ def _judge_stages(res, inter, notes):
                 "Administration)"))
     if inter["verdict"] and res["passed"] is not None:
         res["passed"] = bool(res["passed"] and ok)
+    # GM not the slope of a stage's curve matters only where a stage's GM is judged.
+    kinks = [row["stage"] for row in st if (row.get("gz") or {}).get("gm_kink")]
+    if kinks and any(c["type"] == "gm" for c in inter["criteria"]):
+        note(notes, "intermediate stage%s %s: GM_T is not the slope of the stage's GZ curve "
+             "(stages[i].gz.gm_slope): the waterplane lies in a horizontal face of the "
+             "flooded spaces there; the stages' gm criterion judges GM_T"
+             % ("s" if len(kinks) > 1 else "", ", ".join(str(k) for k in kinks)))
     si = [row.get("s_intermediate") for row in st]
     if inter.get("s_factor") and res.get("s_factor") is not None:
         vals = [v if v is not None else 0.0 for v in si]
@@ -686,8 +732,9 @@ def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp
         hs = np.append(hs, te)
     hs = np.unique(hs)
     try:
-        g = gz_curve(body, load, side * hs, rho=rho, x_ref=x_ref, ap=x_ap, fp=x_fp,
-                     downflooding=list(flood) or None)
+        with _quiet_kinks():
+            g = gz_curve(body, load, side * hs, rho=rho, x_ref=x_ref, ap=x_ap, fp=x_fp,
+                         downflooding=list(flood) or None)
     except (ConvergenceError, TrihydroError) as exc:
         note(notes, "added weight, stage %d of %d: no GZ curve (%s)" % (i, n, exc))
         return None
@@ -698,7 +745,9 @@ def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp
     at = min(range(len(hh)), key=lambda j: abs(hh[j] - te))
     tv, rng = dcrit.range_beyond_equilibrium(hh, [q["gz"] for q in out], hh[at])
     return {"side": "starboard" if side > 0 else "port", "theta_e": hh[at], "theta_v": tv,
-            "theta_f": g.summary.get("theta_f"), "range": rng, "points": out}
+            "theta_f": g.summary.get("theta_f"), "range": rng, "points": out,
+            "gm_slope": g.summary.get("gm0_slope"),
+            "gm_kink": any(_KINK in m for m in g.notes)}
 
 
 # ---------------------------------------------------------------------------------------
