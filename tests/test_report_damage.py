@@ -73,6 +73,10 @@ def test_every_case_is_the_solvers_own(booklet):
                                                         if h > te + 1e-9]
         st = [t for t in d.tables if t["id"].endswith("_stages")][0]
         assert len(st["rows"]) == 2 and st["rows"][1]["stage"] == "2 of 2"
+        for row, sr in zip(st["rows"], ref["stages"]):       # judged (marpol: reported)
+            assert row["verdict"] == {True: "pass", False: "FAIL"}[sr["passed"]]
+            assert row["range"] == [c["actual"] for c in sr["criteria"]
+                                    if c["id"] == "stage_range"][0]
         op = [t for t in d.tables if t["id"].endswith("_openings")][0]
         assert [r["opening"] for r in op["rows"]] == [o.name for o in cf.openings]
     summ = [s for s in bk.sections if s["id"] == "damage"][0]["tables"][0]

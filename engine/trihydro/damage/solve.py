@@ -10,8 +10,8 @@ equilibrium (sinkage, heel and trim all free) of that body under that load is so
 intact solver; GM, the GZ curve (free trim) and KN follow on the damaged body. At every
 heel the waterplane inside an open compartment is the sea's.
 
-Added weight (Circ.1461 §9), intermediate stages
-------------------------------------------------
+Added weight (Circ.1461 §9), intermediate stages (:mod:`trihydro.damage.stages`)
+------------------------------------------------------------------------------
 Floodwater is a fluid of given mass in the flooded spaces (sea water, permeability μ),
 with its free surface found at every attitude by the tank machinery, while breached tanks'
 cargo runs out: at stage i of n the floodwater is i/n of the final stage's and the
@@ -27,9 +27,6 @@ weight, computed independently from the intact hulls and the compartments' own c
 """
 from __future__ import annotations
 
-import contextlib
-import copy
-import logging
 import os
 
 import numpy as np
@@ -39,49 +36,17 @@ from ..geometry.plane import Plane
 from ..constants import RHO_SEA
 from ..hydro.body import Body
 from ..hydro.kernel import wet_state
-from ..hydro.references import draft_marks, perpendiculars
+from ..hydro.references import perpendiculars
 from ..jsonable import plain
-from ..hydro.tanks import Tank, TankGroup
-from ..stability.equilibrium import solve_equilibrium, virtual_rise
+from ..stability.equilibrium import solve_equilibrium
 from ..stability.gz import deck_edge_points, gz_curve
 from ..stability.loads import FixedWeight
 from . import criteria as dcrit
 from .cases import DamageCase, Opening
 from .model import DamagedBody, check_compartments, permeabilities, space_solid, spaces_of
-
-#: Lever residual of the damaged equilibrium, as a fraction of the length (Newton converges
-#: quadratically, so the tighter tolerance costs an iteration at most).
-TOL_LEVER = 1e-10
-#: The GZ curve's note when GM is not the slope of the curve beside the equilibrium
-#: (:func:`trihydro.stability.gz.gz_curve`). On a damaged body it comes from a waterplane
-#: lying in a horizontal face (a flooded compartment's top, a deck) and would repeat for
-#: every stage and permeability tried: the damage layer says it once per case, in its own
-#: words, where it matters.
-_KINK = "the curve has a kink there"
-
-
-class _NoKinkNotes(logging.Filter):
-    def filter(self, record):
-        return _KINK not in record.getMessage()
-
-
-@contextlib.contextmanager
-def _quiet_kinks():
-    """Keep the GZ curve's kink note off the log (it stays in the curve's notes)."""
-    f = _NoKinkNotes()
-    log = logging.getLogger("trihydro")
-    log.addFilter(f)
-    try:
-        yield
-    finally:
-        log.removeFilter(f)
-
-
-def _gm_note(gm, slope, where):
-    return ("GM_T = %.4g m %s is not the slope of its GZ curve there (%.4g m/rad): the "
-            "waterplane lies in a horizontal face or passes an edge of the damaged body "
-            "(a flooded compartment's top, a deck), so the waterplane changes with the "
-            "heel; the criteria judge the curve" % (gm, where, slope))
+from .records import (_KINK, TOL_LEVER, _equilibrium_dict, _gm_note, _intact_dict,  # noqa: F401
+                      _quiet_kinks)
+from .stages import StageLoad, _judge_stages, _stages  # noqa: F401 (StageLoad: the API)
 
 
 #: Default heels of the final-stage GZ curve (deg, on the side the ship heels to).
@@ -147,77 +112,6 @@ class _Source:
         return res.load(rho=RHO_SEA)
 
 
-class StageLoad:
-    """A load plus floodwater (free surfaces) and remaining cargo: the added-weight load.
-
-    Parameters
-    ----------
-    base : load with ``gravity(plane)``
-    flood : list of (Tank, moulded volume m³)
-        The flooded spaces as sea-water tanks (permeability μ) and the moulded volume
-        each holds.
-    cargo : list of (mass, cog (3,))
-        Solid weights (the cargo still in breached tanks).
-    """
-
-    def __init__(self, base, flood, cargo=()):
-        self.base = base
-        self.flood = [(t, v) for t, v in flood if v > 0]
-        self.cargo = [(float(m), np.asarray(g, float)) for m, g in cargo if m > 0]
-        self.group = TankGroup([t for t, _ in self.flood]) if self.flood else None
-        self.targets = np.array([v for _, v in self.flood])
-        self.d = None
-        self._last = None
-
-    def states(self, plane):
-        if self.group is None:
-            return []
-        k = np.asarray(plane.normal, float)
-        d, ev, it = self.group.solve(k, self.targets, self.d)
-        self.d = d
-        return [t._from_eval(ev, i, k, d[i], t.density, t.permeability, it)
-                for i, (t, _) in enumerate(self.flood)]
-
-    def gravity(self, plane):
-        k = np.asarray(plane.normal, float)
-        if self._last is not None and np.array_equal(k, self._last[0]):
-            return self._last[1]
-        m, g = self.base.gravity(plane)
-        mom = m * np.asarray(g, float)
-        for cm, cg in self.cargo:
-            m += cm
-            mom = mom + cm * cg
-        sts = self.states(plane)
-        for st in sts:
-            m += st.mass
-            mom = mom + st.mass * st.cog
-        out = (float(m), mom / m)
-        self._last = (k.copy(), out, sts, self.base_mass(plane))
-        return out
-
-    def base_mass(self, plane):
-        return self.base.gravity(plane)[0]
-
-    def virtual_rise(self, plane):
-        m, _ = self.gravity(plane)
-        sts = self._last[2]
-        vr = virtual_rise(self.base, plane) * self._last[3]
-        for st in sts:
-            w = st.density * st.permeability
-            vr = vr + w * np.array([[st.it, -st.ixy], [-st.ixy, st.il]])
-        return vr / m
-
-    def describe(self):
-        return {"method": "added weight", "floodwater": [
-            {"space": t.name, "moulded_volume": float(v)} for t, v in self.flood]}
-
-
-def _as_tank(comp, mu, rho):
-    c = copy.copy(comp)
-    c.role = "tank"
-    return Tank(c, density=rho, permeability=mu)
-
-
 # ---------------------------------------------------------------------------------------
 # Small pieces
 
@@ -225,21 +119,6 @@ def _wet(solid, plane):
     """(volume, centre) of a closed solid under a plane (whole volume if under water)."""
     st = wet_state(solid, plane, check=False)
     return st.volume, st.cob
-
-
-def _equilibrium_dict(eq, x_ap, x_fp):
-    """An equilibrium's JSON, with the draft marks of the intact commands
-    (:func:`trihydro.hydro.references.draft_marks`: at AP, FP, (AP + FP)/2 and the LCF,
-    and the trim by the stern in metres)."""
-    lcf = getattr(getattr(eq, "hydrostatics", None), "lcf", None)
-    d = {"draft": eq.draft, "heel": eq.heel, "trim": eq.trim,
-         "waterplane": eq.plane.as_dict()}
-    d.update(draft_marks(eq.plane, x_ap, x_fp, None if lcf is None else float(lcf)))
-    d.update({"displacement": eq.displacement,
-         "volume": eq.volume, "cob": [float(x) for x in eq.cob],
-         "cog": [float(x) for x in eq.cog], "gmt": eq.gmt, "gml": eq.gml,
-         "residual": dict(eq.residual), "iterations": eq.iterations, "stable": eq.stable})
-    return d
 
 
 def _openings(plane, openings):
@@ -381,13 +260,6 @@ def _severity(r):
     failed = sum(1 for c in r["criteria"] if c["passed"] is False)
     s = r["s_factor"]["s"] if r.get("s_factor") else 1.0
     return (1, -failed, s, r["gz"]["area"], -abs(r["equilibrium"]["heel"]))
-
-
-def _intact_dict(eq, x_ap, x_fp):
-    d = _equilibrium_dict(eq, x_ap, x_fp)
-    d["gm"] = eq.gmt
-    d["mass"] = eq.mass
-    return d
 
 
 def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops, rho,
@@ -590,44 +462,6 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
     return res
 
 
-def _judge_stages(res, inter, notes):
-    """The case's verdict on its stages: ``stages_passed`` (all stages pass; a stage with
-    no equilibrium fails), folded into ``passed`` when the criteria say so
-    (``[intermediate] verdict = true``); the least s_intermediate beside the s-factor."""
-    st = res["stages"]
-    if not st:
-        return
-    verdicts = [row.get("passed", False) if row["status"] == "floats" else False
-                for row in st]
-    ok = all(v is True for v in verdicts)
-    res["stages_passed"] = ok
-    res["stages_judged"] = "verdict" if inter["verdict"] else "reported"
-    bad = [row["stage"] for row, v in zip(st, verdicts) if v is not True]
-    if bad:
-        note(notes, "intermediate stage%s %s fail%s the intermediate criteria%s"
-             % ("s" if len(bad) > 1 else "", ", ".join(str(b) for b in bad),
-                "" if len(bad) > 1 else "s",
-                "" if inter["verdict"] else " (reported; the criteria leave them to the "
-                "Administration)"))
-    if inter["verdict"] and res["passed"] is not None:
-        res["passed"] = bool(res["passed"] and ok)
-    # GM not the slope of a stage's curve matters only where a stage's GM is judged.
-    kinks = [row["stage"] for row in st if (row.get("gz") or {}).get("gm_kink")]
-    if kinks and any(c["type"] == "gm" for c in inter["criteria"]):
-        note(notes, "intermediate stage%s %s: GM_T is not the slope of the stage's GZ curve "
-             "(stages[i].gz.gm_slope): the waterplane lies in a horizontal face of the "
-             "flooded spaces there; the stages' gm criterion judges GM_T"
-             % ("s" if len(kinks) > 1 else "", ", ".join(str(k) for k in kinks)))
-    si = [row.get("s_intermediate") for row in st]
-    if inter.get("s_factor") and res.get("s_factor") is not None:
-        vals = [v if v is not None else 0.0 for v in si]
-        res["s_factor"]["s_intermediate"] = min(vals)
-        # SOLAS II-1 Reg. 7-2.1: s = min(s_intermediate, s_final · s_mom) (s_mom = 1
-        # without heeling moments).
-        sf = res["s_factor"]
-        sf["s_with_stages"] = min(min(vals), sf.get("s_final_mom", sf["s"]))
-
-
 def _added_weight_point(body, solids, flooded, p, rho, mass, side):
     """GZ and RM of the added-weight method at a lost-buoyancy point's waterplane.
 
@@ -651,103 +485,6 @@ def _added_weight_point(body, solids, flooded, p, rho, mass, side):
     gz = float((G - vb / v) @ e2)
     return {"gz": side * gz, "rm": side * gz * rho * v, "displacement": rho * v,
             "residual_force": abs(rho * v - m) / m}
-
-
-def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap, x_fp,
-            intact, notes, res, heels=None, judge=None):
-    """Added-weight stages i = 1..n: floodwater i/n of the final, cargo (1 − i/n); with
-    ``heels`` (deg, ≥ 0) each stage's GZ curve too, on the side the stage heels to; with
-    ``judge`` ({"rules": the criteria's ``[intermediate]``, "count", "openings"}) each
-    stage judged on its own curve (``criteria``, ``passed``, ``s_intermediate``)."""
-    if not flooded:
-        return []
-    base = src.load(body, without=lost)
-    tanks = [(_as_tank(c, mu, rho), f["wet_volume"]) for (c, mu), f in
-             zip(flooded, res["flooded"])]
-    out = []
-    prev = intact.plane.normal
-    for i in range(1, n + 1):
-        f = i / n
-        load = StageLoad(base, [(t, f * v) for t, v in tanks],
-                         [(contents[t][0] * (1 - f), contents[t][1]) for t in lost])
-        row = {"stage": i, "fraction": f, "floodwater_mass": f * final_mass,
-               "cargo_remaining": sum(contents[t][0] * (1 - f) for t in lost)}
-        try:
-            eq = solve_equilibrium(body, load, rho=rho, x_ref=x_ref, normal0=prev,
-                                   tol_lever=TOL_LEVER, ap=x_ap, fp=x_fp)
-        except (ConvergenceError, TrihydroError) as exc:
-            row["status"] = "no equilibrium"
-            if judge is not None:
-                row["passed"] = False
-            note(notes, "added weight, stage %d of %d: %s" % (i, n, exc))
-            out.append(row)
-            break
-        prev = eq.plane.normal
-        row["status"] = "floats"
-        row["equilibrium"] = _equilibrium_dict(eq, x_ap, x_fp)
-        row["gm"] = eq.gmt
-        row["displacement"] = eq.displacement
-        if heels is not None:
-            flood = ([(o.name, o.point) for o in judge["openings"] if o.progressive]
-                     if judge is not None else [])
-            row["gz"] = _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n,
-                                     x_ap, x_fp, flood)
-        if judge is not None:
-            _judge_stage(body, row, eq, judge)
-        out.append(row)
-    return out
-
-
-def _judge_stage(body, row, eq, judge):
-    """One stage against the intermediate criteria, on its own GZ curve from its own
-    equilibrium heel (openings and the deck edge at the stage's waterplane)."""
-    g = row.get("gz")
-    if not g:
-        row["passed"] = False
-        row["criteria"] = []
-        return
-    prog = [o for o in judge["openings"] if o.progressive]
-    under = [o.name for o in prog if float(eq.plane.heights(o.point)) < 0]
-    deck = deck_edge_points(body)[0]
-    curve = {"heel": [q["heel"] for q in g["points"]], "gz": [q["gz"] for q in g["points"]],
-             "theta_e": g["theta_e"], "theta_f": g.get("theta_f"), "theta_d": None,
-             "gm": eq.gmt, "displacement": eq.displacement, "count": judge["count"],
-             "openings_under": under,
-             "deck_dry": not len(deck) or float(eq.plane.heights(deck).min()) >= 0}
-    out, si = dcrit.evaluate_stage(judge["rules"], curve)
-    row["criteria"] = dcrit.rows(out)
-    row["passed"] = all(r.passed for r in out)
-    if si is not None:
-        row["s_intermediate"] = si
-
-
-def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp=None,
-                 flood=()):
-    """An intermediate stage's GZ curve (fixed floodwater, free surfaces, free trim), with
-    θf of the openings ``flood`` ((name, (3,)), ...) to progressive flooding."""
-    side = -1.0 if eq.heel < -1e-9 else 1.0
-    te = abs(eq.heel) if abs(eq.heel) >= 1e-9 else 0.0
-    hs = np.asarray(heels, float)
-    if not np.any(np.abs(hs - te) < 1e-6):
-        hs = np.append(hs, te)
-    hs = np.unique(hs)
-    try:
-        with _quiet_kinks():
-            g = gz_curve(body, load, side * hs, rho=rho, x_ref=x_ref, ap=x_ap, fp=x_fp,
-                         downflooding=list(flood) or None)
-    except (ConvergenceError, TrihydroError) as exc:
-        note(notes, "added weight, stage %d of %d: no GZ curve (%s)" % (i, n, exc))
-        return None
-    pts = sorted(g.points, key=lambda p: abs(p.heel))
-    out = [{"heel": abs(p.heel), "gz": side * p.gz, "rm": side * p.gz * p.displacement,
-            "trim": p.trim, "displacement": p.displacement} for p in pts]
-    hh = [q["heel"] for q in out]
-    at = min(range(len(hh)), key=lambda j: abs(hh[j] - te))
-    tv, rng = dcrit.range_beyond_equilibrium(hh, [q["gz"] for q in out], hh[at])
-    return {"side": "starboard" if side > 0 else "port", "theta_e": hh[at], "theta_v": tv,
-            "theta_f": g.summary.get("theta_f"), "range": rng, "points": out,
-            "gm_slope": g.summary.get("gm0_slope"),
-            "gm_kink": any(_KINK in m for m in g.notes)}
 
 
 # ---------------------------------------------------------------------------------------

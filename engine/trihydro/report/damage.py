@@ -220,6 +220,9 @@ def case_report(res, condition, index, table):
         srows = []
         for s in res["stages"]:
             e = s.get("equilibrium") or {}
+            sc = {c["id"]: c["actual"] for c in s.get("criteria") or []}
+            g = s.get("gz") or {}
+            gpts = [p["gz"] for p in g.get("points") or [] if p["heel"] >= g.get("theta_e", 0)]
             srows.append({"stage": "%d of %d" % (s["stage"], len(res["stages"])),
                           "fraction": s["fraction"],
                           "floodwater_mass": s["floodwater_mass"],
@@ -227,7 +230,10 @@ def case_report(res, condition, index, table):
                           "draft": e.get("draft"), "heel": _clean(e.get("heel")),
                           "trim": _clean(e.get("trim")), "draft_ap": e.get("draft_ap"),
                           "draft_fp": e.get("draft_fp"), "gm": s.get("gm"),
-                          "range": (s.get("gz") or {}).get("range"),
+                          # The intermediate criteria's own figures where they judge
+                          # the stage (range and GZmax to θf), else the curve's (to θv).
+                          "gz_max": sc.get("stage_gz_max", max(gpts) if gpts else None),
+                          "range": sc.get("stage_range", g.get("range")),
                           "verdict": VERDICT[s["passed"]] if "passed" in s else "-",
                           "failed": " ".join(c["id"] for c in s.get("criteria") or []
                                              if c["passed"] is False)})
@@ -237,7 +243,8 @@ def case_report(res, condition, index, table):
              ("floodwater_mass", "floodwater", "t"), ("cargo_remaining", "cargo left", "t"),
              ("status", "status", ""), ("draft", "draft", "m"), ("heel", "heel", "deg"),
              ("trim", "trim", "deg"), ("draft_ap", "T AP", "m"), ("draft_fp", "T FP", "m"),
-             ("gm", "GM_T (free surface)", "m"), ("range", "range", "deg"),
+             ("gm", "GM_T (free surface)", "m"), ("gz_max", "GZmax", "m"),
+             ("range", "range", "deg"),
              ("verdict", "verdict", ""), ("failed", "failed", "")], srows,
             note=("Each stage judged on its own GZ curve from its own equilibrium heel; "
                   "the stages %s the case's verdict." % (
