@@ -138,3 +138,17 @@ def test_cli_stage_table(capsys):
     assert "intermediate stages (added weight); judged by damage_solas90.toml" in out
     last = [ln for ln in out.splitlines() if ln.strip().startswith("ER      3")][0]
     assert "FAIL" in last and "stage_range" in last
+
+
+def test_final_s_factor_stops_at_theta_f():
+    from trihydro.damage.criteria import evaluate
+    rules = {"criteria": [], "s_factor": {"theta_min": 25, "theta_max": 30}}
+    curve = {"heel": [0.0, 5.0, 10.0, 20.0, 30.0], "gz": [0.0, 0.05, 0.1, 0.2, 0.1],
+             "theta_e": 0.0, "theta_f": 8.0, "gm": 1.0, "displacement": 1.0}
+    _, sf = evaluate(rules, curve)
+    # SOLAS II-1 Reg. 7-2.1: GZmax 0.08 m and Range 8 deg, both to θf.
+    assert sf["range"] == 8.0 and sf["gz_max"] == pytest.approx(0.08, rel=1e-15)
+    assert sf["s"] == pytest.approx((0.08 / 0.12 * 8.0 / 16.0) ** 0.25, rel=1e-15)
+    curve["theta_f"] = None
+    _, sf = evaluate(rules, curve)
+    assert sf["s"] == 1.0 and sf["range"] == 30.0

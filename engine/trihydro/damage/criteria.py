@@ -26,7 +26,8 @@ least wins); symbols are ``theta_f`` (first immersion of an opening to progressi
 flooding), ``theta_v``, ``theta_d``, and numbers or ``"theta_e+22"`` relative to the
 equilibrium; ``to_by_count`` = [one, two, ...] adds an angle by the number of compartments
 flooded. ``[s_factor]`` (``theta_min``, ``theta_max``) asks for the SOLAS 2009 factor
-s = K·[(min(GZmax, 0.12)/0.12)·(min(Range, 16)/16)]^¼, reported as a figure.
+s = K·[(min(GZmax, 0.12)/0.12)·(min(Range, 16)/16)]^¼, reported as a figure, GZmax and
+Range taken from θe to the first of θv and θf (Reg. 7-2.1).
 
 ``[intermediate]`` (``verdict``, ``s_factor``, ``reference``, ``description`` and its own
 ``[[intermediate.criterion]]`` entries of the same types) judges each added-weight stage on
@@ -369,9 +370,13 @@ def evaluate(rules, curve):
     sf = None
     if rules.get("s_factor"):
         p = rules["s_factor"]
-        gmax = gz_max_between(h, g, te, min(sym["theta_v"], end))[0] if rng > 0 else 0.0
-        sf = {"s": s_factor(gmax, rng, te, p["theta_min"], p["theta_max"]),
-              "gz_max": gmax, "range": rng, "theta_e": te,
+        # SOLAS II-1 Reg. 7-2.1: GZmax and the range up to θv, where GZ turns negative or
+        # an opening incapable of being closed weathertight goes under (θf here).
+        top = min(sym["theta_v"], sym["theta_f"], end)
+        srng = max(0.0, top - te) if rng > 0 else 0.0
+        gmax = gz_max_between(h, g, te, top)[0] if srng > 0 else 0.0
+        sf = {"s": s_factor(gmax, srng, te, p["theta_min"], p["theta_max"]),
+              "gz_max": gmax, "range": srng, "theta_e": te,
               "theta_min": p["theta_min"], "theta_max": p["theta_max"]}
     return out, sf
 
