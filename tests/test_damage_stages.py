@@ -51,6 +51,7 @@ def test_each_stage_is_judged_on_its_own_curve(solved):
         g = s["gz"]
         h = np.array([p["heel"] for p in g["points"]])
         z = np.array([p["gz"] for p in g["points"]])
+        assert np.all(np.diff(h) > 1e-9)                     # each heel once (θe too)
         crit = {c["id"]: c for c in s["criteria"]}
         assert set(crit) == {"stage_heel", "stage_range", "stage_gz_max"}
         assert crit["stage_heel"]["actual"] == g["theta_e"]
@@ -63,6 +64,8 @@ def test_each_stage_is_judged_on_its_own_curve(solved):
                                                                 g["theta_e"] + rng)[0]
         assert s["passed"] == all(c["passed"] for c in s["criteria"])
         assert 0.0 <= s["s_intermediate"] <= 1.0
+    fh = [p["heel"] for p in r["gz"]["points"]]
+    assert np.all(np.diff(fh) > 1e-9) and r["gz"]["theta_e"] in fh
     assert r["stages_passed"] is True and r["stages_judged"] == "verdict"
     assert r["s_factor"]["s_intermediate"] == min(s["s_intermediate"] for s in r["stages"])
     assert r["s_factor"]["s_with_stages"] == min(r["s_factor"]["s"],

@@ -252,6 +252,18 @@ def solve(body, loading, case, criteria=None, method="lost-buoyancy", stages=5, 
     return res
 
 
+def _one_per_heel(points):
+    """A curve's points by heel magnitude, once each: the equilibrium heel is both asked
+    for and found by the curve as its own zero (the two agree to round-off, 1e-14 deg);
+    the first, the one asked for, stays."""
+    out = []
+    for p in sorted(points, key=lambda q: abs(q.heel)):
+        if out and abs(abs(p.heel) - abs(out[-1].heel)) < 1e-9:
+            continue
+        out.append(p)
+    return out
+
+
 def _severity(r):
     """Sort key, the worse first: not floating; more criteria failed; lower s; less area
     under the residual GZ curve; more heel."""
@@ -356,7 +368,7 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
     res.gz = gz
     notes.extend(n for n in gz.notes if n not in notes and _KINK not in n)
     kink = any(_KINK in n for n in gz.notes)
-    pts = sorted(gz.points, key=lambda p: abs(p.heel))
+    pts = _one_per_heel(gz.points)
     disp = float(mass)
     gzp = []
     for p in pts:

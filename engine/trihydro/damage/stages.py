@@ -216,7 +216,11 @@ def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp
     except (ConvergenceError, TrihydroError) as exc:
         note(notes, "added weight, stage %d of %d: no GZ curve (%s)" % (i, n, exc))
         return None
-    pts = sorted(g.points, key=lambda p: abs(p.heel))
+    pts = []
+    for p in sorted(g.points, key=lambda q: abs(q.heel)):
+        if pts and abs(abs(p.heel) - abs(pts[-1].heel)) < 1e-9:
+            continue            # θe twice: asked for, and the curve's own zero
+        pts.append(p)
     out = [{"heel": abs(p.heel), "gz": side * p.gz, "rm": side * p.gz * p.displacement,
             "trim": p.trim, "displacement": p.displacement} for p in pts]
     hh = [q["heel"] for q in out]
