@@ -152,3 +152,26 @@ def test_sample_table(readme):
         draft, vol = m.groups()
         h = hydrostatics(load(os.path.join(SAMPLES, name + ".3dm")), draft=float(draft))
         assert as_printed(h.volume, vol) == vol, name
+
+
+def test_listed_weather_figures_of_docs_stability():
+    """docs/stability.md: the trimaran listed 10.94° with the weather criterion from the
+    model, its inputs at the list (B, d, C_B, A, Z, lw1, φ0, φ1, a, b) and the failure."""
+    with open(os.path.join(ROOT, "docs", "stability.md"), encoding="utf-8") as fh:
+        text = fh.read()
+    m = find(r"the trimaran lists (\d+\.\d+)°\s+and its port ama is out of the water: B = "
+             r"(\d+\.\d+) m \(main hull and starboard ama\), d =\s+(\d+\.\d+) m, C_B = "
+             r"(\d+\.\d+) \(the main hull's\), A = (\d+\.\d+) m², Z = (\d+\.\d+) m, lw1 = "
+             r"(\d+\.\d+) m, φ0 =\s+(\d+\.\d+)°, φ1 = (\d+\.\d+)°, a = (\d+\.\d+) > b = "
+             r"(\d+\.\d+) m·rad: the weather criterion fails", text, "the listed weather check")
+    r = run_cli("criteria", TRIMARAN, "--mass", "1400", "--cog", "35.78,-0.8,7.5",
+                "--weather", "--format", "json")
+    assert r.returncode == 0, r.stderr
+    got = json.loads(r.stdout)
+    w, wd = got["weather"], got["weather_defaults"]
+    ours = (got["summary"]["list_angle"], wd["breadth"], wd["draft"], wd["block_coefficient"],
+            w["windage_area"], w["lever_z"], w["lw1"], w["phi0"], w["phi1"], w["area_a"],
+            w["area_b"])
+    for value, printed in zip(ours, m.groups()):
+        assert as_printed(value, printed) == printed
+    assert {r["id"]: r["passed"] for r in got["results"]}["weather_areas"] is False
