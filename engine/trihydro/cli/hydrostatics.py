@@ -51,7 +51,7 @@ def cmd_hydrostatics(args):
     # Coefficients per hull beside the overall ones, and the C_B the criteria take.
     from ..stability.coefficients import (HULL_KEYS, criteria_block_coefficient,
                                           hull_coefficient_rows, overall_coefficient_notes)
-    per = hull_coefficient_rows(body, [h.plane for h in results], args.rho)
+    per = hull_coefficient_rows(body, [h.plane for h in results], args.rho, results)
     names = [c.name for c in body.hulls]
     for r, h, hulls in zip(rows, results, per):
         cb, cb_from = criteria_block_coefficient(body, h.plane, r.get("cb"), args.rho,

@@ -67,25 +67,32 @@ def hull_coefficients(body, plane, rho=RHO_SEA):
     return hull_coefficient_rows(body, [plane], rho)[0]
 
 
-def hull_coefficient_rows(body, planes, rho=RHO_SEA):
+def hull_coefficient_rows(body, planes, rho=RHO_SEA, results=None):
     """:func:`hull_coefficients` at many waterplanes, shape (P,) of lists.
 
     Level planes (an upright table) go through one vectorised
     :func:`~trihydro.hydro.kernel.upright_table` per hull over the drafts that cut it;
-    other planes (and hulls wholly under water) one hydrostatics each.
+    other planes (and hulls wholly under water) one hydrostatics each. ``results``, the
+    body's own hydrostatics at ``planes``, serve a body of one hull whose reference
+    station is its own mid-length (the default): nothing is computed twice.
     """
     planes = list(planes)
     out = [[] for _ in planes]
     level = all(np.allclose(p.normal, (0.0, 0.0, 1.0), rtol=0.0, atol=0.0) for p in planes)
     for c in body.hulls:
-        sub = Body([c], source=body.source)
+        # One hull: the body itself (its tanks and windage float nothing), built once.
+        sub = body if len(body.hulls) == 1 else Body([c], source=body.source)
         xm = sub.x_mid
         heights = [p.heights(c.vertices) for p in planes]
         lo = np.array([s.min() for s in heights])
         hi = np.array([s.max() for s in heights])
         cut = np.nonzero((lo < 0.0) & (hi > 0.0))[0]
         recs = {}
-        if level and len(cut):
+        if results is not None and len(body.hulls) == 1 and all(
+                float(h.x_ref) == float(xm) for h in results):
+            for i in np.nonzero(lo < 0.0)[0]:
+                recs[int(i)] = _record(c.name, results[int(i)], -lo[i])
+        elif level and len(cut):
             z = np.array([planes[i].point[2] for i in cut])
             for i, h in zip(cut, upright_table(sub, z, rho=rho, x_ref=xm)):
                 recs[int(i)] = _record(c.name, h, -lo[i])
