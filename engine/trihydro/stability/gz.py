@@ -660,18 +660,23 @@ def _validate_heels(heels):
     return np.unique(h)
 
 
-def _sweep(sw, heels, fixed_theta, progress=None, max_gap=5.0):
+def _sweep(sw, heels, fixed_theta, progress=None, max_gap=5.0, start=None):
     """Solve every heel of ``heels`` (sorted, unique) plus 0°, by continuation from 0°.
+
+    ``start``: the solution at 0° when it is already known (from an earlier sweep of the
+    same ``sw`` and ``fixed_theta``), so that it is not solved twice.
 
     Returns the solution at 0° and {heel: solution}, each a :class:`HeelSolution`.
     """
     fixed = fixed_theta is not None
     ev = sw.ev
     theta0 = 0.0 if fixed_theta is None else fixed_theta
-    k0 = normal_rad(0.0, theta0)
-    mass, _ = sw.load.gravity(ev.plane(0.0, k0))
-    c0, st0 = solve_offset(ev, k0, mass / sw.rho, 0.0, tol=sw.tol_f)
-    sol = {0.0: sw.solve(0.0, theta0, c0, fixed, st0)}
+    if start is None:
+        k0 = normal_rad(0.0, theta0)
+        mass, _ = sw.load.gravity(ev.plane(0.0, k0))
+        c0, st0 = solve_offset(ev, k0, mass / sw.rho, 0.0, tol=sw.tol_f)
+        start = sw.solve(0.0, theta0, c0, fixed, st0)
+    sol = {0.0: start}
     out = {}
     switched = sw.switched = []
     if 0.0 in heels:
@@ -861,7 +866,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
             note(notes, "the body lists to port (GZ(0) = %.4g m) but only heels to starboard "
                  "were asked for: the figures are read to starboard, from 0 deg" % g0)
     all_heels = np.unique(np.append(heels, 0.0))
-    zero, sols = _sweep(sw, all_heels, theta, progress, max_gap)
+    zero, sols = _sweep(sw, all_heels, theta, progress, max_gap, start=r0)
     wanted = set(heels.tolist())
     list_angle = 0.0
     if listed:
