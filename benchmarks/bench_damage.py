@@ -1,6 +1,6 @@
 """Benchmark of one damage case against an intact GZ curve (a script, not a timed test).
 
-    .venv/bin/python benchmarks/bench_damage.py [--repeat 3]
+    .venv/bin/python benchmarks/bench_damage.py [--repeat 3] [--matrix]
 
 On the trimaran sample and on the DTC reference hull (116k triangles; skipped when
 ``../shared/reference-hulls/DTC-scaled.stl.gz`` is absent), each with six box compartments
@@ -9,13 +9,20 @@ damaged free-floating equilibrium + the damaged GZ curve 0°–60° in steps of 
 trim (with the added-weight GZ and RM at every point and the floodwater per space), timed
 against the intact GZ curve over the same heels for the same load. Goal: ≤ 2× the intact
 curve. The compartment checks (closed, no overlaps) run once per model, in the warm-up.
+
+``--matrix``: a two-compartment damage matrix of 100 cases (14 double-bottom compartments
+of the trimaran: 14 singles and the first 86 of their 91 pairs) through ``trihydro damage
+--workers N``, the batch runner's process pool, with 1 and 2 workers, whole processes.
 """
 from __future__ import annotations
 
 import argparse
 import gzip
+import itertools
+import json
 import os
 import platform
+import subprocess
 import sys
 import tempfile
 import time
@@ -47,13 +54,13 @@ def best(fn, repeat):
     return min(times), out
 
 
-def with_compartments(body, x0, x1, half_breadth, z0, z1):
-    """The body plus six box compartments side by side between x0 and x1 (each checked
+def with_compartments(body, x0, x1, half_breadth, z0, z1, n=6):
+    """The body plus n box compartments side by side between x0 and x1 (each checked
     to lie inside the hulls by the winding number of its corners)."""
     comps = list(body.components)
-    xs = np.linspace(x0, x1, 7)
+    xs = np.linspace(x0, x1, n + 1)
     tris = body.tris
-    for i in range(6):
+    for i in range(n):
         v, f = box(xs[i + 1] - xs[i], 2 * half_breadth, z1 - z0, origin=(xs[i], 0.0, z0))
         w = winding_numbers(v, tris)
         if np.any(w < 0.5):
@@ -101,9 +108,52 @@ def report(name, body, load, repeat):
     return ti, td
 
 
+def matrix(workers=(1, 2)):
+    """100 cases of a two-compartment matrix through ``trihydro damage --workers N``."""
+    from trihydro.service.transport import payload_of
+    b = load(os.path.join(ROOT, "samples", "trimaran.3dm"))
+    b = with_compartments(b, 19.0, 51.0, 1.2, 0.6, 1.9, n=14)
+    names = ["C%d" % (i + 1) for i in range(14)]
+    sets = [[n] for n in names] + [list(p) for p in itertools.combinations(names, 2)]
+    sets = sets[:100]
+    with tempfile.TemporaryDirectory() as tmp:
+        model = os.path.join(tmp, "trimaran14.json")
+        with open(model, "w") as fh:
+            json.dump(payload_of(b), fh)
+        cases = os.path.join(tmp, "cases.toml")
+        with open(cases, "w") as fh:
+            for s in sets:
+                fh.write('[[case]]\nname = "%s"\ncompartments = [%s]\n\n'
+                         % ("+".join(s), ", ".join('"%s"' % n for n in s)))
+        env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "engine"))
+        base = [sys.executable, "-m", "trihydro.cli", "-q", "damage", model, "--cases", cases,
+                "--mass", "1400", "--cog", "35.78,0,7.5", "--criteria", "marpol",
+                "--format", "json"]
+        out = {}
+        for w in workers:
+            t = time.perf_counter()
+            r = subprocess.run(base + ["--workers", str(w), "-o",
+                                       os.path.join(tmp, "r%d.json" % w)],
+                               env=env, capture_output=True, text=True)
+            out[w] = time.perf_counter() - t
+            if r.returncode not in (0, 1):          # 1: some case failed its criteria
+                raise SystemExit("bench_damage --matrix: %s" % r.stderr[-2000:])
+        same = (open(os.path.join(tmp, "r1.json")).read()
+                == open(os.path.join(tmp, "r2.json")).read()) if 1 in out and 2 in out else None
+    print("damage matrix, %d cases of 1 and 2 compartments (trimaran, 14 compartments), "
+          "whole process:" % len(sets))
+    for w, t in out.items():
+        print("  --workers %d: %6.2f s  (%.3f s a case)" % (w, t, t / len(sets)))
+    if 1 in out and 2 in out:
+        print("  speed-up 1 -> 2 workers: %.2fx; results identical: %s"
+              % (out[1] / out[2], same))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--matrix", action="store_true",
+                    help="also the 100-case matrix through the batch runner")
     args = ap.parse_args(argv)
     print("trihydro damage benchmark: Python %s, numpy %s, %s, %d cores"
           % (platform.python_version(), np.__version__, platform.system(), os.cpu_count()))
@@ -114,6 +164,8 @@ def main(argv=None):
         print("DTC-scaled: %s not present, skipped" % DTC)
     else:
         report("DTC-scaled", d[0], d[1], args.repeat)
+    if args.matrix:
+        matrix()
 
 
 if __name__ == "__main__":
