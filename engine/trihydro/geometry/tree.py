@@ -23,14 +23,18 @@ def _spread10(v):
     return v
 
 
-def morton_order(points):
-    """Permutation that sorts points, shape (T, 3), along a 30-bit Z-order curve."""
+def morton_codes(points):
+    """30-bit Z-order codes of points, shape (T, 3), on a 1024³ grid over their box (uint64)."""
     lo = points.min(axis=0)
     span = float((points.max(axis=0) - lo).max()) or 1.0
     q = np.floor((points - lo) / span * 1023.0).astype(np.int64)
-    code = (_spread10(q[:, 0]) << np.uint64(2)) | (_spread10(q[:, 1]) << np.uint64(1)) \
+    return (_spread10(q[:, 0]) << np.uint64(2)) | (_spread10(q[:, 1]) << np.uint64(1)) \
         | _spread10(q[:, 2])
-    return np.argsort(code, kind="stable")
+
+
+def morton_order(points):
+    """Permutation that sorts points, shape (T, 3), along a 30-bit Z-order curve."""
+    return np.argsort(morton_codes(points), kind="stable")
 
 
 class TriangleTree:

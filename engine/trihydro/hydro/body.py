@@ -18,7 +18,7 @@ from ..geometry.topology import (Edges, box_overlap_pairs, compact,  # noqa: F40
                                  contact_weights, face_areas, face_volumes, mesh_edges, orient,
                                  overlapping_shells, remove_coincident, shell_boxes,
                                  signed_volume, weld, weld_close, winding_numbers)
-from ..geometry.tree import TriangleTree, morton_order
+from ..geometry.tree import TriangleTree, morton_codes, morton_order  # noqa: F401
 from .roles import ROLES  # noqa: F401 -- the one tuple of roles
 
 
@@ -435,6 +435,8 @@ class Solid:
         self.dry_part = np.concatenate([np.full(len(e), i) for i, e in enumerate(nm)]
                                        ).astype(np.int64)
         self.dry_other = np.full(len(self.dry_edges), -1, np.int64)
+        # Surfaces that cross (see Body._crossings): [{"what", "points" (K, 3)}].
+        self.crossings = []
         self.lo = self.vertices.min(axis=0)
         self.hi = self.vertices.max(axis=0)
         # Moments about the middle of the box keep round-off small on far-away models.
@@ -442,7 +444,9 @@ class Solid:
                        else np.asarray(origin, float).reshape(3))
         # Triangles in Morton order: every tree node is a contiguous range, summed by
         # the prefix sums of the packed moments.
-        order = morton_order(self.vertices[faces].mean(axis=1))
+        codes = morton_codes(self.vertices[faces].mean(axis=1))
+        order = np.argsort(codes, kind="stable")
+        self.morton_codes = codes[order]
         self.face_order = order
         self.faces = faces[order]
         self.face_part = face_part[order]
@@ -565,6 +569,43 @@ class Body(Solid):
                                 % (source or "model", held))
         Solid.__init__(self, hulls, source)
         self._overlaps(hulls)
+        self._crossings(hulls)
+
+    def _crossings(self, hulls):
+        """Hull surfaces that cross: one shell through itself, or two shells (of one
+        component or of two) through each other (see
+        :func:`trihydro.geometry.intersect.find_intersections`). A note for each, and
+        the crossing points must stay above water."""
+        from ..geometry.intersect import find_intersections
+        soffs = np.cumsum([0] + [int(c.shell.max()) + 1 if hasattr(c, "shell") else 1
+                                 for c in hulls])
+        shell = np.concatenate([getattr(c, "shell", np.zeros(len(c.faces), np.int64)) + o
+                                for c, o in zip(hulls, soffs[:-1])])[self.face_order]
+        part_of = np.repeat(np.arange(len(hulls)), np.diff(soffs))
+        closed = np.array([not len(c.open_edges) for c in hulls])[part_of]
+        found = find_intersections(self.tris, self.faces, shell, closed=closed,
+                                   codes=self.morton_codes)
+        src = self.source or "model"
+        for (a, b), pts in sorted(found.items()):
+            pa, pb = part_of[a], part_of[b]
+            if a == b:
+                what = ('shell %d of component "%s" passes through itself'
+                        % (a - soffs[pa], self.part_names[pa]) if soffs[pa + 1] - soffs[pa] > 1
+                        else 'component "%s" passes through itself' % self.part_names[pa])
+                why = ("a surface that crosses itself has no one inside: the volume is wrong; "
+                       "repair the mesh")
+            else:
+                what = ('shells %d and %d of component "%s" pass through each other'
+                        % (a - soffs[pa], b - soffs[pa], self.part_names[pa]) if pa == pb
+                        else 'components "%s" and "%s" pass through each other'
+                        % (self.part_names[min(pa, pb)], self.part_names[max(pa, pb)]))
+                why = ("their common volume would count twice; make them meet without "
+                       "crossing, or join them into one closed mesh")
+            low = pts[np.argmin(pts[:, 2])]
+            note(self.notes, "%s: %s (the surfaces cross at %d points found, z = %.4g to "
+                 "%.4g m, the lowest at %s): an error once any of them is under water"
+                 % (src, what, len(pts), pts[:, 2].min(), pts[:, 2].max(), _fmt(low)))
+            self.crossings.append({"what": what, "why": why, "points": pts})
 
     def _overlaps(self, hulls):
         """Closed shells of different hull components (or of one, side by side) whose

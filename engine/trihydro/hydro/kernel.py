@@ -605,15 +605,18 @@ def check_open_edges(body, plane):
 
 
 def _check_dry(body, plane):
-    """Raise if a non-manifold edge or an overlap between components is under water."""
+    """Raise if a non-manifold edge, an overlap between components or a crossing of
+    surfaces is under water."""
     de = getattr(body, "dry_edges", None)
     if de is None or not len(de):
+        _check_crossings(body, plane)
         return
     if isinstance(plane, Plane):
         under = (heights(body.vertices[de], plane) < 0).any(axis=1)
     else:
         under = (np.asarray(plane)[de] < 0).any(axis=1)
     if not under.any():
+        _check_crossings(body, plane)
         return
     src = body.source or "model"
     for kind in (0, 1):
@@ -639,6 +642,31 @@ def _check_dry(body, plane):
             "%s: %s overlap under the waterline (%d vertices of one inside the other, for "
             "example at %s): their common volume would count twice; make them touch without "
             "overlapping, or join them into one closed mesh" % (src, what, len(idx), first))
+    _check_crossings(body, plane)
+
+
+def _check_crossings(body, plane):
+    """Raise if a point where hull surfaces cross (``body.crossings``) is under water.
+
+    ``plane`` is a Plane, or the heights of the body's vertices above an upright plane
+    (then the plane is z = z_v − height of vertex 0).
+    """
+    cr = getattr(body, "crossings", None)
+    if not cr:
+        return
+    if not isinstance(plane, Plane):
+        t = float(body.vertices[0, 2] - np.asarray(plane)[0])
+        plane = Plane(np.array([0.0, 0.0, t]), np.array([0.0, 0.0, 1.0]))
+    for c in cr:
+        h = heights(c["points"], plane)
+        under = h < 0
+        if under.any():
+            p = c["points"][np.argmin(h)]
+            raise TrihydroError(
+                "%s: %s under the waterline (the surfaces cross at %d points found "
+                "under it, the deepest at (%.4g, %.4g, %.4g)): %s"
+                % (body.source or "model", c["what"], int(under.sum()), p[0], p[1], p[2],
+                   c["why"]))
 
 
 def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, x_ref=None,
@@ -724,8 +752,9 @@ def upright_table(body, drafts, rho=RHO_SEA, x_ref=None):
             raise TrihydroError("%s: draft %.4g m is above the top of the hull (z = %.4g m); "
                                 "the body is fully submerged" % (src, t, body.hi[2]))
     dry = [e for e in (body.open_edges, getattr(body, "dry_edges", ())) if len(e)]
-    if dry:
-        low = min(float(body.vertices[e][:, :, 2].min()) for e in dry)
+    cross = [c["points"][:, 2].min() for c in getattr(body, "crossings", ())]
+    if dry or cross:
+        low = min([float(body.vertices[e][:, :, 2].min()) for e in dry] + cross)
         t = d[d > low]
         if len(t):
             check_open_edges(body, body.vertices[:, 2] - t.max())

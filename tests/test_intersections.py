@@ -1,0 +1,152 @@
+"""Surfaces that cross: a hull through itself, two hulls through each other (issue 10).
+
+The crossing points are exact here: the boxes' faces meet on lines that the tests know.
+"""
+import json
+
+import numpy as np
+import pytest
+
+from conftest import run_cli
+from trihydro import Body, Component, hydrostatics, upright_table
+from trihydro.errors import TrihydroError
+from trihydro.geometry import shapes
+from trihydro.geometry.intersect import crossings, find_intersections, morton_sorted
+
+
+def _merged(*meshes):
+    vs, fs, lab, o = [], [], [], 0
+    for k, (v, f) in enumerate(meshes):
+        vs.append(v)
+        fs.append(f + o)
+        lab.append(np.full(len(f), k))
+        o += len(v)
+    tris, f, order = morton_sorted(np.concatenate(vs), np.concatenate(fs))
+    return tris, f, np.concatenate(lab)[order]
+
+
+def _plus(z0=0.0):
+    """Two slabs crossing as a "+": no vertex of either lies inside the other."""
+    return (shapes.box(4, 1, 1, origin=(-2, 0, z0)), shapes.box(1, 4, 1, origin=(-0.5, 0, z0)))
+
+
+def test_two_crossing_slabs_are_found_where_their_faces_cross():
+    found = find_intersections(*_merged(*_plus()))
+    assert list(found) == [(0, 1)]
+    p = found[(0, 1)]
+    # The side faces cross on the four vertical lines |x| = |y| = 0.5, 0 <= z <= 1.
+    assert np.all(np.abs(np.abs(p[:, :2]) - 0.5) < 1e-12)
+    assert np.all((p[:, 2] >= 0) & (p[:, 2] <= 1))
+
+
+@pytest.mark.parametrize("second", [
+    shapes.box(1, 1, 1, origin=(1, 0, 0)),                # side by side (a common face)
+    shapes.box(1, 1, 1, origin=(1, 1, 0)),                # along an edge
+    shapes.box(1, 1, 1, origin=(1, 1, 1)),                # at a corner
+    shapes.box(0.5, 0.5, 1, origin=(0.25, 0, 1)),         # standing on the top face
+    shapes.box(0.5, 0.5, 1, origin=(0.75, 0.25, 1)),      # on the top, over one edge
+])
+def test_shells_that_only_touch_do_not_cross(second):
+    assert find_intersections(*_merged(shapes.box(1, 1, 1), second)) == {}
+
+
+def test_an_edge_through_the_inside_of_a_face_is_a_crossing():
+    A = np.array([[[0, -1, 1], [0, 1, 1], [0, 0, -1.0]]])      # in the plane x = 0
+    B = np.array([[[-1, 0, 0], [1, 0, 0], [0, 0, 2.0]]])       # in the plane y = 0
+    s, ps, g, pg = crossings(np.concatenate([A, B]), np.array([0]), np.array([1]), 2.0)
+    assert list(s) == [0] and len(g) == 0
+    assert np.allclose(ps[0], [0, 0, 1]) or np.allclose(ps[0], [0, 0, 0])
+
+
+def test_a_graze_through_an_edge_is_decided_by_winding_numbers():
+    # A tetrahedron in x + z >= 2 whose edge passes through the cube's edge x = z = 1 at
+    # one point: an edge crossing a plane at the boundary of the face, but no overlap.
+    cube = shapes.box(1, 1, 1, origin=(0, 0.5, 0))
+    tv = np.array([[1.5, 0.5, 0.5], [0.5, 0.5, 1.5], [1.5, 0.3, 1.5], [1.5, 0.7, 1.5]])
+    tf = np.array([[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]])
+    tris, f, lab = _merged(cube, (tv, tf))
+    i, j = np.nonzero(np.triu(lab[:, None] != lab[None, :], 1))
+    s, ps, g, pg = crossings(tris, i, j, 2.0)
+    assert len(s) == 0 and len(g) > 0 and np.allclose(pg, [1, 0.5, 1])
+    assert find_intersections(tris, f, lab) == {}
+
+
+def test_crossing_components_are_a_note_above_water_and_an_error_below():
+    a, b = _plus()
+    body = Body([Component("A", "hull", *a), Component("B", "hull", *b)])
+    assert any('components "A" and "B" pass through each other (the surfaces cross' in n
+               for n in body.notes)
+    assert not any("overlap" in n for n in body.notes)    # no vertex inside the other
+    with pytest.raises(TrihydroError, match=r'components "A" and "B" pass through each other '
+                       r'under the waterline .* the deepest at \(-?0.5, -?0.5, 0\.'):
+        hydrostatics(body, draft=0.5)
+    with pytest.raises(TrihydroError, match="pass through each other under the waterline"):
+        upright_table(body, [0.5])
+    # Raised onto a pontoon (4 x 4 x 1, on whose top they stand), the crossing is dry.
+    a, b = _plus(z0=1.0)
+    body = Body([Component("P", "hull", *shapes.box(4, 4, 1, origin=(-2, 0, 0))),
+                 Component("A", "hull", *a), Component("B", "hull", *b)])
+    assert [n for n in body.notes if "pass through" in n]
+    assert hydrostatics(body, draft=0.5).volume == pytest.approx(8.0, abs=1e-12)
+    assert upright_table(body, [0.25, 0.5])[1].volume == pytest.approx(8.0, abs=1e-12)
+    with pytest.raises(TrihydroError, match="pass through each other under the waterline"):
+        hydrostatics(body, draft=1.5)
+
+
+def test_slabs_crossing_at_a_shallow_angle_are_found():
+    a = shapes.box(6, 0.4, 1)
+    v, f = shapes.box(6, 0.4, 1)
+    c, s = np.cos(np.radians(20)), np.sin(np.radians(20))
+    v = (v - [3, 0, 0]) @ np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]]) + [3, 0, 0]
+    body = Body([Component("A", "hull", *a), Component("B", "hull", v, f)])
+    assert not any("overlap" in n for n in body.notes)
+    with pytest.raises(TrihydroError, match='"A" and "B" pass through each other under'):
+        hydrostatics(body, draft=0.5)
+
+
+def _tall_box_with_a_vertex_pushed_through(z):
+    """A 1 x 1 x 4 box (faces 2 x 2 x 4 grids) whose vertex (0.5, 0.5, z) on the port
+    side is pushed through the starboard side to y = -0.8."""
+    v, f = shapes.box(1, 1, 4, n=(2, 2, 4))
+    k = int(np.nonzero(np.all(np.abs(v - [0.5, 0.5, z]) < 1e-12, axis=1))[0][0])
+    v = v.copy()
+    v[k] = [0.5, -0.8, z]
+    return v, f
+
+
+def test_a_hull_through_itself_is_a_note_above_water_and_an_error_below():
+    body = Body([Component("S", "hull", *_tall_box_with_a_vertex_pushed_through(3.0))])
+    got = [n for n in body.notes if "passes through itself" in n]
+    assert len(got) == 1 and 'component "S" passes through itself' in got[0]
+    # The starboard side y = -0.5 is crossed (between z = 2 and 4).
+    p = body.crossings[0]["points"]
+    assert np.all(np.abs(p[:, 1] + 0.5) < 1e-12) and p[:, 2].min() > 2 and p[:, 2].max() < 4
+    assert hydrostatics(body, draft=1.0).volume == pytest.approx(1.0, abs=1e-12)
+    with pytest.raises(TrihydroError, match=r'component "S" passes through itself under the '
+                       r'waterline .*the volume is wrong'):
+        hydrostatics(body, draft=3.5)
+
+
+def test_a_hollow_hull_and_a_clean_sphere_do_not_cross():
+    v, f = shapes.box(4, 3, 3, origin=(0, 0, 0))
+    iv, i_f = shapes.box(2, 1, 1, origin=(1, 0, 1))
+    c = Component("hollow", "hull", np.concatenate([v, iv]),
+                  np.concatenate([f, i_f[:, ::-1] + len(v)]))
+    body = Body([c])
+    assert body.crossings == []
+    assert Body([Component("ball", "hull", *shapes.sphere(1.0, (0, 0, 1), n=64))]).crossings == []
+
+
+def test_the_cli_error_names_the_components_and_the_place(tmp_path):
+    a, b = _plus()
+    payload = {"units": "m", "components": [
+        {"name": n, "role": "hull", "vertices": m[0].tolist(), "faces": m[1].tolist()}
+        for n, m in (("A", a), ("B", b))]}
+    p = tmp_path / "plus.json"
+    p.write_text(json.dumps(payload))
+    r = run_cli("hydrostatics", p, "--draft", "0.5")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    err = [ln for ln in r.stderr.splitlines() if ln.startswith("trihydro: error:")]
+    assert len(err) == 1
+    assert 'plus.json: components "A" and "B" pass through each other under the waterline' \
+        in err[0]
