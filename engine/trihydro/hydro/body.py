@@ -15,9 +15,10 @@ import numpy as np
 from ..errors import TrihydroError, note
 from ..geometry.moments import NCOL, triangle_moments
 from ..geometry.topology import (Edges, box_overlap_pairs, compact,  # noqa: F401
-                                 contact_weights, face_areas, face_volumes, mesh_edges, orient,
+                                 face_areas, face_volumes, mesh_edges, orient,
                                  overlapping_shells, remove_coincident, shell_boxes,
                                  signed_volume, weld, weld_close, winding_numbers)
+from ..geometry.contact import contact_patch
 from ..geometry.tree import TriangleTree, morton_codes, morton_order  # noqa: F401
 from .roles import ROLES  # noqa: F401 -- the one tuple of roles
 
@@ -454,8 +455,10 @@ class Solid:
         # Per-triangle weights (None: all 1, the kernel's fast path).
         self.weight = (None if self.part_weights is None
                        else self.part_weights[self.face_part])
-        # Faces where shells touch: weighted out of the wetted area (None: none).
+        # Faces where shells touch: the patch of their common part, twice whose wet area
+        # is taken off the wetted area (None: none). area_weight: no longer set here.
         self.area_weight = None
+        self.contact_patch = None
         self.contact_area = 0.0
         if self.weight is None:
             self._contacts(parts)
@@ -464,7 +467,7 @@ class Solid:
         self._upright = None
 
     def _contacts(self, parts):
-        """Find faces of different shells that touch (see :func:`contact_weights`)."""
+        """Find faces of different shells that touch (see :func:`contact_patch`)."""
         offs = np.cumsum([0] + [int(getattr(c, "shell", np.zeros(1, int)).max()) + 1
                                 for c in parts])
         if offs[-1] < 2:
@@ -472,10 +475,10 @@ class Solid:
         shell = np.concatenate([getattr(c, "shell", np.zeros(len(c.faces), int)) + o
                                 for c, o in zip(parts, offs[:-1])])
         shell = shell[self.face_order]
-        w, area, touching = contact_weights(self.vertices, self.faces, shell)
-        if w is None:
+        patch, area, touching = contact_patch(self.vertices, self.faces, shell)
+        if patch is None:
             return
-        self.area_weight = w
+        self.contact_patch = patch
         self.contact_area = area
         part_of = np.concatenate([np.full(o1 - o0, i) for i, (o0, o1)
                                   in enumerate(zip(offs[:-1], offs[1:]))])

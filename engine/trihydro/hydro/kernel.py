@@ -28,7 +28,9 @@ from ..constants import G, RHO_SEA
 from ..errors import TrihydroError, note
 from ..geometry.moments import moments_cm, to_plane_batch, triangle_moments
 from ..geometry.plane import Plane
+from ..geometry.contact import wet_areas
 from ..geometry.tree import ranges_to_indices
+from .dry import check_open_edges, heights  # noqa: F401 -- re-exported
 
 
 #: Row keys of the public JSON format, in order, with their units.
@@ -433,13 +435,6 @@ def _note_coefficients(body, h, cb, cm):
 # ---------------------------------------------------------------------------------------
 # The kernel at one plane
 
-def heights(points, plane):
-    """Signed heights s = (r − p)·k, elementwise so that equal points give equal bits."""
-    p, k = plane.point, plane.normal
-    return ((points[..., 0] - p[0]) * k[0] + (points[..., 1] - p[1]) * k[1]
-            + (points[..., 2] - p[2]) * k[2])
-
-
 def wet_moments(body, plane):
     """Packed moments of the wet surface, and the waterline, for one plane.
 
@@ -456,6 +451,17 @@ def wet_moments(body, plane):
     extra = getattr(body, "weighted_parts", None)
     if extra:
         return _composite_moments(body, plane, extra)
+    mom, seg, keys = _wet_moments(body, plane)
+    patch = getattr(body, "contact_patch", None)
+    if patch is not None:
+        # Faces in contact: twice the wet part of their common patch is not wetted.
+        mom = mom.copy()
+        mom[0] -= 2.0 * wet_areas(patch, heights(patch, plane)).sum()
+    return mom, seg, keys
+
+
+def _wet_moments(body, plane):
+    """:func:`wet_moments` of the triangles themselves (no contact patch, no parts)."""
     starts, ends, cand = body.tree.query(plane.point, plane.normal)
     mom = body.cum[ends].sum(axis=0) - body.cum[starts].sum(axis=0)
     tris = body.tris[cand]
@@ -505,7 +511,8 @@ def _composite_moments(body, plane, parts):
 class _Own:
     """A view of a solid without its weighted parts (its own triangles only)."""
 
-    __slots__ = ("tree", "cum", "tris", "faces", "vertices", "origin", "weight", "area_weight")
+    __slots__ = ("tree", "cum", "tris", "faces", "vertices", "origin", "weight", "area_weight",
+                 "contact_patch")
 
     def __init__(self, body):
         for k in self.__slots__:
@@ -563,110 +570,6 @@ def wet_state(body, plane, check=True):
     st.cob, st.cof = c["cob"][0], c["cof"][0]
     st.it, st.il, st.ixy = float(c["it"][0]), float(c["il"][0]), float(c["ixy"][0])
     return st
-
-
-def check_open_edges(body, plane):
-    """Raise if an open edge of a hull has an end under water.
-
-    The message names the components and where the edges are; for a component sampled
-    from a .3dm, also the Brep edge each came from.
-
-    Parameters
-    ----------
-    body : Solid
-    plane : Plane, or ndarray of shape (N,) with the heights of all the body's vertices.
-    """
-    _check_dry(body, plane)
-    oe = body.open_edges
-    if not len(oe):
-        return
-    if isinstance(plane, Plane):
-        under = (heights(body.vertices[oe], plane) < 0).any(axis=1)
-    else:
-        under = (np.asarray(plane)[oe] < 0).any(axis=1)
-    if not under.any():
-        return
-    idx = np.nonzero(under)[0]
-    parts = body.open_edge_part[idx]
-    comps = sorted({body.part_names[i] for i in parts})
-    mids = body.vertices[oe[idx]].mean(axis=1)
-    first = ", ".join("(%.4g, %.4g, %.4g)" % tuple(m) for m in mids[:3])
-    brep = ""
-    hulls = getattr(body, "hulls", None)
-    if hulls:
-        from .edges import labelled_edge_at
-        ne = labelled_edge_at(hulls[parts[0]], mids[0])
-        if ne is not None and ne.edge >= 0:
-            brep = "; the first is on %s" % ne.describe()
-    raise TrihydroError(
-        "%s: %d open edges are under the waterline in component(s) %s, "
-        "for example at %s%s; the hull must be closed below the water"
-        % (body.source or "model", len(idx), ", ".join('"%s"' % c for c in comps), first, brep))
-
-
-def _check_dry(body, plane):
-    """Raise if a non-manifold edge, an overlap between components or a crossing of
-    surfaces is under water."""
-    de = getattr(body, "dry_edges", None)
-    if de is None or not len(de):
-        _check_crossings(body, plane)
-        return
-    if isinstance(plane, Plane):
-        under = (heights(body.vertices[de], plane) < 0).any(axis=1)
-    else:
-        under = (np.asarray(plane)[de] < 0).any(axis=1)
-    if not under.any():
-        _check_crossings(body, plane)
-        return
-    src = body.source or "model"
-    for kind in (0, 1):
-        idx = np.nonzero(under & (body.dry_kind == kind))[0]
-        if not len(idx):
-            continue
-        mids = body.vertices[de[idx]].mean(axis=1)
-        first = ", ".join("(%.4g, %.4g, %.4g)" % tuple(m) for m in mids[:3])
-        names = body.part_names
-        if kind == 0:
-            comps = sorted({names[i] for i in body.dry_part[idx]})
-            raise TrihydroError(
-                "%s: %d non-manifold edges (used by more than two triangles) are under the "
-                "waterline in component(s) %s, for example at %s; below the water the surface "
-                "must be manifold (shells that meet along an edge, a fin or a T-junction make "
-                "the inside ambiguous)"
-                % (src, len(idx), ", ".join('"%s"' % c for c in comps), first))
-        pairs = sorted({tuple(sorted((names[a], names[b])))
-                        for a, b in zip(body.dry_part[idx], body.dry_other[idx])})
-        what = "; ".join('"%s" and "%s"' % p if p[0] != p[1] else 'shells of "%s"' % p[0]
-                         for p in pairs)
-        raise TrihydroError(
-            "%s: %s overlap under the waterline (%d vertices of one inside the other, for "
-            "example at %s): their common volume would count twice; make them touch without "
-            "overlapping, or join them into one closed mesh" % (src, what, len(idx), first))
-    _check_crossings(body, plane)
-
-
-def _check_crossings(body, plane):
-    """Raise if a point where hull surfaces cross (``body.crossings``) is under water.
-
-    ``plane`` is a Plane, or the heights of the body's vertices above an upright plane
-    (then the plane is z = z_v − height of vertex 0).
-    """
-    cr = getattr(body, "crossings", None)
-    if not cr:
-        return
-    if not isinstance(plane, Plane):
-        t = float(body.vertices[0, 2] - np.asarray(plane)[0])
-        plane = Plane(np.array([0.0, 0.0, t]), np.array([0.0, 0.0, 1.0]))
-    for c in cr:
-        h = heights(c["points"], plane)
-        under = h < 0
-        if under.any():
-            p = c["points"][np.argmin(h)]
-            raise TrihydroError(
-                "%s: %s under the waterline (the surfaces cross at %d points found "
-                "under it, the deepest at (%.4g, %.4g, %.4g)): %s"
-                % (body.source or "model", c["what"], int(under.sum()), p[0], p[1], p[2],
-                   c["why"]))
 
 
 def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, x_ref=None,
@@ -793,6 +696,14 @@ def upright_table(body, drafts, rho=RHO_SEA, x_ref=None):
         counts = np.bincount(j, minlength=len(d))
         has = counts > 0
         mom[has] += np.add.reduceat(part, (np.cumsum(counts) - counts)[has], axis=1).T
+    patch = getattr(body, "contact_patch", None)
+    if patch is not None:
+        # Faces in contact: twice the wet part of their common patch is not wetted.
+        step = max(1, 2_000_000 // (3 * len(patch)))
+        for s0 in range(0, len(d), step):
+            dd = d[s0:s0 + step]
+            h = patch[None, :, :, 2] - dd[:, None, None]
+            mom[s0:s0 + step, 0] -= 2.0 * wet_areas(patch[None], h).sum(axis=1)
     sec = section_segments(body, np.array([x_ref, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
     am = submerged_section_areas(sec, d)
     k = np.array([0.0, 0.0, 1.0])

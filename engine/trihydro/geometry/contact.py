@@ -1,0 +1,228 @@
+"""Faces in contact between shells: the patch of their common part, and exact wet areas.
+
+Where two shells touch, their coplanar faces of opposite orientation cancel in every
+signed integral but not in the wetted area. :func:`contact_patch` finds the common part
+of the two sides as triangles (whatever the two triangulations), and :func:`wet_areas`
+gives the exact area below a plane of any triangles, so that the kernel can take the
+patch's wet part off the wetted surface at every waterplane.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .topology import _ranges, face_areas, group_rows
+
+
+
+def contact_patch(vertices, faces, shell, max_pairs=50_000_000):
+    """The faces in contact between shells, as triangles whose area is not wetted.
+
+    Two shells that touch (a column standing on a pontoon, two boxes side by side, a
+    small box on a large one's top) have coplanar faces of opposite orientation over the
+    contact. Their signed integrals cancel (volume, waterplane, moments), but their areas
+    add to the wetted surface, twice. The faces of each plane are grouped (plane key:
+    normal and offset rounded to 1e-9 of the model's size); in each group, every
+    triangle of one side is intersected with the overlapping triangles of the other side
+    that belong to another shell (convex polygons in the plane, Sutherland–Hodgman). The
+    common polygons, fanned into triangles, make the *patch*: the region where the two
+    sides coincide, each part once, however the two sides are triangulated and however
+    little they overlap. The wetted area is that of the triangles less twice that of the
+    patch's wet part (exact at any plane, :func:`wet_areas`), which is the wetted
+    area of the union of the shells.
+
+    Parameters
+    ----------
+    vertices : ndarray, shape (N, 3)
+    faces : ndarray of int, shape (T, 3)
+    shell : ndarray of int, shape (T,)
+        Shell (or component) of each face; contacts are only between different shells.
+
+    Returns
+    -------
+    patch : ndarray, shape (K, 3, 3), or None when nothing touches
+    area : float
+        The contact area (each side once): the patch's area.
+    pairs : set of (shell, shell)
+        The shells that touch.
+    """
+    v = np.asarray(vertices, float)
+    f = np.asarray(faces, np.int64)
+    shell = np.asarray(shell, np.int64)
+    T = len(f)
+    if T == 0 or len(np.unique(shell)) < 2:
+        return None, 0.0, set()
+    r = v[f]
+    n = np.cross(r[:, 1] - r[:, 0], r[:, 2] - r[:, 0])
+    a2 = np.sqrt((n * n).sum(axis=1))
+    good = a2 > 0
+    nh = np.zeros_like(n)
+    nh[good] = n[good] / a2[good, None]
+    # Canonical orientation: the largest normal component positive; s says which side.
+    big = np.argmax(np.abs(nh), axis=1)
+    s = np.sign(nh[np.arange(T), big])
+    s[s == 0] = 1.0
+    cn = nh * s[:, None]
+    size = float(np.ptp(v, axis=0).max()) or 1.0
+    d = (cn * r.mean(axis=1)).sum(axis=1)
+    q = np.concatenate([np.round(cn * 1e9), np.round(d / (1e-9 * size))[:, None],
+                        big[:, None].astype(float)], axis=1).astype(np.int64)
+    order, starts, gid = group_rows(q.view(np.uint64))
+    G = len(starts) - 1
+    # Groups that hold both orientations.
+    npos = np.bincount(gid, weights=(s > 0), minlength=G)
+    nall = np.bincount(gid, minlength=G)
+    cand = np.nonzero((npos > 0) & (npos < nall) & good[order[starts[:-1]]])[0]
+    if not len(cand):
+        return None, 0.0, set()
+    pieces = []
+    touching = set()
+    for g in cand:
+        idx = order[starts[g]:starts[g + 1]]
+        if len(np.unique(shell[idx])) < 2:
+            continue
+        k = big[idx[0]]
+        axes = [i for i in range(3) if i != k]
+        P = idx[s[idx] > 0]
+        N = idx[s[idx] < 0]
+        ip, jn = _plane_pairs(r[P][:, :, axes], r[N][:, :, axes], max_pairs)
+        other = shell[P][ip] != shell[N][jn]
+        ip, jn = ip[other], jn[other]
+        if not len(ip):
+            continue
+        poly, cnt = _clip_triangles(r[P][ip][:, :, axes], r[N][jn][:, :, axes])
+        area = _polygon_areas(poly, cnt)
+        keep = area > (1e-9 * size) ** 2
+        if not keep.any():
+            continue
+        poly, cnt, ip, jn = poly[keep], cnt[keep], ip[keep], jn[keep]
+        # Lift the fans back onto the plane of the P triangle: cn . x = d.
+        fan = _fan(poly, cnt)                                     # (F, 3, 2), owner
+        tri2, owner = fan
+        c3 = cn[P[ip[owner]]]
+        tri3 = np.empty(tri2.shape[:2] + (3,))
+        tri3[:, :, axes[0]] = tri2[:, :, 0]
+        tri3[:, :, axes[1]] = tri2[:, :, 1]
+        tri3[:, :, k] = ((d[P[ip[owner]]][:, None] - c3[:, None, axes[0]] * tri2[:, :, 0]
+                          - c3[:, None, axes[1]] * tri2[:, :, 1]) / c3[:, None, k])
+        pieces.append(tri3)
+        for x, y in set(zip(shell[P][ip].tolist(), shell[N][jn].tolist())):
+            touching.add((min(x, y), max(x, y)))
+    if not pieces:
+        return None, 0.0, set()
+    patch = np.concatenate(pieces)
+    total = float(face_areas(patch.reshape(-1, 3), np.arange(3 * len(patch)).reshape(-1, 3)
+                             ).sum())
+    return patch, total, touching
+
+
+def _plane_pairs(A, B, max_pairs):
+    """Pairs (i, j) of plane triangles A (K, 3, 2), B (M, 3, 2) whose boxes overlap."""
+    K, M = len(A), len(B)
+    if not K or not M:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    alo, ahi = A.min(axis=1), A.max(axis=1)
+    blo, bhi = B.min(axis=1), B.max(axis=1)
+    step = max(1, int(max_pairs // max(M, 1)) // 8)
+    out_i, out_j = [], []
+    for s0 in range(0, K, step):
+        sl = slice(s0, s0 + step)
+        ov = np.all((alo[sl, None] < bhi[None]) & (ahi[sl, None] > blo[None]), axis=2)
+        i, j = np.nonzero(ov)
+        out_i.append(i + s0)
+        out_j.append(j)
+    return np.concatenate(out_i), np.concatenate(out_j)
+
+
+def _ccw(t):
+    """Plane triangles (K, 3, 2) made counter-clockwise."""
+    a = ((t[:, 1, 0] - t[:, 0, 0]) * (t[:, 2, 1] - t[:, 0, 1])
+         - (t[:, 1, 1] - t[:, 0, 1]) * (t[:, 2, 0] - t[:, 0, 0]))
+    t = t.copy()
+    neg = a < 0
+    t[neg] = t[neg][:, ::-1]
+    return t
+
+
+def _clip_triangles(A, B, width=9):
+    """A_i ∩ B_i of plane triangles (K, 3, 2): convex polygons (K, width, 2) and counts.
+
+    Sutherland–Hodgman: A is clipped by the three half-planes left of B's edges (B made
+    counter-clockwise), vectorised over the pairs; each step keeps a vertex inside and
+    adds the crossing where an edge changes side (a triangle ∩ triangle has at most six).
+    """
+    K = len(A)
+    B = _ccw(B)
+    poly = np.zeros((K, width, 2))
+    poly[:, :3] = A
+    cnt = np.full(K, 3, np.int64)
+    rows = np.arange(K)[:, None]
+    col = np.arange(width)[None, :]
+    for e in range(3):
+        a = B[:, e][:, None, :]
+        b = B[:, (e + 1) % 3][:, None, :]
+        valid = col < cnt[:, None]
+        nxt_i = np.where(col + 1 < cnt[:, None], col + 1, 0)
+        nxt = poly[rows, nxt_i]
+        dc = ((b[..., 0] - a[..., 0]) * (poly[..., 1] - a[..., 1])
+              - (b[..., 1] - a[..., 1]) * (poly[..., 0] - a[..., 0]))
+        dn = ((b[..., 0] - a[..., 0]) * (nxt[..., 1] - a[..., 1])
+              - (b[..., 1] - a[..., 1]) * (nxt[..., 0] - a[..., 0]))
+        inside = dc >= 0
+        cross = valid & (inside != (dn >= 0))
+        t = np.where(cross, dc / np.where(cross, dc - dn, 1.0), 0.0)
+        xp = poly + t[..., None] * (nxt - poly)
+        cand = np.stack([poly, xp], axis=2).reshape(K, 2 * width, 2)
+        mask = np.stack([valid & inside, cross], axis=2).reshape(K, 2 * width)
+        o = np.argsort(~mask, axis=1, kind="stable")[:, :width]
+        poly = cand[rows, o]
+        cnt = np.minimum(mask.sum(axis=1), width)
+    return poly, cnt
+
+
+def _polygon_areas(poly, cnt):
+    """Areas of convex plane polygons (K, W, 2) with ``cnt`` vertices (shoelace)."""
+    W = poly.shape[1]
+    col = np.arange(W)[None, :]
+    nxt = poly[np.arange(len(poly))[:, None], np.where(col + 1 < cnt[:, None], col + 1, 0)]
+    term = poly[..., 0] * nxt[..., 1] - poly[..., 1] * nxt[..., 0]
+    term = np.where(col < cnt[:, None], term, 0.0)
+    return 0.5 * np.abs(term.sum(axis=1))
+
+
+def _fan(poly, cnt):
+    """Triangles (p0, p_k, p_k+1) of convex polygons: (F, 3, 2) and the polygon of each."""
+    nt = np.maximum(cnt - 2, 0)
+    owner = np.repeat(np.arange(len(poly)), nt)
+    k = _ranges(np.zeros(len(nt), np.int64), nt) + 1
+    tri = np.stack([poly[owner, 0], poly[owner, k], poly[owner, k + 1]], axis=1)
+    return tri, owner
+
+
+def wet_areas(tris, h):
+    """Area of the part below a plane of each triangle, exactly, from vertex heights.
+
+    A vertex is wet when its height is < 0 (as in the clipping). With heights sorted
+    h0 ≤ h1 ≤ h2: one wet vertex gives the fraction h0² / ((h0 − h1)(h0 − h2)) of the
+    area, two give 1 − h2² / ((h2 − h0)(h2 − h1)).
+
+    Parameters
+    ----------
+    tris : ndarray, shape (..., K, 3, 3)
+    h : ndarray, shape (..., K, 3)
+
+    Returns
+    -------
+    ndarray, shape (..., K)
+    """
+    r = np.asarray(tris, float)
+    n = np.cross(r[..., 1, :] - r[..., 0, :], r[..., 2, :] - r[..., 0, :])
+    area = 0.5 * np.sqrt((n * n).sum(axis=-1))
+    hs = np.sort(np.asarray(h, float), axis=-1)
+    h0, h1, h2 = hs[..., 0], hs[..., 1], hs[..., 2]
+    one = (h0 < 0) & (h1 >= 0)
+    two = (h1 < 0) & (h2 >= 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f1 = np.where(one, h0 * h0 / ((h0 - h1) * (h0 - h2)), 0.0)
+        f2 = np.where(two, 1.0 - h2 * h2 / ((h2 - h0) * (h2 - h1)), 0.0)
+    frac = np.where(h2 < 0, 1.0, np.where(one, f1, np.where(two, f2, 0.0)))
+    return area * frac
