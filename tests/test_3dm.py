@@ -1,4 +1,5 @@
 """The .3dm loader and writer (rhino3dm): roles, units, joins, meta, bad input, drawing back."""
+import json
 import math
 import os
 import sys
@@ -383,3 +384,36 @@ def test_kernel_names_the_brep_edge_of_a_leak(tmp_path):
     msg = str(e.value)
     assert "open edges are under the waterline" in msg and '"Leaky"' in msg
     assert "the first is on" in msg and "edge" in msg.split("the first is on")[1]
+
+
+def test_tank_shell_gives_an_inner_shell_of_a_3dm_mesh_the_tank_role(tmp_path):
+    # A mesh object holding a 72 m³ box and, inside it, a 12 m³ box wound outward: as in
+    # a mesh file, an error that names the shell, unless --tank-shell gives its role.
+    from test_topology import hollow_box
+    from trihydro import hydrostatics, load
+    from trihydro.errors import TrihydroError
+    from conftest import run_cli
+    v, f = hollow_box(inner_outward=True)
+    m = model()
+    mesh = r3.Mesh()
+    for p in v:
+        mesh.Vertices.Add(float(p[0]), float(p[1]), float(p[2]))
+    for t in f:
+        mesh.Faces.AddFace(int(t[0]), int(t[1]), int(t[2]))
+    add(m, mesh, "Hull", "Hollow")
+    path = save(m, tmp_path, "hollow.3dm")
+    with pytest.raises(TrihydroError, match=r"shell 1 \(12 m³.*--tank-shell NAME=1"):
+        load(path)
+    for tanks in (["inner=1"], ["inner=Hollow:1"]):
+        body = load(path, tanks=tanks)
+        assert [(c.name, c.role) for c in body.components] == [("Hollow", "hull"),
+                                                               ("inner", "tank")]
+        assert body.tanks[0].volume() == pytest.approx(12.0, abs=1e-12)
+        assert hydrostatics(body, draft=2.9).volume == pytest.approx(6 * 4 * 2.9, abs=1e-9)
+    with pytest.raises(TrihydroError, match=r"--tank-shell names component 'Hul'; the file "
+                       r'holds "Hollow"'):
+        load(path, tanks=["inner=Hul:1"])
+    r = run_cli("hydrostatics", path, "--draft", "2.9", "--format", "json",
+                "--tank-shell", "inner=1")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["rows"][0]["volume"] == pytest.approx(6 * 4 * 2.9, abs=1e-9)

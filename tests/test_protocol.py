@@ -97,3 +97,47 @@ def test_trihydro_run_answers_a_mismatch_in_the_envelope(tmp_path, capsys):
     env = json.loads(capsys.readouterr().out)
     assert env == {"ok": False, "protocol": PROTOCOL, "error": env["error"]}
     assert "protocol mismatch: the request speaks engine protocol 99" in env["error"]
+
+
+# -- the centre of gravity's plausibility, as for --cog (issue 10) ----------------------
+
+def test_a_request_cog_far_outside_the_model_is_an_error_unless_allowed(payload):
+    # The box is x 0..40, y -5..5, z 0..6 m (size 40 m). A COG typed in mm:
+    env = handle({"command": "gz", "mass": 1400, "cog": [20000, 0, 3000], "heels": [0, 10],
+                  "criteria": "none"}, payload=payload)
+    assert env["ok"] is False
+    assert env["error"].startswith("request 'gz': cog (20000, 0, 3000) m lies 1.996e+04 m "
+                                   "outside the model's bounding box")
+    assert "is it in mm? (in metres it would be (20, 0, 3))" in env["error"]
+    assert env["error"].endswith('set "allow_outside_cog": true in the request if it is meant')
+    # 44 m above the box's top: more than its size, an error; allowed, a note.
+    req = {"command": "gz", "mass": 1400, "cog": [20, 0, 50], "heels": [0, 10],
+           "criteria": "none"}
+    env = handle(req, payload=payload)
+    assert env["ok"] is False and "lies 44 m outside" in env["error"]
+    env = handle(dict(req, allow_outside_cog=True), payload=payload)
+    assert env["ok"] is True
+    assert [n for n in env["notes"] if "request 'gz': cog (20, 0, 50) m lies 44 m outside" in n]
+    assert "_notes" not in env["result"] and "_notes" not in req
+    # Within the box grown by its size: no word.
+    env = handle(dict(req, cog=[20, 0, 45]), payload=payload)
+    assert env["ok"] is True and not [n for n in env["notes"] if "outside" in n]
+    env = handle({"command": "equilibrium", "mass": 1400, "cog": [20, 0, 3000]},
+                 payload=payload)
+    assert env["ok"] is False and env["error"].startswith("request 'equilibrium': cog")
+
+
+def test_the_light_ship_of_the_document_is_held_to_the_same_rule(payload):
+    pay = dict(payload, meta={"trihydro.lightship.mass": 1400,
+                              "trihydro.lightship.cog": "20000,0,3000"})
+    for cmd in ({"command": "equilibrium"}, {"command": "gz", "heels": [0, 10],
+                                             "criteria": "none"}):
+        env = handle(cmd, payload=pay)
+        assert env["ok"] is False
+        assert "the light ship's centre of gravity (document user text " \
+            "trihydro.lightship.cog) (20000, 0, 3000) m lies 1.996e+04 m outside" in env["error"]
+    env = InProcessTransport().envelope({"command": "equilibrium"},
+                                        payload=dict(payload, meta={
+                                            "trihydro.lightship.mass": 1400,
+                                            "trihydro.lightship.cog": "20,0,3"}))
+    assert env["ok"] is True

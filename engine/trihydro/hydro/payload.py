@@ -67,8 +67,8 @@ def body_from_payload(data, source="payload", tanks=None):
         permeability = (permeability_value(c["permeability"], place)
                         if "permeability" in c else None)
         extra = {k: c[k] for k in ("open_to_sea", "cargo") if c.get(k)} or None
-        out.extend(_make_components(
-            name, role, v * scale, f, source, _roles_for(roles, name, len(comps), source),
+        out.extend(make_components(
+            name, role, v * scale, f, source, roles_for(roles, name, len(comps), source),
             density=density, permeability=permeability, space=c.get("space"), extra=extra))
     meta = data.get("meta") if isinstance(data.get("meta"), dict) else None
     return _finish(out, source, meta, explicit_units="units" in data)
@@ -93,7 +93,7 @@ def parse_shell_roles(tanks, where="--tank"):
     return out
 
 
-def _make_components(name, role, v, f, source, shell_roles, **kw):
+def make_components(name, role, v, f, source, shell_roles, **kw):
     """A Component, plus the shells taken out of it as their own components."""
     c = Component(name, role, v, f, source=source, shell_roles=shell_roles, **kw)
     out = [c]
@@ -103,7 +103,7 @@ def _make_components(name, role, v, f, source, shell_roles, **kw):
     return out
 
 
-def _roles_for(roles, cname, n_parts, path):
+def roles_for(roles, cname, n_parts, path):
     if not roles:
         return None
     if cname in roles:

@@ -18,7 +18,7 @@ import json
 import os
 
 from ..errors import TrihydroError
-from ..hydro.payload import (_finish, _make_components, _roles_for,  # noqa: F401 -- shared
+from ..hydro.payload import (_finish, make_components, roles_for,  # noqa: F401 -- shared
                              body_from_payload, parse_shell_roles)
 from ..units import to_metres  # noqa: F401
 
@@ -53,12 +53,8 @@ def load(path, units=None, role="hull", resolution=None, mirror=None, tanks=None
     if ext == ".json":
         return load_payload_file(path, tanks=tanks)
     if ext == ".3dm":
-        if tanks:
-            raise TrihydroError("%s: --tank-shell names shells of a mesh file; in a .3dm give the "
-                                "tank its role by layer or user text (trihydro.role = tank)"
-                                % path)
         from ..rhino.file3dm import load_3dm
-        return load_3dm(path, resolution=resolution, mirror=mirror)
+        return load_3dm(path, resolution=resolution, mirror=mirror, tanks=tanks)
     if ext in MESH_EXTENSIONS:
         return load_mesh(path, units=units, role=role, tanks=tanks)
     raise TrihydroError("%s: unknown model format %r (use .stl, .obj, .ply, .off, .json or .3dm)"
@@ -85,8 +81,8 @@ def load_mesh(path, units=None, role="hull", tanks=None):
     comps = []
     src = os.path.basename(path)
     for cname, v, f in parts:
-        comps.extend(_make_components(cname, role, v * scale if scale != 1.0 else v, f, src,
-                                      _roles_for(roles, cname, len(parts), path),
+        comps.extend(make_components(cname, role, v * scale if scale != 1.0 else v, f, src,
+                                      roles_for(roles, cname, len(parts), path),
                                       welded=ext == ".stl"))
     return _finish(comps, path, explicit_units=units is not None)
 

@@ -54,7 +54,7 @@ import os
 
 import numpy as np
 
-from ..hydro.body import Body, Component
+from ..hydro.body import Body
 from ..errors import TrihydroError, require
 from ..units import RHINO_METRES, RHINO_UNIT_SYSTEMS
 from ..nurbs import sampler as _sampler
@@ -199,7 +199,7 @@ def payload_3dm(path, resolution=None, mirror=None):
     return _document.payload_of(comps, units, src, meta), notes
 
 
-def load_3dm(path, resolution=None, mirror=None):
+def load_3dm(path, resolution=None, mirror=None, tanks=None):
     """Read a Rhino .3dm file into a Body.
 
     Parameters
@@ -210,6 +210,10 @@ def load_3dm(path, resolution=None, mirror=None):
     mirror : bool or None
         Half hulls: None detects and mirrors them, True mirrors every one-sided
         component, False never mirrors.
+    tanks : list of str, optional
+        ``NAME=SHELL`` or ``NAME=COMPONENT:SHELL`` (``--tank-shell``): inner shells of a
+        component (a mesh object, or a polysurface with an inner shell) that are tanks
+        named NAME, as for mesh files (:func:`trihydro.hydro.payload.parse_shell_roles`).
 
     Returns
     -------
@@ -229,6 +233,13 @@ def load_3dm(path, resolution=None, mirror=None):
     flood = downflooding_points(model, None, scale)
     if flood:
         meta["downflooding"] = flood
+    from ..hydro.payload import make_components, parse_shell_roles, roles_for
+    roles = parse_shell_roles(tanks)
+    known = {c.name for c in comps}
+    for key in roles:
+        if key is not None and key not in known:
+            raise TrihydroError("%s: --tank-shell names component %r; the file holds %s"
+                                % (src, key, ", ".join('"%s"' % k for k in sorted(known))))
     out = []
     for c in comps:
         m = c.mesh.scaled(scale)
@@ -239,9 +250,10 @@ def load_3dm(path, resolution=None, mirror=None):
             extra["cargo"] = g.cargo
         if g.open_to_sea:
             extra["open_to_sea"] = True
-        out.append(Component(c.name, g.role, m.vertices, m.faces, density=g.density,
-                             permeability=g.permeability, source=src, extra=extra,
-                             space=g.space))
+        out.extend(make_components(c.name, g.role, m.vertices, m.faces, src,
+                                   roles_for(roles, c.name, len(comps), src),
+                                   density=g.density, permeability=g.permeability,
+                                   extra=extra, space=g.space))
     return Body(out, source=src, meta=meta, notes=notes)
 
 

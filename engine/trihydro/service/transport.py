@@ -188,17 +188,30 @@ def _hydrostatics(body, req):
 
 
 def _load(body, req):
-    """(solver load, Loading or None, description) from a request's mass/cog or loading."""
-    from ..stability.loads import FixedWeight
+    """(solver load, Loading or None) from a request's mass/cog, loading or light ship.
+
+    The centre of gravity is held to the rule of ``--cog`` (:func:`check_cog`: beyond the
+    model's box grown by its size is an error; ``"allow_outside_cog": true`` in the
+    request makes it a note of the envelope).
+    """
+    from ..stability.loads import FixedWeight, check_cog
     from ..loading.resolve import lightship_from_meta, parse_loading
 
-    if req.get("loading_file") is not None:
-        from ..loading.resolve import read_loading
-        loading = read_loading(str(req["loading_file"])).resolve(body, method=req.get("method"))
-        return loading.load(), loading
-    if req.get("loading") is not None:
-        lc = parse_loading(req["loading"], source="request")
-        loading = lc.resolve(body, method=req.get("method"))
+    allow = req.get("allow_outside_cog") is True
+    notes = req.setdefault("_notes", [])
+    hint = 'set "allow_outside_cog": true in the request'
+
+    cmd = req.get("command")
+    if req.get("loading_file") is not None or req.get("loading") is not None:
+        if req.get("loading_file") is not None:
+            from ..loading.resolve import read_loading
+            loading = read_loading(str(req["loading_file"])).resolve(body,
+                                                                     method=req.get("method"))
+        else:
+            lc = parse_loading(req["loading"], source="request")
+            loading = lc.resolve(body, method=req.get("method"))
+        check_cog(body, loading.cog, "request %r: the centre of gravity of the condition %s"
+                  % (cmd, loading.condition.source), allow=allow, notes=notes, hint=hint)
         return loading.load(), loading
     mass = _number(req, "mass", positive=True)
     cog = _numbers(req, "cog", 3)
@@ -209,10 +222,14 @@ def _load(body, req):
                 "%s: no loading: give a mass and a centre of gravity, or put the light ship "
                 "in the document user text (trihydro.lightship.mass = t, "
                 "trihydro.lightship.cog = x,y,z in m)" % (body.source or "model"))
+        check_cog(body, ls.cog, "%s: the light ship's centre of gravity (document user text "
+                  "trihydro.lightship.cog)" % (body.source or "model"), allow=allow,
+                  notes=notes, hint=hint)
         return FixedWeight(ls.mass, ls.cog), None
     if mass is None or cog is None:
         raise TrihydroError("request %r: give both the mass (t) and the centre of gravity "
-                            "[x, y, z] (m)" % req.get("command"))
+                            "[x, y, z] (m)" % cmd)
+    check_cog(body, cog, "request %r: cog" % cmd, allow=allow, notes=notes, hint=hint)
     return FixedWeight(mass, cog), None
 
 
@@ -555,7 +572,7 @@ def handle(request, payload=None, body=None):
     body : trihydro.hydro.body.Body, optional
     """
     try:
-        req = check_request(request)
+        req = dict(check_request(request))
         cmd = req["command"]
         if cmd == "ping":
             result = _ping(req)
@@ -574,7 +591,8 @@ def handle(request, payload=None, body=None):
                       "tank": _tank,
                       "damage": _damage}[cmd](body, req)
         result["command"] = cmd
-        notes = list(getattr(body, "notes", None) or []) + list(result.pop("notes", None) or [])
+        notes = (list(getattr(body, "notes", None) or []) + list(req.get("_notes") or [])
+                 + list(result.pop("notes", None) or []))
         env = {"ok": True, "protocol": PROTOCOL, "engine": _version(), "result": result,
                "notes": notes}
     except TrihydroError as exc:

@@ -41,7 +41,8 @@ class FixedWeight:
         return {"method": self.method, "mass": self.mass, "cog": self.cog.tolist()}
 
 
-def check_cog(body, cog, where="the centre of gravity", allow=False, notes=None):
+def check_cog(body, cog, where="the centre of gravity", allow=False, notes=None,
+              hint="pass --allow-outside-cog"):
     """Refuse a centre of gravity far outside the model: beyond its bounding box grown by
     the box's largest dimension on every side (a COG typed in mm, or in other axes).
 
@@ -55,6 +56,8 @@ def check_cog(body, cog, where="the centre of gravity", allow=False, notes=None)
         ``--allow-outside-cog``: a note instead of the error.
     notes : list, optional
         Where the note goes.
+    hint : str
+        How to allow it (the option, or the request key of the service).
     """
     from ..errors import note
     g = np.asarray(cog, dtype=float).reshape(3)
@@ -75,4 +78,4 @@ def check_cog(body, cog, where="the centre of gravity", allow=False, notes=None)
     if allow:
         note(notes, msg)
         return
-    raise TrihydroError(msg + "; pass --allow-outside-cog if it is meant")
+    raise TrihydroError(msg + "; %s if it is meant" % hint)
