@@ -312,17 +312,20 @@ def _cluster_pairs(tris, key, starts, max_half_angle):
     -------
     pairs : ndarray of int64, shape (Q, 2)
         Cluster pairs (P <= Q; P == Q: the pairs inside one cluster).
+    boxes : (lo, hi), ndarrays of float32, shape (T, 3)
+        The triangles' boxes, grown by more than float32 rounding.
     """
     T = len(tris)
     s0 = starts[:-1]
     t32 = tris.astype(np.float32)            # cones and cluster boxes need no more
     tlo, thi = _tri_boxes(t32)
+    # float32 boxes, grown by more than their rounding (2^-20 of the largest coordinate).
+    pad = np.float32(2.0 ** -20 * max(float(np.abs(tlo).max()), float(np.abs(thi).max()),
+                                      float((thi.max(axis=0) - tlo.min(axis=0)).max()), 1e-30))
+    tlo -= pad
+    thi += pad
     lo = np.minimum.reduceat(tlo, s0, axis=0).astype(np.float64)
     hi = np.maximum.reduceat(thi, s0, axis=0).astype(np.float64)
-    del tlo, thi
-    pad = 1e-6 * (float((hi.max(axis=0) - lo.min(axis=0)).max()) or 1.0)
-    lo -= pad
-    hi += pad
     n = _unit_normals(t32)
     del t32
     axis = np.add.reduceat(n, s0, axis=0, dtype=np.float64)
@@ -342,6 +345,7 @@ def _cluster_pairs(tris, key, starts, max_half_angle):
     ckey = key[s0]
     smooth = uniform & (half < max_half_angle)
     rough = np.nonzero(~smooth & (np.diff(starts) > 1))[0]
+    boxes = (tlo, thi)
     out = [np.stack([rough, rough], axis=1)]
     for a, b in box_pairs(lo, hi):
         same = smooth[a] & smooth[b] & (ckey[a] == ckey[b])
@@ -351,7 +355,7 @@ def _cluster_pairs(tris, key, starts, max_half_angle):
             same &= u < max_half_angle
         keep = ~same
         out.append(np.stack([a[keep], b[keep]], axis=1))
-    return np.concatenate(out)
+    return np.concatenate(out), boxes
 
 
 def _seq(n):
@@ -360,29 +364,64 @@ def _seq(n):
     return np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
 
 
-def _expand(cpairs, starts, faces, tris, chunk):
-    """Triangle pairs of cluster pairs, boxes overlapping and not across an edge."""
-    a, b = cpairs[:, 0], cpairs[:, 1]
+def _expand(cpairs, starts, faces, boxes, chunk):
+    """Triangle pairs of cluster pairs, boxes overlapping and not across an edge.
+
+    Between two clusters, only the triangles of each whose box meets the other cluster's
+    box are paired; inside one cluster, every pair i < j.
+    """
+    tlo, thi = boxes
+    s0 = starts[:-1]
+    clo = np.minimum.reduceat(tlo, s0, axis=0)
+    chi = np.maximum.reduceat(thi, s0, axis=0)
     size = np.diff(starts)
-    sa, sb = size[a], size[b]
+    a, b = cpairs[:, 0], cpairs[:, 1]
     self_ = a == b
-    per = np.where(self_, sa * sa, sa * sb)
-    cum = np.cumsum(per)
+    sa, sb = size[a], size[b]
+
+    def near(own, other):
+        """(pair, triangle) entries: triangles of cluster ``own`` in ``other``'s box."""
+        cnt = size[own]
+        pair = np.repeat(np.arange(len(own)), cnt)
+        tri = np.repeat(starts[own], cnt) + _seq(cnt)
+        o = other[pair]
+        ok = np.all((tlo[tri] <= chi[o]) & (thi[tri] >= clo[o]), axis=1)
+        return pair[ok], tri[ok]
+
+    est = np.where(self_, sa * sa, sa * sb)
+    cum = np.cumsum(est)
     b0 = 0
     while b0 < len(a):
         base = cum[b0 - 1] if b0 else 0
         b1 = max(b0 + 1, int(np.searchsorted(cum, base + chunk, side="right")))
-        aa, bb, pp = a[b0:b1], b[b0:b1], per[b0:b1]
-        k = _seq(pp)
-        wb = np.repeat(size[bb], pp)
-        i = np.repeat(starts[aa], pp) + k // wb
-        j = np.repeat(starts[bb], pp) + k % wb
-        ok = (i < j) | np.repeat(aa != bb, pp)
-        i, j = i[ok], j[ok]
-        A, B = tris[i], tris[j]
-        ok = np.all((np.maximum(A.min(axis=1), B.min(axis=1))
-                     <= np.minimum(A.max(axis=1), B.max(axis=1))), axis=1)
-        del A, B
+        aa, bb, ss = a[b0:b1], b[b0:b1], self_[b0:b1]
+        parts_i, parts_j = [], []
+        if ss.any():
+            c = aa[ss]
+            n = size[c] * size[c]
+            k = _seq(n)
+            w = np.repeat(size[c], n)
+            i = np.repeat(starts[c], n) + k // w
+            j = np.repeat(starts[c], n) + k % w
+            ok = i < j
+            parts_i.append(i[ok])
+            parts_j.append(j[ok])
+        if (~ss).any():
+            pa, pb = aa[~ss], bb[~ss]
+            p1, ti = near(pa, pb)
+            p2, tj = near(pb, pa)
+            na = np.bincount(p1, minlength=len(pa))
+            nb = np.bincount(p2, minlength=len(pa))
+            n = na * nb
+            k = _seq(n)
+            w = np.repeat(nb, n)
+            ia = np.repeat(np.cumsum(na) - na, n)
+            jb = np.repeat(np.cumsum(nb) - nb, n)
+            parts_i.append(ti[ia + k // np.maximum(w, 1)])
+            parts_j.append(tj[jb + k % np.maximum(w, 1)])
+        i = np.concatenate(parts_i)
+        j = np.concatenate(parts_j)
+        ok = np.all(np.maximum(tlo[i], tlo[j]) <= np.minimum(thi[i], thi[j]), axis=1)
         i, j = i[ok], j[ok]
         fi, fj = faces[i], faces[j]
         shared = (fi[:, :, None] == fj[:, None, :]).sum(axis=(1, 2))
@@ -391,8 +430,8 @@ def _expand(cpairs, starts, faces, tris, chunk):
         b0 = b1
 
 
-def find_intersections(tris, faces, label, shell=None, closed=None, m=16,
-                       max_half_angle=np.radians(30.0), max_graze=16, chunk=1_000_000,
+def find_intersections(tris, faces, label, shell=None, closed=None, m=64,
+                       max_half_angle=np.radians(30.0), max_graze=8, chunk=1_000_000,
                        codes=None):
     """Triangles of closed meshes that cross each other or themselves.
 
@@ -435,15 +474,19 @@ def find_intersections(tris, faces, label, shell=None, closed=None, m=16,
     size = float((tris.max(axis=(0, 1)) - tris.min(axis=(0, 1))).max()) or 1.0
     key = lab if shell is None else np.asarray(shell, np.int64) * (int(lab.max()) + 1) + lab
     starts = clusters(tris, m, codes)
-    cpairs = _cluster_pairs(tris, key, starts, max_half_angle)
+    cpairs, boxes = _cluster_pairs(tris, key, starts, max_half_angle)
     out = {}
     gr_i, gr_j, gr_p = [], [], []
-    for i, j in _expand(cpairs, starts, f, tris, chunk):
+    for i, j in _expand(cpairs, starts, f, boxes, chunk):
         if not len(i):
             continue
         s, ps, g, pg = crossings(tris, i, j, size)
-        if closed is not None and len(g):
-            ok = closed[lab[i[g]]] & closed[lab[j[g]]]
+        if len(g):
+            # A graze between neighbours (a shared vertex) is where the mesh meets itself.
+            fi, fj = f[i[g]], f[j[g]]
+            ok = ~(fi[:, :, None] == fj[:, None, :]).any(axis=(1, 2))
+            if closed is not None:
+                ok &= closed[lab[i[g]]] & closed[lab[j[g]]]
             g, pg = g[ok], pg[ok]
         if len(s):
             a, b = lab[i[s]], lab[j[s]]

@@ -403,15 +403,41 @@ def connected_components(n, pairs, parity=None):
 # Volume, winding and shells
 
 
+def _corner_columns(vertices, faces, origin=None):
+    """x, y, z of each face's three corners as nine contiguous (T,) arrays (about
+    ``origin``): column gathers are cheaper than the (T, 3, 3) array and its strided
+    slices."""
+    v = np.asarray(vertices, float)
+    f = np.asarray(faces, np.int64)
+    out = []
+    for k in range(3):
+        c = v[:, k] if origin is None else v[:, k] - float(origin[k])
+        c = np.ascontiguousarray(c)
+        out.append([c[f[:, 0]], c[f[:, 1]], c[f[:, 2]]])
+    return out
+
+
+def face_normals(vertices, faces):
+    """(r1 − r0) × (r2 − r0) of each face (twice its area times its unit normal), (T, 3)."""
+    (x0, x1, x2), (y0, y1, y2), (z0, z1, z2) = _corner_columns(vertices, faces)
+    x1 -= x0
+    x2 -= x0
+    y1 -= y0
+    y2 -= y0
+    z1 -= z0
+    z2 -= z0
+    n = np.empty((len(x0), 3))
+    n[:, 0] = y1 * z2 - z1 * y2
+    n[:, 1] = z1 * x2 - x1 * z2
+    n[:, 2] = x1 * y2 - y1 * x2
+    return n
+
+
 def face_volumes(vertices, faces, origin=None):
     """Each face's share r0 · (r1 × r2) / 6 of the signed volume about ``origin``, shape (T,)."""
-    r = np.asarray(vertices, float)[faces]
-    if origin is not None:
-        r = r - np.asarray(origin, float)
-    a, b, c = r[:, 0], r[:, 1], r[:, 2]
-    return (a[:, 0] * (b[:, 1] * c[:, 2] - b[:, 2] * c[:, 1])
-            + a[:, 1] * (b[:, 2] * c[:, 0] - b[:, 0] * c[:, 2])
-            + a[:, 2] * (b[:, 0] * c[:, 1] - b[:, 1] * c[:, 0])) / 6.0
+    (ax, bx, cx), (ay, by, cy), (az, bz, cz) = _corner_columns(vertices, faces, origin)
+    return (ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz)
+            + az * (bx * cy - by * cx)) / 6.0
 
 
 def signed_volume(vertices, faces, origin=None):
@@ -428,8 +454,8 @@ def signed_volume(vertices, faces, origin=None):
 
 def face_areas(vertices, faces):
     """Triangle areas ½ |(r1 − r0) × (r2 − r0)|, shape (T,)."""
-    r = np.asarray(vertices, float)[faces]
-    return 0.5 * np.linalg.norm(np.cross(r[:, 1] - r[:, 0], r[:, 2] - r[:, 0]), axis=1)
+    n = face_normals(vertices, faces)
+    return 0.5 * np.sqrt(n[:, 0] ** 2 + n[:, 1] ** 2 + n[:, 2] ** 2)
 
 
 def orient(faces, edges=None):

@@ -15,7 +15,7 @@ import numpy as np
 from ..errors import TrihydroError, note
 from ..geometry.moments import NCOL, triangle_moments
 from ..geometry.topology import (Edges, box_overlap_pairs, compact,  # noqa: F401
-                                 face_areas, face_volumes, mesh_edges, orient,
+                                 face_areas, face_normals, face_volumes, mesh_edges, orient,
                                  overlapping_shells, remove_coincident, shell_boxes,
                                  signed_volume, weld, weld_close, winding_numbers)
 from ..geometry.contact import contact_patch
@@ -194,9 +194,9 @@ class Component:
     def _drop_bad(self, v, f, scale):
         """Faces without degenerate and coincident triangles (each counted in a note)."""
         where = self.where()
-        r = v[f]
-        n = np.cross(r[:, 1] - r[:, 0], r[:, 2] - r[:, 0])
-        area2 = np.einsum("ij,ij->i", n, n)                      # (2 × area)²
+        n = face_normals(v, f)
+        area2 = n[:, 0] ** 2 + n[:, 1] ** 2 + n[:, 2] ** 2        # (2 × area)²
+        del n
         degenerate = ((f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 0] == f[:, 2])
                       | (area2 <= (1e-14 * scale) ** 4))
         if degenerate.any():
@@ -447,7 +447,7 @@ class Solid:
         # the prefix sums of the packed moments.
         codes = morton_codes(self.vertices[faces].mean(axis=1))
         order = np.argsort(codes, kind="stable")
-        self.morton_codes = codes[order]
+        self._morton = codes[order]           # for Body's crossing check, then dropped
         self.face_order = order
         self.faces = faces[order]
         self.face_part = face_part[order]
@@ -521,27 +521,19 @@ class Solid:
         """The cached index of upright tables (see :func:`trihydro.hydro.kernel.upright_table`).
 
         Returns a dict with ``zmin, zmid, zmax`` (T,) (each triangle's lowest, middle and
-        highest vertex), ``order`` (triangles by ``zmid``), ``cum`` (T + 1, 31) (prefix
-        sums of their moments in that order), and the triangles rolled (cyclically, so
-        orientation is kept) to start at their lowest vertex (columns 0..T−1) and at
-        their highest (columns T..2T−1): ``rolled`` (3 vertices, 3 coords, 2T) and
-        ``rolled_ids`` (3, 2T).
+        highest vertex), ``order`` (triangles by ``zmid``) and ``cum`` (T + 1, 31) (prefix
+        sums of their moments in that order). The triangles that a draft cuts are rolled
+        to start at their lone vertex when the table is made (only those: a copy of all
+        the triangles rolled both ways would cost 192 bytes per triangle).
         """
         if self._upright is None:
             z = self.tris[:, :, 2]
             zs = np.sort(z, axis=1)
             order = np.argsort(zs[:, 1], kind="stable")
-            rows = np.arange(len(z))[:, None]
-            idx = [(start[:, None] + np.arange(3)) % 3
-                   for start in (np.argmin(z, axis=1), np.argmax(z, axis=1))]
             cum = _moment_prefix(self.tris, self.origin, self.weight, self.area_weight,
                                  order=order)
-            ix = dict(zmin=zs[:, 0], zmid=zs[:, 1], zmax=zs[:, 2], order=order, cum=cum)
-            ix["rolled"] = np.ascontiguousarray(np.concatenate(
-                [self.tris[rows, i] for i in idx]).transpose(1, 2, 0))
-            ix["rolled_ids"] = np.ascontiguousarray(np.concatenate(
-                [self.faces[rows, i] for i in idx]).T)
-            self._upright = ix
+            self._upright = dict(zmin=zs[:, 0], zmid=zs[:, 1], zmax=zs[:, 2], order=order,
+                                 cum=cum)
         return self._upright
 
 
@@ -587,7 +579,7 @@ class Body(Solid):
         part_of = np.repeat(np.arange(len(hulls)), np.diff(soffs))
         closed = np.array([not len(c.open_edges) for c in hulls])[part_of]
         found = find_intersections(self.tris, self.faces, shell, closed=closed,
-                                   codes=self.morton_codes)
+                                   codes=self.__dict__.pop("_morton", None))
         src = self.source or "model"
         for (a, b), pts in sorted(found.items()):
             pa, pb = part_of[a], part_of[b]

@@ -681,9 +681,16 @@ def upright_table(body, drafts, rho=RHO_SEA, x_ref=None):
     # Only the lowest vertex wet (z_mid >= T): the tip at the lowest vertex is the wet
     # part. Otherwise the highest vertex is the lone dry one.
     lone_wet = zmid[tri] >= dj
-    col = np.where(lone_wet, tri, tri + len(zmin))
-    r = ix["rolled"][:, :, col]
-    ids = ix["rolled_ids"][:, col]
+    # Each cut triangle rolled (cyclically, so its orientation is kept) to start at its
+    # lone vertex: the lowest where it alone is wet, else the highest.
+    t = body.tris[tri]                                                   # (P, 3, 3)
+    zt = t[:, :, 2]
+    start = np.where(lone_wet, np.argmin(zt, axis=1), np.argmax(zt, axis=1))
+    roll = (start[:, None] + np.arange(3)) % 3
+    rows = np.arange(len(tri))[:, None]
+    r = np.ascontiguousarray(t[rows, roll].transpose(1, 2, 0))          # (3, 3, P)
+    ids = np.ascontiguousarray(body.faces[tri][rows, roll].T)            # (3, P)
+    del t, zt
     (a, b, c), seg, keys = clip_tips(r, r[:, 2] - dj, ids, lone_wet, len(body.vertices))
     if len(tri):
         org = body.origin[:, None]
