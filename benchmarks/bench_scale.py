@@ -7,7 +7,8 @@ case runs in a fresh subprocess and reports:
 - ``read``: the binary STL read (numpy, welded on float32 bits);
 - ``checks``: the mesh checks of one component (weld, degenerate and coincident faces,
   edges, winding, shells and their nesting);
-- ``body``: the merged solid (Morton order, moment prefix sums, tree, contacts);
+- ``body``: the merged solid (Morton order, moment prefix sums, tree, contacts, and the
+  check for surfaces that cross, whose share is also given alone as ``crossing``);
 - ``63 drafts`` and ``37 heels`` (a GZ curve, fixed trim);
 - peak RSS (``resource.getrusage``), and the peak beyond the loaded arrays per triangle.
 
@@ -52,6 +53,13 @@ base = rss()
 tracemalloc.start()
 c = Component(name, "hull", v, f, welded=True)
 t3, c3 = clock(), cpu()
+cross = []
+_orig = Body._crossings
+def _timed(self, hulls):
+    a, b = clock(), cpu()
+    _orig(self, hulls)
+    cross.extend([clock() - a, cpu() - b])
+Body._crossings = _timed
 checks_peak = tracemalloc.get_traced_memory()[1]
 tracemalloc.stop()
 b = Body([c], source=name)
@@ -62,7 +70,7 @@ g = gz_curve_mass(b, float(rows[40].displacement), (0.0, 0.0, 1.0),
                   np.arange(0.0, 90.01, 2.5), fixed_trim="equilibrium")
 t6, c6 = clock(), cpu()
 print(json.dumps({"T": int(len(f)), "read": [t2 - t1, c2 - c1], "checks": [t3 - t2, c3 - c2],
-                  "body": [t4 - t3, c4 - c3], "drafts": [t5 - t4, c5 - c4],
+                  "body": [t4 - t3, c4 - c3], "crossing": cross, "drafts": [t5 - t4, c5 - c4],
                   "gz": [t6 - t5, c6 - c5], "base": base, "peak": rss(),
                   "checks_peak": checks_peak}))
 """
@@ -89,14 +97,20 @@ def run_case(path):
 
 
 def cli_wall(args, repeat=3):
+    """(best wall, median wall, best CPU) seconds of ``trihydro ARGS`` as a whole process;
+    the CPU (user + system of the child) is the better guide on a shared machine."""
+    import resource
     env = dict(os.environ, PYTHONPATH=ENGINE)
-    best = []
+    best, cpus = [], []
     for _ in range(repeat):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t = time.perf_counter()
         subprocess.run([sys.executable, "-m", "trihydro.cli"] + args, env=env, check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         best.append(time.perf_counter() - t)
-    return min(best), sorted(best)[len(best) // 2]
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
+    return min(best), sorted(best)[len(best) // 2], min(cpus)
 
 
 def main(argv=None):
@@ -104,21 +118,22 @@ def main(argv=None):
     sizes = [(100_000, 316), (1_000_000, 1000)]
     if "--big" in argv:
         sizes.append((5_000_000, 2236))
-    print("machine: %s, %d cores, Python %s, numpy %s"
-          % (platform.platform(), os.cpu_count() or 0, platform.python_version(), np.__version__))
+    print("machine: %s, %d cores, Python %s, numpy %s; load average %s"
+          % (platform.platform(), os.cpu_count() or 0, platform.python_version(), np.__version__,
+             " ".join("%.2f" % x for x in os.getloadavg())))
     tmp = tempfile.mkdtemp(prefix="trihydro-bench-")
     try:
         print("wall (cpu) seconds; peak RSS; bytes per triangle beyond the loaded arrays, for "
               "the whole run and for the mesh checks alone (tracemalloc)")
-        print("%9s %13s %13s %13s %13s %13s %8s %7s %7s" % (
-            "triangles", "read", "checks", "body", "63 drafts", "37 heels", "peak MB",
-            "B/tri", "checks"))
+        print("%9s %13s %13s %13s %13s %13s %13s %8s %7s %7s" % (
+            "triangles", "read", "checks", "body", "(crossing)", "63 drafts", "37 heels",
+            "peak MB", "B/tri", "checks"))
         for _, n in sizes:
             path = os.path.join(tmp, "sphere%d.stl" % n)
             T = sphere_stl(path, n)
             r = run_case(path)
             cols = " ".join("%5.2f (%5.2f)" % tuple(r[k])
-                            for k in ("read", "checks", "body", "drafts", "gz"))
+                            for k in ("read", "checks", "body", "crossing", "drafts", "gz"))
             print("%9d %s %8.0f %7.0f %7.0f" % (T, cols, r["peak"] / 1e6,
                                                 (r["peak"] - r["base"]) / T,
                                                 r["checks_peak"] / T))
@@ -131,8 +146,9 @@ def main(argv=None):
                            "--fixed-trim"])
             hy = cli_wall(["hydrostatics", stl, "--drafts", "0.05:0.36:0.005"])
             print("DTC (116k triangles, ASCII STL), end to end: trihydro gz (37 heels) "
-                  "%.2f s (median %.2f), trihydro hydrostatics (63 drafts) %.2f s (median %.2f)"
-                  % (gz[0], gz[1], hy[0], hy[1]))
+                  "%.2f s (median %.2f; CPU %.2f s), trihydro hydrostatics (63 drafts) %.2f s "
+                  "(median %.2f; CPU %.2f s)" % (gz[0], gz[1], gz[2], hy[0], hy[1], hy[2]))
+        print("load average at the end: %s" % " ".join("%.2f" % x for x in os.getloadavg()))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return 0
