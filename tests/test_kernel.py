@@ -289,3 +289,25 @@ def test_loops_that_touch_at_one_point_stay_closed(draft):
     total = sum(polygon_properties(np.stack([lp, np.roll(lp, -1, 0)], 1), h.plane.point,
                                    h.plane.frame())["area"] for lp in loops)
     assert total == pytest.approx(2.0, rel=1e-13)
+
+
+def test_upright_tables_of_big_models_sum_again_the_same_bits():
+    # Above UPRIGHT_SUMS_MAX triangles the index keeps no prefix sums: the rows the drafts
+    # need are summed again, chunk by chunk as the cache would be, so every number is
+    # the same to the last bit (chunks of 64 triangles to cross many chunk edges).
+    from trihydro.hydro import body as body_mod
+    from trihydro.geometry import shapes
+    v, f = shapes.sphere(2.0, (0, 0, 2.0), n=48)
+    drafts = np.linspace(0.1, 3.9, 17)
+    cached = make_body((v, f))
+    streamed = make_body((v, f))
+    streamed.UPRIGHT_SUMS_MAX = 0
+    a = upright_table(cached, drafts)
+    b = upright_table(streamed, drafts)
+    assert "cum" in cached.upright_index() and "cum" not in streamed.upright_index()
+    for x, y in zip(a, b):
+        assert x.as_dict() == y.as_dict()
+    rows = np.array([0, 1, 63, 64, 65, 500, len(f)])
+    full = body_mod._moment_prefix(cached.tris, cached.origin, chunk=64)
+    part = body_mod._moment_prefix(cached.tris, cached.origin, chunk=64, rows=rows)
+    assert np.array_equal(full[rows], part)

@@ -517,24 +517,41 @@ class Solid:
         s = (v[:, 0] - p[0]) * k[0] + (v[:, 1] - p[1]) * k[1] + (v[:, 2] - p[2]) * k[2]
         return float(s.min()), float(s.max())
 
+    #: Above this many triangles the upright index keeps no prefix sums (248 bytes per
+    #: triangle): each table sums the moments in z_mid order again, keeping only the
+    #: rows its drafts need (:meth:`upright_sums`), bit for bit the same numbers.
+    UPRIGHT_SUMS_MAX = 500_000
+
     def upright_index(self):
         """The cached index of upright tables (see :func:`trihydro.hydro.kernel.upright_table`).
 
         Returns a dict with ``zmin, zmid, zmax`` (T,) (each triangle's lowest, middle and
-        highest vertex), ``order`` (triangles by ``zmid``) and ``cum`` (T + 1, 31) (prefix
-        sums of their moments in that order). The triangles that a draft cuts are rolled
-        to start at their lone vertex when the table is made (only those: a copy of all
-        the triangles rolled both ways would cost 192 bytes per triangle).
+        highest vertex), ``order`` (triangles by ``zmid``) and, up to
+        :attr:`UPRIGHT_SUMS_MAX` triangles, ``cum`` (T + 1, 31) (prefix sums of their
+        moments in that order). The triangles that a draft cuts are rolled to start at
+        their lone vertex when the table is made (only those: a copy of all the
+        triangles rolled both ways would cost 192 bytes per triangle).
         """
         if self._upright is None:
             z = self.tris[:, :, 2]
             zs = np.sort(z, axis=1)
             order = np.argsort(zs[:, 1], kind="stable")
-            cum = _moment_prefix(self.tris, self.origin, self.weight, self.area_weight,
-                                 order=order)
-            self._upright = dict(zmin=zs[:, 0], zmid=zs[:, 1], zmax=zs[:, 2], order=order,
-                                 cum=cum)
+            ix = dict(zmin=zs[:, 0], zmid=zs[:, 1], zmax=zs[:, 2], order=order)
+            if len(order) <= self.UPRIGHT_SUMS_MAX:
+                ix["cum"] = _moment_prefix(self.tris, self.origin, self.weight,
+                                           self.area_weight, order=order)
+            self._upright = ix
         return self._upright
+
+    def upright_sums(self, rows):
+        """Rows ``rows`` (D,) of the upright prefix sums, shape (D, 31): from the cached
+        ``cum`` where the index keeps it, else summed again (the same chunks, the same
+        bits)."""
+        ix = self.upright_index()
+        if "cum" in ix:
+            return ix["cum"][rows]
+        return _moment_prefix(self.tris, self.origin, self.weight, self.area_weight,
+                              order=ix["order"], rows=rows)
 
 
 class Body(Solid):
@@ -685,7 +702,8 @@ class Body(Solid):
         return "Body(%s)" % ", ".join(repr(c) for c in self.components)
 
 
-def _moment_prefix(tris, origin, weight=None, area_weight=None, order=None, chunk=1 << 17):
+def _moment_prefix(tris, origin, weight=None, area_weight=None, order=None, chunk=1 << 17,
+                   rows=None):
     """Prefix sums of the (weighted) packed moments of ``tris[order]``, shape (T + 1, 31).
 
     Computed a chunk at a time, so the (T, 31) moments never exist all at once (248 bytes
@@ -701,10 +719,18 @@ def _moment_prefix(tris, origin, weight=None, area_weight=None, order=None, chun
         Factor on every column, and on the area column only.
     order : ndarray of int, shape (T,), optional
         The triangles' order in the sums.
+    rows : ndarray of int, shape (D,), optional
+        Only these rows of the result, shape (D, 31) (the same bits; nothing of size T
+        is kept).
     """
     T = len(tris)
-    out = np.empty((T + 1, NCOL))
-    out[0] = 0.0
+    if rows is not None:
+        rows = np.asarray(rows, np.int64)
+        res = np.zeros((len(rows), NCOL))
+    else:
+        out = np.empty((T + 1, NCOL))
+        out[0] = 0.0
+    carry = np.zeros(NCOL)
     for s in range(0, T, chunk):
         e = min(T, s + chunk)
         idx = slice(s, e) if order is None else order[s:e]
@@ -713,11 +739,15 @@ def _moment_prefix(tris, origin, weight=None, area_weight=None, order=None, chun
             m = m * weight[idx][:, None]
         if area_weight is not None:
             m[:, 0] *= area_weight[idx]
-        buf = out[s:e + 1]
+        buf = out[s:e + 1] if rows is None else np.empty((e - s + 1, NCOL))
         buf[1:] = m
-        buf[0] = out[s]
+        buf[0] = carry
         np.cumsum(buf, axis=0, out=buf)
-    return out
+        carry = buf[-1].copy()
+        if rows is not None:
+            sel = (rows > s) & (rows <= e)
+            res[sel] = buf[rows[sel] - s]
+    return out if rows is None else res
 
 
 def _prefix(m):

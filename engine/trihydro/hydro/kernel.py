@@ -666,7 +666,7 @@ def upright_table(body, drafts, rho=RHO_SEA, x_ref=None):
     # the tips add or subtract. Those with only their lowest vertex wet add a wet tip.
     ix = body.upright_index()
     zmin, zmid, zmax = ix["zmin"], ix["zmid"], ix["zmax"]
-    mom = ix["cum"][np.searchsorted(zmid[ix["order"]], d, side="left")]     # (D, 31)
+    mom = body.upright_sums(np.searchsorted(zmid[ix["order"]], d, side="left"))  # (D, 31)
     # Pairs (triangle, draft) with z_min < T <= z_max, all drafts at once, by draft.
     ds_order = np.argsort(d, kind="stable")
     ds = d[ds_order]
