@@ -141,3 +141,14 @@ def test_the_light_ship_of_the_document_is_held_to_the_same_rule(payload):
                                             "trihydro.lightship.mass": 1400,
                                             "trihydro.lightship.cog": "20,0,3"}))
     assert env["ok"] is True
+
+
+def test_a_request_loading_is_held_to_the_same_rule(payload):
+    far = {"lightship": {"mass": 1400, "cog": [20, 0, 3000]}}
+    env = handle({"command": "equilibrium", "loading": far}, payload=payload)
+    assert env["ok"] is False
+    assert env["error"].startswith("request 'equilibrium': the centre of gravity of the "
+                                   "condition")
+    assert "(20, 0, 3000) m lies 2994 m outside" in env["error"]
+    near = {"lightship": {"mass": 1400, "cog": [20, 0, 3]}}
+    assert handle({"command": "equilibrium", "loading": near}, payload=payload)["ok"] is True
