@@ -5,7 +5,8 @@ says why.
 The layers, lowest first (README, "Layout"); a subpackage may import only its own modules
 and those of lower layers:
 
-    errors, units, constants, limits, fileio, jsonable, _version (top-level leaf modules), data
+    errors, units, constants, limits, fileio, datafile, jsonable, _version (top-level leaf
+    modules), data
     < geometry < hydro < stability < loading < damage < nurbs < rhino < io < service
     < plots < report < batch < cli
 
@@ -21,7 +22,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PKG = os.path.join(ROOT, "engine", "trihydro")
 
 LAYERS = [
-    ("errors", "units", "constants", "limits", "fileio", "jsonable", "_version", "data"),
+    ("errors", "units", "constants", "limits", "fileio", "datafile", "jsonable", "_version",
+     "data"),
     ("geometry",), ("hydro",), ("stability",), ("loading",), ("damage",), ("nurbs",),
     ("rhino",), ("io",), ("service",), ("plots",), ("report",), ("batch",), ("cli",),
 ]

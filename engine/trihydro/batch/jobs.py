@@ -28,12 +28,8 @@ import json
 import os
 import re
 
+from ..datafile import read_data
 from ..errors import TrihydroError
-
-try:  # Python 3.11+
-    import tomllib as _toml  # novm (guarded: Python 3.9 falls back to tomli)
-except ImportError:  # pragma: no cover - Python 3.9/3.10
-    import tomli as _toml
 
 #: Keys of a case that are not command options (``params``: the varied parameters of a
 #: study, kept with the case and in the summary, never passed to the command).
@@ -119,41 +115,7 @@ def read_jobs(path):
         not describe cases.
     """
     path = os.fspath(path)
-    name = os.path.basename(path)
-    try:
-        with open(path, "rb") as fh:
-            raw = fh.read()
-    except FileNotFoundError:
-        raise TrihydroError("%s: no such file" % path) from None
-    except OSError as exc:
-        raise TrihydroError("%s: cannot read the file (%s)" % (path, exc.strerror)) from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise TrihydroError("%s: not UTF-8 text (%s)" % (name, exc.reason)) from None
-    ext = os.path.splitext(path)[1].lower()
-    if ext == ".json":
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise TrihydroError("%s, line %d: JSON syntax error at column %d: %s"
-                                % (name, exc.lineno, exc.colno, exc.msg)) from None
-        except RecursionError:
-            raise TrihydroError("%s: JSON nested too deeply" % name) from None
-    elif ext == ".toml":
-        try:
-            data = _toml.loads(text)
-        except _toml.TOMLDecodeError as exc:
-            msg = str(exc)
-            m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
-            if m:
-                msg = msg[:m.start()].strip()
-                raise TrihydroError("%s, line %s: TOML syntax error at column %s: %s"
-                                    % (name, m.group(1), m.group(2), msg)) from None
-            raise TrihydroError("%s: TOML syntax error: %s" % (name, msg)) from None
-    else:
-        raise TrihydroError("%s: unknown jobs file type %r (use .toml or .json)"
-                            % (name, ext or "(no extension)"))
+    data, name = read_data(path, "jobs file")[:2]
     return expand_jobs(data, source=name, base=os.path.dirname(os.path.abspath(path)))
 
 

@@ -30,19 +30,14 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..datafile import read_data
 from ..errors import TrihydroError
 from ..geometry.clip import clip_below
 from .model import CARGO_STATES, adjacency, check_permeability, spaces, _key, spaces_of
-
-try:  # Python 3.11+
-    import tomllib as _toml  # novm (guarded: Python 3.9 falls back to tomli)
-except ModuleNotFoundError:  # Python 3.9, 3.10
-    import tomli as _toml
 
 
 @dataclass
@@ -204,30 +199,7 @@ def parse_cases(data, source="cases"):
 
 def read_cases(path):
     """Read a cases file (``.toml`` or ``.json``): a :class:`CaseFile`."""
-    path = os.fspath(path)
-    name = os.path.basename(path)
-    if not os.path.exists(path):
-        raise TrihydroError("%s: no such file" % path)
-    ext = os.path.splitext(path)[1].lower()
-    try:
-        with open(path, "rb") as fh:
-            text = fh.read().decode("utf-8")
-    except OSError as exc:
-        raise TrihydroError("%s: cannot read the file (%s)" % (name, exc.strerror))
-    except UnicodeDecodeError as exc:
-        raise TrihydroError("%s: not UTF-8 text (%s)" % (name, exc.reason))
-    try:
-        if ext == ".toml":
-            data = _toml.loads(text)
-        elif ext == ".json":
-            data = json.loads(text)
-        else:
-            raise TrihydroError("%s: unknown cases file type %r (use .toml or .json)"
-                                % (name, ext or "(no extension)"))
-    except _toml.TOMLDecodeError as exc:
-        raise TrihydroError("%s: TOML syntax error: %s" % (name, exc))
-    except json.JSONDecodeError as exc:
-        raise TrihydroError("%s, line %d: JSON syntax error: %s" % (name, exc.lineno, exc.msg))
+    data, name = read_data(path, "cases file")[:2]
     return parse_cases(data, name)
 
 

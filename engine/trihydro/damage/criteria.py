@@ -47,13 +47,9 @@ import re
 
 import numpy as np
 
+from ..datafile import read_data
 from ..errors import TrihydroError
 from ..stability.criteria import CriterionResult, area_under, gz_max_between  # noqa: F401
-
-try:  # Python 3.11+
-    import tomllib as _toml  # novm (guarded: Python 3.9 falls back to tomli)
-except ModuleNotFoundError:  # Python 3.9, 3.10
-    import tomli as _toml
 
 DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
 #: Bundled damage criteria files, by short name.
@@ -248,17 +244,9 @@ def load_damage_criteria(source):
         path = os.fspath(source)
         if path.lower() in BUNDLED:
             path = os.path.join(DATA, BUNDLED[path.lower()])
-        name = os.path.basename(path)
-        if not os.path.exists(path):
-            raise TrihydroError("%s: no such file (or use one of %s)"
-                                % (path, ", ".join(sorted(BUNDLED))))
-        try:
-            with open(path, "rb") as fh:
-                raw = fh.read().decode("utf-8")
-            import json
-            data = json.loads(raw) if path.lower().endswith(".json") else _toml.loads(raw)
-        except (ValueError, OSError) as exc:
-            raise TrihydroError("%s: cannot read the criteria (%s)" % (name, exc))
+        data, name = read_data(path, "damage criteria file", {
+            "missing": "{path}: no such file (or use one of %s)" % ", ".join(sorted(BUNDLED))
+        })[:2]
     if not isinstance(data, dict):
         raise TrihydroError("%s: the top level must be a table" % name)
     for k in data:

@@ -27,14 +27,10 @@ import weakref
 
 import numpy as np
 
+from ..datafile import read_data
 from ..errors import TrihydroError, note
 from ..geometry.topology import winding_numbers  # noqa: F401 (also for the benchmark)
 from ..hydro.body import Body, Solid
-
-try:  # Python 3.11+
-    import tomllib as _toml  # novm (guarded: Python 3.9 falls back to tomli)
-except ModuleNotFoundError:  # Python 3.9, 3.10
-    import tomli as _toml
 
 #: The bundled table of spaces and their permeabilities.
 SPACES_FILE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
@@ -55,14 +51,7 @@ def spaces(path=None):
     path = path or SPACES_FILE
     if path in _SPACES:
         return _SPACES[path]
-    name = os.path.basename(path)
-    try:
-        with open(path, "rb") as fh:
-            data = _toml.load(fh)
-    except OSError as exc:
-        raise TrihydroError("%s: cannot read the table of spaces (%s)" % (name, exc.strerror))
-    except _toml.TOMLDecodeError as exc:
-        raise TrihydroError("%s: TOML syntax error: %s" % (name, exc))
+    data, name = read_data(path, "spaces file")[:2]
     out = {}
     for key, entry in (data.get("space") or {}).items():
         where = '%s: [space."%s"]' % (name, key)

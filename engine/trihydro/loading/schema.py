@@ -32,18 +32,14 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import re
 
 import numpy as np
 
+from ..datafile import SYNTAX_TOML_AFTER, read_data
 from ..errors import TrihydroError
 from ..hydro.tanks import fluid_density
 
-try:  # Python 3.11+
-    import tomllib as _toml  # novm (guarded: Python 3.9 falls back to tomli)
-except ModuleNotFoundError:  # Python 3.9, 3.10 (Rhino 8 runs 3.9)
-    import tomli as _toml
 
 #: IS Code 2008 Part B 3.1.2: "free surface effects need not be considered where a tank
 #: is nominally full, i.e. filling level is 98% or above".
@@ -202,40 +198,8 @@ class TankFill:
 def read_file(path):
     """Read a loading file (``.toml`` or ``.json``): ``(data, name, text, fmt)``, the parsed
     mapping, the file's base name, its text (for line numbers) and ``"toml"``/``"json"``."""
-    path = os.fspath(path)
-    name = os.path.basename(path)
-    if not os.path.exists(path):
-        raise TrihydroError("%s: no such file" % path)
-    try:
-        with open(path, "rb") as fh:
-            raw = fh.read()
-        text = raw.decode("utf-8")
-    except OSError as exc:
-        raise TrihydroError("%s: cannot read the file (%s)" % (name, exc.strerror))
-    except UnicodeDecodeError as exc:
-        raise TrihydroError("%s: not UTF-8 text (%s)" % (name, exc.reason))
-    ext = os.path.splitext(path)[1].lower()
-    if ext == ".toml":
-        try:
-            data = _toml.loads(text)
-        except _toml.TOMLDecodeError as exc:
-            raise TrihydroError("%s: TOML syntax error: %s" % (name, exc))
-        except RecursionError:
-            raise TrihydroError("%s: nested too deeply to be a loading condition" % name)
-        fmt = "toml"
-    elif ext == ".json":
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise TrihydroError("%s, line %d: JSON syntax error at column %d: %s"
-                                % (name, exc.lineno, exc.colno, exc.msg))
-        except RecursionError:
-            raise TrihydroError("%s: nested too deeply to be a loading condition" % name)
-        fmt = "json"
-    else:
-        raise TrihydroError("%s: unknown loading file type %r (use .toml or .json)"
-                            % (name, ext or "(no extension)"))
-    return data, name, text, fmt
+    # The TOML wording is the one docs/tanks.md shows (tomli's own text after the name).
+    return tuple(read_data(path, "loading file", {"syntax_toml": SYNTAX_TOML_AFTER}))
 
 
 def parse_into(lc, data, source="loading", text="", fmt="json"):

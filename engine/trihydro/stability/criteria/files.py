@@ -1,43 +1,21 @@
 """Reading criteria and weather files (TOML or JSON) and small value checks."""
 from __future__ import annotations
 
-import json
 import math
-from pathlib import Path
 
-from ...errors import TrihydroError
-
-try:  # Python 3.11+
-    import tomllib as toml  # novm (guarded: Python 3.9 falls back to tomli)
-except ModuleNotFoundError:  # Python 3.9, 3.10 (Rhino 8 runs 3.9)
-    import tomli as toml
+from ...datafile import SYNTAX_JSON_AT_LINE, SYNTAX_TOML_AFTER, read_table
+from ...datafile import toml  # noqa: F401 (stability/gz.py and criteria/__init__ read it)
 
 _toml = toml
 
+# The wordings tests/test_criteria.py holds for criteria and weather files.
+_MESSAGES = {"missing": "{name}: cannot read the file ({reason})",
+             "syntax_toml": SYNTAX_TOML_AFTER, "syntax_json": SYNTAX_JSON_AT_LINE}
+
 
 def read_file(path):
-    p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise TrihydroError(f"{p.name}: cannot read the file ({exc.strerror})") from None
-    suffix = p.suffix.lower()
-    try:
-        if suffix == ".toml":
-            return toml.loads(raw.decode("utf-8"))
-        if suffix == ".json":
-            return json.loads(raw.decode("utf-8"))
-    except UnicodeDecodeError as exc:
-        raise TrihydroError(f"{p.name}: not UTF-8 text ({exc.reason})") from None
-    except toml.TOMLDecodeError as exc:
-        raise TrihydroError(f"{p.name}: TOML syntax error: {exc}") from None
-    except json.JSONDecodeError as exc:
-        raise TrihydroError(
-            f"{p.name}: JSON syntax error at line {exc.lineno}, column {exc.colno}: "
-            f"{exc.msg}") from None
-    except RecursionError:
-        raise TrihydroError(f"{p.name}: nested too deeply") from None
-    raise TrihydroError(f"{p.name}: unknown file type {suffix!r} (use .toml or .json)")
+    """The table of a criteria or weather file (``.toml`` or ``.json``)."""
+    return read_table(path, "file", _MESSAGES)
 
 
 def is_number(v):
