@@ -237,3 +237,20 @@ def test_hydrostatics_of_one_hull_says_nothing_of_other_hulls(wigley_stl):
                          "json").stdout)["rows"][0]
     assert row["cb_criteria_from"] == "overall" and row["cb_criteria"] == row["cb"]
     assert len(row["hulls"]) == 1 and row["coefficient_notes"] == []
+
+
+def test_the_service_reports_the_same_coefficients_per_hull(tmp_path):
+    """What the plugin and TH Hydrostatics get: the command line's per-hull records."""
+    from trihydro.io.loaders import load
+    from trihydro.service.transport import handle
+    path = _boxes_payload(tmp_path, [("big", (0.0, 4.0, 0.0), (40.0, 8.0, 6.0)),
+                                     ("small", (10.0, -6.0, 1.0), (30.0, -4.0, 6.0))])
+    out = handle({"command": "hydrostatics", "drafts": [3.0], "loops": False},
+                 body=load(path))
+    assert out["ok"], out
+    row = out["result"]["rows"][0]
+    cli = json.loads(run("hydrostatics", path, "--draft", "3", "--format",
+                         "json").stdout)["rows"][0]
+    for key in ("hulls", "cb_criteria", "cb_criteria_from", "coefficient_notes"):
+        assert row[key] == cli[key], key
+    assert [h["cb"] for h in row["hulls"]] == pytest.approx([1.0, 1.0], abs=1e-12)

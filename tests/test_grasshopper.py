@@ -141,6 +141,23 @@ def test_trimaran_surfaces_with_one_name_are_joined(tmp_path):
     assert [c.name for c in b.components] == [c.name for c in ref.components]
     assert all(c.is_closed for c in b.components)
     assert b.volume() == pytest.approx(ref.volume(), rel=1e-12)
+    # TH Hydrostatics of the trimaran: each hull's own coefficients under the table, the
+    # very numbers of trihydro hydrostatics (the shared rule), and the Cb the criteria use.
+    with rhino_host() as Rhino:
+        Rhino.RhinoDoc.ActiveDoc = Rhino.RhinoDoc.from_3dm(path)
+        comp = load("TH_Hydrostatics")
+        table = comp.RunScript(body, [3.3], None)[8]
+        assert warnings(comp) == []
+    from trihydro.stability.coefficients import hull_coefficients
+    from trihydro.geometry.plane import Plane
+    ref_hulls = hull_coefficients(ref, Plane([0.0, 0.0, 3.3], [0.0, 0.0, 1.0]))
+    lines = table.splitlines()
+    per = [ln.split("\t") for ln in lines[lines.index("") + 2:] if not ln.startswith("note")]
+    assert [p[1] for p in per] == [h["name"] for h in ref_hulls]
+    for p, h in zip(per, ref_hulls):
+        assert p[2] == "%.4f" % h["cb"] and p[5] == "%.4f" % h["cwp"]
+        assert p[-1] == 'hull "Main hull"'
+    assert any("describe none" in ln for ln in lines if ln.startswith("note"))
 
 
 def test_hydrostatics_matches_the_engine(box_body):

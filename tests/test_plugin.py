@@ -112,6 +112,9 @@ def test_commands_succeed_and_report(trimaran_both):
     assert trimaran_both["results"] == ["Success"] * 3
     text = "\n".join(trimaran_both["lines"])
     assert "TriHydroHydrostatics: 7 drafts, 1 to 4 m" in text
+    # The trimaran's three hulls: each one's own Cb, and which the criteria use.
+    assert '3 hulls in the water: Cb per hull Main hull 0.' in text
+    assert 'the criteria use the Cb of hull "Main hull"' in text
     assert "TriHydroEquilibrium: T = " in text and "TriHydroGZ: GZmax = " in text
 
 

@@ -155,6 +155,16 @@ def _hydrostatics(doc, settings):
                                  "rho": settings.rho}, payload=pay)
     out = draw.draw_hydrostatics(_drawing(doc), res)
     rows = res["rows"]
+    multi = [r for r in rows if len(r.get("hulls") or ()) > 1]
+    if multi:
+        # The overall coefficients of several hulls describe none: say each one's own.
+        r = multi[len(multi) // 2]
+        ui.message("TriHydro: note: at T = %s %s, %d hulls in the water: Cb per hull %s; the "
+                   "criteria use the Cb of %s; %s" % (
+                       draw.fmt(units.length(r["draft"]), digits=4), units.unit,
+                       len(r["hulls"]), ", ".join("%s %s" % (h["name"], draw.fmt(
+                           h["cb"], digits=4)) for h in r["hulls"]), r["cb_criteria_from"],
+                       "; ".join(r["coefficient_notes"])))
     ui.message("TriHydroHydrostatics: %d drafts, %s to %s %s; %d waterlines drawn on "
                "TriHydro::Hydrostatics" % (len(rows), draw.fmt(units.length(rows[0]["draft"])),
                                            draw.fmt(units.length(rows[-1]["draft"])),

@@ -49,16 +49,9 @@ def cmd_hydrostatics(args):
         for r, h in zip(rows, results):
             r["loops"] = [lp.tolist() for lp in h.loops()]
     # Coefficients per hull beside the overall ones, and the C_B the criteria take.
-    from ..stability.coefficients import (HULL_KEYS, criteria_block_coefficient,
-                                          hull_coefficient_rows, overall_coefficient_notes)
-    per = hull_coefficient_rows(body, [h.plane for h in results], args.rho, results)
+    from ..stability.coefficients import add_hull_coefficients
+    add_hull_coefficients(body, rows, results, args.rho)
     names = [c.name for c in body.hulls]
-    for r, h, hulls in zip(rows, results, per):
-        cb, cb_from = criteria_block_coefficient(body, h.plane, r.get("cb"), args.rho,
-                                                 hulls=hulls, say=False)[:2]
-        r["hulls"] = [{k: x[k] for k in HULL_KEYS} for x in hulls]
-        r["cb_criteria"], r["cb_criteria_from"] = cb, cb_from
-        r["coefficient_notes"] = overall_coefficient_notes(dict(r, x_ref=h.x_ref), hulls)
     if args.plot:
         from ..plots.common import plot_hydrostatics
         write_plot(args, plot_hydrostatics(rows, title=body.source))

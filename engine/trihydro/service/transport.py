@@ -183,6 +183,9 @@ def _hydrostatics(body, req):
         if req.get("loops", True):
             r["loops"] = [lp.tolist() for lp in h.loops()]
         rows.append(r)
+    # Coefficients per hull beside the overall ones, as the command line gives them.
+    from ..stability.coefficients import add_hull_coefficients
+    add_hull_coefficients(body, rows, res, rho)
     return {"rho": rho, "x_ref": res[0].x_ref, "units": {k: UNITS[k] for k in ROW_KEYS},
             "rows": rows, "bbox": _bbox(body)}
 

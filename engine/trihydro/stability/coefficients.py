@@ -25,7 +25,7 @@ from ..hydro.body import Body
 from ..hydro.kernel import RHO_SEA, hydrostatics, upright_table
 
 __all__ = ["hull_coefficients", "hull_coefficient_rows", "criteria_block_coefficient",
-           "overall_coefficient_notes"]
+           "overall_coefficient_notes", "add_hull_coefficients"]
 
 #: The keys of one hull's record.
 HULL_KEYS = ("name", "volume", "lwl", "bwl", "draft", "waterplane_area", "midship_area",
@@ -171,3 +171,28 @@ def overall_coefficient_notes(row, hulls):
         out.append("overall %s = %.4g > 1 has no meaning as a fullness: %s"
                    % (k.capitalize(), v, why))
     return out
+
+
+def add_hull_coefficients(body, rows, results, rho=RHO_SEA):
+    """Add to each hydrostatics row (a dict, in place) its ``hulls`` (the per-hull
+    records, :data:`HULL_KEYS`), ``cb_criteria`` and ``cb_criteria_from`` (the C_B the
+    weather criterion takes, and which) and ``coefficient_notes``
+    (:func:`overall_coefficient_notes`): the one rule of the command line and the CAD
+    service.
+
+    Parameters
+    ----------
+    body : Body
+    rows : list of dict
+        ``Hydrostatics.as_row()`` of each result.
+    results : list of Hydrostatics
+        The same rows' results (their planes and reference stations).
+    """
+    per = hull_coefficient_rows(body, [h.plane for h in results], rho, results)
+    for r, h, hulls in zip(rows, results, per):
+        cb, cb_from = criteria_block_coefficient(body, h.plane, r.get("cb"), rho,
+                                                 hulls=hulls, say=False)[:2]
+        r["hulls"] = [{k: x[k] for k in HULL_KEYS} for x in hulls]
+        r["cb_criteria"], r["cb_criteria_from"] = cb, cb_from
+        r["coefficient_notes"] = overall_coefficient_notes(dict(r, x_ref=h.x_ref), hulls)
+    return rows

@@ -16,7 +16,8 @@
         kmt: Transverse metacentre above z = 0 (document units).
         kml: Longitudinal metacentre above z = 0 (document units).
         waterlines: The waterline loops of every draft, closed polylines.
-        table: The table as text.
+        table: The table as text (and each hull's own coefficients when several are in
+            the water, with the Cb the criteria use).
 """
 import System.Collections.Generic
 import Grasshopper
@@ -58,5 +59,14 @@ class THHydrostatics(Grasshopper.Kernel.GH_ScriptInstance):
         head = ("draft", "displacement", "lcb", "vcb", "lcf", "waterplane_area", "kmt", "kml")
         table = ["\t".join("%s [%s]" % (k, u.label(eu[k])) for k in head)]
         table += ["\t".join("%.6g" % u.value(r[k], eu[k]) for k in head) for r in rows]
+        # Several hulls in the water: each hull's own coefficients, and the Cb the criteria use.
+        multi = [r for r in rows if len(r.get("hulls") or ()) > 1]
+        if multi:
+            table += ["", "per hull: draft [%s]\thull\tcb\tcm\tcp\tcwp\t(criteria use)" % u.unit]
+            table += ["\t".join(["%.6g" % u.length(r["draft"]), h["name"]] +
+                                ["-" if h[k] is None else "%.4f" % h[k]
+                                 for k in ("cb", "cm", "cp", "cwp")] + [r["cb_criteria_from"]])
+                      for r in multi for h in r["hulls"]]
+            table += ["note: %s" % n for n in multi[0]["coefficient_notes"]]
         return (col("displacement"), col("lcb"), col("vcb"), col("lcf"),
                 col("waterplane_area"), col("kmt"), col("kml"), lines, "\n".join(table))
