@@ -107,3 +107,18 @@ def test_the_cli_prints_one_line(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert err == ("trihydro: error: jobs.toml, line 3: TOML syntax error at column 11: "
                    "Invalid value")
+
+
+def test_tolerance_and_mapping_files_too(tmp_path):
+    from trihydro.io.compare import load_tolerances
+    from trihydro.io.theirs.generic import read_mapping
+    tol = write(tmp_path, "tol.toml", "[tolerance.draft]\nrelative = = 0.01\n")
+    with pytest.raises(TrihydroError) as e:
+        load_tolerances(str(tol))
+    assert str(e.value) == "tol.toml, line 2: TOML syntax error at column 12: Invalid value"
+    # A JSON mapping whose top is an array is one error line (no AttributeError).
+    m = write(tmp_path, "map.json", '[["Tiefgang", "draft"]]')
+    with pytest.raises(TrihydroError) as e:
+        read_mapping(str(m))
+    assert str(e.value) == ("map.json: the top level must be a table (a JSON object), "
+                            "not an array")

@@ -1,7 +1,8 @@
 """Reading a TOML or JSON data file: the one reader of the engine's input files.
 
 Loading conditions, criteria and weather files, damage cases and criteria, the table of
-spaces and jobs files are all read by :func:`read_data`. It picks the parser by the file's
+spaces, jobs files and compare's tolerance and header-mapping files are all read by
+:func:`read_data`. It picks the parser by the file's
 extension (``.toml`` or ``.json``, in any case); any other extension is an error naming it
 (no guessing from the content). Every failure is one :class:`~trihydro.errors.TrihydroError`
 whose message names the file and, for a syntax error, the line and column::

@@ -20,8 +20,9 @@ from typing import Dict, List, Optional
 
 import numpy as np
 
-from ..errors import TrihydroError
 from ..constants import RHO_SEA
+from ..datafile import read_table
+from ..errors import TrihydroError
 
 BUNDLED_TOLERANCES = Path(__file__).resolve().parent.parent / "data" / "ur_l5.toml"
 
@@ -77,20 +78,6 @@ class Tolerance:
         return " / ".join(parts)
 
 
-def _read_toml(path):
-    try:
-        import tomllib as toml  # novm
-    except ModuleNotFoundError:
-        import tomli as toml
-    p = Path(path)
-    try:
-        return toml.loads(p.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise TrihydroError("%s: cannot read the tolerance file (%s)" % (p.name, exc.strerror))
-    except toml.TOMLDecodeError as exc:
-        raise TrihydroError("%s: TOML syntax error: %s" % (p.name, exc))
-
-
 def load_tolerances(spec=None):
     """Tolerances by quantity: ``None``/"ur-l5" for UR L5, or a TOML file.
 
@@ -99,11 +86,11 @@ def load_tolerances(spec=None):
     ``[meta] replace = true`` the UR L5 entries are dropped first.
     """
     from .theirs.common import QUANTITIES
-    base = _parse_tolerances(_read_toml(BUNDLED_TOLERANCES), BUNDLED_TOLERANCES.name,
-                             QUANTITIES)
+    base = _parse_tolerances(read_table(BUNDLED_TOLERANCES, "tolerance file"),
+                             BUNDLED_TOLERANCES.name, QUANTITIES)
     if spec is None or str(spec).lower() in ("ur-l5", "url5", "ur_l5"):
         return base
-    data = _read_toml(spec)
+    data = read_table(spec, "tolerance file")
     mine = _parse_tolerances(data, Path(spec).name, QUANTITIES)
     if (data.get("meta") or {}).get("replace"):
         return mine

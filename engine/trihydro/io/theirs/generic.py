@@ -20,9 +20,9 @@ Unmapped headers are listed; they never become a quantity by guess.
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
+from ...datafile import read_table
 from ...errors import TrihydroError
 from .common import (GENERIC_SYNONYMS, QUANTITIES, Record, TheirFile, Units, cell_texts,
                      column_records, detect_decimal, find_header_row, norm_label,
@@ -40,21 +40,7 @@ def sniff(path, head):
 def read_mapping(path):
     """(synonyms to add, units by key, conventions) from a mapping file."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise TrihydroError("%s: cannot read the mapping file (%s)" % (p.name, exc.strerror))
-    try:
-        if p.suffix.lower() == ".json":
-            data = json.loads(text)
-        else:
-            try:
-                import tomllib as toml  # novm
-            except ModuleNotFoundError:
-                import tomli as toml
-            data = toml.loads(text)
-    except Exception as exc:
-        raise TrihydroError("%s: not a valid mapping file (%s)" % (p.name, exc))
+    data = read_table(path, "mapping file")
     cols = data.get("columns", {})
     if not isinstance(cols, dict):
         raise TrihydroError("%s: [columns] must be a table of header = key" % p.name)
