@@ -89,7 +89,8 @@ def group_rows(rows, need_gid=True):
     del packed
     if not exact:
         # Neighbours that share a truncated hash but differ: sort each such run exactly.
-        srt = rows[order]
+        # np.take: a row gather two to four times faster than rows[order].
+        srt = np.take(rows, order, axis=0)
         diff = (srt[1:] != srt[:-1]).any(axis=1)
         diff &= ~brk
         if diff.any():
@@ -99,7 +100,7 @@ def group_rows(rows, need_gid=True):
             sub = order[pos]
             o = np.lexsort([rows[sub, i] for i in range(rows.shape[1])[::-1]] + [run[pos]])
             order[pos] = sub[o]
-            srt = rows[order]
+            srt = np.take(rows, order, axis=0)
             diff = (srt[1:] != srt[:-1]).any(axis=1)
         brk |= diff
     cut = np.flatnonzero(brk)

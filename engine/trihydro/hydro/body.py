@@ -445,13 +445,14 @@ class Solid:
                        else np.asarray(origin, float).reshape(3))
         # Triangles in Morton order: every tree node is a contiguous range, summed by
         # the prefix sums of the packed moments.
-        codes = morton_codes(self.vertices[faces].mean(axis=1))
+        # np.take for the row gathers: two to four times faster than fancy indexing.
+        codes = morton_codes(np.take(self.vertices, faces, axis=0).mean(axis=1))
         order = np.argsort(codes, kind="stable")
         self._morton = codes[order]           # for Body's crossing check, then dropped
         self.face_order = order
-        self.faces = faces[order]
+        self.faces = np.take(faces, order, axis=0)
         self.face_part = face_part[order]
-        self.tris = self.vertices[self.faces]
+        self.tris = np.take(self.vertices, self.faces, axis=0)
         # Per-triangle weights (None: all 1, the kernel's fast path).
         self.weight = (None if self.part_weights is None
                        else self.part_weights[self.face_part])

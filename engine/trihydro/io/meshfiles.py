@@ -213,7 +213,7 @@ def _weld_bits(raw, bits):
     srt = np.sort(first)
     rank = np.zeros(len(raw), np.int64)
     rank[srt] = np.arange(len(srt))
-    v = raw[srt].astype(np.float64)
+    v = np.take(raw, srt, axis=0).astype(np.float64)
     return v, rank[first[gid]].reshape(-1, 3)
 
 
