@@ -94,10 +94,13 @@ def main(repeat=5):
         print("%-8s %9.3f %7.2f %11d %11d %12d %8d" % (key, t, t / t_solid, c[0], c[1] + c[2],
                                                        c[2], c[3]))
     gs, gf, gb = (counts[k][4] for k in ("solid", "fsm", "shift"))
-    i5 = int(np.argmin(np.abs(HEELS - 5.0)))
+    def gz5(g):
+        # By heel, not by index: a listed body's curve also holds its equilibrium heel.
+        return next(p.gz for p in g.points if abs(p.heel - 5.0) < 1e-9)
+
     print("GM0: solid %.4f m, fsm %.4f m, shift %.4f m (GG_v = %.4f m); GZ(5 deg): %.4f, "
           "%.4f, %.4f m" % (gs.summary["gm0"], gf.summary["gm0"], gb.summary["gm0"], ld.ggv,
-                            gs.gz[i5], gf.gz[i5], gb.gz[i5]))
+                            gz5(gs), gz5(gf), gz5(gb)))
     return t_solid, t_fsm, t_shift
 
 

@@ -567,9 +567,12 @@ class Body(Solid):
         Document data a loader found (for example a light ship in .3dm user text).
     notes : list of str, optional
         Notes from the loader; the components' own notes are added.
+    check : bool
+        Look for hulls that overlap or surfaces that cross (default). False only for a
+        body made of hulls that another body has checked already, together.
     """
 
-    def __init__(self, components, source=None, meta=None, notes=None):
+    def __init__(self, components, source=None, meta=None, notes=None, check=True):
         self.components = list(components)
         self.meta = dict(meta or {})
         self.notes = list(notes or [])
@@ -581,8 +584,11 @@ class Body(Solid):
             raise TrihydroError("%s: no component has the role hull; the model holds %s"
                                 % (source or "model", held))
         Solid.__init__(self, hulls, source)
-        self._overlaps(hulls)
-        self._crossings(hulls)
+        if check:
+            self._overlaps(hulls)
+            self._crossings(hulls)
+        else:
+            self.__dict__.pop("_morton", None)
 
     def _crossings(self, hulls):
         """Hull surfaces that cross: one shell through itself, or two shells (of one

@@ -81,7 +81,8 @@ def hull_coefficient_rows(body, planes, rho=RHO_SEA, results=None):
     level = all(np.allclose(p.normal, (0.0, 0.0, 1.0), rtol=0.0, atol=0.0) for p in planes)
     for c in body.hulls:
         # One hull: the body itself (its tanks and windage float nothing), built once.
-        sub = body if len(body.hulls) == 1 else Body([c], source=body.source)
+        # Each of several: a body of its own, whose surfaces the whole body has checked.
+        sub = body if len(body.hulls) == 1 else Body([c], source=body.source, check=False)
         xm = sub.x_mid
         heights = [p.heights(c.vertices) for p in planes]
         lo = np.array([s.min() for s in heights])
