@@ -292,11 +292,10 @@ def test_loops_that_touch_at_one_point_stay_closed(draft):
 
 
 def test_upright_tables_of_big_models_sum_again_the_same_bits():
-    # Above UPRIGHT_SUMS_MAX triangles the index keeps no prefix sums: the rows the drafts
-    # need are summed again, chunk by chunk as the cache would be, so every number is
-    # the same to the last bit (chunks of 64 triangles to cross many chunk edges).
-    from trihydro.hydro import body as body_mod
-    from trihydro.geometry import shapes
+    # Above UPRIGHT_SUMS_MAX triangles the index keeps only every UPRIGHT_STRIDE-th row
+    # of its prefix sums: the rows the drafts need are summed from the checkpoint before
+    # them in the order of the full sums, so every number is the same to the last bit.
+    from trihydro.geometry import moments, shapes
     v, f = shapes.sphere(2.0, (0, 0, 2.0), n=48)
     drafts = np.linspace(0.1, 3.9, 17)
     cached = make_body((v, f))
@@ -304,10 +303,16 @@ def test_upright_tables_of_big_models_sum_again_the_same_bits():
     streamed.UPRIGHT_SUMS_MAX = 0
     a = upright_table(cached, drafts)
     b = upright_table(streamed, drafts)
-    assert "cum" in cached.upright_index() and "cum" not in streamed.upright_index()
+    ix = streamed.upright_index()
+    assert "cum" in cached.upright_index() and "cum" not in ix
+    assert len(ix["ckpt"]) == len(f) // streamed.UPRIGHT_STRIDE + 1
     for x, y in zip(a, b):
         assert x.as_dict() == y.as_dict()
-    rows = np.array([0, 1, 63, 64, 65, 500, len(f)])
-    full = body_mod._moment_prefix(cached.tris, cached.origin, chunk=64)
-    part = body_mod._moment_prefix(cached.tris, cached.origin, chunk=64, rows=rows)
+    rows = np.array([0, 1, 63, 64, 65, 127, 128, 500, len(f)])
+    full = moments.moment_prefix(cached.tris, cached.origin, chunk=64)
+    part = moments.moment_prefix(cached.tris, cached.origin, chunk=64, rows=rows)
     assert np.array_equal(full[rows], part)
+    ckpt = moments.moment_prefix(cached.tris, cached.origin, chunk=128, stride=64)
+    assert np.array_equal(ckpt, full[::64])
+    assert np.array_equal(
+        moments.prefix_rows(ckpt, 64, rows, cached.tris, cached.origin), full[rows])

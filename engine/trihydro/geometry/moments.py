@@ -11,7 +11,9 @@ with r̄ the centroid. Any integral the method needs is one of these once the pl
 offset and frame are applied (see :func:`to_plane_batch`): the depth h = −(r − p)·k is linear in
 r, so ∫ h n dA, ∫ h r dA, ∫ h² dA and ∫ f(x′, y′) n_z′ dA for f of degree ≤ 2 are all
 linear combinations of the moments. Moments add, so a set of triangles is summarised by
-31 numbers, and prefix sums over sorted triangles give any fully-wet subset at once.
+31 numbers, and prefix sums over sorted triangles give any fully-wet subset at once
+(:func:`moment_prefix`, a chunk at a time; :func:`prefix_rows` from every k-th row of
+them, bit for bit the same).
 
 Packed layout, shape (..., 31): ``[A, m0 (3), m1 (3×3, a-major), m2 (6 pairs ab × 3 c)]``,
 with pairs ab in the order (00, 11, 22, 01, 02, 12).
@@ -207,3 +209,85 @@ def k_moments_in_frame(c, frame):
     Q = np.asarray(frame, float).reshape(3, 3)
     c = np.asarray(c, float).reshape(-1, NCOL_K)
     return c[:, 0], c[:, 1:4] @ Q.T, Q @ c[:, 4:10][:, PAIR_INDEX] @ Q.T
+
+
+def moment_prefix(tris, origin, weight=None, area_weight=None, order=None, chunk=1 << 17,
+                   rows=None, stride=None):
+    """Prefix sums of the (weighted) packed moments of ``tris[order]``, shape (T + 1, 31).
+
+    Computed a chunk at a time, so the (T, 31) moments never exist all at once (248 bytes
+    per triangle less at the peak); each chunk's cumulative sum starts from the carry
+    row, so the additions happen in the same order as one :func:`numpy.cumsum`, bit for
+    bit.
+
+    Parameters
+    ----------
+    tris : ndarray, shape (T, 3, 3)
+    origin : ndarray, shape (3,)
+    weight, area_weight : ndarray, shape (T,), optional
+        Factor on every column, and on the area column only.
+    order : ndarray of int, shape (T,), optional
+        The triangles' order in the sums.
+    rows : ndarray of int, shape (D,), optional
+        Only these rows of the result, shape (D, 31) (the same bits; nothing of size T
+        is kept).
+    stride : int, optional
+        Only every ``stride``-th row (0, stride, 2·stride, ...), shape (T // stride + 1,
+        31): the checkpoints of :func:`prefix_rows`. ``chunk`` must be a multiple of it.
+    """
+    T = len(tris)
+    if stride is not None:
+        rows = np.arange(0, T + 1, stride)
+    if rows is not None:
+        rows = np.asarray(rows, np.int64)
+        res = np.zeros((len(rows), NCOL))
+    else:
+        out = np.empty((T + 1, NCOL))
+        out[0] = 0.0
+    carry = np.zeros(NCOL)
+    for s in range(0, T, chunk):
+        e = min(T, s + chunk)
+        m = weighted_moments(tris, origin, weight, area_weight, order, s, e)
+        buf = out[s:e + 1] if rows is None else np.empty((e - s + 1, NCOL))
+        buf[1:] = m
+        buf[0] = carry
+        np.cumsum(buf, axis=0, out=buf)
+        carry = buf[-1].copy()
+        if rows is not None:
+            sel = (rows > s) & (rows <= e)
+            res[sel] = buf[rows[sel] - s]
+    return out if rows is None else res
+
+
+def weighted_moments(tris, origin, weight, area_weight, order, s, e):
+    """Packed moments of triangles s..e−1 (of ``tris[order]``), weighted, shape (e − s, 31)."""
+    idx = slice(s, e) if order is None else order[s:e]
+    m = triangle_moments(tris[idx], origin)
+    if weight is not None:
+        m = m * weight[idx][:, None]
+    if area_weight is not None:
+        m[:, 0] *= area_weight[idx]
+    return m
+
+
+def prefix_rows(ckpt, stride, rows, tris, origin, weight=None, area_weight=None,
+                 order=None):
+    """Rows ``rows`` (D,) of the prefix sums of :func:`moment_prefix`, from its
+    checkpoints: each row is its checkpoint plus the cumulative sum of at most
+    ``stride − 1`` moments after it, the additions in the order of one cumulative sum, so
+    the bits are those of the full sums. Shape (D, 31).
+    """
+    rows = np.asarray(rows, np.int64)
+    out = np.empty((len(rows), NCOL))
+    for i, r in enumerate(rows):
+        k = int(r) // stride
+        s = k * stride
+        if r == s:
+            out[i] = ckpt[k]
+            continue
+        buf = np.empty((r - s + 1, NCOL))
+        buf[0] = ckpt[k]
+        buf[1:] = weighted_moments(tris, origin, weight, area_weight, order, s, r)
+        np.cumsum(buf, axis=0, out=buf)
+        out[i] = buf[-1]
+    return out

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import TrihydroError, note
-from ..geometry.moments import NCOL, triangle_moments
+from ..geometry.moments import moment_prefix, prefix_rows
 from ..geometry.topology import (Edges, box_overlap_pairs, compact,  # noqa: F401
                                  face_areas, face_normals, face_volumes, mesh_edges, orient,
                                  overlapping_shells, remove_coincident, shell_boxes,
@@ -463,7 +463,7 @@ class Solid:
         self.contact_area = 0.0
         if self.weight is None:
             self._contacts(parts)
-        self.cum = _moment_prefix(self.tris, self.origin, self.weight, self.area_weight)
+        self.cum = moment_prefix(self.tris, self.origin, self.weight, self.area_weight)
         self.tree = TriangleTree(self.tris)
         self._upright = None
 
@@ -518,10 +518,11 @@ class Solid:
         s = (v[:, 0] - p[0]) * k[0] + (v[:, 1] - p[1]) * k[1] + (v[:, 2] - p[2]) * k[2]
         return float(s.min()), float(s.max())
 
-    #: Above this many triangles the upright index keeps no prefix sums (248 bytes per
-    #: triangle): each table sums the moments in z_mid order again, keeping only the
-    #: rows its drafts need (:meth:`upright_sums`), bit for bit the same numbers.
+    #: Above this many triangles the upright index keeps not all its prefix sums (248
+    #: bytes per triangle) but every UPRIGHT_STRIDE-th row: a table's rows are summed
+    #: from the checkpoint before them (:meth:`upright_sums`), bit for bit the same.
     UPRIGHT_SUMS_MAX = 500_000
+    UPRIGHT_STRIDE = 64
 
     def upright_index(self):
         """The cached index of upright tables (see :func:`trihydro.hydro.kernel.upright_table`).
@@ -529,7 +530,9 @@ class Solid:
         Returns a dict with ``zmin, zmid, zmax`` (T,) (each triangle's lowest, middle and
         highest vertex), ``order`` (triangles by ``zmid``) and, up to
         :attr:`UPRIGHT_SUMS_MAX` triangles, ``cum`` (T + 1, 31) (prefix sums of their
-        moments in that order). The triangles that a draft cuts are rolled to start at
+        moments in that order); above it only every :attr:`UPRIGHT_STRIDE`-th row of
+        them, ``ckpt`` (4 bytes a triangle instead of 248), from which a table's rows
+        are summed again exactly. The triangles that a draft cuts are rolled to start at
         their lone vertex when the table is made (only those: a copy of all the
         triangles rolled both ways would cost 192 bytes per triangle).
         """
@@ -539,8 +542,12 @@ class Solid:
             order = np.argsort(zs[:, 1], kind="stable")
             ix = dict(zmin=zs[:, 0], zmid=zs[:, 1], zmax=zs[:, 2], order=order)
             if len(order) <= self.UPRIGHT_SUMS_MAX:
-                ix["cum"] = _moment_prefix(self.tris, self.origin, self.weight,
+                ix["cum"] = moment_prefix(self.tris, self.origin, self.weight,
                                            self.area_weight, order=order)
+            else:
+                ix["ckpt"] = moment_prefix(self.tris, self.origin, self.weight,
+                                            self.area_weight, order=order,
+                                            stride=self.UPRIGHT_STRIDE)
             self._upright = ix
         return self._upright
 
@@ -551,8 +558,8 @@ class Solid:
         ix = self.upright_index()
         if "cum" in ix:
             return ix["cum"][rows]
-        return _moment_prefix(self.tris, self.origin, self.weight, self.area_weight,
-                              order=ix["order"], rows=rows)
+        return prefix_rows(ix["ckpt"], self.UPRIGHT_STRIDE, rows, self.tris, self.origin,
+                            self.weight, self.area_weight, order=ix["order"])
 
 
 class Body(Solid):
@@ -707,54 +714,6 @@ class Body(Solid):
 
     def __repr__(self):
         return "Body(%s)" % ", ".join(repr(c) for c in self.components)
-
-
-def _moment_prefix(tris, origin, weight=None, area_weight=None, order=None, chunk=1 << 17,
-                   rows=None):
-    """Prefix sums of the (weighted) packed moments of ``tris[order]``, shape (T + 1, 31).
-
-    Computed a chunk at a time, so the (T, 31) moments never exist all at once (248 bytes
-    per triangle less at the peak); each chunk's cumulative sum starts from the carry
-    row, so the additions happen in the same order as one :func:`numpy.cumsum`, bit for
-    bit.
-
-    Parameters
-    ----------
-    tris : ndarray, shape (T, 3, 3)
-    origin : ndarray, shape (3,)
-    weight, area_weight : ndarray, shape (T,), optional
-        Factor on every column, and on the area column only.
-    order : ndarray of int, shape (T,), optional
-        The triangles' order in the sums.
-    rows : ndarray of int, shape (D,), optional
-        Only these rows of the result, shape (D, 31) (the same bits; nothing of size T
-        is kept).
-    """
-    T = len(tris)
-    if rows is not None:
-        rows = np.asarray(rows, np.int64)
-        res = np.zeros((len(rows), NCOL))
-    else:
-        out = np.empty((T + 1, NCOL))
-        out[0] = 0.0
-    carry = np.zeros(NCOL)
-    for s in range(0, T, chunk):
-        e = min(T, s + chunk)
-        idx = slice(s, e) if order is None else order[s:e]
-        m = triangle_moments(tris[idx], origin)
-        if weight is not None:
-            m = m * weight[idx][:, None]
-        if area_weight is not None:
-            m[:, 0] *= area_weight[idx]
-        buf = out[s:e + 1] if rows is None else np.empty((e - s + 1, NCOL))
-        buf[1:] = m
-        buf[0] = carry
-        np.cumsum(buf, axis=0, out=buf)
-        carry = buf[-1].copy()
-        if rows is not None:
-            sel = (rows > s) & (rows <= e)
-            res[sel] = buf[rows[sel] - s]
-    return out if rows is None else res
 
 
 def _prefix(m):
