@@ -269,3 +269,20 @@ def test_listed_weather_curve_runs_on_both_sides_of_the_list(tmp_path, capsys):
     for key in ("lw1", "phi0", "phi1", "phi2", "area_a", "area_b"):
         assert c["weather"][key] == pytest.approx(w[key], rel=1e-9, abs=1e-12), key
     assert c["weather_defaults"]["breadth"] == pytest.approx(LB_B / math.cos(phi), rel=1e-9)
+
+
+def test_limiting_kg_takes_the_downflooding_layer_too(tmp_path, capsys):
+    """The commands that judge stability read the model's openings by the one rule: the
+    layer's vent counts as if given by --downflooding."""
+    vent = (20.0, -4.5, 5.0)
+    layer = box_model(str(tmp_path / "f.3dm"), tank=False, flood=[("vent", vent)])
+    bare = box_model(str(tmp_path / "b.3dm"), tank=False)
+    run = ["--displacements", "1000", "--heel", "0:60:5", "--tol", "0.01", "--format", "json"]
+
+    def lkg(*argv):
+        capsys.readouterr()
+        assert main(["limiting-kg", *argv, *run]) == 0
+        return json.loads(capsys.readouterr().out)["rows"]
+    with_layer = lkg(layer)
+    assert with_layer == lkg(bare, "--downflooding", "vent=%g,%g,%g" % vent)
+    assert with_layer != lkg(bare)

@@ -65,10 +65,10 @@ def _case_row(r):
             "passed": verdict}
 
 
-def _openings(args, cases_file):
+def _openings(args, cases_file, body):
     from ..damage.cases import Opening
     from .stability import _downflooding
-    pts = [Opening(n, p) for n, p in _downflooding(args)]
+    pts = [Opening(n, p) for n, p in _downflooding(args, body)]
     return list(cases_file.openings) + pts
 
 
@@ -115,7 +115,7 @@ def cmd_damage(args):
     if args.criteria is not None:
         from ..damage.criteria import load_damage_criteria
         rules = load_damage_criteria(args.criteria)        # errors before any case runs
-    openings = _openings(args, cf)
+    openings = _openings(args, cf, body)
     from ..damage.solve import _Source
     src = _Source(body, loading, getattr(args, "fluids", None))
     from ..hydro.references import perpendiculars

@@ -12,8 +12,8 @@ LKG_UNITS = {"displacement": "t", "trim": "deg", "kg": "m", "governing": "", "lc
 LKG_KEYS = ("displacement", "trim", "kg", "governing", "lcg", "gm0", "curves")
 
 
-def options_from_args(args):
-    """LimitingKGOptions from the command's arguments."""
+def options_from_args(args, body):
+    """LimitingKGOptions from the command's arguments (and the model's openings)."""
     from ..stability.limiting_kg import LimitingKGOptions
     from .stability import _downflooding
     check_positive(args.rho, "--rho")
@@ -29,7 +29,7 @@ def options_from_args(args):
     if min(heels) < 0 or max(heels) > 180:
         raise TrihydroError("--heel: the limiting KG uses heels within [0, 180] deg")
     return LimitingKGOptions(rho=args.rho, heels=tuple(heels), weather=args.weather,
-                             downflooding=tuple(_downflooding(args)),
+                             downflooding=tuple(_downflooding(args, body)),
                              deck_edge=None if args.no_deck_edge else "auto", tol=args.tol,
                              kg_min=kg_min, kg_max=kg_max)
 
@@ -47,9 +47,9 @@ def cmd_limiting_kg(args):
     trims = parse_numbers(args.trim, "--trim")
     if not displacements:
         raise TrihydroError("limiting-kg: --displacements gives no displacement")
-    opt = options_from_args(args)
     rules = load_criteria(args.criteria)
     body = load_model(args)
+    opt = options_from_args(args, body)
     grid = [(d, t, rules, opt) for d in displacements for t in trims]
     rows = sweep_map(args, _point, body, grid, desc="limiting KG")
     result = LimitingKGResult(rows=rows, criteria=rules.source, options=opt)

@@ -8,7 +8,7 @@ from .common import check_positive, load_model, parse_numbers
 from ..errors import TrihydroError
 
 
-def options_from_args(args):
+def options_from_args(args, body):
     from ..report.booklet import BookletOptions
     from .stability import _downflooding
     check_positive(args.rho, "--rho")
@@ -33,7 +33,7 @@ def options_from_args(args):
                           damage_method=args.damage_method, damage_stages=args.damage_stages,
                           damage_heels=dheels,
                           rho=args.rho, heels=tuple(heels), criteria=args.criteria,
-                          weather=args.weather, downflooding=tuple(_downflooding(args)),
+                          weather=args.weather, downflooding=tuple(_downflooding(args, body)),
                           drafts=opt_list(args.drafts, "--drafts"),
                           kn_masses=opt_list(args.kn_masses, "--kn-masses"),
                           lkg_displacements=opt_list(args.lkg_displacements,
@@ -47,8 +47,8 @@ def cmd_report(args):
     if not args.output.lower().endswith((".html", ".htm", ".pdf", ".xlsx")):
         raise TrihydroError("report: -o %s: the booklet is written as .html, .pdf or .xlsx"
                             % args.output)
-    opt = options_from_args(args)
     body = load_model(args)
+    opt = options_from_args(args, body)
     booklet = build_booklet(body, args.loading, opt, title=args.title)
     write_booklet(booklet, args.output)
     for c in booklet.conditions:

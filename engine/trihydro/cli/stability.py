@@ -132,12 +132,13 @@ def _say_perpendiculars(args, body):
     perpendiculars(body, getattr(args, "ap", None), getattr(args, "fp", None))
 
 
-def _downflooding(args, body=None):
+def _downflooding(args, body):
     """The model's downflooding points (``body.meta["downflooding"]``: a .3dm's
-    ``Downflooding`` layer), then ``--downflooding`` and ``--downflooding-file``."""
+    ``Downflooding`` layer), then ``--downflooding`` and ``--downflooding-file``: the one
+    rule of every command that takes openings."""
     import numpy as np          # in the commands, not at the top: --help stays numpy-free
     from ..stability.gz import model_downflooding, read_points
-    pts = model_downflooding(body) if body is not None else []
+    pts = model_downflooding(body)
     for i, text in enumerate(args.downflooding, 1):
         name, _, coords = text.rpartition("=")
         pts.append((name.strip() or "DF%d" % i,
