@@ -178,3 +178,17 @@ def test_each_shell_is_oriented_on_its_own():
     comp = Component("two", "hull", v, f)
     assert any("1 of its 2 shells were flipped" in n for n in comp.notes)
     assert hydrostatics(Body([comp]), draft=1.0, x_ref=3.0).volume == pytest.approx(8.0, rel=1e-13)
+
+
+def test_muted_keeps_notes_off_the_log_but_on_the_objects(caplog):
+    from trihydro.errors import muted, note
+    notes = []
+    with caplog.at_level(logging.WARNING, logger="trihydro"):
+        with muted():
+            note(notes, "a kink there")
+        with muted("kink"):
+            note(notes, "a kink here")
+            note(notes, "a list")
+        note(notes, "after")
+    assert notes == ["a kink there", "a kink here", "a list", "after"]
+    assert [r.getMessage() for r in caplog.records] == ["a list", "after"]

@@ -8,6 +8,7 @@ they are logged on the ``trihydro`` logger and kept on the object they concern.
 """
 from __future__ import annotations
 
+import contextlib
 import logging
 
 log = logging.getLogger("trihydro")
@@ -26,6 +27,27 @@ def note(notes, message):
     if notes is not None:
         notes.append(message)
     log.warning(message)
+
+
+class _Mute(logging.Filter):
+    def __init__(self, containing=None):
+        logging.Filter.__init__(self)
+        self.containing = containing
+
+    def filter(self, record):
+        return self.containing is not None and self.containing not in record.getMessage()
+
+
+@contextlib.contextmanager
+def muted(containing=None):
+    """Keep notes off the ``trihydro`` log for a while (they stay in the objects' own
+    ``notes``): all of them, or only those whose text holds ``containing``."""
+    f = _Mute(containing)
+    log.addFilter(f)
+    try:
+        yield
+    finally:
+        log.removeFilter(f)
 
 
 #: The optional dependencies and the extra of ``setup.cfg`` that installs each.

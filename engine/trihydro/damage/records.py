@@ -3,9 +3,7 @@ marks, the solver tolerance, and the GZ curve's kink note kept off the log (the 
 it once per case, :mod:`trihydro.damage.solve`)."""
 from __future__ import annotations
 
-import contextlib
-import logging
-
+from ..errors import muted
 from ..hydro.references import draft_marks
 
 #: Lever residual of the damaged equilibrium, as a fraction of the length (Newton converges
@@ -21,21 +19,9 @@ TOL_LEVER = 1e-10
 _KINK = "the curve has a kink there"
 
 
-class _NoKinkNotes(logging.Filter):
-    def filter(self, record):
-        return _KINK not in record.getMessage()
-
-
-@contextlib.contextmanager
 def _quiet_kinks():
     """Keep the GZ curve's kink note off the log (it stays in the curve's notes)."""
-    f = _NoKinkNotes()
-    log = logging.getLogger("trihydro")
-    log.addFilter(f)
-    try:
-        yield
-    finally:
-        log.removeFilter(f)
+    return muted(_KINK)
 
 
 def _gm_note(gm, slope, where):

@@ -33,16 +33,14 @@ over a grid.
 """
 from __future__ import annotations
 
-import contextlib
 import functools
-import logging
 import math
 from dataclasses import dataclass, field
 from typing import Any, Optional, Tuple
 
 import numpy as np
 
-from ..errors import TrihydroError, note
+from ..errors import TrihydroError, muted, note
 from ..constants import RHO_SEA
 from .criteria import GZCurve, evaluate, load_criteria
 from .equilibrium import Counter, check_mass, normal_rad, solve_offset
@@ -155,23 +153,6 @@ def weather_without_load(weather):
     return data
 
 
-class _MuteNotes(logging.Filter):
-    def filter(self, record):
-        return False
-
-
-@contextlib.contextmanager
-def _quiet():
-    """Mute the notes of trial curves on the trihydro logger (they stay on the result)."""
-    f = _MuteNotes()
-    log = logging.getLogger("trihydro")
-    log.addFilter(f)
-    try:
-        yield
-    finally:
-        log.removeFilter(f)
-
-
 class _Trial:
     """GZ curves and verdicts at trial KGs for one (displacement, trim)."""
 
@@ -192,7 +173,7 @@ class _Trial:
     def full(self, kg):
         """(verdict, results, GZResult) with G at (lcg(kg), 0, kg)."""
         from .gz import gz_curve
-        with _quiet():
+        with muted():
             res = gz_curve(self.body, FixedWeight(self.mass, [self.lcg(kg), 0.0, kg]),
                            self.opt.heels, rho=self.opt.rho,
                            downflooding=list(self.opt.downflooding),
