@@ -96,6 +96,17 @@ def add_output_arguments(p, plot=True):
                        help="also draw a plot to this file")
 
 
+def add_perpendicular_arguments(p):
+    """``--ap X`` and ``--fp X``: the perpendiculars of the draft marks."""
+    p.add_argument("--ap", type=number, default=None, metavar="X",
+                   help="x of the aft perpendicular (m), for draft_ap and the trim in metres; "
+                        "default the document text trihydro.ap, else the aft end of the "
+                        "design waterline")
+    p.add_argument("--fp", type=number, default=None, metavar="X",
+                   help="x of the forward perpendicular (m); default trihydro.fp, else the "
+                        "forward end of the design waterline")
+
+
 def add_x_origin_argument(p):
     """``--x-origin model|ap|amidships`` for the longitudinal positions of tables and CSV."""
     p.add_argument("--x-origin", choices=("model", "ap", "amidships"), default="model",

@@ -2,7 +2,6 @@
 (ours in their layouts)."""
 from __future__ import annotations
 
-import math
 import os
 import sys
 

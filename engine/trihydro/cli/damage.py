@@ -3,7 +3,8 @@ from __future__ import annotations
 
 from ..errors import TrihydroError
 from .args import (add_loading_arguments, add_model_arguments, add_output_arguments,
-                   add_parallel_arguments, add_rho_argument, number)
+                   add_parallel_arguments, add_perpendicular_arguments, add_rho_argument,
+                   number)
 from .common import check_rho, emit, load_model, parse_heels, parse_vector, render, sweep_map, \
     write_plot
 
@@ -183,7 +184,6 @@ def cmd_damage_cases(args):
 
 
 def register(sub):
-    from .stability import add_perpendicular_arguments
     p = sub.add_parser(
         "damage", help="damage stability: lost buoyancy, added-weight stages, residual criteria",
         description="Damage stability of each case of a cases file: the final stage by lost "

@@ -2,8 +2,8 @@
 from __future__ import annotations
 
 from ..errors import TrihydroError
-from .args import add_model_arguments, add_output_arguments, add_rho_argument, \
-    add_x_origin_argument, heel_angle, number, trim_angle
+from .args import add_model_arguments, add_output_arguments, add_perpendicular_arguments, \
+    add_rho_argument, add_x_origin_argument, heel_angle, number, trim_angle
 from .common import check_rho, origin_text, load_model, parse_numbers, parse_vector, \
     progress, render, write_plot
 from ..io.output import format_table
@@ -132,13 +132,7 @@ def register(sub):
                    help="the waterplane itself: a point and its upward normal in body axes")
     p.add_argument("--x-ref", type=number, default=None, metavar="X",
                    help="reference station of the draft (m); default the middle of the length")
-    p.add_argument("--ap", type=float, default=None, metavar="X",
-                   help="x of the aft perpendicular (m) for draft_ap and trim_by_stern_m; "
-                        "default the document text trihydro.ap, else the aft end of the "
-                        "design waterline")
-    p.add_argument("--fp", type=float, default=None, metavar="X",
-                   help="x of the forward perpendicular (m); default trihydro.fp, else the "
-                        "forward end of the design waterline")
+    add_perpendicular_arguments(p)
     p.add_argument("--loops", action="store_true",
                    help="include the waterline loops (JSON output)")
     add_x_origin_argument(p)

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from .args import (add_model_arguments, add_output_arguments, add_parallel_arguments,
-                   add_rho_argument, add_x_origin_argument)
+                   add_perpendicular_arguments, add_rho_argument, add_x_origin_argument)
 from .common import check_positive, load_model, parse_numbers, render, sweep_map, write_plot
 from ..errors import TrihydroError
 from ..io.output import format_table
@@ -109,7 +109,6 @@ def register(sub):
                    help="downflooding points from a .json, .toml or .csv file")
     p.add_argument("--no-deck-edge", action="store_true",
                    help="do not look for deck-edge immersion")
-    from .stability import add_perpendicular_arguments
     add_perpendicular_arguments(p)
     add_x_origin_argument(p)
     add_rho_argument(p)

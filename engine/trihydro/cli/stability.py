@@ -7,14 +7,13 @@ loading condition.
 """
 from __future__ import annotations
 
-import math
 import sys
 
 from ..errors import TrihydroError
 from ..io.output import format_table
 from .args import (add_loading_arguments, add_mass_arguments, add_model_arguments,
-                   add_output_arguments, add_rho_argument, add_x_origin_argument, heel_angle,
-                   number, trim_angle)
+                   add_output_arguments, add_perpendicular_arguments, add_rho_argument,
+                   add_x_origin_argument, heel_angle, number, trim_angle)
 from .common import (check_loading_options, check_rho, fmt as _fmt, origin_from_args,
                      origin_text, load_from_args, load_model, parse_heels,
                      notes_text as _notes_text, parse_numbers, parse_vector, progress, render,
@@ -114,16 +113,6 @@ def add_gz_arguments(p, default_heel):
     p.add_argument("--areas-from", choices=("equilibrium", "zero"), default="equilibrium",
                    help="a listed body (GZ(0) != 0, or an angle of loll): measure the areas "
                         "from its equilibrium heel (default) or from 0 deg")
-
-
-def add_perpendicular_arguments(p):
-    p.add_argument("--ap", type=number, default=None, metavar="X",
-                   help="x of the aft perpendicular (m), for draft_ap and the trim in metres; "
-                        "default the document text trihydro.ap, else the aft end of the "
-                        "design waterline")
-    p.add_argument("--fp", type=number, default=None, metavar="X",
-                   help="x of the forward perpendicular (m); default trihydro.fp, else the "
-                        "forward end of the design waterline")
 
 
 def _say_perpendiculars(args, body):

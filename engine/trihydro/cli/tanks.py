@@ -8,7 +8,8 @@ from __future__ import annotations
 from ..errors import TrihydroError
 from ..io.output import format_table, to_json
 from .args import add_loading_arguments, add_model_arguments, add_output_arguments, \
-    add_rho_argument, add_x_origin_argument, heel_angle, number, trim_angle
+    add_perpendicular_arguments, add_rho_argument, add_x_origin_argument, heel_angle, number, \
+    trim_angle
 from .common import check_positive, check_rho, emit, load_model, method_text as _method_text, \
     parse_numbers, parse_vector, progress, render, resolve_loading, write_plot
 
@@ -131,7 +132,6 @@ def register_tank(sub):
                    help="fluid density (t/m3), instead of the model's")
     p.add_argument("--permeability", type=number, default=None, metavar="MU",
                    help="permeability 0 < mu <= 1 (default the model's, 1)")
-    from .stability import add_perpendicular_arguments
     add_perpendicular_arguments(p)
     add_x_origin_argument(p)
     add_output_arguments(p)
@@ -204,7 +204,6 @@ def register_loading(sub):
     add_loading_arguments(p, required=True)
     p.add_argument("--equilibrium", action="store_true",
                    help="also solve the free-floating equilibrium and report KM, GM, GM_eff")
-    from .stability import add_perpendicular_arguments
     add_perpendicular_arguments(p)
     add_x_origin_argument(p)
     add_rho_argument(p)
