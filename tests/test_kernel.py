@@ -316,3 +316,36 @@ def test_upright_tables_of_big_models_sum_again_the_same_bits():
     assert np.array_equal(ckpt, full[::64])
     assert np.array_equal(
         moments.prefix_rows(ckpt, 64, rows, cached.tris, cached.origin), full[rows])
+
+
+def test_wet_moments_equal_every_triangle_clipped():
+    # The solver's path sums whole triangles from the prefix sums and one tip per cut
+    # triangle; the reference clips every triangle of the mesh (clip_below) and sums
+    # their moments directly. Weighted parts (lost buoyancy) and vertices exactly on the
+    # plane included; the waterline is clip_below's, segment for segment.
+    from trihydro.geometry.clip import clip_below
+    from trihydro.geometry.moments import triangle_moments
+    from trihydro.hydro.body import Solid
+    from trihydro.hydro.kernel import heights, wet_moments
+    hull = Component("wigley", "hull", *shapes.wigley(nx=40, nz=16))
+    box = Component("box", "hull", *shapes.box(20.0, 2.0, 1.5, origin=(-10.0, 0.0, 0.5),
+                                               n=(4, 2, 3)))
+    rng = np.random.default_rng(7)
+    for solid in (Solid([hull]), Solid([hull, box], weights=[1.0, -0.7])):
+        w = solid.weight if solid.weight is not None else np.ones(len(solid.faces))
+        planes = [Plane([0.0, 0.0, 2.0], [0.0, 0.0, 1.0])]      # through vertex rows
+        for _ in range(40):
+            k = rng.normal(size=3)
+            k[2] = abs(k[2]) + 0.3
+            planes.append(Plane(solid.lo + rng.random(3) * (solid.hi - solid.lo), k))
+        for pl in planes:
+            s = heights(solid.tris, pl)
+            wet, seg, keys, src, _ = clip_below(solid.tris, s, solid.faces,
+                                                len(solid.vertices), return_index=True)
+            ref = w[src] @ triangle_moments(wet, solid.origin)
+            mom, seg2, keys2 = wet_moments(solid, pl)
+            scale = np.abs(np.cumsum(triangle_moments(solid.tris, solid.origin), axis=0)).max(axis=0)
+            assert np.all(np.abs(mom - ref) <= 1e-12 * scale)
+            order = np.lexsort(keys.T)
+            assert np.array_equal(keys[order], keys2[np.lexsort(keys2.T)])
+            assert np.array_equal(seg[order], seg2[np.lexsort(keys2.T)])

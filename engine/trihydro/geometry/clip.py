@@ -231,3 +231,95 @@ def clip_tips(r, s, ids, lone_wet, nv):
                    np.where(a_on, ga, nv + np.minimum(ga, gc) * nv + np.maximum(ga, gc)))
     keys = np.stack([np.where(lone_wet, kac, kab), np.where(lone_wet, kab, kac)], axis=1)
     return (a, pab, pac), seg, keys
+
+
+#: Per 3-bit wet code (bit i: vertex i wet): the number of wet vertices, and the cyclic
+#: roll that puts the lone vertex first (the wet one of one, the dry one of two).
+_NWET = np.array([0, 1, 1, 2, 1, 2, 2, 3], dtype=np.int8)
+_ROLL = (np.array([0, 0, 1, 2, 2, 1, 0, 0])[:, None] + np.arange(3)) % 3
+
+
+def wet_codes(s):
+    """Per triangle, which vertices are wet (s < 0) as a 3-bit code, and how many.
+
+    Parameters
+    ----------
+    s : ndarray, shape (T, 3)
+
+    Returns
+    -------
+    code, nwet : ndarrays of int8, shape (T,)
+    """
+    w = (np.asarray(s) < 0.0).view(np.int8)
+    code = w[:, 0] + 2 * w[:, 1] + 4 * w[:, 2]
+    return code, _NWET[code]
+
+
+def _cut_cm(w, d, sw, sd):
+    """Component-major :func:`_cut`: w, d (3, m), sw, sd (m,)."""
+    t = sw / (sw - sd)
+    return np.where(sd == 0.0, d, w + t * (d - w))
+
+
+def lone_tips(tris, s, code, nwet, faces, rows, nv):
+    """The lone-vertex tips of the triangles a plane cuts, for "wet = tip or whole − tip".
+
+    As :func:`clip_tips`, from row-major triangles: each cut triangle (one or two wet
+    vertices) is rolled cyclically to start at its lone vertex a (the wet one of one, the
+    dry one of two), and its tip (a, p_ab, p_ac) is the wet part (sign +1) or what the
+    whole triangle loses (sign −1). The cut points are computed from the wet end of each
+    edge, as :func:`clip_below` does, and the segments and keys are those of
+    :func:`clip_below` bit for bit, in its order (one-wet triangles first).
+
+    Parameters
+    ----------
+    tris : ndarray, shape (T, 3, 3)
+    s : ndarray, shape (T, 3)
+        Signed heights of the vertices.
+    code, nwet : ndarray, shape (T,)
+        From :func:`wet_codes`.
+    faces : ndarray of int, shape (F, 3)
+        Vertex indices, for the keys; row ``rows[i]`` belongs to ``tris[i]``.
+    rows : ndarray of int, shape (T,)
+    nv : int
+
+    Returns
+    -------
+    tip : tuple (a, p_ab, p_ac) of ndarrays, each shape (3, m), component-major
+    sign : ndarray, shape (m,)
+    sel : ndarray of int, shape (m,)
+        The row of ``tris`` each tip comes from.
+    seg : ndarray, shape (m, 2, 3)
+    keys : ndarray of int, shape (m, 2)
+    """
+    one = np.flatnonzero(nwet == 1)
+    two = np.flatnonzero(nwet == 2)
+    n1 = len(one)
+    sel = np.concatenate([one, two])
+    m = len(sel)
+    idx = _ROLL[code[sel]]
+    R = np.ascontiguousarray(tris[sel[:, None], idx].transpose(1, 2, 0))    # (3, 3, m)
+    S = np.ascontiguousarray(s[sel[:, None], idx].T)                        # (3, m)
+    g = faces[rows[sel][:, None], idx].T                                    # (3, m)
+    a, b, c = R[0], R[1], R[2]
+    sa, sb, sc = S[0], S[1], S[2]
+    w1, w2 = slice(0, n1), slice(n1, None)
+    pab = np.empty_like(a)
+    pac = np.empty_like(a)
+    pab[:, w1] = _cut_cm(a[:, w1], b[:, w1], sa[w1], sb[w1])
+    pac[:, w1] = _cut_cm(a[:, w1], c[:, w1], sa[w1], sc[w1])
+    pab[:, w2] = _cut_cm(b[:, w2], a[:, w2], sb[w2], sa[w2])
+    pac[:, w2] = _cut_cm(c[:, w2], a[:, w2], sc[w2], sa[w2])
+    # Cap orientation: (p_ac, p_ab) where the lone vertex is wet, (p_ab, p_ac) where dry.
+    seg = np.empty((m, 2, 3))
+    seg[:n1, 0], seg[:n1, 1] = pac[:, w1].T, pab[:, w1].T
+    seg[n1:, 0], seg[n1:, 1] = pab[:, w2].T, pac[:, w2].T
+    ga, gb, gc = g[0], g[1], g[2]
+    keys = np.empty((m, 2), dtype=np.int64)
+    keys[:n1, 0] = edge_keys(ga[w1], gc[w1], sc[w1], nv)
+    keys[:n1, 1] = edge_keys(ga[w1], gb[w1], sb[w1], nv)
+    keys[n1:, 0] = edge_keys(gb[w2], ga[w2], sa[w2], nv)
+    keys[n1:, 1] = edge_keys(gc[w2], ga[w2], sa[w2], nv)
+    sign = np.ones(m)
+    sign[n1:] = -1.0
+    return (a, pab, pac), sign, sel, seg, keys

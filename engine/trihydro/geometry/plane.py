@@ -50,14 +50,18 @@ def plane_frame(k):
     x, e1 is taken from the body z axis instead.
     """
     k = np.asarray(k, float)
-    e1 = np.array([1.0, 0.0, 0.0]) - k[0] * k
-    n1 = np.linalg.norm(e1)
+    # On three floats (a solver asks at every kernel call; numpy's small-array calls
+    # cost more than the arithmetic).
+    kx, ky, kz = (float(x) for x in k)
+    ax, ay, az = 1.0 - kx * kx, -kx * ky, -kx * kz
+    n1 = math.sqrt(ax * ax + ay * ay + az * az)
     if n1 < 1e-9:
-        e1 = np.array([0.0, 0.0, 1.0]) - k[2] * k
-        n1 = np.linalg.norm(e1)
-    e1 = e1 / n1
-    e2 = np.cross(k, e1)
-    return np.stack([e1, e2, k])
+        ax, ay, az = -kz * kx, -kz * ky, 1.0 - kz * kz
+        n1 = math.sqrt(ax * ax + ay * ay + az * az)
+    ax, ay, az = ax / n1, ay / n1, az / n1
+    return np.array([[ax, ay, az],
+                     [ky * az - kz * ay, kz * ax - kx * az, kx * ay - ky * ax],
+                     [kx, ky, kz]])
 
 
 class Plane:

@@ -48,6 +48,9 @@ class TriangleTree:
         Triangles per leaf.
     """
 
+    #: The level the walk starts at (2**START_LEVEL nodes at most).
+    START_LEVEL = 7
+
     def __init__(self, tris, leaf=8):
         T = len(tris)
         self.T = T
@@ -81,6 +84,15 @@ class TriangleTree:
             self.half.append(0.5 * (b - a))
         scale = float(np.abs(tris).max()) if T else 1.0
         self.eps = 1e-12 * max(scale, 1.0)
+        # Per level, one (n, 7) table [centre, half, empty] so that a query gathers one
+        # row per node and gets c·k, h·|k| (and a huge c·k for an empty box, which is
+        # then dropped) from one matrix product.
+        self.box = [np.concatenate([c, h, e[:, None].astype(float)], axis=1)
+                    for c, h, e in zip(self.centre, self.half, self.empty)]
+        # The walk starts at this level with all its nodes (fewer, larger levels: each
+        # level costs a few numpy calls whatever its size).
+        self.start = min(self.H, self.START_LEVEL)
+        self.start_nodes = np.nonzero(~self.empty[self.start])[0]
 
     def _range(self, level, nodes):
         """Triangle index ranges [start, end) of nodes at a level."""
@@ -104,17 +116,22 @@ class TriangleTree:
         """
         p = np.asarray(point, float)
         k = np.asarray(normal, float)
-        ak = np.abs(k)
-        frontier = np.zeros(1, dtype=np.int64)
+        # (c·k − p·k, h·|k|) of a node from its row [c, h, empty] of the level's table.
+        M = np.zeros((7, 2))
+        M[:3, 0] = k
+        M[3:6, 1] = np.abs(k)
+        M[6, 0] = 1e300
+        pk = float(p @ k)
+        eps = self.eps
+        frontier = self.start_nodes
         starts, ends = [], []
         cand = np.zeros(0, dtype=np.int64)
-        for level in range(self.H + 1):
-            c = self.centre[level][frontier]
-            sc = (c - p) @ k
-            r = self.half[level][frontier] @ ak
-            full = ~self.empty[level][frontier]
-            below = full & (sc + r < -self.eps)
-            near = full & ~below & (sc - r <= self.eps)
+        for level in range(self.start, self.H + 1):
+            sr = self.box[level][frontier] @ M
+            sc = sr[:, 0] - pk
+            r = sr[:, 1]
+            below = sc + r < -eps
+            near = ~below & (sc - r <= eps)
             if below.any():
                 s, e = self._range(level, frontier[below])
                 starts.append(s)
@@ -123,8 +140,10 @@ class TriangleTree:
             if level == self.H:
                 s, e = self._range(level, opened)
                 cand = ranges_to_indices(s, e)
-            else:
-                frontier = np.stack([2 * opened, 2 * opened + 1], axis=1).reshape(-1)
+            elif len(opened):
+                frontier = np.empty(2 * len(opened), dtype=np.int64)
+                frontier[0::2] = 2 * opened
+                frontier[1::2] = 2 * opened + 1
             if not len(opened):
                 break
         s = np.concatenate(starts) if starts else np.zeros(0, dtype=np.int64)

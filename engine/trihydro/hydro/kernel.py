@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..geometry.clip import chain_loops, clip_below, clip_tips
+from ..geometry.clip import chain_loops, clip_below, clip_tips, lone_tips, wet_codes
 from ..constants import G, RHO_SEA
 from ..errors import TrihydroError, note
 from ..geometry.moments import moments_cm, to_plane_batch, triangle_moments
@@ -461,40 +461,37 @@ def wet_moments(body, plane):
 
 
 def _wet_moments(body, plane):
-    """:func:`wet_moments` of the triangles themselves (no contact patch, no parts)."""
+    """:func:`wet_moments` of the triangles themselves (no contact patch, no parts).
+
+    Every triangle with at least two wet vertices counts whole, from the prefix sums
+    (runs of consecutive tree indices, like the tree's own ranges); each triangle that
+    the plane cuts then adds its wet tip or takes off its dry tip
+    (:func:`trihydro.geometry.clip.lone_tips`): one small triangle per cut triangle.
+    """
     starts, ends, cand = body.tree.query(plane.point, plane.normal)
-    mom = body.cum[ends].sum(axis=0) - body.cum[starts].sum(axis=0)
     tris = body.tris[cand]
     sf = heights(tris, plane)
-    nwet = (sf < 0.0).sum(axis=1)
-    full = nwet == 3
-    cut = (nwet == 1) | (nwet == 2)
-    w = getattr(body, "weight", None)
-    aw = getattr(body, "area_weight", None)
-    if w is not None or aw is not None:
-        # A weighted solid (lost buoyancy: each triangle's moments times its part's
-        # weight), or faces in contact (their area weighted out of the wetted surface).
-        wc = np.ones(len(cand)) if w is None else w[cand]
-        ac = None if aw is None else aw[cand]
-        if full.any():
-            m = triangle_moments(tris[full], body.origin)
-            if ac is not None:
-                m[:, 0] *= ac[full]
-            mom = mom + wc[full] @ m
-        wet, seg, keys, src, _ = clip_below(tris[cut], sf[cut], body.faces[cand[cut]],
-                                            len(body.vertices), return_index=True)
-        if len(wet):
-            m = triangle_moments(wet, body.origin)
-            if ac is not None:
-                m[:, 0] *= ac[cut][src]
-            mom = mom + wc[cut][src] @ m
+    code, nwet = wet_codes(sf)
+    whole = cand[nwet >= 2]
+    if len(whole):
+        brk = np.flatnonzero(whole[1:] != whole[:-1] + 1) + 1
+        starts = np.concatenate([starts, whole[np.r_[0, brk]]])
+        ends = np.concatenate([ends, whole[np.r_[brk - 1, len(whole) - 1]] + 1])
+    cum = body.cum
+    mom = (cum[ends] - cum[starts]).sum(axis=0)     # differences first: less round-off
+    (a, pab, pac), sign, sel, seg, keys = lone_tips(tris, sf, code, nwet, body.faces, cand,
+                                                    len(body.vertices))
+    if not len(sel):
         return mom, seg, keys
-    if full.any():
-        mom = mom + triangle_moments(tris[full], body.origin).sum(axis=0)
-    wet, seg, keys = clip_below(tris[cut], sf[cut], body.faces[cand[cut]], len(body.vertices))
-    if len(wet):
-        mom = mom + triangle_moments(wet, body.origin).sum(axis=0)
-    return mom, seg, keys
+    org = body.origin[:, None]
+    part = moments_cm(a - org, pab - org, pac - org)                          # (31, m)
+    w = getattr(body, "weight", None)
+    if w is not None:
+        sign = sign * w[cand[sel]]
+    aw = getattr(body, "area_weight", None)
+    if aw is not None:
+        part[0] *= aw[cand[sel]]
+    return mom + part @ sign, seg, keys
 
 
 def _composite_moments(body, plane, parts):
@@ -548,6 +545,9 @@ class WetState:
 
     @property
     def submerged(self):
+        # A cut triangle has a vertex on or above the plane: no pass over the vertices.
+        if len(self.seg):
+            return False
         return self._heights()[1] < 0
 
 
@@ -561,15 +561,57 @@ def wet_state(body, plane, check=True):
     if check:
         check_open_edges(body, plane)
     Q = plane.frame()
-    c = core_batch(body, plane.point[None], Q[None], mom[None])
     st = WetState()
     st.plane, st.frame, st.seg, st.keys = plane, Q, seg, keys
     st._body, st._range = body, None
-    st.volume = float(c["volume"][0])
-    st.awp = float(c["awp"][0])
-    st.cob, st.cof = c["cob"][0], c["cof"][0]
-    st.it, st.il, st.ixy = float(c["it"][0]), float(c["il"][0]), float(c["ixy"][0])
+    (st.volume, st.cob, st.awp, st.cof, st.it, st.il,
+     st.ixy) = _core_one(mom, plane.point - body.origin, plane.point, Q)
     return st
+
+
+def _core_one(mom, d, point, Q):
+    """The solver's part of :func:`core_batch` for one plane: V, B, A_wp, F, I_T, I_L, I_xy.
+
+    Only the moments contracted with k = Q[2] are needed (every quantity is an integral
+    of something times n·k): with a0 = ∫ n·k, a1_a = ∫ r_a n·k and S_ab = ∫ r_a r_b n·k
+    about the body origin, the shift d = p − origin gives a1′ = a1 − a0 d and
+    S′ = S − d a1ᵀ − a1 dᵀ + a0 d dᵀ, and the frame v = Q a1′, W = Q S′ Qᵀ. Then
+    V = v_z′, V B′ = (W_x′z′, W_y′z′, ½ W_z′z′), A_wp = −a0, A_wp F′ = −(v_x′, v_y′),
+    I_L = −W_x′x′ − A_wp x_F′², I_T = −W_y′y′ − A_wp y_F′², I_xy = −W_x′y′ − A_wp x_F′ y_F′.
+
+    Returns (volume, cob (3,), awp, cof (3,), it, il, ixy), the volume and area 0 where
+    they are not positive (as :func:`core_batch`).
+    """
+    k = Q[2]
+    a0 = float(mom[1:4] @ k)
+    a1 = mom[4:13].reshape(3, 3) @ k
+    q = mom[13:31].reshape(6, 3) @ k
+    S = q[_SYM]                                                     # (3, 3)
+    a1s = a1 - a0 * d
+    da = np.outer(d, a1)
+    Ss = S - da - da.T + a0 * np.outer(d, d)
+    v = Q @ a1s
+    W = Q @ Ss @ Q.T
+    V = float(v[2])
+    if V > 0:
+        cob = point + Q.T @ (np.array([W[0, 2], W[1, 2], 0.5 * W[2, 2]]) / V)
+    else:
+        V = 0.0
+        cob = point + Q.T @ np.array([W[0, 2], W[1, 2], 0.5 * W[2, 2]])
+    awp = -a0
+    if awp > 0:
+        xf, yf = float(-v[0] / awp), float(-v[1] / awp)
+        il = float(-W[0, 0] - awp * xf * xf)
+        it = float(-W[1, 1] - awp * yf * yf)
+        ixy = float(-W[0, 1] - awp * xf * yf)
+    else:
+        awp = xf = yf = il = it = ixy = 0.0
+    cof = point + Q.T @ np.array([xf, yf, 0.0])
+    return V, cob, awp, cof, it, il, ixy
+
+
+#: The symmetric 3×3 matrix of the 6 packed pairs (00, 11, 22, 01, 02, 12).
+_SYM = np.array([[0, 3, 4], [3, 1, 5], [4, 5, 2]])
 
 
 def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, x_ref=None,
