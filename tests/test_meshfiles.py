@@ -57,6 +57,70 @@ def test_ascii_stl_with_several_solids_gives_one_component_each(tmp_path):
     assert body.volume() == pytest.approx(16.0, abs=1e-12)
 
 
+def _careful(block):
+    """The vertex numbers of an ASCII block by the regular expression (the careful path)."""
+    from trihydro.io.meshfiles import _VERTEX
+    return np.array(_VERTEX.findall(block), dtype=np.bytes_).astype(np.float64)
+
+
+def _ascii_text(fmt, sep=" ", indent=" ", eol="\n"):
+    v, f = shapes.sphere(3.0, (0.5, -0.25, 1e-7), n=6)
+    out = ["solid s"]
+    for t in v[f]:
+        n = np.cross(t[1] - t[0], t[2] - t[0])
+        out.append(indent + "facet normal" + "".join(sep + fmt % float(x) for x in n))
+        out.append(2 * indent + "outer loop")
+        for p in t:
+            out.append(3 * indent + "vertex" + "".join(sep + fmt % float(x) for x in p))
+        out.append(2 * indent + "endloop")
+        out.append(indent + "endfacet")
+    out.append("endsolid s")
+    return (eol.join(out) + eol).encode()
+
+
+@pytest.mark.parametrize("fmt,sep,indent,eol", [
+    ("%.6g", " ", " ", "\n"),            # some numbers with exponents (1e-07), most without
+    ("%.3f", " ", " ", "\n"),            # no exponent at all
+    ("%.6e", " ", "  ", "\n"),           # every number with one
+    ("%.17G", "\t", "\t", "\r\n"),       # upper-case exponents, tabs, CR LF
+    ("%r", " ", "", "\n"),               # no indent; repr (1e-07, -0.0)
+    ("%.0e", "  ", "", "\n"),            # 3e+00 and the like
+])
+def test_ascii_fast_path_reads_what_the_careful_path_reads(fmt, sep, indent, eol):
+    from trihydro.io.meshfiles import _ascii_fast
+    text = _ascii_text(fmt, sep, indent, eol)
+    fast = _ascii_fast(text)
+    assert fast is not None
+    ref = _careful(text)
+    assert fast.shape == ref.shape and np.array_equal(fast.view(np.uint64), ref.view(np.uint64))
+
+
+@pytest.mark.parametrize("old,new", [
+    (b"vertex 0.5", b"vertex 0.5a"),          # a letter glued to a number
+    (b"vertex 0.5", b"vertex nan"),           # not a finite number
+    (b"vertex 0.5", b"vertex e5"),            # an exponent with no number
+    (b"vertex 0.5", b"vertex 0.5e"),          # a number with no exponent
+    (b"vertex 0.5", b"vertex 0.5,"),          # punctuation
+    (b"outer loop", b"outer lop"),            # a keyword misspelt
+    (b"outer loop", b"inner loop"),
+    (b"vertex", b"vertx"),
+    (b"endloop", b"endloop endloop"),
+    (b"vertex 0.5", b"vertex 0.5 1"),         # a number too many
+])
+def test_ascii_fast_path_refuses_anything_else(old, new):
+    from trihydro.io.meshfiles import _ascii_fast
+    for fmt in ("%.6g", "%.3f", "%.6e"):
+        text = _ascii_text(fmt)
+        # Put the change in the middle (a number 0.5 is made there if none is).
+        mid = text.find(b"vertex", len(text) // 2)
+        line_end = text.find(b"\n", mid)
+        if old.startswith(b"vertex 0.5"):
+            text = text[:mid] + b"vertex 0.5 0.25 0.125" + text[line_end:]
+        i = text.find(old, mid if old.startswith(b"vertex") else text.rfind(old, 0, mid))
+        bad = text[:i] + new + text[i + len(old):]
+        assert _ascii_fast(bad) is None, (fmt, old, new)
+
+
 def test_ascii_stl_careful_path_names_the_bad_line(tmp_path):
     v, f = shapes.box(2, 2, 2)
     text = trimesh.Trimesh(v, f, process=False).export(file_type="stl_ascii")

@@ -5,9 +5,11 @@ Every reader checks the raw coordinates for NaN and infinities before anything e
 file is empty, truncated or not what its extension claims.
 
 STL is read without trimesh (and so without importing scipy): a binary STL is one
-``np.frombuffer`` over its 50-byte records; an ASCII STL is parsed by one regular
-expression over its ``vertex`` lines, each ``solid`` block becoming one part. Triangle
-soups are welded (bitwise-equal float32 coordinates) on the float32 bit patterns.
+``np.frombuffer`` over its 50-byte records; in an ASCII STL, each ``solid`` block becomes one
+part, its keywords blanked by one ``bytes.translate`` and its numbers parsed by one
+``np.fromstring`` when the block is well formed, else by a regular expression over its
+``vertex`` lines (which names the bad line). Triangle soups are welded on the bit patterns
+of their coordinates (float32 for binary, float64 for ASCII).
 """
 from __future__ import annotations
 
@@ -140,27 +142,65 @@ def _ascii(path, data, name):
     return parts
 
 
+#: Bytes that are not ASCII letters (deleted to leave the letters of a block).
+_NOT_LETTERS = bytes(c for c in range(256) if not chr(c).isascii() or not chr(c).isalpha())
+#: The letters of one facet with the e's left out ("facet normal", "outer loop", "vertex"
+#: three times, "endloop", "endfacet"), and how many e's those keywords hold.
+_FACET_LETTERS = b"factnormaloutrloopvrtxvrtxvrtxndloopndfact"
+_FACET_E = 11
+
+
+def _blanking(keep):
+    """A bytes.translate table: letters (but ``keep``) and whitespace to spaces."""
+    t = bytearray(range(256))
+    for c in range(256):
+        if (chr(c).isascii() and chr(c).isalpha() and bytes([c]) not in keep) \
+                or c in b"\t\n\r\v\f":
+            t[c] = 32
+    return bytes(t)
+
+
+_BLANK_ALL = _blanking(b"")
+_BLANK_BUT_E = _blanking(b"eE")
+
+
 def _ascii_fast(block):
     """The vertices of one well-formed ``solid`` block, shape (3F, 3), or None.
 
-    The keywords are replaced by blanks and every number is parsed at once; a block with
-    anything else in it (or not 12 numbers per facet) returns None, for the careful path.
+    The keywords are blanked and every number is parsed at once (``np.fromstring``, the
+    same values as the careful path). A few passes over the bytes decide first that
+    nothing else is there: the block's letters, the e's left out, must spell ``facet
+    normal``, ``outer loop``, ``vertex`` three times, ``endloop``, ``endfacet`` for each
+    facet, in that order; every other e must be an exponent (inside a number, so not
+    after a blank); and the numbers must be 12 per facet. Anything else returns None,
+    for the careful path.
     """
     nl = block.find(b"\n")
     stop = block.rfind(b"endsolid")
     if nl < 0 or stop < nl:
         return None
     body = block[nl + 1:stop]
-    nfacet = body.count(b"endfacet")
-    if not nfacet or body.count(b"vertex") != 3 * nfacet:
+    letters = body.translate(None, _NOT_LETTERS)
+    plain = letters.translate(None, b"eE")
+    nfacet = len(plain) // len(_FACET_LETTERS)
+    if not nfacet or plain != _FACET_LETTERS * nfacet:
         return None
-    for word in (b"facet normal", b"outer loop", b"endloop", b"endfacet", b"vertex"):
-        body = body.replace(word, b" ")
+    n_exp = letters.count(b"e") - _FACET_E * nfacet      # lowercase e's of exponents
+    if n_exp < 0:
+        return None
+    if n_exp == 0 and b"E" not in letters:
+        text = body.translate(_BLANK_ALL)
+    else:
+        # Keyword e's follow a blank once the other letters are blanks; an exponent's
+        # follows a digit or a point.
+        text = body.translate(_BLANK_BUT_E).replace(b" e", b"  ")
+        if text.count(b"e") != n_exp:
+            return None
     import warnings
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            nums = np.fromstring(body, dtype=np.float64, sep=" ")
+            nums = np.fromstring(text, dtype=np.float64, sep=" ")
         except ValueError:
             return None
     if len(nums) != 12 * nfacet:
