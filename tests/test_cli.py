@@ -254,3 +254,24 @@ def test_the_service_reports_the_same_coefficients_per_hull(tmp_path):
     for key in ("hulls", "cb_criteria", "cb_criteria_from", "coefficient_notes"):
         assert row[key] == cli[key], key
     assert [h["cb"] for h in row["hulls"]] == pytest.approx([1.0, 1.0], abs=1e-12)
+
+
+def test_progress_off_a_terminal_imports_no_tqdm(monkeypatch):
+    """Off a terminal no bar is shown, so tqdm (30 ms of a command's start) is not imported:
+    the iterable itself, or a bar that does nothing."""
+    import sys
+    import types
+    from trihydro.cli.common import progress
+
+    class NoImport(types.ModuleType):
+        def __getattr__(self, name):
+            raise AssertionError("tqdm imported off a terminal")
+
+    monkeypatch.setitem(sys.modules, "tqdm", NoImport("tqdm"))
+    monkeypatch.setattr(sys, "stderr", __import__("io").StringIO())
+    items = [1, 2, 3]
+    assert progress(items, desc="x") is items
+    bar = progress(None, total=3, desc="x")
+    bar.update()
+    bar.update(2)
+    bar.close()

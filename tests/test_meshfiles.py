@@ -174,11 +174,13 @@ def test_garbage_and_truncated_files_give_a_clear_error(tmp_path, ext, data, msg
 
 
 def test_stl_loading_does_not_import_trimesh_or_scipy():
+    """Nor numpy.ma (which np.median imports: 10 ms of every load)."""
     import subprocess
     import sys
     code = ("import sys; sys.path.insert(0, %r); import trihydro; "
             "trihydro.load(%r); print(sorted(m for m in sys.modules "
-            "if m.split('.')[0] in ('trimesh', 'scipy')))"
+            "if m.split('.')[0] in ('trimesh', 'scipy') "
+            "or m.split('.')[:2] == ['numpy', 'ma']))"
             % (os.path.join(ROOT, "engine"), os.path.join(SAMPLES, "barge.stl")))
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip().splitlines()[-1]

@@ -314,13 +314,32 @@ def check_outputs(args):
         seen.append((opt, path))
 
 
+class _NoBar:
+    """What :func:`progress` gives for a bar (``iterable`` None) where none is shown."""
+
+    def update(self, n=1):
+        pass
+
+    def close(self):
+        pass
+
+
 def progress(iterable, total=None, desc=None):
     """A tqdm bar on a terminal, silent elsewhere (and where tqdm, of the ``cli`` extra,
-    is not installed: a bar is no result)."""
+    is not installed: a bar is no result). Off a terminal tqdm is not imported at all
+    (30 ms of a command's start)."""
     try:
-        from tqdm import tqdm
-    except ImportError:
-        return iterable
+        tty = sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        tty = False
+    tqdm = None
+    if tty:
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            pass
+    if tqdm is None:
+        return _NoBar() if iterable is None else iterable
     return tqdm(iterable, total=total, desc=desc, disable=None, leave=False, file=sys.stderr)
 
 

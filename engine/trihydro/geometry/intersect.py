@@ -48,7 +48,7 @@ def box_pairs(lo, hi, faces=None, cell=None, chunk=2_000_000, max_big_work=50_00
     size = float((hi.max(axis=0) - lo.min(axis=0)).max()) or 1.0
     eps = 1e-9 * size
     if cell is None:
-        med = float(np.median(ext))
+        med = _median(ext)
         cell = med if med > 0 else size
         cell = max(cell, size / 4096.0)
     origin = lo.min(axis=0)
@@ -134,6 +134,17 @@ def box_pairs(lo, hi, faces=None, cell=None, chunk=2_000_000, max_big_work=50_00
             i = b[bi]
             i, j = np.minimum(i, j), np.maximum(i, j)
             yield keep(i, j)
+
+
+def _median(x):
+    """np.median of a 1-D float array, the same value (the middle of a partition, or the
+    mean of the two middle values), without np.median's import of numpy.ma (10 ms)."""
+    n = len(x)
+    h = n // 2
+    if n % 2:
+        return float(np.partition(x, h)[h])
+    p = np.partition(x, [h - 1, h])
+    return float((p[h - 1] + p[h]) / 2.0)
 
 
 def crossings(tris, i, j, size):
