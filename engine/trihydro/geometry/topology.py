@@ -331,13 +331,16 @@ def mesh_edges(faces):
 
 
 def _compress(code):
-    """Pointer jumping on packed (parent << 1 | parity) until every node points at a root."""
+    """Pointer jumping on packed (parent << 1 | parity) until every node points at a root.
+
+    ``code`` may be int32 or int64; the constants are Python ints, which keep its type.
+    """
     while True:
         p = code >> 1
         up = code[p]
         if np.array_equal(up >> 1, p):
             return code
-        code = (up & ~np.int64(1)) | ((code ^ up) & 1)
+        code = (up & -2) | ((code ^ up) & 1)
 
 
 def connected_components(n, pairs, parity=None):
@@ -366,11 +369,14 @@ def connected_components(n, pairs, parity=None):
         Edges whose parity contradicts the others (a non-orientable loop); only with
         ``parity``.
     """
-    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
-    code = np.arange(n, dtype=np.int64) << 1
+    # Codes (node << 1 | parity) in int32 below 2^30 nodes: every gather and pointer jump
+    # moves half the bytes of int64 (the same labels).
+    dt = np.int32 if n < (1 << 30) else np.int64
+    pairs = np.asarray(pairs).reshape(-1, 2).astype(dt)
+    code = np.arange(n, dtype=dt) << 1
     u, v = pairs[:, 0], pairs[:, 1]
-    w = (np.zeros(len(u), np.int64) if parity is None
-         else np.asarray(parity, dtype=np.int64).reshape(-1))
+    w = (np.zeros(len(u), dt) if parity is None
+         else np.asarray(parity).reshape(-1).astype(dt))
     eid = np.arange(len(u))
     conflicts = []
     while len(u):
