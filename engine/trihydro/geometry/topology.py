@@ -43,6 +43,15 @@ def _hash_cols(cols):
     return h
 
 
+def _row_breaks(srt):
+    """Where row i + 1 differs from row i, shape (n − 1,): ``(srt[1:] != srt[:-1]).any(1)``,
+    column by column (several times faster than the reduction over a short axis)."""
+    diff = srt[1:, 0] != srt[:-1, 0]
+    for i in range(1, srt.shape[1]):
+        diff |= srt[1:, i] != srt[:-1, i]
+    return diff
+
+
 def group_rows(rows, need_gid=True):
     """Group equal rows of an integer array.
 
@@ -91,7 +100,7 @@ def group_rows(rows, need_gid=True):
         # Neighbours that share a truncated hash but differ: sort each such run exactly.
         # np.take: a row gather two to four times faster than rows[order].
         srt = np.take(rows, order, axis=0)
-        diff = (srt[1:] != srt[:-1]).any(axis=1)
+        diff = _row_breaks(srt)
         diff &= ~brk
         if diff.any():
             run = np.concatenate([[0], np.cumsum(brk)])
@@ -101,7 +110,7 @@ def group_rows(rows, need_gid=True):
             o = np.lexsort([rows[sub, i] for i in range(rows.shape[1])[::-1]] + [run[pos]])
             order[pos] = sub[o]
             srt = np.take(rows, order, axis=0)
-            diff = (srt[1:] != srt[:-1]).any(axis=1)
+            diff = _row_breaks(srt)
         brk |= diff
     cut = np.flatnonzero(brk)
     starts = np.empty(len(cut) + 2, np.int64)

@@ -219,6 +219,8 @@ def _first_bad_number(nums):
 
 
 def _check_finite(path, raw, what, per):
+    if np.isfinite(raw).all():                      # the common case, in one pass
+        return
     ok = np.isfinite(raw).all(axis=1)
     if not ok.all():
         i = int(np.nonzero(~ok)[0][0])
@@ -247,14 +249,17 @@ def _weld64(raw):
 
 
 def _weld_bits(raw, bits):
-    order, starts, gid = group_rows(bits)
+    order, starts, _ = group_rows(bits, need_gid=False)
     first = np.minimum.reduceat(order, starts[:-1])
     # Number the vertices by first use, so the welded mesh keeps the file's order.
     srt = np.sort(first)
-    rank = np.zeros(len(raw), np.int64)
+    rank = np.empty(len(raw), np.int64)             # read at the first uses only
     rank[srt] = np.arange(len(srt))
     v = np.take(raw, srt, axis=0).astype(np.float64)
-    return v, rank[first[gid]].reshape(-1, 3)
+    # Each corner of the soup gets its group's number (scattered back through order).
+    f = np.empty(len(raw), np.int64)
+    f[order] = np.repeat(rank[first], np.diff(starts))
+    return v, f.reshape(-1, 3)
 
 
 def read_with_trimesh(path):
