@@ -62,20 +62,23 @@ def triangle_moments(tris, origin=None):
     return moments_cm(R[0], R[1], R[2]).T
 
 
-def moments_cm(r0, r1, r2):
+def moments_cm(r0, r1, r2, out=None):
     """:func:`triangle_moments` on component-major vertices.
 
     Parameters
     ----------
     r0, r1, r2 : ndarray, shape (3, T)
         The three vertices' coordinates, relative to the chosen origin.
+    out : ndarray, shape (31, T), optional
+        Where to write them (each row contiguous).
 
     Returns
     -------
     ndarray, shape (31, T)
     """
     T = r0.shape[1]
-    out = np.empty((NCOL, T))
+    if out is None:
+        out = np.empty((NCOL, T))
     u = r1 - r0
     v = r2 - r0
     h = out[1:4]                                                  # A·n = ½ u × v
@@ -245,18 +248,36 @@ def moment_prefix(tris, origin, weight=None, area_weight=None, order=None, chunk
         out = np.empty((T + 1, NCOL))
         out[0] = 0.0
     carry = np.zeros(NCOL)
+    # Each chunk is summed component-major (31 contiguous rows, the carry in column 0:
+    # the same additions in the same order as a cumulative sum down the (T, 31) rows,
+    # several times faster) and then transposed into place.
     for s in range(0, T, chunk):
         e = min(T, s + chunk)
-        m = weighted_moments(tris, origin, weight, area_weight, order, s, e)
-        buf = out[s:e + 1] if rows is None else np.empty((e - s + 1, NCOL))
-        buf[1:] = m
-        buf[0] = carry
-        np.cumsum(buf, axis=0, out=buf)
-        carry = buf[-1].copy()
-        if rows is not None:
+        buf = np.empty((NCOL, e - s + 1))
+        buf[:, 0] = carry
+        _weighted_moments_cm(tris, origin, weight, area_weight, order, s, e, buf[:, 1:])
+        np.cumsum(buf, axis=1, out=buf)
+        carry = buf[:, -1].copy()
+        if rows is None:
+            out[s:e + 1] = buf.T
+        else:
             sel = (rows > s) & (rows <= e)
-            res[sel] = buf[rows[sel] - s]
+            res[sel] = buf[:, rows[sel] - s].T
     return out if rows is None else res
+
+
+def _weighted_moments_cm(tris, origin, weight, area_weight, order, s, e, out):
+    """:func:`weighted_moments` written component-major into ``out`` (31, e − s)."""
+    idx = slice(s, e) if order is None else order[s:e]
+    r = np.asarray(tris[idx], float)
+    if origin is not None:
+        r = r - np.asarray(origin, float)
+    R = np.ascontiguousarray(r.transpose(1, 2, 0))               # (vertex, coord, T)
+    moments_cm(R[0], R[1], R[2], out=out)
+    if weight is not None:
+        out *= weight[idx]
+    if area_weight is not None:
+        out[0] *= area_weight[idx]
 
 
 def weighted_moments(tris, origin, weight, area_weight, order, s, e):

@@ -58,8 +58,10 @@ class TriangleTree:
         nleaf = max(1, -(-T // leaf))
         self.H = int(np.ceil(np.log2(nleaf))) if nleaf > 1 else 0
         npad = 1 << self.H
-        tlo = tris.min(axis=1)
-        thi = tris.max(axis=1)
+        # Pairwise minima and maxima of the three corners (several times faster than a
+        # reduction over the middle axis; the same values).
+        tlo = np.minimum(np.minimum(tris[:, 0], tris[:, 1]), tris[:, 2])
+        thi = np.maximum(np.maximum(tris[:, 0], tris[:, 1]), tris[:, 2])
         starts = np.arange(nleaf) * leaf
         lo = np.full((npad, 3), np.inf)
         hi = np.full((npad, 3), -np.inf)
