@@ -240,6 +240,22 @@ def test_summary_figures_and_dynamic_stability():
     assert curve.gm0 == s["gm0"] and curve.theta_d == s["theta_d"]
 
 
+def test_free_trim_curve_costs_about_two_evaluations_a_heel():
+    # G 4 m aft of the LCB: the upright trims by 1.7 deg. The first full Newton step of
+    # the trim raises the volume's residual at second order (the rotation about F), far
+    # above its 1e-9 tolerance; corrected once in offset it is taken, not backtracked
+    # (5 iterations before). The curve's 37 heels then cost about two evaluations each,
+    # the slope check's two solves one each; every point within the tolerances.
+    b = make_body(shapes.wigley(nx=60, nz=16))
+    r = gz_curve_mass(b, 2500.0, (46.0, 0.0, 4.5), np.arange(0.0, 90.1, 2.5))
+    assert r.upright.trim == pytest.approx(-1.70657, abs=1e-4)
+    assert r.upright.iterations <= 2
+    assert r.summary["evaluations"] <= 2.35 * 37
+    assert r.summary["gm0_slope"] == pytest.approx(r.summary["gm0"], rel=1e-3)
+    for p in r.curve_points:
+        assert p.residual["force"] <= TOL_FORCE and p.residual["moment"] <= TOL_LEVER * b.length
+
+
 def test_no_gm_warning_for_a_coarse_grid_only_for_a_kink():
     # A box whose GZ is strongly curved at 0 (GM small, BM large) sampled coarsely: the
     # grid cannot change GM (from the hydrostatics) nor the exact slope beside 0, so no

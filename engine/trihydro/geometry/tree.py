@@ -75,26 +75,22 @@ class TriangleTree:
             his.append(hi)
         los.reverse()
         his.reverse()
-        # Centre and half size per level; empty padding boxes are flagged, never opened.
-        self.empty = [~np.isfinite(a[:, 0]) for a in los]
-        self.centre, self.half = [], []
-        for a, b, e in zip(los, his, self.empty):
+        # Per level, one (n, 7) table [centre, half size, empty] so that a query gathers
+        # one row per node and gets c·k and h·|k| from one matrix product; an empty
+        # padding box gets a huge c·k, so that it is dropped, never opened.
+        self.box = []
+        for a, b in zip(los, his):
+            e = ~np.isfinite(a[:, 0])
             a, b = a.copy(), b.copy()
             a[e] = 0.0
             b[e] = 0.0
-            self.centre.append(0.5 * (a + b))
-            self.half.append(0.5 * (b - a))
+            self.box.append(np.concatenate([0.5 * (a + b), 0.5 * (b - a), e[:, None]], axis=1))
         scale = float(np.abs(tris).max()) if T else 1.0
         self.eps = 1e-12 * max(scale, 1.0)
-        # Per level, one (n, 7) table [centre, half, empty] so that a query gathers one
-        # row per node and gets c·k, h·|k| (and a huge c·k for an empty box, which is
-        # then dropped) from one matrix product.
-        self.box = [np.concatenate([c, h, e[:, None].astype(float)], axis=1)
-                    for c, h, e in zip(self.centre, self.half, self.empty)]
         # The walk starts at this level with all its nodes (fewer, larger levels: each
         # level costs a few numpy calls whatever its size).
         self.start = min(self.H, self.START_LEVEL)
-        self.start_nodes = np.nonzero(~self.empty[self.start])[0]
+        self.start_nodes = np.nonzero(self.box[self.start][:, 6] == 0.0)[0]
 
     def _range(self, level, nodes):
         """Triangle index ranges [start, end) of nodes at a level."""

@@ -473,13 +473,25 @@ class _Sweep:
                 dth = max(-self.max_dtheta, min(self.max_dtheta, -rhs / gml))
             alpha = 1.0
             accepted = False
-            for _ in range(5):
+            for trial in range(5):
                 th_new = min(max(theta + alpha * dth, -TRIM_LIMIT), TRIM_LIMIT)
                 k_new = normal_rad(phi, th_new)
                 # Rotate about the line through F along e2, then move along k.
                 c_new = float((st.cof - ev.origin) @ k_new) + alpha * dc
                 st_new = ev(ev.plane(c_new, k_new))
                 res_new = self.residuals(st_new, fixed)
+                if (not res_new.ok and trial == 0 and not fixed and st_new.awp > 0.0
+                        and abs(res_new.r1) < abs(r1)):
+                    # The full step lowered the trimming lever but the merit rose: the
+                    # volume's second-order change under the rotation (tolerances of
+                    # 1e-9 in volume and 1e-7 L in lever weigh it far above the lever).
+                    # Correct the offset at the new trim once (a second-order correction)
+                    # before backtracking.
+                    c_soc = c_new - res_new.rv / st_new.awp
+                    st_soc = ev(ev.plane(c_soc, k_new))
+                    res_soc = self.residuals(st_soc, fixed)
+                    if res_soc.ok or res_soc.merit <= (1.0 - 1e-4) * merit:
+                        c_new, st_new, res_new = c_soc, st_soc, res_soc
                 if res_new.ok or res_new.merit <= (1.0 - 1e-4 * alpha) * merit:
                     theta, c, k, st, res = th_new, c_new, k_new, st_new, res_new
                     accepted = True
@@ -660,11 +672,12 @@ def _validate_heels(heels):
     return np.unique(h)
 
 
-def _sweep(sw, heels, fixed_theta, progress=None, max_gap=5.0, start=None):
+def _sweep(sw, heels, fixed_theta, progress=None, max_gap=5.0, start=None, c0=0.0):
     """Solve every heel of ``heels`` (sorted, unique) plus 0°, by continuation from 0°.
 
     ``start``: the solution at 0° when it is already known (from an earlier sweep of the
-    same ``sw`` and ``fixed_theta``), so that it is not solved twice.
+    same ``sw`` and ``fixed_theta``), so that it is not solved twice. ``c0``: the first
+    guess of the offset at 0° otherwise.
 
     Returns the solution at 0° and {heel: solution}, each a :class:`HeelSolution`.
     """
@@ -674,7 +687,7 @@ def _sweep(sw, heels, fixed_theta, progress=None, max_gap=5.0, start=None):
     if start is None:
         k0 = normal_rad(0.0, theta0)
         mass, _ = sw.load.gravity(ev.plane(0.0, k0))
-        c0, st0 = solve_offset(ev, k0, mass / sw.rho, 0.0, tol=sw.tol_f)
+        c0, st0 = solve_offset(ev, k0, mass / sw.rho, c0, tol=sw.tol_f)
         start = sw.solve(0.0, theta0, c0, fixed, st0)
     sol = {0.0: start}
     out = {}
@@ -822,6 +835,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     sw.perp = (a_p, f_p)
     mass0, _ = load.gravity(sw.ev.plane(0.0, np.array([0.0, 0.0, 1.0])))
     check_mass(body, float(mass0), rho, volume=sw.ev.body_volume)
+    c_start = 0.0
     if fixed_trim is None:
         theta = None
         mode = "free"
@@ -832,6 +846,8 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                                tol_lever=tol_lever)
         theta = math.radians(eq.trim)
         mode = "fixed at the equilibrium trim %.4f deg" % eq.trim
+        # The upright offset at that trim is next to the equilibrium's.
+        c_start = float((eq.plane.point - sw.ev.origin) @ normal_rad(0.0, theta))
         notes.extend(eq.notes)
     else:
         t = float(fixed_trim)
@@ -843,7 +859,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     L = body.length
     # The side of the list. GZ(0) < 0 heels the body to starboard (φ > 0), GZ(0) > 0 to
     # port; GZ(0) = 0 with a falling curve (GM < 0 upright) lolls, starboard first.
-    r0 = _sweep(sw, np.array([0.0]), theta, None, max_gap)[0]
+    r0 = _sweep(sw, np.array([0.0]), theta, None, max_gap, c0=c_start)[0]
     g0 = _gz_of(r0)
     tol0 = 1e-9 * L
     loll = False
@@ -981,8 +997,15 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     # Upright, GM0 is the hydrostatic GM_T (the coupling I_xy vanishes for a symmetric
     # hull); at a list it is the stiffness about the waterplane's axis, trim following.
     gm0 = stiff if listed and list_angle is not None else pe.gmt
-    slope, slope_l, slope_r = (_slope_at(sw, float(h_all[ie]), re_, theta) if gm_slope
-                               else (None, None, None))
+    # A computed heel beside the equilibrium (at least 1 deg off) for the slopes' starts.
+    off = np.abs(h_all - h_all[ie])
+    far = np.nonzero(off >= 1.0)[0]
+    near = None
+    if len(far):
+        jn = int(far[np.argmin(off[far])])
+        near = (float(h_all[jn]), sols[float(h_all[jn])])
+    slope, slope_l, slope_r = (_slope_at(sw, float(h_all[ie]), re_, theta, near)
+                               if gm_slope else (None, None, None))
     if slope is not None and abs(expect) > 1e-12 * L:
         # Only a kink at the equilibrium itself (a waterplane that jumps there) makes GM
         # disagree with the slope of the exact curve just beside it; the sampling grid
@@ -1046,10 +1069,12 @@ def _gz_of(r):
     return float((r.cog - r.state.cob) @ r.state.frame[1])
 
 
-def _solve_near(sw, h, r, theta):
-    """The solution at heel h (deg) started from the solution r at a nearby heel."""
+def _solve_near(sw, h, r, theta, start=None):
+    """The solution at heel h (deg) started from the solution r at a nearby heel, or from
+    ``start`` = (θ, c) when given."""
     fixed = theta is not None
-    q = sw.solve(math.radians(h), theta if fixed else r.theta, r.c, fixed)
+    th, c = (r.theta, r.c) if start is None else start
+    q = sw.solve(math.radians(h), theta if fixed else th, c, fixed)
     if not fixed and sw.gml(q) < 0:
         alt = sw.stable_trim(math.radians(h), q)
         if alt is not None:
@@ -1063,13 +1088,27 @@ def _upright_slope(sw, r0, free):
     return H[0, 0] - (H[0, 1] ** 2 / H[1, 1] if free and H[1, 1] > 0 else 0.0)
 
 
-def _slope_at(sw, h, r, theta):
-    """(central, left, right) slopes of the exact GZ (m/rad) at h ± SLOPE_STEP deg."""
+def _slope_at(sw, h, r, theta, near=None):
+    """(central, left, right) slopes of the exact GZ (m/rad) at h ± SLOPE_STEP deg.
+
+    ``near`` = (heel, solution) of a computed heel beside h: each side is then started
+    from the cubic Hermite through both solutions and their tangents, so close to its
+    own solution that the first kernel evaluation usually meets the tolerances
+    (otherwise from the tangent at h alone).
+    """
     if abs(h) + SLOPE_STEP > 180.0:
         return None, None, None
+    fixed = theta is not None
+    hist = [] if near is None else [(math.radians(near[0]),) + sw.tangent(
+        math.radians(near[0]), near[1], fixed)]
+    hist.append((math.radians(h),) + sw.tangent(math.radians(h), r, fixed))
+
+    def start(x):
+        return _hermite(hist, math.radians(x))
+
     try:
-        gl = _gz_of(_solve_near(sw, h - SLOPE_STEP, r, theta))
-        gr = _gz_of(_solve_near(sw, h + SLOPE_STEP, r, theta))
+        gl = _gz_of(_solve_near(sw, h - SLOPE_STEP, r, theta, start(h - SLOPE_STEP)))
+        gr = _gz_of(_solve_near(sw, h + SLOPE_STEP, r, theta, start(h + SLOPE_STEP)))
     except ConvergenceError:
         return None, None, None
     g = _gz_of(r)
