@@ -297,10 +297,12 @@ def lone_tips(tris, s, code, nwet, faces, rows, nv):
     n1 = len(one)
     sel = np.concatenate([one, two])
     m = len(sel)
+    # Flat gathers (np.take) of the rolled vertices: row i·3 + roll.
     idx = _ROLL[code[sel]]
-    R = np.ascontiguousarray(tris[sel[:, None], idx].transpose(1, 2, 0))    # (3, 3, m)
-    S = np.ascontiguousarray(s[sel[:, None], idx].T)                        # (3, m)
-    g = faces[rows[sel][:, None], idx].T                                    # (3, m)
+    at = (3 * sel)[:, None] + idx
+    R = np.ascontiguousarray(np.take(tris.reshape(-1, 3), at, axis=0).transpose(1, 2, 0))
+    S = np.take(s, at).T                                                    # (3, m)
+    g = np.take(faces, (3 * rows[sel])[:, None] + idx).T                    # (3, m)
     a, b, c = R[0], R[1], R[2]
     sa, sb, sc = S[0], S[1], S[2]
     w1, w2 = slice(0, n1), slice(n1, None)

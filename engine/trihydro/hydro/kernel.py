@@ -469,16 +469,18 @@ def _wet_moments(body, plane):
     (:func:`trihydro.geometry.clip.lone_tips`): one small triangle per cut triangle.
     """
     starts, ends, cand = body.tree.query(plane.point, plane.normal)
-    tris = body.tris[cand]
+    tris = np.take(body.tris, cand, axis=0)            # (np.take: a third of the time)
     sf = heights(tris, plane)
     code, nwet = wet_codes(sf)
     whole = cand[nwet >= 2]
     if len(whole):
-        brk = np.flatnonzero(whole[1:] != whole[:-1] + 1) + 1
-        starts = np.concatenate([starts, whole[np.r_[0, brk]]])
-        ends = np.concatenate([ends, whole[np.r_[brk - 1, len(whole) - 1]] + 1])
+        # Runs of consecutive indices: [first, last + 1) of each.
+        run = np.flatnonzero(whole[1:] != whole[:-1] + 1)
+        starts = np.concatenate([starts, whole[:1], whole[run + 1]])
+        ends = np.concatenate([ends, whole[run] + 1, whole[-1:] + 1])
     cum = body.cum
-    mom = (cum[ends] - cum[starts]).sum(axis=0)     # differences first: less round-off
+    # Differences first, then their sum: less round-off than two big sums.
+    mom = (np.take(cum, ends, axis=0) - np.take(cum, starts, axis=0)).sum(axis=0)
     (a, pab, pac), sign, sel, seg, keys = lone_tips(tris, sf, code, nwet, body.faces, cand,
                                                     len(body.vertices))
     if not len(sel):

@@ -626,24 +626,23 @@ class _Sweep:
 def _hermite(hist, x):
     """Extrapolate (θ, c) to heel x from [(φ, θ, c, θ′, c′), ...] (the last ≤ 2).
 
-    The polynomial of degree 2n − 1 through the n values and slopes (cubic Hermite for
-    n = 2, the tangent line for n = 1).
+    The polynomial of degree 2n − 1 through the n values and slopes: the tangent line
+    for n = 1; for n = 2 the cubic Hermite in its closed form, with h = φ1 − φ0 and
+    t = (x − φ0)/h, f = (2t³ − 3t² + 1) f0 + (t³ − 2t² + t) h f0′ + (3t² − 2t³) f1
+    + (t³ − t²) h f1′.
     """
-    n = len(hist)
-    deg = 2 * n
-    A = np.zeros((deg, deg))
-    Y = np.zeros((deg, 2))
-    x0 = hist[-1][0]
-    for i, (p, th, c, dth, dc) in enumerate(hist):
-        u = p - x0
-        A[2 * i] = [u ** j for j in range(deg)]
-        A[2 * i + 1] = [j * u ** (j - 1) if j else 0.0 for j in range(deg)]
-        Y[2 * i] = (th, c)
-        Y[2 * i + 1] = (dth, dc)
-    coef = np.linalg.solve(A, Y)
-    u = x - x0
-    th, c = np.array([u ** j for j in range(deg)]) @ coef
-    return float(th), float(c)
+    p1, th1, c1, dth1, dc1 = hist[-1]
+    if len(hist) == 1:
+        u = x - p1
+        return float(th1 + dth1 * u), float(c1 + dc1 * u)
+    p0, th0, c0, dth0, dc0 = hist[-2]
+    h = p1 - p0
+    t = (x - p0) / h
+    t2, t3 = t * t, t * t * t
+    a0, b0 = 2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + t) * h
+    a1, b1 = 3 * t2 - 2 * t3, (t3 - t2) * h
+    return (float(a0 * th0 + b0 * dth0 + a1 * th1 + b1 * dth1),
+            float(a0 * c0 + b0 * dc0 + a1 * c1 + b1 * dc1))
 
 
 def _schedule(targets, max_gap):
