@@ -185,7 +185,10 @@ def test_check_output_accepts_devices(tmp_path):
 # The kill test
 
 _WRITER = r"""
-import sys, time
+import signal, sys, time
+# A shell's background job starts with SIGINT ignored, and Python keeps that; a user's
+# Ctrl-C in a terminal reaches a process with Python's own handler: give it that.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 sys.path.insert(0, %r)
 from trihydro.fileio import write_output
 def chunks():
