@@ -1,3 +1,7 @@
+import copy
+import functools
+import hashlib
+import json
 import logging
 import os
 import sys
@@ -86,30 +90,28 @@ def run_subprocess(*args, **kw):
 
 
 # ---------------------------------------------------------------------------------------
-# One sampling per .3dm per session
+# One sampling per model per session
 
-class _SampledModels:
-    """A cache of :func:`trihydro.rhino.file3dm.load_3dm` keyed by the file's content
-    and the options, so a sample is sampled once per session however many tests load it.
+class _Memo:
+    """A session cache of an expensive pure function, keyed by ``key(*args, **kw)``
+    (None: not cached), so a sample is sampled once per session however many tests load
+    it.
 
-    Each hit returns a deep copy (a test may change its body) and replays the notes the
-    sampling logged, so a command's standard error is what a fresh load would give.
+    Each hit returns a deep copy (a test may change what it gets) and replays the notes
+    the call logged, so a command's standard error is what a fresh call would give.
+    Exceptions are not cached: each failing call runs again.
     """
 
-    def __init__(self, load_3dm):
-        self.load_3dm = load_3dm
+    def __init__(self, fn, key):
+        self.fn, self.key = fn, key
         self.store = {}
         self.misses = self.hits = 0
+        functools.update_wrapper(self, fn)
 
-    def __call__(self, path, *args, **kw):
-        import copy
-        import hashlib
-        try:
-            with open(os.fspath(path), "rb") as fh:
-                digest = hashlib.sha1(fh.read()).hexdigest()
-        except OSError:
-            return self.load_3dm(path, *args, **kw)      # its own error message
-        key = (os.path.abspath(os.fspath(path)), digest, repr(args), repr(sorted(kw.items())))
+    def __call__(self, *args, **kw):
+        key = self.key(*args, **kw)
+        if key is None:
+            return self.fn(*args, **kw)
         hit = self.store.get(key)
         log = logging.getLogger("trihydro")
         if hit is None:
@@ -122,28 +124,72 @@ class _SampledModels:
             log.setLevel(logging.DEBUG)
             log.propagate = False
             try:
-                body = self.load_3dm(path, *args, **kw)
+                value = self.fn(*args, **kw)
             finally:
                 log.handlers[:] = handlers
                 log.setLevel(level)
                 log.propagate = propagate
-            hit = self.store[key] = (body, records)
+            hit = self.store[key] = (value, records)
         else:
             self.hits += 1
-        body, records = hit
+        value, records = hit
         for rec in records:
             if log.isEnabledFor(rec.levelno):
                 log.handle(rec)
-        return copy.deepcopy(body)
+        return copy.deepcopy(value)
 
 
-def _install_sample_cache():
-    """Sample each .3dm once per session (see :class:`_SampledModels`). Installed when
-    this file is imported, before the test modules bind ``load_3dm`` by name."""
+def _file_key(path, *args, **kw):
+    """:func:`trihydro.rhino.file3dm.load_3dm`'s key: the file's path and content, and the
+    options (None for a file that cannot be read: its own error message)."""
+    try:
+        with open(os.fspath(path), "rb") as fh:
+            digest = hashlib.sha1(fh.read()).hexdigest()
+    except (OSError, TypeError):
+        return None
+    return (os.path.abspath(os.fspath(path)), digest, repr(args), repr(sorted(kw.items())))
+
+
+def _geometry_key(geom):
+    """Content of a rhino3dm object, or of the rhino3dm object a fake RhinoCommon one
+    wraps (``tests/fake_rhinocommon``): its type and its encoded archive. None for
+    anything else (analytic fakes, meshes: not cached)."""
+    inner = getattr(geom, "_b", geom)
+    encode = getattr(inner, "Encode", None)
+    if encode is None:
+        return None
+    data = json.dumps(encode(), sort_keys=True).encode()
+    return type(geom).__module__, type(geom).__name__, hashlib.sha1(data).hexdigest()
+
+
+def _sampling_key(objects, adapter, resolution=None, join_tolerance=None, source=None):
+    """:func:`trihydro.nurbs.sampler.sample_objects`'s key: every object's kind, label
+    and content, the adapter, the resolution and the tolerance."""
+    from trihydro.nurbs.resolution import Resolution
+    objs = []
+    for kind, geom, label in objects:
+        g = _geometry_key(geom)
+        if g is None:
+            return None
+        objs.append((kind, label, g))
+    res = (tuple(getattr(resolution, k) for k in Resolution.__slots__)
+           if isinstance(resolution, Resolution) else repr(resolution))
+    return (tuple(objs), type(adapter).__module__, type(adapter).__name__, res,
+            repr(join_tolerance), source)
+
+
+def _install_sample_caches():
+    """Sample each model once per session (see :class:`_Memo`): .3dm files by content
+    and options, and the objects of one component (headless, plugin and Grasshopper
+    paths alike) by content. Installed when this file is imported, before the test
+    modules bind ``load_3dm`` by name."""
+    from trihydro.nurbs import sampler
     from trihydro.rhino import file3dm
-    if not isinstance(file3dm.load_3dm, _SampledModels):
-        file3dm.load_3dm = _SampledModels(file3dm.load_3dm)
-    return file3dm.load_3dm
+    if not isinstance(file3dm.load_3dm, _Memo):
+        file3dm.load_3dm = _Memo(file3dm.load_3dm, _file_key)
+    if not isinstance(sampler.sample_objects, _Memo):
+        sampler.sample_objects = _Memo(sampler.sample_objects, _sampling_key)
+    return file3dm.load_3dm, sampler.sample_objects
 
 
-SAMPLED = _install_sample_cache()
+SAMPLED, SAMPLED_OBJECTS = _install_sample_caches()

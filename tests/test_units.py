@@ -1,4 +1,5 @@
 """The one unit table (trihydro.units) and the constants (trihydro.constants)."""
+import functools
 import io
 import math
 import os
@@ -27,6 +28,17 @@ def engine_files():
                 yield os.path.join(base, f)
 
 
+@functools.lru_cache(maxsize=None)
+def engine_numbers():
+    """``{literal: ["file:line", ...]}`` of every numeric literal of the engine (one pass
+    of the tokenizer over it for every literal asked about)."""
+    where = {}
+    for p in engine_files():
+        for line, s in numbers_in(p):
+            where.setdefault(s, []).append("%s:%d" % (os.path.relpath(p, ENGINE), line))
+    return where
+
+
 @pytest.mark.parametrize("literal, home", [
     ("1.025", "constants.py"), ("9.80665", "constants.py"),
     ("0.3048", "units.py"), ("0.0254", "units.py"), ("0.9144", "units.py"),
@@ -34,8 +46,7 @@ def engine_files():
 ])
 def test_each_factor_is_written_once(literal, home):
     """Sea water, g and the unit factors are written in one module; the rest import them."""
-    where = ["%s:%d" % (os.path.relpath(p, ENGINE), line) for p in engine_files()
-             for line, s in numbers_in(p) if s == literal]
+    where = engine_numbers().get(literal, [])
     assert where == [w for w in where if w.startswith(home + ":")] and where, where
 
 
