@@ -1,4 +1,4 @@
-"""Plane polygons: signed area, point in polygon, distances, ear-clipping triangulation.
+"""Plane polygons: signed area, point in polygon, nearness to segments, ear clipping.
 
 Pure 2D geometry on numpy arrays: :func:`triangulate_polygon` triangulates a polygon with
 holes (holes bridged to the outer loop by Eberly's method, then ears clipped shortest
@@ -16,31 +16,74 @@ def area2(p):
 
 
 def points_in_polygon(pts, poly):
-    """Even-odd test of points (N, 2) against a closed polygon (n, 2)."""
-    x, y = pts[:, 0][:, None], pts[:, 1][:, None]
+    """Even-odd test of points (N, 2) against a closed polygon (n, 2).
+
+    Point p crosses edge (a, b) when a_y > p_y ≠ b_y > p_y (p_y in [min, max) of the
+    edge's y) and p_x < a_x + (p_y − a_y)(b_x − a_x)/(b_y − a_y); inside when it crosses
+    an odd number of edges. Many points against a long polygon: each edge tests only the
+    points of its band of y (points sorted by y), O(N log N + Σ band), the same
+    predicate bit for bit as the all-pairs test used for small inputs.
+    """
+    pts = np.asarray(pts, float)
+    poly = np.asarray(poly, float)
     a = poly
     b = np.roll(poly, -1, axis=0)
-    ay, by = a[:, 1][None, :], b[:, 1][None, :]
-    ax, bx = a[:, 0][None, :], b[:, 0][None, :]
-    cond = (ay > y) != (by > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    if len(pts) * len(poly) <= 65536:
+        x, y = pts[:, 0][:, None], pts[:, 1][:, None]
+        ay, by = a[:, 1][None, :], b[:, 1][None, :]
+        ax, bx = a[:, 0][None, :], b[:, 0][None, :]
+        cond = (ay > y) != (by > y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xint = ax + (y - ay) * (bx - ax) / (by - ay)
+        cross = cond & (x < xint)
+        return (cross.sum(axis=1) % 2) == 1
+    order = np.argsort(pts[:, 1], kind="stable")
+    ys, xs = pts[order, 1], pts[order, 0]
+    lo = np.searchsorted(ys, np.minimum(a[:, 1], b[:, 1]), side="left")
+    hi = np.searchsorted(ys, np.maximum(a[:, 1], b[:, 1]), side="left")
+    odd = np.zeros(len(pts), bool)
+    for e in np.nonzero(hi > lo)[0]:
+        ax, ay, bx, by = a[e, 0], a[e, 1], b[e, 0], b[e, 1]
+        y = ys[lo[e]:hi[e]]
         xint = ax + (y - ay) * (bx - ax) / (by - ay)
-    cross = cond & (x < xint)
-    return (cross.sum(axis=1) % 2) == 1
+        odd[lo[e]:hi[e]] ^= xs[lo[e]:hi[e]] < xint
+    out = np.empty(len(pts), bool)
+    out[order] = odd
+    return out
 
 
-def dist_to_segments(pts, a, b):
-    """Distance of points (N, 2) to the nearest of segments a[i]-b[i] (S, 2)."""
-    out = np.full(len(pts), np.inf)
+def near_segments(pts, a, b, r):
+    """Whether each point (N, 2) is within r (N,) of one of the segments a[i]-b[i] (S, 2).
+
+    The distance to a segment is |p − (a + t (b − a))| with t = clip((p − a)·(b − a) /
+    |b − a|², 0, 1). Each segment tests only the points in its bounding box grown by
+    max r (points sorted by x): a point outside it is farther than max r.
+    """
+    pts = np.asarray(pts, float)
+    r = np.broadcast_to(np.asarray(r, float), (len(pts),))
+    near = np.zeros(len(pts), bool)
+    if len(pts) == 0 or len(a) == 0:
+        return near
+    grow = float(r.max()) * (1.0 + 1e-9) + 1e-300
+    order = np.argsort(pts[:, 0], kind="stable")
+    xs = pts[order, 0]
     ab = b - a
     L2 = np.maximum((ab ** 2).sum(axis=1), 1e-300)
-    step = max(1, 2000000 // max(len(a), 1))
-    for s in range(0, len(pts), step):
-        p = pts[s:s + step]
-        t = np.clip(((p[:, None, :] - a[None]) * ab[None]).sum(axis=2) / L2[None], 0.0, 1.0)
-        q = a[None] + t[:, :, None] * ab[None]
-        out[s:s + step] = np.sqrt(((p[:, None, :] - q) ** 2).sum(axis=2)).min(axis=1)
-    return out
+    lo = np.searchsorted(xs, np.minimum(a[:, 0], b[:, 0]) - grow, side="left")
+    hi = np.searchsorted(xs, np.maximum(a[:, 0], b[:, 0]) + grow, side="right")
+    ylo = np.minimum(a[:, 1], b[:, 1]) - grow
+    yhi = np.maximum(a[:, 1], b[:, 1]) + grow
+    for s in np.nonzero(hi > lo)[0]:
+        k = order[lo[s]:hi[s]]
+        p = pts[k]
+        k = k[(p[:, 1] >= ylo[s]) & (p[:, 1] <= yhi[s])]
+        if len(k) == 0:
+            continue
+        p = pts[k]
+        t = np.clip(((p - a[s]) * ab[s]).sum(axis=1) / L2[s], 0.0, 1.0)
+        q = a[s] + t[:, None] * ab[s]
+        near[k] |= np.sqrt(((p - q) ** 2).sum(axis=1)) <= r[k]
+    return near
 
 
 def earclip(P, ids):
@@ -82,16 +125,20 @@ def earclip(P, ids):
         ni = np.array([nxt[i] for i in idx])
         c = ((P[idx, 0] - P[pi, 0]) * (P[ni, 1] - P[pi, 1])
              - (P[idx, 1] - P[pi, 1]) * (P[ni, 0] - P[pi, 0]))
-        return set(idx[c <= eps].tolist())
+        mask = np.zeros(n, bool)
+        mask[idx[c <= eps]] = True
+        return mask
 
+    # The reflex vertices, as a mask (an ear test reads them all at once).
     reflex = reflex_now()
 
     def is_ear(j):
         i, k = prv[j], nxt[j]
         if cross(i, j, k) <= eps:
             return False
-        r = [m for m in reflex if m != i and m != j and m != k]
-        if not r:
+        r = np.flatnonzero(reflex)
+        r = r[(r != i) & (r != j) & (r != k)]
+        if len(r) == 0:
             return True
         q = P[r]
         # Points equal to a triangle corner (bridge duplicates) do not block.
@@ -123,10 +170,10 @@ def earclip(P, ids):
             tris.append((ids[i], ids[j], ids[k]))
         alive[j] = False
         nxt[i], prv[k] = k, i
-        reflex.discard(j)
+        reflex[j] = False
         for m in (i, k):
-            if m in reflex and cross(prv[m], m, nxt[m]) > eps:
-                reflex.discard(m)
+            if reflex[m] and cross(prv[m], m, nxt[m]) > eps:
+                reflex[m] = False
         return i, k
 
     for j in range(n):

@@ -70,20 +70,30 @@ class CurveEval:
         self.breaks = b
         self.ts = np.concatenate(ts + [np.array([self.t1])]) if ts else np.array([self.t0, self.t1])
         self.pts = np.array([f(t) for t in self.ts], float)
+        # The table's segments, for the nearest-segment search of each projection.
+        self._A = self.pts[:-1]
+        self._AB = self.pts[1:] - self._A
+        self._L2 = np.maximum((self._AB ** 2).sum(axis=1), 1e-300)
 
     def project(self, x, lo=None, hi=None):
         """Parameter of the closest point to x (Gauss-Newton from the table), and distance."""
         x = np.asarray(x, float)
         lo = self.t0 if lo is None else lo
         hi = self.t1 if hi is None else hi
-        sel = (self.ts >= lo - 1e-15) & (self.ts <= hi + 1e-15)
-        ts = self.ts[sel] if sel.sum() >= 2 else np.array([lo, hi])
-        pts = self.pts[sel] if sel.sum() >= 2 else np.array([self.f(lo), self.f(hi)], float)
+        # The table points in [lo, hi] (the table is sorted): a run of it.
+        i0 = int(np.searchsorted(self.ts, lo - 1e-15, side="left"))
+        i1 = int(np.searchsorted(self.ts, hi + 1e-15, side="right"))
+        if i1 - i0 >= 2:
+            ts = self.ts[i0:i1]
+            A, AB, L2 = self._A[i0:i1 - 1], self._AB[i0:i1 - 1], self._L2[i0:i1 - 1]
+        else:
+            ts = np.array([lo, hi])
+            pts = np.array([self.f(lo), self.f(hi)], float)
+            A = pts[:-1]
+            AB = pts[1:] - A
+            L2 = np.maximum((AB ** 2).sum(axis=1), 1e-300)
         # Nearest table *segment*: on a closed curve the first and last table points are
         # the same point, but only one of the two end segments passes near x.
-        A, B = pts[:-1], pts[1:]
-        AB = B - A
-        L2 = np.maximum((AB ** 2).sum(axis=1), 1e-300)
         s = np.clip(((x - A) * AB).sum(axis=1) / L2, 0.0, 1.0)
         d2 = ((A + s[:, None] * AB - x) ** 2).sum(axis=1)
         k = int(np.argmin(d2))
@@ -108,7 +118,10 @@ class CurveEval:
             if abs(tn - t) <= 1e-15 * span:
                 break
             t = tn
-        p = np.asarray(self.f(t), float)
+        else:
+            # Out of iterations: the last step's point is not evaluated yet (after a
+            # break, p is already f(t)).
+            p = np.asarray(self.f(t), float)
         dist = float(np.sqrt(((p - x) ** 2).sum()))
         if dist < best_d:
             best_t, best_d = t, dist

@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from ..errors import TrihydroError
-from ..geometry.polygon import area2, dist_to_segments, points_in_polygon, triangulate_polygon
+from ..geometry.polygon import area2, near_segments, points_in_polygon, triangulate_polygon
 from .curves import xyz
 from .edges import render_arrays
 from .planning import pull, side_curve
@@ -254,15 +254,16 @@ def mesh_uv(ctx, job):
         inside ^= points_in_polygon(nodes, q)
     segs_a = np.concatenate([q for _, _, q in loops])
     segs_b = np.concatenate([np.roll(q, -1, axis=0) for _, _, q in loops])
-    dist = np.full(len(nodes), np.inf)
-    if inside.any():
-        dist[inside] = dist_to_segments(nodes[inside], segs_a, segs_b)
     du = np.diff(Uh)
     dv = np.diff(Vh)
     cu = np.minimum(np.r_[du, du[-1]], np.r_[du[0], du])
     cv_ = np.minimum(np.r_[dv, dv[-1]], np.r_[dv[0], dv])
     local = np.minimum(cu[:, None], cv_[None, :]).ravel()
-    keep = (inside & (dist > 0.35 * local)).reshape(nu + 1, nv + 1)
+    # Nodes closer to the trim than 0.35 of their cell are dropped: the band meshes there.
+    keep = inside.copy()
+    if inside.any():
+        keep[inside] = ~near_segments(nodes[inside], segs_a, segs_b, 0.35 * local[inside])
+    keep = keep.reshape(nu + 1, nv + 1)
     full = keep[:-1, :-1] & keep[1:, :-1] & keep[1:, 1:] & keep[:-1, 1:]
     # A cell holding a trim point (a sharp trim corner poking in) is not full.
     bp = np.concatenate([segs_a, 0.5 * (segs_a + segs_b)])
