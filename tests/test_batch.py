@@ -299,7 +299,7 @@ def test_an_unreachable_scheduler_is_a_quick_clear_error(tmp_path, capsys):
     jobs = write_jobs(tmp_path, '[[case]]\nname = "a"\ncommand = "gz"\nmodel = "%s"\n'
                                 'mass = 2700\ncog = "50,0,4"\n' % WIGLEY)
     t0 = time.time()
-    assert main(["batch", jobs, "--scheduler", "tcp://127.0.0.1:9", "--timeout", "2"]) == 2
+    assert main(["batch", jobs, "--scheduler", "tcp://127.0.0.1:9", "--timeout", "0.5"]) == 2
     assert time.time() - t0 < 20
     err = capsys.readouterr().err
     assert err.startswith("trihydro: error: ")

@@ -3,10 +3,11 @@
 That is what Rhino 8's Python gets (plugin/README.md): the sdist and the wheel are built
 from a copy of this tree (``python -m build``, no build isolation: the tools are in the
 test extra), ``twine check`` reads them, and a new 3.9 virtual environment installs the
-wheel from PyPI's numpy (and tomli) alone. There, the ``trihydro`` console script computes
-the hydrostatics and the GZ curve of a box given as a JSON payload, against the closed
-forms. Skips only where no Python 3.9 exists (``make test`` passes the one it finds in
-``PY39``); slow because it installs numpy.
+wheel from PyPI's numpy (and tomli) alone. uv (in the test extra) makes and fills that
+venv: it reads the same wheel metadata as pip, in a second instead of ten. There, the
+``trihydro`` console script computes the hydrostatics and the GZ curve of a box given as
+a JSON payload, against the closed forms. Skips only where no Python 3.9 exists (``make
+test`` passes the one it finds in ``PY39``).
 """
 import glob
 import json
@@ -34,6 +35,19 @@ def find_python39():
         if r.returncode == 0:
             return p
     return None
+
+
+def uv():
+    """The uv executable of the test extra (a hard dependency: no skip)."""
+    from uv import find_uv_bin
+    return find_uv_bin()
+
+
+def installed(py):
+    """Lower-case names of the distributions installed in the Python ``py``."""
+    out = run([py, "-c", "import importlib.metadata as m; "
+               "print('\\n'.join(d.metadata['Name'] for d in m.distributions()))"])
+    return {ln.strip().lower() for ln in out.split()}
 
 
 def run(argv, **kw):
@@ -103,10 +117,10 @@ def venv39(dist, tmp_path_factory):
     if py39 is None:
         pytest.skip("no Python 3.9 on this machine")
     venv = tmp_path_factory.mktemp("py39") / "venv39"
-    run([py39, "-m", "venv", str(venv)])
+    run([uv(), "venv", "-q", "--python", py39, str(venv)])
     py = str(venv / "bin" / "python")
     # Only the wheel and what it requires: numpy, tomli (3.9 has no tomllib).
-    run([py, "-m", "pip", "install", "-q", "--disable-pip-version-check", dist[1]])
+    run([uv(), "pip", "install", "-q", "--python", py, dist[1]])
     return venv
 
 
@@ -114,10 +128,9 @@ def venv39(dist, tmp_path_factory):
 def test_the_wheel_runs_hydrostatics_and_gz_on_python39(venv39, tmp_path):
     venv = venv39
     py = str(venv / "bin" / "python")
-    installed = {ln.split("==")[0].lower() for ln in
-                 run([py, "-m", "pip", "list", "--format", "freeze"]).split()}
-    assert {"trihydro", "numpy", "tomli"} <= installed
-    assert not installed & {"scipy", "trimesh", "rhino3dm", "matplotlib", "tqdm", "shapely"}
+    have = installed(py)
+    assert {"trihydro", "numpy", "tomli"} <= have
+    assert not have & {"scipy", "trimesh", "rhino3dm", "matplotlib", "tqdm", "shapely"}
 
     payload = tmp_path / "box.json"
     info = json.loads(run([py, "-c", SCRIPT % dict(L=L, B=B, D=D), str(payload)],
@@ -163,8 +176,8 @@ def test_the_plugin_commands_run_on_python39_with_the_wheel(venv39, tmp_path):
     model = box_model(str(tmp_path / "m.3dm"))
     r3dm = tmp_path / "rhinocommon-standin"
     py = str(venv39 / "bin" / "python")
-    run([py, "-m", "pip", "install", "-q", "--disable-pip-version-check", "--target",
-         str(r3dm), "rhino3dm>=8.35"])
+    run([uv(), "pip", "install", "-q", "--python", py, "--target", str(r3dm),
+         "rhino3dm>=8.35"])
     script = tmp_path / "run39.py"
     script.write_text(r"""
 import sys
