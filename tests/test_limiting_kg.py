@@ -112,3 +112,17 @@ def test_cli_json(barge, tmp_path, capsys):
     assert main(["limiting-kg", str(model), "--displacements", "820", "--kg-range",
                  "5,1"]) == 2
     assert "--kg-range" in capsys.readouterr().err
+
+
+def test_the_criteria_notes_are_logged_once_not_per_trial_kg(barge, caplog):
+    """The weather tables' range note of each trial KG is alike: logged once, at the
+    answer (a booklet's limiting-KG table printed dozens of them)."""
+    import logging
+    weather = os.path.join(ROOT, "engine", "trihydro", "data", "weather_example.toml")
+    opt = LimitingKGOptions(heels=tuple(float(h) for h in range(0, 61, 5)), tol=1e-3,
+                            deck_edge=None, weather=weather)
+    with caplog.at_level(logging.DEBUG, logger="trihydro"):
+        row = limiting_kg_point(barge, 1.025 * L * B * 2.0, 0.0, None, opt)
+    ranges = [r.getMessage() for r in caplog.records if "data range" in r.getMessage()]
+    assert row.kg is not None and row.curves >= 4
+    assert len(ranges) == 1 and "B/d = " in ranges[0], ranges

@@ -33,6 +33,7 @@ over a grid.
 """
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
 from dataclasses import dataclass, field
@@ -184,14 +185,22 @@ class _Trial:
         out = self._judge(res.curve(), kg)
         return out + (res,)
 
-    def _judge(self, curve, kg):
+    def _judge(self, curve, kg, quiet=True):
+        """(verdict, results) of the criteria on ``curve`` with G at ``kg``; the notes of
+        the criteria (the weather tables' range, ...) only when not ``quiet``: a trial
+        KG's are alike, and the answer's are logged once."""
         wd = None
         if self.weather is not None:
             wd = dict(self.ship or {})
             wd.update(kg=kg, gm=curve.gm0, displacement=curve.displacement)
-        results = evaluate(self.rules, curve, weather=self.weather, weather_defaults=wd)
+        with (muted() if quiet else contextlib.nullcontext()):
+            results = evaluate(self.rules, curve, weather=self.weather, weather_defaults=wd)
         verdict = not any(r.passed is False for r in results)
         return verdict, results
+
+    def say(self, res, kg):
+        """Log, once, the criteria's notes on the GZResult ``res`` at ``kg`` (the answer)."""
+        self._judge(res.curve(), kg, quiet=False)
 
     def predicted(self, base_res, base_kg, kg):
         """Verdict at ``kg`` on the first-order shift of the curve computed at base_kg."""
@@ -281,6 +290,7 @@ def limiting_kg_point(body, displacement, trim=0.0, criteria=None, options=None)
             row.kg_bracket = (None, kg_min)
             row.not_evaluated = [r.id for r in res if r.passed is None]
             row.curves = t.curves
+            t.say(full(kg_min)[2], kg_min)
             row.notes = t.notes + list(full(kg_min)[2].notes) + ["the criteria fail even with G at KG = %.4g m (%s)"
                                    % (kg_min, ", ".join(row.failing))]
             return row
@@ -323,6 +333,7 @@ def limiting_kg_point(body, displacement, trim=0.0, criteria=None, options=None)
                        "range)" % kg_max)
     row.curves = t.curves
     # The notes of the curve at the answer (the trial curves' are alike), logged once.
+    t.say(res, lo)
     row.notes = list(t.notes) + list(res.notes)
     for n in res.notes:
         note(None, "limiting KG at %.6g t, trim %g deg: %s" % (row.displacement, row.trim, n))
