@@ -242,7 +242,7 @@ def section_segments(body, point, normal):
     triangles the tree finds near the plane are looked at.
     """
     _, _, cand = body.tree.query(point, normal)
-    tris = body.tris[cand]
+    tris = np.take(body.tris, cand, axis=0)
     t = heights(tris, Plane(point, normal))
     cut = (t.min(axis=1) < 0) & (t.max(axis=1) >= 0)
     _, seg, _ = clip_below(tris[cut], t[cut])
@@ -727,14 +727,14 @@ def upright_table(body, drafts, rho=RHO_SEA, x_ref=None):
     lone_wet = zmid[tri] >= dj
     # Each cut triangle rolled (cyclically, so its orientation is kept) to start at its
     # lone vertex: the lowest where it alone is wet, else the highest.
-    t = body.tris[tri]                                                   # (P, 3, 3)
-    zt = t[:, :, 2]
+    # (Flat np.take gathers, row 3·triangle + corner: a third of fancy indexing's time.)
+    zt = np.take(body.tris[:, :, 2], tri, axis=0)                        # (P, 3)
     start = np.where(lone_wet, np.argmin(zt, axis=1), np.argmax(zt, axis=1))
-    roll = (start[:, None] + np.arange(3)) % 3
-    rows = np.arange(len(tri))[:, None]
-    r = np.ascontiguousarray(t[rows, roll].transpose(1, 2, 0))          # (3, 3, P)
-    ids = np.ascontiguousarray(body.faces[tri][rows, roll].T)            # (3, P)
-    del t, zt
+    at = (3 * tri)[:, None] + (start[:, None] + np.arange(3)) % 3
+    r = np.ascontiguousarray(np.take(body.tris.reshape(-1, 3), at, axis=0)
+                             .transpose(1, 2, 0))                        # (3, 3, P)
+    ids = np.ascontiguousarray(np.take(body.faces, at).T)                # (3, P)
+    del zt, at
     (a, b, c), seg, keys = clip_tips(r, r[:, 2] - dj, ids, lone_wet, len(body.vertices))
     if len(tri):
         org = body.origin[:, None]

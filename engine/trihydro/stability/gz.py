@@ -136,7 +136,7 @@ def deck_edge_points(body, stations=200, tol=0.05):
         bs = b[order]
         first = np.r_[True, bs[1:] != bs[:-1]]
         last = np.r_[bs[1:] != bs[:-1], True]
-        sel = np.unique(np.concatenate([idx[order][first], idx[order][last]]))
+        sel = _unique(np.concatenate([idx[order][first], idx[order][last]]))
         pts.append(v[sel])
         owner.append(np.full(len(sel), i))
     if not pts:
@@ -659,6 +659,13 @@ def _schedule(targets, max_gap):
     return path
 
 
+def _unique(a):
+    """Sorted distinct values of a 1-D array: ``np.unique`` without its first-call import
+    of ``numpy.ma`` (10 ms of a command's start)."""
+    a = np.sort(np.asarray(a).reshape(-1))
+    return a[np.concatenate([[True], a[1:] != a[:-1]])] if len(a) else a
+
+
 def _validate_heels(heels):
     h = np.atleast_1d(np.asarray(heels, dtype=float)).reshape(-1)
     if not len(h):
@@ -668,7 +675,7 @@ def _validate_heels(heels):
     if np.any(np.abs(h) > 180.0):
         raise TrihydroError("GZ: heel angles must lie within [-180, 180] deg (got %g)"
                             % h[np.argmax(np.abs(h))])
-    return np.unique(h)
+    return _unique(h)
 
 
 def _sweep(sw, heels, fixed_theta, progress=None, max_gap=5.0, start=None, c0=0.0):
@@ -880,7 +887,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
             side, listed = 1, False
             note(notes, "the body lists to port (GZ(0) = %.4g m) but only heels to starboard "
                  "were asked for: the figures are read to starboard, from 0 deg" % g0)
-    all_heels = np.unique(np.append(heels, 0.0))
+    all_heels = _unique(np.append(heels, 0.0))
     zero, sols = _sweep(sw, all_heels, theta, progress, max_gap, start=r0)
     wanted = set(heels.tolist())
     list_angle = 0.0
@@ -895,7 +902,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
             phi_e, r_e = list_angle
             list_angle = phi_e
             sols[phi_e] = r_e
-            all_heels = np.unique(np.append(all_heels, phi_e))
+            all_heels = _unique(np.append(all_heels, phi_e))
             wanted.add(phi_e)
             note(notes, "%s: the equilibrium heel is %.4f deg (%s); the summary's areas are "
                  "measured from %s" % (
@@ -911,7 +918,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
         pts, owner = deck_edge_points(body)
         wet = zero.state.plane.heights(pts) < 0
         if wet.any():
-            names = [body.hulls[i].name for i in np.unique(owner[wet])]
+            names = [body.hulls[i].name for i in _unique(owner[wet])]
             note(notes, "deck edge: %d of %d points (of component(s) %s) are under water at "
                  "0 deg (a pontoon, or a deck already awash) and are left out of the "
                  "deck-edge immersion angle" % (int(wet.sum()), len(pts),
