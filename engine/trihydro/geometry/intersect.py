@@ -375,6 +375,19 @@ def _seq(n):
     return np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
 
 
+def _overlapping(cols, i, j):
+    """The pairs (i, j) whose boxes overlap (closed boxes: touching counts), one axis at a
+    time on the pairs left by the axes before: lo_i <= hi_j and lo_j <= hi_i along each,
+    which for boxes with lo <= hi is max(lo_i, lo_j) <= min(hi_i, hi_j).
+
+    cols : [(lo, hi)] contiguous (T,) columns for x, y and z.
+    """
+    for lo, hi in cols:
+        ok = (lo[i] <= hi[j]) & (lo[j] <= hi[i])
+        i, j = i[ok], j[ok]
+    return i, j
+
+
 def _expand(cpairs, starts, faces, boxes, chunk):
     """Triangle pairs of cluster pairs, boxes overlapping and not across an edge.
 
@@ -385,6 +398,8 @@ def _expand(cpairs, starts, faces, boxes, chunk):
     s0 = starts[:-1]
     clo = np.minimum.reduceat(tlo, s0, axis=0)
     chi = np.maximum.reduceat(thi, s0, axis=0)
+    cols = [(np.ascontiguousarray(tlo[:, a]), np.ascontiguousarray(thi[:, a]))
+            for a in range(3)]
     size = np.diff(starts)
     a, b = cpairs[:, 0], cpairs[:, 1]
     self_ = a == b
@@ -432,8 +447,7 @@ def _expand(cpairs, starts, faces, boxes, chunk):
             parts_j.append(tj[jb + k % np.maximum(w, 1)])
         i = np.concatenate(parts_i)
         j = np.concatenate(parts_j)
-        ok = np.all(np.maximum(tlo[i], tlo[j]) <= np.minimum(thi[i], thi[j]), axis=1)
-        i, j = i[ok], j[ok]
+        i, j = _overlapping(cols, i, j)
         fi, fj = faces[i], faces[j]
         shared = (fi[:, :, None] == fj[:, None, :]).sum(axis=(1, 2))
         ok = shared < 2
@@ -482,7 +496,8 @@ def find_intersections(tris, faces, label, shell=None, closed=None, m=64,
     T = len(tris)
     if T < 2:
         return {}
-    size = float((tris.max(axis=(0, 1)) - tris.min(axis=(0, 1))).max()) or 1.0
+    corners = tris.reshape(-1, 3)
+    size = float((corners.max(axis=0) - corners.min(axis=0)).max()) or 1.0
     key = lab if shell is None else np.asarray(shell, np.int64) * (int(lab.max()) + 1) + lab
     starts = clusters(tris, m, codes)
     cpairs, boxes = _cluster_pairs(tris, key, starts, max_half_angle)
