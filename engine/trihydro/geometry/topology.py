@@ -565,7 +565,7 @@ def coincident_faces(faces):
     """
     f = np.asarray(faces, dtype=np.int64)
     s = np.sort(f, axis=1)
-    order, starts, _ = group_rows(s)
+    order, starts, _ = group_rows(s, need_gid=False)
     size = np.diff(starts)
     multi = np.nonzero(size > 1)[0]
     if not len(multi):
