@@ -94,6 +94,8 @@ def test_group_rows_is_exact_when_the_hash_collides(monkeypatch):
     for g in range(len(starts) - 1):
         r = rows[order[starts[g]:starts[g + 1]]]
         assert (r == r[0]).all()
+        # Each group in increasing row order (the welds take its first row as first use).
+        assert (np.diff(order[starts[g]:starts[g + 1]]) > 0).all()
 
 
 def test_winding_numbers():
@@ -192,3 +194,16 @@ def test_a_double_sided_fin_adds_no_wetted_area():
     assert any("2 pairs of coincident triangles facing opposite ways" in n for n in c.notes)
     h = hydrostatics(Body([c]), draft=1.0)
     assert h.wetted_area == pytest.approx(24 + 2 * (6 + 4), abs=1e-9)
+
+
+@pytest.mark.parametrize("shift", [0, 1 << 21])
+def test_coincident_faces_are_found_whatever_the_vertex_numbers(shift):
+    """The packed-key shortcut (vertex numbers below 2^21) and the grouping agree."""
+    rng = np.random.default_rng(7)
+    f = rng.permutation(3000).reshape(-1, 3) + shift          # no two faces alike
+    assert len(tp.coincident_faces(f)[0]) == 0
+    g = np.concatenate([f, f[[5, 9]], f[[5]][:, [1, 2, 0]], f[[7]][:, ::-1]])
+    keep, dups, pairs = tp.remove_coincident(g)
+    assert (dups, pairs) == (3, 1)
+    # Face 5 thrice (kept once), face 9 twice (kept once), face 7 and its reverse (both go).
+    assert not keep[[7, len(f) + 3]].any() and keep[[5, 9]].all() and keep.sum() == len(f) - 1

@@ -67,7 +67,9 @@ def group_rows(rows, need_gid=True):
     Returns
     -------
     order : ndarray of int64, shape (n,)
-        Row indices, equal rows next to each other.
+        Row indices, equal rows next to each other, each group's in increasing order (the
+        index is the low part of the sort key; runs sorted again exactly keep it), so a
+        group's first row is ``order[starts[g]]``.
     starts : ndarray of int64, shape (G + 1,)
         Group g is ``order[starts[g]:starts[g + 1]]``.
     gid : ndarray of int64, shape (n,)
@@ -173,7 +175,7 @@ def weld(vertices, faces, tol=None, offset=0.0):
     if G == len(v):
         return v, f, 0
     # Renumber groups by first occurrence, so the welded mesh keeps the file's order.
-    first = np.minimum.reduceat(order, starts[:-1])
+    first = order[starts[:-1]]
     rank = np.empty(G, np.int64)
     rank[np.argsort(first, kind="stable")] = np.arange(G)
     new = rank[gid]
@@ -564,12 +566,20 @@ def coincident_faces(faces):
         Only groups of two or more faces.
     """
     f = np.asarray(faces, dtype=np.int64)
+    none = np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, bool)
     s = np.sort(f, axis=1)
+    if len(f) and 0 <= int(s[:, 0].min()) and int(s[:, 2].max()) < (1 << 21):
+        # The sorted triple packed exactly into one integer: most meshes have no two
+        # faces alike, which one sort of those keys shows without the grouping.
+        key = (s[:, 0] << 42) | (s[:, 1] << 21) | s[:, 2]
+        key.sort()
+        if not (key[1:] == key[:-1]).any():
+            return none
     order, starts, _ = group_rows(s, need_gid=False)
     size = np.diff(starts)
     multi = np.nonzero(size > 1)[0]
     if not len(multi):
-        return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, bool)
+        return none
     # Orientation: an even rotation of the sorted triple keeps the winding.
     even = _is_even(f, s)
     idx = np.concatenate([order[starts[g]:starts[g + 1]] for g in multi]) \

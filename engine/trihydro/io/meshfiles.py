@@ -250,7 +250,7 @@ def _weld64(raw):
 
 def _weld_bits(raw, bits):
     order, starts, _ = group_rows(bits, need_gid=False)
-    first = np.minimum.reduceat(order, starts[:-1])
+    first = order[starts[:-1]]                      # each group's first use
     # Number the vertices by first use, so the welded mesh keeps the file's order.
     srt = np.sort(first)
     rank = np.empty(len(raw), np.int64)             # read at the first uses only
