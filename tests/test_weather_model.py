@@ -75,6 +75,41 @@ def test_windage_area_and_lever_against_hand_formulas(windage):
     assert half.lever_z == pytest.approx(wa + T / 2, abs=1e-9)
 
 
+def test_closed_parts_project_through_their_facing_side_and_open_ones_whole():
+    """A closed solid's projection is that of its faces facing the projection's normal:
+    heeled and trimmed, with parts that overlap in projection (a sphere beside the hull,
+    crossing the water), the area and centroids are those of the union of every dry and
+    wet triangle. Windage need be neither closed nor wound one way: a sail (one face,
+    wound away from e2) counts whole."""
+    from trihydro.geometry.clip import clip_below
+    from trihydro.stability.windage import project_union
+    v, f = shapes.box(L, B, D)
+    sv, sf = shapes.sphere(3.0, (30.0, 6.0, 2.5), n=24)
+    sail_v = np.array([[5.0, 0.0, 7.0], [12.0, 0.0, 7.0], [5.0, 0.0, 14.0]])
+    sail_f = np.array([[0, 1, 2]])             # normal -y
+    body = Body([Component("hull", "hull", v, f), Component("float", "hull", sv, sf),
+                 Component("sail", "windage", sail_v, sail_f)], source="parts")
+    k = np.array([0.0, math.sin(math.radians(8.0)), math.cos(math.radians(8.0))])
+    plane = Plane([20.0, 0.0, T + 0.3], k)
+    la = lateral_areas(body, plane)
+    e1, _, kk = plane.frame()
+    dry, wet = [], []
+    for c in body.components:
+        tris = c.vertices[c.faces]
+        s = (tris - plane.point) @ kk
+        for part, into in ((clip_below(tris, -s)[0], dry), (clip_below(tris, s)[0], wet)):
+            if len(part) and (into is dry or c.role == "hull"):
+                d = part - plane.point
+                into.append(np.stack([d @ e1, d @ kk], axis=-1))
+    a, ca, _ = project_union(np.concatenate(dry))
+    u, cu, _ = project_union(np.concatenate(wet))
+    assert la.windage_area == pytest.approx(a, rel=1e-12)
+    assert la.windage_centroid == pytest.approx(ca, rel=1e-12, abs=1e-12)
+    assert la.underwater_area == pytest.approx(u, rel=1e-12)
+    assert la.underwater_centroid == pytest.approx(cu, rel=1e-12, abs=1e-12)
+    assert "sail" in la.components and la.windage_area > L * (D - T - 0.3) + 20.0
+
+
 def test_criteria_weather_from_the_model(tmp_path, capsys):
     windage = [W1, W2]
     path = box_model(str(tmp_path / "w.3dm"), L=L, B=B, D=D, tank=False, ship=False,

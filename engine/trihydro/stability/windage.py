@@ -112,6 +112,18 @@ class LateralAreas:
                 "components": list(self.components)}
 
 
+def _facing(tris, e2):
+    """The triangles (T, 3, 3) whose normal has a positive e2 component.
+
+    A closed solid cut by the waterplane projects along e2 onto exactly what its
+    e2-facing faces do: a line along e2 through it enters through a face facing −e2 and
+    leaves through one facing +e2 (the cut lies in the waterplane, along e2: edge-on).
+    Half the triangles, and hardly any overlap, for the union.
+    """
+    n = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]) @ e2
+    return tris[n > 0]
+
+
 def _project(tris, plane):
     e1, e2, k = plane.frame()
     d = tris - plane.point
@@ -143,21 +155,24 @@ def lateral_areas(body, plane, lever="centroid", draft=None):
     k = np.asarray(plane.normal, float)
     scale = float(np.max(body.hi - body.lo)) or 1.0
     min_area = (1e-12 * scale) ** 2
+    e2 = plane.frame()[1]
     dry, wet, used = [], [], []
     for c in body.components:
         if c.role not in ("hull", "windage"):
             continue
         tris = c.vertices[c.faces]
         s = (tris - plane.point) @ k
+        # Hulls are closed and wound outward (checked); windage need be neither.
+        closed = c.role == "hull" and c.is_closed
         # The dry part is the part below the flipped plane (heights −s).
         up = clip_below(tris, -s)[0]
         if len(up):
-            dry.append(_project(up, plane))
+            dry.append(_project(_facing(up, e2) if closed else up, plane))
             used.append(c.name)
         if c.role == "hull":
             down = clip_below(tris, s)[0]
             if len(down):
-                wet.append(_project(down, plane))
+                wet.append(_project(_facing(down, e2) if closed else down, plane))
     if not dry:
         raise TrihydroError("%s: nothing of the model is above the waterplane: no windage "
                             "area" % (body.source or "model"))
