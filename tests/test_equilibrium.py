@@ -327,6 +327,41 @@ def test_offset_solve_brackets_from_anywhere():
             assert abs(st.volume - frac * vol) <= TOL_FORCE * frac * vol
 
 
+
+def test_offset_bracket_passes_over_the_vertices_only_when_a_step_needs_it():
+    # The first bracket ends (the planes through the lowest and highest vertex) cost a
+    # pass over all vertices. The cut triangles' vertex heights bound them for free, so a
+    # Newton step that stays within the waterline's band needs no pass; a far start still
+    # brackets exactly. Either way the iterates are those of the bracket computed at once:
+    # forgetting the free bounds (known_range = None) gives the same bits.
+    body = make_body(shapes.wigley(nx=40, nz=16))
+    ev = Counter(body)
+    k = np.array([0.02, 0.25, 1.0])
+    k /= np.linalg.norm(k)
+    vt = 0.4 * body.volume()
+    c_ref, _ = solve_offset(ev, k, vt, 0.0)
+    passes = []
+    height_range = body.height_range
+
+    def counted(plane):
+        passes.append(1)
+        return height_range(plane)
+
+    body.height_range = counted
+    for c0 in (c_ref + 1e-3, c_ref - 2e-3, -40.0, 40.0):
+        del passes[:]
+        c, st = solve_offset(ev, k, vt, c0)
+        n_lazy = len(passes)
+        assert abs(st.volume - vt) <= TOL_FORCE * vt
+        first = ev(ev.plane(c0, k))
+        first.known_range = None                  # no free bounds: the pass at once
+        del passes[:]
+        c2, st2 = solve_offset(ev, k, vt, c0, state=first)
+        assert c2 == c and st2.volume == st.volume
+        assert len(passes) == 1
+        assert n_lazy == (0 if abs(c0 - c_ref) < 1.0 else 1)
+
+
 # ---- impossible cases -------------------------------------------------------------------
 
 def test_impossible_cases_are_clear_errors():

@@ -291,6 +291,8 @@ def lone_tips(tris, s, code, nwet, faces, rows, nv):
         The row of ``tris`` each tip comes from.
     seg : ndarray, shape (m, 2, 3)
     keys : ndarray of int, shape (m, 2)
+    s_range : (float, float) or None
+        The lowest and highest height of the cut triangles' vertices (None without any).
     """
     one = np.flatnonzero(nwet == 1)
     two = np.flatnonzero(nwet == 2)
@@ -324,4 +326,5 @@ def lone_tips(tris, s, code, nwet, faces, rows, nv):
     keys[n1:, 1] = edge_keys(gc[w2], ga[w2], sa[w2], nv)
     sign = np.ones(m)
     sign[n1:] = -1.0
-    return (a, pab, pac), sign, sel, seg, keys
+    s_range = (float(S.min()), float(S.max())) if m else None
+    return (a, pab, pac), sign, sel, seg, keys, s_range

@@ -435,7 +435,7 @@ def _note_coefficients(body, h, cb, cm):
 # ---------------------------------------------------------------------------------------
 # The kernel at one plane
 
-def wet_moments(body, plane):
+def wet_moments(body, plane, known=None):
     """Packed moments of the wet surface, and the waterline, for one plane.
 
     The tree (:mod:`trihydro.geometry.tree`) gives the ranges of triangles wholly under water,
@@ -447,11 +447,14 @@ def wet_moments(body, plane):
     mom : ndarray, shape (31,)
     seg : ndarray, shape (S, 2, 3)
     keys : ndarray, shape (S, 2)
+
+    ``known``, a list, gets the lowest and highest height of the cut triangles' vertices
+    appended when there are any (bounds on the body's own: smin ≤ lo, smax ≥ hi).
     """
     extra = getattr(body, "weighted_parts", None)
     if extra:
         return _composite_moments(body, plane, extra)
-    mom, seg, keys = _wet_moments(body, plane)
+    mom, seg, keys = _wet_moments(body, plane, known)
     patch = getattr(body, "contact_patch", None)
     if patch is not None:
         # Faces in contact: twice the wet part of their common patch is not wetted.
@@ -460,7 +463,7 @@ def wet_moments(body, plane):
     return mom, seg, keys
 
 
-def _wet_moments(body, plane):
+def _wet_moments(body, plane, known=None):
     """:func:`wet_moments` of the triangles themselves (no contact patch, no parts).
 
     Every triangle with at least two wet vertices counts whole, from the prefix sums
@@ -481,8 +484,10 @@ def _wet_moments(body, plane):
     cum = body.cum
     # Differences first, then their sum: less round-off than two big sums.
     mom = (np.take(cum, ends, axis=0) - np.take(cum, starts, axis=0)).sum(axis=0)
-    (a, pab, pac), sign, sel, seg, keys = lone_tips(tris, sf, code, nwet, body.faces, cand,
-                                                    len(body.vertices))
+    (a, pab, pac), sign, sel, seg, keys, s_range = lone_tips(tris, sf, code, nwet, body.faces,
+                                                             cand, len(body.vertices))
+    if known is not None and s_range is not None:
+        known.append(s_range)
     if not len(sel):
         return mom, seg, keys
     org = body.origin[:, None]
@@ -524,12 +529,14 @@ class WetState:
     Attributes (body axes, metres): ``volume`` V, ``cob`` B (3,), ``awp`` waterplane area,
     ``cof`` F (3,), ``it``, ``il``, ``ixy`` (about F, in the plane's frame e1, e2),
     ``frame`` (3, 3) rows e1, e2, k, ``plane``, ``smin`` and ``smax`` (the lowest and
-    highest vertex heights above the plane), ``seg`` and ``keys`` (the waterline), and
-    ``submerged`` (no vertex above the plane).
+    highest vertex heights above the plane: a pass over all vertices, made when asked),
+    ``known_range`` (the lowest and highest height of the cut triangles' vertices, known
+    for free: smin ≤ lo and smax ≥ hi; None without a waterline), ``seg`` and ``keys``
+    (the waterline), and ``submerged`` (no vertex above the plane).
     """
 
     __slots__ = ("plane", "frame", "volume", "cob", "awp", "cof", "it", "il", "ixy",
-                 "seg", "keys", "_body", "_range")
+                 "seg", "keys", "_body", "_range", "known_range")
 
     def _heights(self):
         # A pass over all vertices, made only when a solver asks (for its bracket).
@@ -559,11 +566,13 @@ def wet_state(body, plane, check=True):
     Same exact integrals as :func:`hydrostatics`, minus the midship section, the
     coefficients and the polygon route. ``volume`` is 0 when the plane misses the body.
     """
-    mom, seg, keys = wet_moments(body, plane)
+    known = []
+    mom, seg, keys = wet_moments(body, plane, known)
     if check:
         check_open_edges(body, plane)
     Q = plane.frame()
     st = WetState()
+    st.known_range = known[0] if known else None
     st.plane, st.frame, st.seg, st.keys = plane, Q, seg, keys
     st._body, st._range = body, None
     (st.volume, st.cob, st.awp, st.cof, st.it, st.il,

@@ -195,26 +195,26 @@ def solve_offset(ev, k, volume, c=None, state=None, tol=TOL_FORCE, max_iter=200)
         c = 0.0
     st = state if state is not None else ev(ev.plane(c, k))
     tol_v = tol * volume
-    a = b = None                      # bracket: f(a) < 0 < f(b)
-    fa = fb = 0.0
+    br = None                         # bracket: f(a) < 0 < f(b)
     f = st.volume - volume
     for _ in range(max_iter):
         if abs(f) <= tol_v:
             return c, st
-        if a is None:
-            a, fa = c + st.smin, -volume
-            b, fb = c + st.smax, ev.body_volume - volume
+        if br is None:
+            br = _Bracket(c, st, volume, ev.body_volume)
         if f < 0:
-            a, fa = c, f
+            br.a, br.fa, br.lazy_a = c, f, False
         else:
-            b, fb = c, f
+            br.b, br.fb, br.lazy_b = c, f, False
         cn = c - f / st.awp if st.awp > 0 else math.nan
-        if not (a < cn < b):
+        if not br.inside(cn):
+            br.exact()
+            a, b, fa, fb = br.a, br.b, br.fa, br.fb
             cn = a - fa * (b - a) / (fb - fa)
             w = b - a
             if not (a + 0.1 * w < cn < b - 0.1 * w):
                 cn = 0.5 * (a + b)
-        if not (a < cn < b) or cn == c:
+        if not br.inside(cn) or cn == c:
             break                      # the bracket cannot shrink further in floating point
         c = cn
         st = ev(ev.plane(c, k))
@@ -225,6 +225,42 @@ def solve_offset(ev, k, volume, c=None, state=None, tol=TOL_FORCE, max_iter=200)
         "offset: no plane of normal %s displaces %.9g m3 (residual %.3g m3, relative %.3g, "
         "tolerance %.1g) after %d evaluations"
         % (np.round(k, 9).tolist(), volume, f, f / volume, tol, ev.evaluations))
+
+
+class _Bracket:
+    """The bracket [a, b] of :func:`solve_offset`, f(a) < 0 < f(b).
+
+    Its first ends are the plane through the lowest and the highest vertex (V = 0 and the
+    whole volume), c0 + smin and c0 + smax at the first state: a pass over all vertices,
+    made only when a test needs that end. A point x with x > c0 + lo (lo = the lowest
+    height of the cut triangles' vertices, ``known_range``, so lo ≥ smin) lies above
+    c0 + smin whatever smin is, and likewise below c0 + smax when x < c0 + hi: every
+    test, and so every iterate, is that of the bracket computed at once.
+    """
+
+    __slots__ = ("a", "fa", "b", "fb", "c0", "st0", "known", "lazy_a", "lazy_b")
+
+    def __init__(self, c0, st0, volume, full):
+        self.c0, self.st0 = c0, st0
+        self.known = getattr(st0, "known_range", None)
+        self.a = self.b = None
+        self.fa, self.fb = -volume, full - volume
+        self.lazy_a = self.lazy_b = True
+
+    def exact(self):
+        """Compute the ends not known yet (one pass over the vertices)."""
+        if self.lazy_a:
+            self.a, self.lazy_a = self.c0 + self.st0.smin, False
+        if self.lazy_b:
+            self.b, self.lazy_b = self.c0 + self.st0.smax, False
+
+    def inside(self, x):
+        """a < x < b (False for NaN), with the first ends computed only if needed."""
+        kn = self.known
+        if ((self.lazy_a and not (kn is not None and x > self.c0 + kn[0]))
+                or (self.lazy_b and not (kn is not None and x < self.c0 + kn[1]))):
+            self.exact()
+        return (self.lazy_a or self.a < x) and (self.lazy_b or x < self.b)
 
 
 # ---------------------------------------------------------------------------------------
