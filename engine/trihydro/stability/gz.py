@@ -482,11 +482,12 @@ class _Sweep:
                 res_new = self.residuals(st_new, fixed)
                 if (not res_new.ok and trial == 0 and not fixed and st_new.awp > 0.0
                         and abs(res_new.r1) < abs(r1)):
-                    # The full step lowered the trimming lever but the merit rose: the
-                    # volume's second-order change under the rotation (tolerances of
-                    # 1e-9 in volume and 1e-7 L in lever weigh it far above the lever).
-                    # Correct the offset at the new trim once (a second-order correction)
-                    # before backtracking.
+                    # The full step lowered the trimming lever but missed the tolerances,
+                    # mostly by the volume's second-order change under the rotation (its
+                    # tolerance, 1e-9, weighs it far above the lever's 1e-7 L, so the
+                    # merit often rises). Correct the offset at the new trim once (a
+                    # second-order correction) and take that if it lowers the merit;
+                    # otherwise the step is judged, and halved, as it was.
                     c_soc = c_new - res_new.rv / st_new.awp
                     st_soc = ev(ev.plane(c_soc, k_new))
                     res_soc = self.residuals(st_soc, fixed)
