@@ -1,8 +1,10 @@
 """Scale benchmark: big models from file to results, time and peak memory (issue 10).
 
-Run with ``make bench`` or ``.venv/bin/python benchmarks/bench_scale.py [--big]``. For UV
-spheres of about 100k and 1M triangles (and 5M with ``--big``) written as binary STL, each
-case runs in a fresh subprocess and reports:
+Run with ``make bench`` or ``.venv/bin/python benchmarks/bench_scale.py [--big]
+[--numpy-hugepages]``. For UV spheres of about 100k and 1M triangles (and 5M with
+``--big``) written as binary STL, each case runs in a fresh subprocess, numpy started as
+the ``trihydro`` command starts it (no huge-page advice; ``--numpy-hugepages``: numpy's own
+choice, for the library called from elsewhere), and reports:
 
 - ``read``: the binary STL read (numpy, welded on float32 bits);
 - ``checks``: the mesh checks of one component (weld, degenerate and coincident faces,
@@ -90,17 +92,32 @@ def sphere_stl(path, n):
     return len(f)
 
 
-def run_case(path):
+def child_env(numpy_hugepages=False):
+    """The environment of a case: numpy started as the ``trihydro`` command starts it
+    (``NUMPY_MADVISE_HUGEPAGE=0``, see :func:`trihydro.cli.main.no_hugepage_advice`),
+    or with numpy's own choice (``--numpy-hugepages``)."""
+    env = dict(os.environ)
+    if numpy_hugepages:
+        env.pop("NUMPY_MADVISE_HUGEPAGE", None)
+    else:
+        env.setdefault("NUMPY_MADVISE_HUGEPAGE", "0")
+    return env
+
+
+def run_case(path, numpy_hugepages=False):
     out = subprocess.run([sys.executable, "-c", CHILD % {"engine": ENGINE, "path": path}],
-                         capture_output=True, text=True, check=True)
+                         capture_output=True, text=True, check=True,
+                         env=child_env(numpy_hugepages))
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def cli_wall(args, repeat=3):
+def cli_wall(args, repeat=3, numpy_hugepages=False):
     """(best wall, median wall, best CPU) seconds of ``trihydro ARGS`` as a whole process;
     the CPU (user + system of the child) is the better guide on a shared machine."""
     import resource
     env = dict(os.environ, PYTHONPATH=ENGINE)
+    if numpy_hugepages:
+        env["NUMPY_MADVISE_HUGEPAGE"] = "1"     # the command would turn it off otherwise
     best, cpus = [], []
     for _ in range(repeat):
         r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -118,9 +135,12 @@ def main(argv=None):
     sizes = [(100_000, 316), (1_000_000, 1000)]
     if "--big" in argv:
         sizes.append((5_000_000, 2236))
+    hugepages = "--numpy-hugepages" in argv
     print("machine: %s, %d cores, Python %s, numpy %s; load average %s"
           % (platform.platform(), os.cpu_count() or 0, platform.python_version(), np.__version__,
              " ".join("%.2f" % x for x in os.getloadavg())))
+    print("numpy's huge-page advice: %s" % ("numpy's choice (--numpy-hugepages)" if hugepages
+                                            else "off, as the trihydro command runs"))
     tmp = tempfile.mkdtemp(prefix="trihydro-bench-")
     try:
         print("wall (cpu) seconds; peak RSS; bytes per triangle beyond the loaded arrays, for "
@@ -131,7 +151,7 @@ def main(argv=None):
         for _, n in sizes:
             path = os.path.join(tmp, "sphere%d.stl" % n)
             T = sphere_stl(path, n)
-            r = run_case(path)
+            r = run_case(path, hugepages)
             cols = " ".join("%5.2f (%5.2f)" % tuple(r[k])
                             for k in ("read", "checks", "body", "crossing", "drafts", "gz"))
             print("%9d %s %8.0f %7.0f %7.0f" % (T, cols, r["peak"] / 1e6,
@@ -143,8 +163,9 @@ def main(argv=None):
             with gzip.open(DTC, "rb") as src, open(stl, "wb") as dst:
                 shutil.copyfileobj(src, dst)
             gz = cli_wall(["gz", stl, "--mass", "0.8", "--cog", "3,0,0.2", "--heel", "0:90:2.5",
-                           "--fixed-trim"])
-            hy = cli_wall(["hydrostatics", stl, "--drafts", "0.05:0.36:0.005"])
+                           "--fixed-trim"], numpy_hugepages=hugepages)
+            hy = cli_wall(["hydrostatics", stl, "--drafts", "0.05:0.36:0.005"],
+                          numpy_hugepages=hugepages)
             print("DTC (116k triangles, ASCII STL), end to end: trihydro gz (37 heels) "
                   "%.2f s (median %.2f; CPU %.2f s), trihydro hydrostatics (63 drafts) %.2f s "
                   "(median %.2f; CPU %.2f s)" % (gz[0], gz[1], gz[2], hy[0], hy[1], hy[2]))

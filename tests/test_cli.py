@@ -275,3 +275,18 @@ def test_progress_off_a_terminal_imports_no_tqdm(monkeypatch):
     bar.update()
     bar.update(2)
     bar.close()
+
+
+def test_a_command_starts_numpy_without_its_hugepage_advice():
+    """NUMPY_MADVISE_HUGEPAGE=0 before numpy is imported, unless the user set it; nothing
+    once numpy is imported (the variable is read at its import only)."""
+    from trihydro.cli.main import no_hugepage_advice
+    env = {}
+    no_hugepage_advice({}, env)
+    assert env == {"NUMPY_MADVISE_HUGEPAGE": "0"}
+    env = {"NUMPY_MADVISE_HUGEPAGE": "1"}
+    no_hugepage_advice({}, env)
+    assert env == {"NUMPY_MADVISE_HUGEPAGE": "1"}
+    env = {}
+    no_hugepage_advice({"numpy": object()}, env)
+    assert env == {}

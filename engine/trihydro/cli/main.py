@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import re
 import sys
 
@@ -95,7 +96,25 @@ def _join_negative_ranges(argv):
     return out
 
 
+def no_hugepage_advice(modules=None, environ=None):
+    """Ask numpy, before it is imported, not to advise huge pages for its large arrays.
+
+    numpy marks every large array ``madvise(MADV_HUGEPAGE)``. Where the kernel's
+    transparent huge pages run in that mode with direct compaction (the Linux default),
+    the first touch of such an array may wait for memory to be compacted: on the 2-core
+    benchmark machine 0.2–0.6 s of system time for the 248 MB prefix sums of a
+    1M-triangle model, with no faster computing after it (BENCHMARKS.md). A command run
+    from here therefore starts numpy with ``NUMPY_MADVISE_HUGEPAGE=0``, unless that
+    variable is set already (``1`` restores numpy's choice) or numpy is imported already.
+    """
+    modules = sys.modules if modules is None else modules
+    environ = os.environ if environ is None else environ
+    if "numpy" not in modules:
+        environ.setdefault("NUMPY_MADVISE_HUGEPAGE", "0")
+
+
 def main(argv=None):
+    no_hugepage_advice()
     argv = _join_negative_ranges(sys.argv[1:] if argv is None else list(argv))
     parser = build_parser(_command_of(argv))
     try:
