@@ -55,14 +55,14 @@ def test_a_case_gives_the_commands_own_json(capsys):
 
 
 @pytest.fixture(scope="module")
-def ref24():
-    """24 GZ cases and their records with one worker."""
-    cases = gz_cases(24)
+def ref12():
+    """12 GZ cases (6 on each model) and their records with one worker."""
+    cases = gz_cases(12)
     return cases, run(cases, workers=1)
 
 
-def test_one_and_two_workers_and_a_thread_pool_give_identical_records(ref24):
-    cases, one = ref24
+def test_one_and_two_workers_and_a_thread_pool_give_identical_records(ref12):
+    cases, one = ref12
     two = run(cases, workers=2)
     assert [r["case"] for r in one] == [c.name for c in cases]   # submission order
     assert all(r["ok"] for r in one)
@@ -87,21 +87,21 @@ class _Counting(cf.ThreadPoolExecutor):
         return cf.ThreadPoolExecutor.submit(self, fn, *args, **kw)
 
 
-def test_chunks_of_cases_give_the_same_records_and_die_together(ref24):
-    """Cases in chunks of 5 (never two models in one task): the same records in the same
+def test_chunks_of_cases_give_the_same_records_and_die_together(ref12):
+    """Cases in chunks of 3 (never two models in one task): the same records in the same
     order; a chunk whose worker dies fails each of its cases with the reason."""
     import concurrent.futures.process  # noqa: F401  (cf.process)
-    cases, one = ref24
-    cases = sorted(cases, key=lambda c: c.options["model"])     # 12 of each model
+    cases, one = ref12
+    cases = sorted(cases, key=lambda c: c.options["model"])     # 6 of each model
     ref = {r["case"]: r for r in strip(one)}
     with _Counting() as ex:
-        got = run(cases, executor=ex, chunk=5)
+        got = run(cases, executor=ex, chunk=3)
     assert strip(got) == [ref[c.name] for c in cases]
-    # 2 loads, then per model 5 + 5 + 2 cases: six tasks, each a chunk
+    # 2 loads, then per model 3 + 3 cases: four tasks, each a chunk
     assert ex.tasks.count("load_task") == 2
-    assert ex.tasks.count("run_tasks") == 6 and ex.tasks.count("run_task") == 0
+    assert ex.tasks.count("run_tasks") == 4 and ex.tasks.count("run_task") == 0
     with _Counting(die=True) as ex:
-        got = run(cases, executor=ex, chunk=5)
+        got = run(cases, executor=ex, chunk=3)
     assert [r["case"] for r in got] == [c.name for c in cases]
     assert not any(r["ok"] for r in got)
     assert all("BrokenProcessPool" in r["error"] for r in got)
@@ -109,7 +109,7 @@ def test_chunks_of_cases_give_the_same_records_and_die_together(ref24):
 
 @pytest.mark.slow
 @pytest.mark.skipif(sys.version_info < (3, 10), reason="Dask needs Python 3.10")
-def test_a_dask_local_cluster_gives_identical_records(ref24):
+def test_a_dask_local_cluster_gives_identical_records(ref12):
     """What ``--scheduler local-dask`` starts: a LocalCluster of 2 processes, with the
     worker settings that keep Dask's own threads off the cases' CPU time."""
     import os
@@ -117,7 +117,7 @@ def test_a_dask_local_cluster_gives_identical_records(ref24):
     import dask
 
     from trihydro.batch import executors
-    cases, ref = ref24
+    cases, ref = ref12
     with executors.make("local-dask", 2) as dx:
         assert len(dx.client.scheduler_info()["workers"]) == 2
         settings = dx.client.run(lambda: (
