@@ -26,7 +26,30 @@ def booklet():
                          downflooding=(("vent", (20.0, 4.0, 9.0)),),
                          kn_masses=(1400.0, 1700.0), lkg_displacements=(1500.0,),
                          lkg_tol=0.02, drafts=(3.0, 3.3, 3.6, 3.9))
-    return body, build_booklet(body, CONDITIONS, opt)
+    bars = []
+    bk = build_booklet(body, CONDITIONS, opt, progress=lambda total: bars.append(
+        _Bar(total)) or bars[-1])
+    bk.test_bars = bars
+    return body, bk
+
+
+class _Bar:
+    """A tqdm-like bar that counts."""
+
+    def __init__(self, total):
+        self.total, self.n, self.closed = total, 0, False
+
+    def update(self, n=1):
+        self.n += n
+
+    def close(self):
+        self.closed = True
+
+
+def test_the_progress_bar_counts_every_step_once(booklet):
+    # Two conditions, one limiting-KG displacement, hydrostatics, KN, tanks, figures.
+    bar, = booklet[1].test_bars
+    assert bar.total == bar.n == 2 + 1 + 4 and bar.closed
 
 
 @pytest.fixture(scope="module")

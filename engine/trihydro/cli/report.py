@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 
 from .args import add_model_arguments, add_rho_argument
-from .common import check_positive, load_model, parse_numbers
+from .common import check_positive, load_model, parse_numbers, progress
 from ..errors import TrihydroError
 
 
@@ -49,7 +49,8 @@ def cmd_report(args):
                             % args.output)
     body = load_model(args)
     opt = options_from_args(args, body)
-    booklet = build_booklet(body, args.loading, opt, title=args.title)
+    booklet = build_booklet(body, args.loading, opt, title=args.title,
+                            progress=lambda total: progress(None, total=total, desc="booklet"))
     write_booklet(booklet, args.output)
     for c in booklet.conditions:
         print("trihydro: %s: %s (Δ %.6g t, GM_T corr. %.4f m)" % (

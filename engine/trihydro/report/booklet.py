@@ -249,7 +249,7 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     return c
 
 
-def build_booklet(body, loadings, options=None, title=None):
+def build_booklet(body, loadings, options=None, title=None, progress=None):
     """Compute every table and figure of the booklet.
 
     Parameters
@@ -258,18 +258,36 @@ def build_booklet(body, loadings, options=None, title=None):
     loadings : list of paths
         Loading-condition files (TOML/JSON), one per condition, in order.
     options : BookletOptions, optional
+    title : str, optional
+    progress : callable, optional
+        ``progress(total=n)`` returning a tqdm-like bar (``update``, ``close``): one step
+        per loading condition, per limiting-KG displacement, and for the hydrostatic
+        table, the KN curves, the tanks, the damage chapter and the figures.
 
     Returns
     -------
     Booklet
     """
+    opt = options or BookletOptions()
+    n_lkg = len(opt.lkg_displacements) if opt.lkg_displacements else 3
+    steps = len(loadings or ()) + n_lkg + 4 + (opt.damage_cases is not None)
+    bar = progress(total=steps) if progress else None
+    try:
+        return _build_booklet(body, loadings, opt, title,
+                              (lambda: bar.update(1)) if bar is not None else (lambda: None))
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _build_booklet(body, loadings, opt, title, tick):
+    """:func:`build_booklet`, calling ``tick()`` after each step."""
     from ..hydro.kernel import upright_table
     from ..hydro.tanks import Tank, calibration_table
     from ..stability.criteria import load_criteria
     from ..stability.gz import kn_curves
     from ..stability.limiting_kg import LimitingKGOptions, LimitingKGResult, limiting_kg_point
     from . import figures
-    opt = options or BookletOptions()
     if not loadings:
         raise TrihydroError("report: give at least one loading condition (--loading FILE)")
     rules = load_criteria(opt.criteria)
@@ -290,6 +308,7 @@ def build_booklet(body, loadings, options=None, title=None):
         for t in c.tables:
             t["id"] = t["id"].replace("c0_", "c%d_" % (i + 1), 1)
         conds.append(c)
+        tick()
     # Particulars.
     lo = np.min([c.vertices.min(axis=0) for c in body.hulls], axis=0)
     hi = np.max([c.vertices.max(axis=0) for c in body.hulls], axis=0)
@@ -337,6 +356,7 @@ def build_booklet(body, loadings, options=None, title=None):
             "lcb": h.lcb, "vcb": h.vcb, "lcf": h.lcf, "waterplane_area": h.waterplane_area,
             "tpc": h.tpc, "mct": h.mct, "kmt": h.kmt, "kml": h.kml, "cb": h.cb,
             "wetted_area": h.wetted_area} for h in hs]
+    tick()
     hyd_t = table("hydrostatics", "Upright hydrostatics (even keel, ρ = %g t/m³)" % opt.rho,
                   [("draft", "draft", "m"), ("displacement", "Δ", "t"), ("volume", "∇", "m³"),
                    ("lcb", "LCB", "m"), ("vcb", "VCB (KB)", "m"), ("lcf", "LCF", "m"),
@@ -348,6 +368,7 @@ def build_booklet(body, loadings, options=None, title=None):
     masses = list(opt.kn_masses) if opt.kn_masses else [
         float(round(v, -1)) for v in np.linspace(0.8 * min(disps), 1.2 * max(disps), 5)]
     kn = kn_curves(body, masses, list(opt.kn_heels), rho=opt.rho, x_ref=x_ref)
+    tick()
     kn_rows = []
     for i, m in enumerate(kn.masses):
         r = {"displacement": float(m), "lcg": float(kn.lcg[i])}
@@ -381,6 +402,7 @@ def build_booklet(body, loadings, options=None, title=None):
              ("tcg", "TCG", "m"), ("vcg", "VCG", "m"),
              ("free_surface_area", "free surface", "m²"), ("fsm_t", "FSM ρ·i_T", "t·m")],
             trows))
+    tick()
     # Summary.
     summ_t = table("summary", "Summary of the loading conditions",
                    [("condition", "condition", ""), ("displacement", "Δ", "t"),
@@ -398,8 +420,11 @@ def build_booklet(body, loadings, options=None, title=None):
     lopt = LimitingKGOptions(rho=opt.rho, heels=tuple(heels), weather=opt.weather,
                              downflooding=tuple(opt.downflooding), tol=opt.lkg_tol,
                              x_ref=x_ref)
-    lkg = LimitingKGResult(rows=[limiting_kg_point(body, d, 0.0, rules, lopt) for d in lkg_d],
-                           criteria=rules.source, options=lopt)
+    lkg_rows = []
+    for d in lkg_d:
+        lkg_rows.append(limiting_kg_point(body, d, 0.0, rules, lopt))
+        tick()
+    lkg = LimitingKGResult(rows=lkg_rows, criteria=rules.source, options=lopt)
     lkg_t = table("limiting_kg", "Limiting KG (maximum VCG, fluids corrected) for %s, even "
                   "keel" % rules.source,
                   [("displacement", "Δ", "t"), ("kg", "max KG", "m"), ("gm0", "GM0 there", "m"),
@@ -432,6 +457,7 @@ def build_booklet(body, loadings, options=None, title=None):
     if opt.damage_cases is not None:
         from .damage import damage_chapter, summary_table
         damage, dcrit, dsrc = damage_chapter(body, conds, opt, x_ap, x_fp, x_ref, table)
+        tick()
         dmg_section = {
             "id": "damage", "title": "10. Damage stability", "damage": True,
             "tables": [summary_table(damage, table)],
@@ -447,6 +473,7 @@ def build_booklet(body, loadings, options=None, title=None):
             "gz": figures.gz_svgs(conds),
             "limiting_kg": figures.limiting_kg_svg(lkg, conds),
             "damage": figures.damage_svgs(damage) if damage else []}
+    tick()
     sections = [
         {"id": "particulars", "title": "1. Particulars and general description",
          "tables": [table("particulars", "Particulars", [("item", "item", ""),
