@@ -243,13 +243,13 @@ def test_summary_figures_and_dynamic_stability():
 def test_free_trim_curve_costs_about_two_evaluations_a_heel():
     # G 4 m aft of the LCB: the upright trims by 1.7 deg. The first full Newton step of
     # the trim raises the volume's residual at second order (the rotation about F), far
-    # above its 1e-9 tolerance; corrected once in offset it is taken, not backtracked
-    # (5 iterations before). The curve's 37 heels then cost about two evaluations each,
+    # above its 1e-9 tolerance; corrected once in offset it is taken, not halved (5
+    # iterations without). The curve's 37 heels then cost about two evaluations each,
     # the slope check's two solves one each; every point within the tolerances.
     b = make_body(shapes.wigley(nx=60, nz=16))
     r = gz_curve_mass(b, 2500.0, (46.0, 0.0, 4.5), np.arange(0.0, 90.1, 2.5))
     assert r.upright.trim == pytest.approx(-1.70657, abs=1e-4)
-    assert r.upright.iterations <= 2
+    assert r.upright.iterations <= 3
     assert r.summary["evaluations"] <= 2.35 * 37
     assert r.summary["gm0_slope"] == pytest.approx(r.summary["gm0"], rel=1e-3)
     for p in r.curve_points:

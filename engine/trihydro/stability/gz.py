@@ -481,13 +481,13 @@ class _Sweep:
                 st_new = ev(ev.plane(c_new, k_new))
                 res_new = self.residuals(st_new, fixed)
                 if (not res_new.ok and trial == 0 and not fixed and st_new.awp > 0.0
+                        and res_new.merit > (1.0 - 1e-4) * merit
                         and abs(res_new.r1) < abs(r1)):
-                    # The full step lowered the trimming lever but missed the tolerances,
-                    # mostly by the volume's second-order change under the rotation (its
-                    # tolerance, 1e-9, weighs it far above the lever's 1e-7 L, so the
-                    # merit often rises). Correct the offset at the new trim once (a
-                    # second-order correction) and take that if it lowers the merit;
-                    # otherwise the step is judged, and halved, as it was.
+                    # The full step lowered the trimming lever but the merit rose: the
+                    # volume's second-order change under the rotation (its tolerance,
+                    # 1e-9, weighs it far above the lever's 1e-7 L). Correct the offset
+                    # at the new trim once (a second-order correction) and take that if
+                    # it lowers the merit; otherwise the step is halved, as before.
                     c_soc = c_new - res_new.rv / st_new.awp
                     st_soc = ev(ev.plane(c_soc, k_new))
                     res_soc = self.residuals(st_soc, fixed)
