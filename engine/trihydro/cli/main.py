@@ -102,8 +102,8 @@ def no_hugepage_advice(modules=None, environ=None):
     numpy marks every large array ``madvise(MADV_HUGEPAGE)``. Where the kernel's
     transparent huge pages run in that mode with direct compaction (the Linux default),
     the first touch of such an array may wait for memory to be compacted: on the 2-core
-    benchmark machine 0.2–0.6 s of system time for the 248 MB prefix sums of a
-    1M-triangle model, with no faster computing after it (BENCHMARKS.md). A command run
+    benchmark machine 0.3–0.6 s of system time for the 248 MB prefix sums of a
+    1M-triangle model (0.1 s without), for tables barely faster after it (BENCHMARKS.md). A command run
     from here therefore starts numpy with ``NUMPY_MADVISE_HUGEPAGE=0``, unless that
     variable is set already (``1`` restores numpy's choice) or numpy is imported already.
     """
