@@ -182,6 +182,9 @@ def test_fixed_trim():
     assert level.points[0].trim == 0.0
     with pytest.raises(TrihydroError, match="fixed trim must lie within"):
         gz_curve_mass(b, m, G, [10], fixed_trim=95.0)
+    for bad in (True, False, "fixed"):                  # True is no trim of 1 deg
+        with pytest.raises(TrihydroError, match="fixed_trim must be None, 'equilibrium' or"):
+            gz_curve_mass(b, m, G, [10], fixed_trim=bad)
 
 
 # ---- deck edge, downflooding, summary -------------------------------------------------

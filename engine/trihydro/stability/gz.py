@@ -846,9 +846,12 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     if fixed_trim is None:
         theta = None
         mode = "free"
+    elif isinstance(fixed_trim, bool) or (isinstance(fixed_trim, str)
+                                          and fixed_trim != "equilibrium"):
+        # True would read as a trim of 1 deg.
+        raise TrihydroError("GZ: fixed_trim must be None, 'equilibrium' or a trim in deg "
+                            "(got %r)" % (fixed_trim,))
     elif isinstance(fixed_trim, str):
-        if fixed_trim != "equilibrium":
-            raise TrihydroError("GZ: fixed_trim must be None, 'equilibrium' or a trim in deg")
         eq = solve_equilibrium(body, load, rho=rho, x_ref=x_ref, tol_force=tol_force,
                                tol_lever=tol_lever)
         theta = math.radians(eq.trim)
