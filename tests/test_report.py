@@ -76,6 +76,7 @@ def test_html_holds_every_condition_and_criterion(booklet, files):
     assert "<script" not in html and "src=\"http" not in html and "<link" not in html
     assert html.count("<svg") == 3 + len(bk.conditions)    # hydrostatics, KN, LKG, GZ each
     assert "trihydro 0.1.0" in html and "units: m, m²" in html
+    assert "-0.0000" not in html and "−0.0000" not in html    # the TCG of -1e-17 m: 0.0000
     for c in bk.conditions:
         assert c.name in html
         for r in c.results:

@@ -211,8 +211,8 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
         {"quantity": "trim angle (> 0 bow down)", "value": eq.trim, "unit": "deg"},
         {"quantity": "list (heel, > 0 starboard down)", "value": eq.heel, "unit": "deg"},
         {"quantity": "LCG / TCG / KG (fluids solid)",
-         "value": "%.4f / %.4f / %.4f" % (cond.cog[0], cond.cog[1], cond.kg), "unit": "m"},
-        {"quantity": "LCB / LCF", "value": "%.4f / %.4f" % (h.cob[0], h.cof[0]), "unit": "m"},
+         "value": _joined(cond.cog[0], cond.cog[1], cond.kg), "unit": "m"},
+        {"quantity": "LCB / LCF", "value": _joined(h.cob[0], h.cof[0]), "unit": "m"},
         {"quantity": "KM_T", "value": h.kmt, "unit": "m"},
         {"quantity": "free-surface correction GG_v", "value": cond.ggv, "unit": "m"},
         {"quantity": "GM_T corrected", "value": eq.gmt, "unit": "m"},
@@ -247,6 +247,13 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
         for j, (n, _) in enumerate(opt.downflooding):
             c.flood_angles[n] = immersion_angle(hp, fh[:, j])
     return c
+
+
+def _joined(*values):
+    """Numbers of one table cell, "a / b / c", in the booklet's number format (no negative
+    zeros: a TCG of -1e-17 m is 0.0000)."""
+    from .render import fmt_number
+    return " / ".join(fmt_number(float(v)) for v in values)
 
 
 def build_booklet(body, loadings, options=None, title=None, progress=None):
@@ -320,7 +327,7 @@ def _build_booklet(body, loadings, opt, title, tick):
             {"item": "depth (baseline to the highest hull point)", "value": float(hi[2]),
              "unit": "m"},
             {"item": "aft / forward perpendicular (%s)" % perp_source,
-             "value": "%.3f / %.3f" % (x_ap, x_fp), "unit": "m"},
+             "value": _joined(x_ap, x_fp), "unit": "m"},
             {"item": "reference station (amidships)", "value": x_ref, "unit": "m"},
             {"item": "hull components", "value": ", ".join(c.name for c in body.hulls),
              "unit": ""},
