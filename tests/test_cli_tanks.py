@@ -30,6 +30,7 @@ def test_tank_table_json_and_csv(model, tmp_path):
     r = run("tank", model, "--step", "0.5")
     assert r.returncode == 0, r.stderr
     assert 'tank "Ballast tank"' in r.stdout and "sounding" in r.stdout and "[t.m]" in r.stdout
+    assert "> 1 at draft" not in r.stderr       # a tank's C_B is no hull's coefficient
     r = run("tank", model, "--soundings", "0:6:1", "--heel", "10", "--format", "json")
     assert r.returncode == 0, r.stderr
     data = json.loads(r.stdout)

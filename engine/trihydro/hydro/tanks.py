@@ -38,7 +38,7 @@ import numpy as np
 from .body import Solid
 from ..geometry.clip import chain_loops, clip_below
 from ..constants import RHO_FRESH, RHO_SEA
-from ..errors import ConvergenceError, TrihydroError
+from ..errors import ConvergenceError, TrihydroError, muted
 from ..geometry.moments import contraction, k_moments_in_frame, moments_k_cm, triangle_moments
 from ..geometry.plane import Plane, normal_from_angles, plane_frame
 from ..geometry.tree import morton_order, ranges_to_indices
@@ -868,7 +868,10 @@ def calibration_table(tank, soundings=None, step=0.1, heel=0.0, trim=0.0, densit
         levels = tank.foot + s
         inner = (levels > tank.lo[2]) & (levels < tank.hi[2])
         if inner.any():
-            rows = upright_table(tank.solid, levels[inner])
+            # A tank's form coefficients mean nothing (it starts above the baseline):
+            # no note that its C_B exceeds 1.
+            with muted(" > 1 at draft "):
+                rows = upright_table(tank.solid, levels[inner])
             for i, h in zip(np.nonzero(inner)[0], rows):
                 states[i] = _state(tank.name, "partial", k, h.volume, h.cob, rho, mu,
                                    plane=h.plane, area=h.waterplane_area, centroid=h.cof,
