@@ -21,6 +21,14 @@ def heights(points, plane):
             + (points[..., 2] - p[2]) * k[2])
 
 
+def _under_water(body, edges, plane):
+    """Which edges (E, 2) of ``body`` have an end under water, shape (E,): ``plane`` a
+    Plane, or the heights (N,) of all the body's vertices."""
+    if isinstance(plane, Plane):
+        return (heights(body.vertices[edges], plane) < 0).any(axis=1)
+    return (np.asarray(plane)[edges] < 0).any(axis=1)
+
+
 def check_open_edges(body, plane):
     """Raise if an open edge of a hull has an end under water.
 
@@ -36,10 +44,7 @@ def check_open_edges(body, plane):
     oe = body.open_edges
     if not len(oe):
         return
-    if isinstance(plane, Plane):
-        under = (heights(body.vertices[oe], plane) < 0).any(axis=1)
-    else:
-        under = (np.asarray(plane)[oe] < 0).any(axis=1)
+    under = _under_water(body, oe, plane)
     if not under.any():
         return
     idx = np.nonzero(under)[0]
@@ -67,10 +72,7 @@ def _check_dry(body, plane):
     if de is None or not len(de):
         _check_crossings(body, plane)
         return
-    if isinstance(plane, Plane):
-        under = (heights(body.vertices[de], plane) < 0).any(axis=1)
-    else:
-        under = (np.asarray(plane)[de] < 0).any(axis=1)
+    under = _under_water(body, de, plane)
     if not under.any():
         _check_crossings(body, plane)
         return
