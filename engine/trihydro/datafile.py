@@ -13,7 +13,8 @@ whose message names the file and, for a syntax error, the line and column::
 The failures: no such file, a file that cannot be read (a directory, no permission), bytes
 that are not UTF-8, a TOML or JSON syntax error, brackets nested deeper than the parser's
 recursion takes (100 000 ``[`` make Python's parsers raise RecursionError), and a file
-whose top level is not a table (a JSON array or number, say).
+whose top level is not a table (a JSON array or number, say). :func:`check_table` checks
+a table inside one: a dict, with known keys only.
 
 A leaf module: it imports only :mod:`trihydro.errors`.
 """
@@ -153,3 +154,15 @@ def read_data(path, what="file", messages=None) -> DataFile:
 def read_table(path, what="file", messages: Optional[dict] = None):
     """The parsed table of :func:`read_data` alone."""
     return read_data(path, what, messages).data
+
+
+def check_table(d, where, known):
+    """Raise unless ``d`` is a table (a dict) whose keys are all in ``known``.
+
+    The messages: "WHERE must be a table" and 'WHERE: unknown key "k" (known: a, b)'.
+    """
+    if not isinstance(d, dict):
+        raise TrihydroError("%s must be a table" % where)
+    for k in d:
+        if k not in known:
+            raise TrihydroError('%s: unknown key "%s" (known: %s)' % (where, k, ", ".join(known)))

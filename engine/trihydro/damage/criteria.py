@@ -47,7 +47,7 @@ import re
 
 import numpy as np
 
-from ..datafile import read_data
+from ..datafile import check_table, read_data
 from ..errors import TrihydroError
 from ..stability.criteria import CriterionResult, area_under, gz_max_between  # noqa: F401
 
@@ -217,12 +217,7 @@ def _intermediate(d, name):
     """The ``[intermediate]`` table: criteria on each added-weight stage's curve."""
     if d is None:
         return None
-    if not isinstance(d, dict):
-        raise TrihydroError("%s: [intermediate] must be a table" % name)
-    for k in d:
-        if k not in INTERMEDIATE_KEYS:
-            raise TrihydroError('%s: [intermediate]: unknown key "%s" (known: %s)'
-                                % (name, k, ", ".join(INTERMEDIATE_KEYS)))
+    check_table(d, "%s: [intermediate]" % name, INTERMEDIATE_KEYS)
     for k in ("verdict", "s_factor"):
         if k in d and not isinstance(d[k], bool):
             raise TrihydroError("%s: [intermediate] %s must be true or false" % (name, k))

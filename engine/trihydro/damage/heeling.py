@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 
+from ..datafile import check_table
 from ..errors import TrihydroError
 
 #: Mass of a passenger (t) and the crowding density (persons/m²) of the rule.
@@ -56,11 +57,7 @@ def parse_heeling(d, where="[heeling]"):
     """Check a ``[heeling]`` table; returns a plain dict (numbers as floats)."""
     if d is None:
         return None
-    if not isinstance(d, dict):
-        raise TrihydroError("%s must be a table" % where)
-    for k in d:
-        if k not in KEYS:
-            raise TrihydroError('%s: unknown key "%s" (known: %s)' % (where, k, ", ".join(KEYS)))
+    check_table(d, where, KEYS)
     out = {}
     if "passengers" in d:
         n = d["passengers"]
@@ -85,12 +82,7 @@ def parse_heeling(d, where="[heeling]"):
         rows = []
         for i, e in enumerate(items, 1):
             w = "%s: [[heeling.%s]] #%d" % (where, key, i)
-            if not isinstance(e, dict):
-                raise TrihydroError("%s must be a table" % w)
-            for k in e:
-                if k not in ("name",) + fields:
-                    raise TrihydroError('%s: unknown key "%s" (known: name, %s)'
-                                        % (w, k, ", ".join(fields)))
+            check_table(e, w, ("name",) + fields)
             for k in fields:
                 if k not in e:
                     raise TrihydroError('%s: missing key "%s"' % (w, k))
