@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .topology import group_rows
+
 
 def box(length, breadth, depth, origin=(0.0, 0.0, 0.0), n=(1, 1, 1)):
     """Box [x0, x0+L] × [y0 − B/2, y0 + B/2] × [z0, z0 + D], each face an n-by-n grid."""
@@ -44,14 +46,21 @@ def box(length, breadth, depth, origin=(0.0, 0.0, 0.0), n=(1, 1, 1)):
 def weld(vertices, faces, decimals=12):
     """Merge coincident vertices (rounded to ``decimals``) and drop collapsed triangles."""
     key = np.round(vertices, decimals)
-    uniq, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    f = inv.reshape(-1)[faces]
+    # np.unique(key, axis=0, return_index=True, return_inverse=True), by a lexsort: the
+    # same groups in the same (lexicographic) order, each one's first row.
+    order = np.lexsort(key.T[::-1])
+    srt = key[order]
+    new = np.ones(len(key), bool)
+    new[1:] = (srt[1:] != srt[:-1]).any(axis=1)
+    first = order[new]
+    inv = np.empty(len(key), np.int64)
+    inv[order] = np.cumsum(new) - 1
+    f = inv[faces]
     ok = (f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2])
     f = f[ok]
     # Two copies of one triangle (a zero-thickness fin where two sheets meet) cancel.
-    _, inv2, cnt = np.unique(np.sort(f, axis=1), axis=0, return_inverse=True,
-                             return_counts=True)
-    f = f[cnt[inv2.reshape(-1)] == 1]
+    _, starts, gid = group_rows(np.sort(f, axis=1))
+    f = f[np.diff(starts)[gid] == 1]
     return vertices[first], f
 
 

@@ -8,6 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..geometry.topology import group_rows
+
+
 def xyz(p):
     """(x, y, z) of a Point3d (RhinoCommon or rhino3dm)."""
     return (p.X, p.Y, p.Z)
@@ -38,8 +41,7 @@ def weld_points(points, tol):
             for oy in (0.0, 0.5):
                 for oz in (0.0, 0.5):
                     key = np.floor(q + np.array([ox, oy, oz])).astype(np.int64)
-                    _, inv = np.unique(key, axis=0, return_inverse=True)
-                    inv = inv.reshape(-1)
+                    inv = group_rows(key)[2]                # the cell of each point
                     gmin = np.full(inv.max() + 1, n, dtype=np.int64)
                     np.minimum.at(gmin, inv, lab)
                     new = gmin[inv]
