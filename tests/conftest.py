@@ -1,3 +1,4 @@
+import collections
 import copy
 import functools
 import hashlib
@@ -99,12 +100,13 @@ class _Memo:
 
     Each hit returns a deep copy (a test may change what it gets) and replays the notes
     the call logged, so a command's standard error is what a fresh call would give.
-    Exceptions are not cached: each failing call runs again.
+    Exceptions are not cached: each failing call runs again. The ``size`` most recently
+    used answers are kept (the generated models of the fuzz tests never come back).
     """
 
-    def __init__(self, fn, key):
-        self.fn, self.key = fn, key
-        self.store = {}
+    def __init__(self, fn, key, size=64):
+        self.fn, self.key, self.size = fn, key, size
+        self.store = collections.OrderedDict()
         self.misses = self.hits = 0
         functools.update_wrapper(self, fn)
 
@@ -130,8 +132,11 @@ class _Memo:
                 log.setLevel(level)
                 log.propagate = propagate
             hit = self.store[key] = (value, records)
+            if len(self.store) > self.size:
+                self.store.popitem(last=False)
         else:
             self.hits += 1
+            self.store.move_to_end(key)
         value, records = hit
         for rec in records:
             if log.isEnabledFor(rec.levelno):
@@ -147,7 +152,16 @@ def _file_key(path, *args, **kw):
             digest = hashlib.sha1(fh.read()).hexdigest()
     except (OSError, TypeError):
         return None
-    return (os.path.abspath(os.fspath(path)), digest, repr(args), repr(sorted(kw.items())))
+    return (os.path.abspath(os.fspath(path)), digest, tuple(_option_key(a) for a in args),
+            tuple((k, _option_key(v)) for k, v in sorted(kw.items())))
+
+
+def _option_key(value):
+    """An option as a key: a Resolution by its settings, anything else by its repr."""
+    from trihydro.nurbs.resolution import Resolution
+    if isinstance(value, Resolution):
+        return tuple(getattr(value, k) for k in Resolution.__slots__)
+    return repr(value)
 
 
 def _geometry_key(geom):
@@ -165,31 +179,32 @@ def _geometry_key(geom):
 def _sampling_key(objects, adapter, resolution=None, join_tolerance=None, source=None):
     """:func:`trihydro.nurbs.sampler.sample_objects`'s key: every object's kind, label
     and content, the adapter, the resolution and the tolerance."""
-    from trihydro.nurbs.resolution import Resolution
     objs = []
     for kind, geom, label in objects:
         g = _geometry_key(geom)
         if g is None:
             return None
         objs.append((kind, label, g))
-    res = (tuple(getattr(resolution, k) for k in Resolution.__slots__)
-           if isinstance(resolution, Resolution) else repr(resolution))
-    return (tuple(objs), type(adapter).__module__, type(adapter).__name__, res,
-            repr(join_tolerance), source)
+    return (tuple(objs), type(adapter).__module__, type(adapter).__name__,
+            _option_key(resolution), repr(join_tolerance), source)
 
 
 def _install_sample_caches():
     """Sample each model once per session (see :class:`_Memo`): .3dm files by content
     and options, and the objects of one component (headless, plugin and Grasshopper
-    paths alike) by content. Installed when this file is imported, before the test
-    modules bind ``load_3dm`` by name."""
+    paths alike) by content; every model file (mesh, JSON payload, .3dm) read into a
+    Body once per content and options. Installed when this file is imported, before the
+    test modules bind ``load_3dm`` or ``load`` by name."""
+    from trihydro.io import loaders
     from trihydro.nurbs import sampler
     from trihydro.rhino import file3dm
     if not isinstance(file3dm.load_3dm, _Memo):
         file3dm.load_3dm = _Memo(file3dm.load_3dm, _file_key)
     if not isinstance(sampler.sample_objects, _Memo):
         sampler.sample_objects = _Memo(sampler.sample_objects, _sampling_key)
-    return file3dm.load_3dm, sampler.sample_objects
+    if not isinstance(loaders.load, _Memo):
+        loaders.load = _Memo(loaders.load, _file_key)
+    return file3dm.load_3dm, sampler.sample_objects, loaders.load
 
 
-SAMPLED, SAMPLED_OBJECTS = _install_sample_caches()
+SAMPLED, SAMPLED_OBJECTS, LOADED = _install_sample_caches()

@@ -164,7 +164,11 @@ def test_the_extras_are_consistent():
 
 
 def test_a_missing_extra_is_one_line(monkeypatch, capsys, tmp_path):
-    stl = os.path.join(ROOT, "samples", "barge.stl")
+    import shutil
+    # Copies of the samples: the suite's session cache of loaded models (conftest) would
+    # answer for a sample itself without reading it.
+    stl = str(tmp_path / "barge.stl")
+    shutil.copy(os.path.join(ROOT, "samples", "barge.stl"), stl)
     monkeypatch.setitem(sys.modules, "trimesh", None)      # import trimesh -> ImportError
     # STL has the engine's own reader: no extra. OBJ, PLY and OFF read through trimesh.
     assert main(["hydrostatics", stl, "--draft", "1.0", "--format", "json"]) == 0
@@ -178,9 +182,6 @@ def test_a_missing_extra_is_one_line(monkeypatch, capsys, tmp_path):
     assert err == 'trihydro: error: reading .obj needs trimesh: pip install "trihydro[mesh]"'
 
     monkeypatch.setitem(sys.modules, "rhino3dm", None)
-    # A copy: the suite's session cache of sampled samples (conftest) would answer for
-    # the sample itself without rhino3dm.
-    import shutil
     m3dm = tmp_path / "barge.3dm"
     shutil.copy(os.path.join(ROOT, "samples", "barge.3dm"), str(m3dm))
     assert main(["hydrostatics", str(m3dm), "--draft", "1.0"]) == 2
