@@ -321,3 +321,25 @@ def test_limiting_kg_takes_the_downflooding_layer_too(tmp_path, capsys):
     with_layer = lkg(layer)
     assert with_layer == lkg(bare, "--downflooding", "vent=%g,%g,%g" % vent)
     assert with_layer != lkg(bare)
+
+
+def test_tiles_are_kept_only_when_they_tile():
+    """project_union dissolves a set of triangles that meet only along shared edges
+    (shapely's coverage union); a set that overlaps itself, or is not noded as a
+    coverage (a vertex on another triangle's edge), joins the general union instead.
+    Every answer is the union's area, never the sum of the triangles'."""
+    from trihydro.stability.windage import _tile, _shapely, project_union
+    sq = np.array([[[0, 0], [2, 0], [2, 2]], [[0, 0], [2, 2], [0, 2]]], float)   # 4 m²
+    over = np.array([[[1, 1], [3, 1], [3, 3]]], float)                             # 2 m², 0.5 in sq
+    folded = np.concatenate([sq, over])                                            # overlaps itself
+    t_junction = np.array([[[0, 0], [2, 0], [1, 1]], [[0, 0], [1, 1], [0, 2]],
+                           [[1, 1], [2, 0], [2, 2]], [[0, 2], [1, 1], [2, 2]],
+                           [[2, 0], [4, 0], [2, 1]]], float)      # (2, 1) on the edge x = 2
+    sh = _shapely()
+    assert _tile(sh, sq) is not None and _tile(sh, sq).area == pytest.approx(4.0, rel=1e-15)
+    assert _tile(sh, folded) is None
+    assert _tile(sh, t_junction) is None
+    for loose, tiles, want in ((over, [sq], 5.5), (np.zeros((0, 3, 2)), [folded], 5.5),
+                               (over, [t_junction], 6.5), (folded, [], 5.5)):
+        a, c, _ = project_union(loose, tiles=tiles)
+        assert a == pytest.approx(want, rel=1e-14)

@@ -16,7 +16,10 @@ k, longitudinal axis e1 of the plane's frame):
 - **under water**: the wet parts of the hull components (w <= 0);
 - the area is the 2-D **union** of the projected triangles (shapely), not their sum: a
   superstructure in front of the hull side, or two overlapping deck cargoes, count once
-  (the sum is GHS's old double-counting method). Its centroid is the union's.
+  (the sum is GHS's old double-counting method). Its centroid is the union's. A closed
+  hull's uncut faces that face the viewer tile its projection: they are dissolved first
+  in linear time (shapely's coverage union, kept only where they do tile), and the
+  union proper is left with the few cut and nearly edge-on ones.
 
 Z = w_A − w_U, the height of the centre of A above the centre of the underwater area
 (or, with ``lever="half_draught"``, w_A + d/2).
@@ -46,7 +49,33 @@ def _shapely():
     return shapely
 
 
-def project_union(uv, min_area=0.0):
+def _areas(uv):
+    """Signed areas of 2-D triangles (T, 3, 2), positive counter-clockwise."""
+    return 0.5 * ((uv[:, 1, 0] - uv[:, 0, 0]) * (uv[:, 2, 1] - uv[:, 0, 1])
+                  - (uv[:, 2, 0] - uv[:, 0, 0]) * (uv[:, 1, 1] - uv[:, 0, 1]))
+
+
+def _tile(shapely, uv):
+    """The union of triangles that meet only along shared edges, or None.
+
+    ``shapely.coverage_union_all`` dissolves the shared edges in linear time, where
+    ``union_all`` overlays every triangle. It assumes that no two triangles overlap, and
+    its answer is kept only as a valid polygon (triangles that overlap leave rings that
+    cross or nest) holding the triangles' total area. A set that is not noded as a
+    coverage (a vertex on another triangle's edge) gives None too.
+    """
+    try:
+        geom = shapely.coverage_union_all(
+            shapely.polygons(np.concatenate([uv, uv[:, :1]], axis=1)))
+    except shapely.errors.GEOSException:            # not noded as a coverage
+        return None
+    total = float(np.abs(_areas(uv)).sum())
+    if geom.is_valid and abs(float(geom.area) - total) <= 1e-9 * total:
+        return geom
+    return None
+
+
+def project_union(uv, min_area=0.0, tiles=()):
     """Area and centroid of the union of 2-D triangles.
 
     Parameters
@@ -56,23 +85,37 @@ def project_union(uv, min_area=0.0):
     min_area : float
         Triangles with a smaller projected area (edge-on faces) are left out; they add
         nothing to the union.
+    tiles : sequence of ndarray, shape (T_i, 3, 2)
+        More triangles, in sets whose members should meet only along shared edges (the
+        faces of a closed hull that face the viewer, uncut). Each set is dissolved on its
+        own first (:func:`_tile`), or joins ``uv`` if it does not tile.
 
     Returns
     -------
     (float, ndarray (2,), object)
         Area (m²), centroid (u, w) (NaN without area), and the shapely geometry (or None).
     """
-    uv = np.asarray(uv, dtype=float).reshape(-1, 3, 2)
-    a = 0.5 * ((uv[:, 1, 0] - uv[:, 0, 0]) * (uv[:, 2, 1] - uv[:, 0, 1])
-               - (uv[:, 2, 0] - uv[:, 0, 0]) * (uv[:, 1, 1] - uv[:, 0, 1]))
-    uv = uv[np.abs(a) > min_area]
-    if not len(uv):
+    def keep(t):
+        t = np.asarray(t, dtype=float).reshape(-1, 3, 2)
+        return t[np.abs(_areas(t)) > min_area]
+
+    uv = keep(uv)
+    tiles = [t for t in map(keep, tiles) if len(t)]
+    if not len(uv) and not tiles:
         return 0.0, np.array([math.nan, math.nan]), None
     shapely = _shapely()
-    rings = np.concatenate([uv, uv[:, :1]], axis=1)
-    polys = shapely.polygons(rings)
-    # A tiny buffer(0) repairs nothing here (triangles are valid); union_all merges them.
-    geom = shapely.union_all(polys)
+    parts, loose = [], [uv]
+    for t in tiles:
+        g = _tile(shapely, t)
+        if g is None:
+            loose.append(t)
+        else:
+            parts.append(g)
+    uv = np.concatenate(loose)
+    if len(uv):
+        parts.extend(shapely.polygons(np.concatenate([uv, uv[:, :1]], axis=1)))
+    # union_all merges the tiles and the loose triangles (valid triangles: nothing to repair).
+    geom = shapely.union_all(parts)
     area = float(geom.area)
     c = geom.centroid
     return area, np.array([c.x, c.y]) if area > 0 else np.array([math.nan, math.nan]), geom
@@ -112,16 +155,24 @@ class LateralAreas:
                 "components": list(self.components)}
 
 
-def _facing(tris, e2):
+def _facing(tris, e2, steep=None):
     """The triangles (T, 3, 3) whose normal has a positive e2 component.
 
     A closed solid cut by the waterplane projects along e2 onto exactly what its
     e2-facing faces do: a line along e2 through it enters through a face facing −e2 and
     leaves through one facing +e2 (the cut lies in the waterplane, along e2: edge-on).
     Half the triangles, and hardly any overlap, for the union.
+
+    With ``steep``, returns two arrays: the facing triangles whose unit normal n̂ has
+    n̂·e2 > ``steep``, and the others, nearly edge-on (a deck or a transom tilted by
+    round-off), whose slivers may overlap a neighbour's projection.
     """
-    n = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]) @ e2
-    return tris[n > 0]
+    n = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+    ne = n @ e2
+    if steep is None:
+        return tris[ne > 0]
+    hi = ne > steep * np.sqrt((n * n).sum(axis=1))
+    return tris[hi], tris[(ne > 0) & ~hi]
 
 
 def _project(tris, plane):
@@ -156,7 +207,7 @@ def lateral_areas(body, plane, lever="centroid", draft=None):
     scale = float(np.max(body.hi - body.lo)) or 1.0
     min_area = (1e-12 * scale) ** 2
     e2 = plane.frame()[1]
-    dry, wet, used = [], [], []
+    dry, wet, used = ([], []), ([], []), []
     for c in body.components:
         if c.role not in ("hull", "windage"):
             continue
@@ -164,21 +215,36 @@ def lateral_areas(body, plane, lever="centroid", draft=None):
         s = (tris - plane.point) @ k
         # Hulls are closed and wound outward (checked); windage need be neither.
         closed = c.role == "hull" and c.is_closed
-        # The dry part is the part below the flipped plane (heights −s).
-        up = clip_below(tris, -s)[0]
-        if len(up):
-            dry.append(_project(_facing(up, e2) if closed else up, plane))
-            used.append(c.name)
-        if c.role == "hull":
-            down = clip_below(tris, s)[0]
-            if len(down):
-                wet.append(_project(_facing(down, e2) if closed else down, plane))
-    if not dry:
+        # The dry part is the part below the flipped plane (heights −s); the wet part,
+        # of hulls only, below the plane.
+        for out, h in ((dry, -s),) + (((wet, s),) if c.role == "hull" else ()):
+            part = clip_below(tris, h)[0]
+            if not len(part):
+                continue
+            if out is dry:
+                used.append(c.name)
+            if closed:
+                # The whole triangles come first (then the clipped pieces, whose cut
+                # points its neighbour computes apart): a closed hull's whole facing
+                # triangles tile the projection.
+                whole = int((h < 0.0).all(axis=1).sum())
+                tile, edge_on = _facing(part[:whole], e2, steep=1e-3)
+                out[0].append(_project(tile, plane))
+                out[1].append(_project(edge_on, plane))
+                out[1].append(_project(_facing(part[whole:], e2), plane))
+            else:
+                out[1].append(_project(part, plane))
+    if not used:
         raise TrihydroError("%s: nothing of the model is above the waterplane: no windage "
                             "area" % (body.source or "model"))
-    a, ca, _ = project_union(np.concatenate(dry), min_area)
-    u, cu, _ = project_union(np.concatenate(wet), min_area) if wet else (
-        0.0, np.array([math.nan, math.nan]), None)
+
+    def union(out):
+        if not out[1]:
+            return 0.0, np.array([math.nan, math.nan]), None
+        return project_union(np.concatenate(out[1]), min_area, tiles=out[0])
+
+    a, ca, _ = union(dry)
+    u, cu, _ = union(wet)
     notes = []
     if lever == "half_draught":
         if draft is None or not draft > 0:
