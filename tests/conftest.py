@@ -10,6 +10,22 @@ import sys
 import numpy as np
 import pytest
 
+
+def _import_unrewritten(name):
+    """Import a module past pytest's assertion rewriting. pytest rewrites every module
+    of a plugin's distribution, so all of hypothesis (a pytest plugin), about a second of
+    each worker's start; its asserts are not the suite's."""
+    hooks = [f for f in sys.meta_path if type(f).__name__ == "AssertionRewritingHook"]
+    for f in hooks:
+        sys.meta_path.remove(f)
+    try:
+        __import__(name)
+    finally:
+        sys.meta_path[:0] = hooks
+
+
+_import_unrewritten("hypothesis")
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "engine"))
 REFERENCE_HULLS = os.path.join(os.path.dirname(ROOT), "shared", "reference-hulls")
