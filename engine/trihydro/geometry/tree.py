@@ -60,8 +60,10 @@ class TriangleTree:
         npad = 1 << self.H
         # Pairwise minima and maxima of the three corners (several times faster than a
         # reduction over the middle axis; the same values).
-        tlo = np.minimum(np.minimum(tris[:, 0], tris[:, 1]), tris[:, 2])
-        thi = np.maximum(np.maximum(tris[:, 0], tris[:, 1]), tris[:, 2])
+        tlo = np.minimum(tris[:, 0], tris[:, 1])
+        np.minimum(tlo, tris[:, 2], out=tlo)
+        thi = np.maximum(tris[:, 0], tris[:, 1])
+        np.maximum(thi, tris[:, 2], out=thi)
         starts = np.arange(nleaf) * leaf
         lo = np.full((npad, 3), np.inf)
         hi = np.full((npad, 3), -np.inf)
@@ -85,7 +87,8 @@ class TriangleTree:
             a[e] = 0.0
             b[e] = 0.0
             self.box.append(np.concatenate([0.5 * (a + b), 0.5 * (b - a), e[:, None]], axis=1))
-        scale = float(np.abs(tris).max()) if T else 1.0
+        # max |coordinate| from the boxes (no (T, 3, 3) temporary of |tris|).
+        scale = max(float(-tlo.min()), float(thi.max()), 0.0) if T else 1.0
         self.eps = 1e-12 * max(scale, 1.0)
         # The walk starts at this level with all its nodes (fewer, larger levels: each
         # level costs a few numpy calls whatever its size).
