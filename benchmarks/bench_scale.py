@@ -15,7 +15,12 @@ choice, for the library called from elsewhere), and reports:
 - peak RSS (``resource.getrusage``), and the peak beyond the loaded arrays per triangle.
 
 Then the end-to-end wall time of ``trihydro gz`` (37 heels) and ``trihydro hydrostatics``
-(63 drafts) on the 116k-triangle DTC ASCII STL when ../shared/reference-hulls has it.
+(63 drafts) on the 116k-triangle DTC ASCII STL when ../shared/reference-hulls has it, with
+the engine's bytecode compiled once before the timed runs (as ``pip install`` compiles it:
+a user never waits for the compiler; ``PYTHONDONTWRITEBYTECODE`` is overridden for them).
+
+The peak beyond the loaded arrays is the run's peak RSS less the peak RSS of the read
+(which holds the file's bytes and the triangle soup until the weld).
 """
 import gzip
 import json
@@ -111,13 +116,17 @@ def run_case(path, numpy_hugepages=False):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def cli_wall(args, repeat=3, numpy_hugepages=False):
+def cli_wall(args, pycache, repeat=3, numpy_hugepages=False):
     """(best wall, median wall, best CPU) seconds of ``trihydro ARGS`` as a whole process;
-    the CPU (user + system of the child) is the better guide on a shared machine."""
+    the CPU (user + system of the child) is the better guide on a shared machine. The
+    engine's bytecode goes to ``pycache``, written by an untimed first run."""
     import resource
-    env = dict(os.environ, PYTHONPATH=ENGINE)
+    env = dict(os.environ, PYTHONPATH=ENGINE, PYTHONPYCACHEPREFIX=pycache)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     if numpy_hugepages:
         env["NUMPY_MADVISE_HUGEPAGE"] = "1"     # the command would turn it off otherwise
+    subprocess.run([sys.executable, "-m", "trihydro.cli"] + args, env=env, check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     best, cpus = [], []
     for _ in range(repeat):
         r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -162,9 +171,10 @@ def main(argv=None):
             stl = os.path.join(tmp, "DTC.stl")
             with gzip.open(DTC, "rb") as src, open(stl, "wb") as dst:
                 shutil.copyfileobj(src, dst)
+            pycache = os.path.join(tmp, "pycache")
             gz = cli_wall(["gz", stl, "--mass", "0.8", "--cog", "3,0,0.2", "--heel", "0:90:2.5",
-                           "--fixed-trim"], numpy_hugepages=hugepages)
-            hy = cli_wall(["hydrostatics", stl, "--drafts", "0.05:0.36:0.005"],
+                           "--fixed-trim"], pycache, numpy_hugepages=hugepages)
+            hy = cli_wall(["hydrostatics", stl, "--drafts", "0.05:0.36:0.005"], pycache,
                           numpy_hugepages=hugepages)
             print("DTC (116k triangles, ASCII STL), end to end: trihydro gz (37 heels) "
                   "%.2f s (median %.2f; CPU %.2f s), trihydro hydrostatics (63 drafts) %.2f s "
