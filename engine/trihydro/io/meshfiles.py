@@ -71,10 +71,10 @@ def _binary(path, data, n):
         raise TrihydroError("%s: empty or truncated file (a binary STL with no triangles)"
                             % path)
     rec = np.frombuffer(data, STL_RECORD, n, 84)
-    raw = rec["vertices"].reshape(-1, 3)
-    _check_finite(path, raw, "triangle", 3)
-    v, f = _weld32(raw)
-    return v, f
+    raw = rec["vertices"]                   # (n, 3, 3), a view into the records
+    if not np.isfinite(raw).all():
+        _check_finite(path, raw.reshape(-1, 3), "triangle", 3)
+    return _weld32(raw)
 
 
 def _solids(data):
@@ -232,12 +232,13 @@ def _check_finite(path, raw, what, per):
 def _weld32(raw):
     """Weld float32 vertices on their bit patterns; returns float64 vertices and faces.
 
-    The three 32-bit patterns (−0.0 made +0.0) go into two 64-bit words per vertex, so
-    the grouping hashes and compares two columns, not three.
+    ``raw`` is (T, 3, 3), the triangles' corners (a strided view of the records will
+    do). The three 32-bit patterns (−0.0 made +0.0) go into two 64-bit words per vertex,
+    so the grouping hashes and compares two columns, not three.
     """
-    n = len(raw)
+    n = 3 * len(raw)
     words = np.zeros((n, 4), np.float32)
-    np.add(raw, np.float32(0.0), out=words[:, :3])      # −0.0 -> +0.0
+    np.add(raw, np.float32(0.0), out=words.reshape(-1, 3, 4)[:, :, :3])   # −0.0 -> +0.0
     bits = words.view(np.uint64)                        # (n, 2)
     return _weld_bits(words[:, :3], bits)
 
