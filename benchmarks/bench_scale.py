@@ -12,15 +12,16 @@ choice, for the library called from elsewhere), and reports:
 - ``body``: the merged solid (Morton order, moment prefix sums, tree, contacts, and the
   check for surfaces that cross, whose share is also given alone as ``crossing``);
 - ``63 drafts`` and ``37 heels`` (a GZ curve, fixed trim);
-- peak RSS (``resource.getrusage``), and the peak beyond the loaded arrays per triangle.
+- peak RSS (``resource.getrusage``), and per triangle the peak beyond the loaded arrays
+  (``B/tri``: the run's peak RSS less the RSS after the imports and the bytes of the
+  loaded vertex and face arrays) and, for the record, beyond the read's own peak
+  (``B/tri read``, which holds the file's bytes and the triangle soup, so it hides what
+  the read needs).
 
 Then the end-to-end wall time of ``trihydro gz`` (37 heels) and ``trihydro hydrostatics``
 (63 drafts) on the 116k-triangle DTC ASCII STL when ../shared/reference-hulls has it, with
 the engine's bytecode compiled once before the timed runs (as ``pip install`` compiles it:
 a user never waits for the compiler; ``PYTHONDONTWRITEBYTECODE`` is overridden for them).
-
-The peak beyond the loaded arrays is the run's peak RSS less the peak RSS of the read
-(which holds the file's bytes and the triangle soup until the weld).
 """
 import gzip
 import json
@@ -46,6 +47,13 @@ logging.disable(logging.WARNING)
 import numpy as np
 def rss():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024.0
+def rss_now():
+    # The resident set now (ru_maxrss of a child starts from its parent's at the fork).
+    try:
+        with open("/proc/self/statm") as fh:
+            return int(fh.read().split()[1]) * resource.getpagesize()
+    except OSError:
+        return rss()
 clock = time.perf_counter
 cpu = time.process_time
 t0, c0 = clock(), cpu()
@@ -54,7 +62,9 @@ from trihydro.hydro.body import Body, Component
 from trihydro.hydro.kernel import upright_table
 from trihydro.stability.gz import gz_curve_mass
 t1, c1 = clock(), cpu()
+imports = rss_now()
 (name, v, f), = read_stl(%(path)r)
+loaded = v.nbytes + f.nbytes
 t2, c2 = clock(), cpu()
 base = rss()
 tracemalloc.start()
@@ -79,6 +89,7 @@ t6, c6 = clock(), cpu()
 print(json.dumps({"T": int(len(f)), "read": [t2 - t1, c2 - c1], "checks": [t3 - t2, c3 - c2],
                   "body": [t4 - t3, c4 - c3], "crossing": cross, "drafts": [t5 - t4, c5 - c4],
                   "gz": [t6 - t5, c6 - c5], "base": base, "peak": rss(),
+                  "imports": imports, "loaded": loaded,
                   "checks_peak": checks_peak}))
 """
 
@@ -152,20 +163,21 @@ def main(argv=None):
                                             else "off, as the trihydro command runs"))
     tmp = tempfile.mkdtemp(prefix="trihydro-bench-")
     try:
-        print("wall (cpu) seconds; peak RSS; bytes per triangle beyond the loaded arrays, for "
-              "the whole run and for the mesh checks alone (tracemalloc)")
-        print("%9s %13s %13s %13s %13s %13s %13s %8s %7s %7s" % (
+        print("wall (cpu) seconds; peak RSS; bytes per triangle of the whole run beyond the "
+              "loaded arrays (B/tri) and beyond the read's peak (read), and of the mesh checks "
+              "alone (tracemalloc)")
+        print("%9s %13s %13s %13s %13s %13s %13s %8s %7s %7s %7s" % (
             "triangles", "read", "checks", "body", "(crossing)", "63 drafts", "37 heels",
-            "peak MB", "B/tri", "checks"))
+            "peak MB", "B/tri", "read", "checks"))
         for _, n in sizes:
             path = os.path.join(tmp, "sphere%d.stl" % n)
             T = sphere_stl(path, n)
             r = run_case(path, hugepages)
             cols = " ".join("%5.2f (%5.2f)" % tuple(r[k])
                             for k in ("read", "checks", "body", "crossing", "drafts", "gz"))
-            print("%9d %s %8.0f %7.0f %7.0f" % (T, cols, r["peak"] / 1e6,
-                                                (r["peak"] - r["base"]) / T,
-                                                r["checks_peak"] / T))
+            print("%9d %s %8.0f %7.0f %7.0f %7.0f" % (
+                T, cols, r["peak"] / 1e6, (r["peak"] - r["imports"] - r["loaded"]) / T,
+                (r["peak"] - r["base"]) / T, r["checks_peak"] / T))
             os.remove(path)
         if os.path.exists(DTC):
             stl = os.path.join(tmp, "DTC.stl")
