@@ -12,11 +12,11 @@ choice, for the library called from elsewhere), and reports:
 - ``body``: the merged solid (Morton order, moment prefix sums, tree, contacts, and the
   check for surfaces that cross, whose share is also given alone as ``crossing``);
 - ``63 drafts`` and ``37 heels`` (a GZ curve, fixed trim);
-- peak RSS (``resource.getrusage``), and per triangle the peak beyond the loaded arrays
-  (``B/tri``: the run's peak RSS less the RSS after the imports and the bytes of the
-  loaded vertex and face arrays) and, for the record, beyond the read's own peak
-  (``B/tri read``, which holds the file's bytes and the triangle soup, so it hides what
-  the read needs).
+- peak RSS (VmHWM of ``/proc/self/status``, else ``resource.getrusage``), and per
+  triangle the peak beyond the loaded arrays (``B/tri``: the run's peak RSS less the RSS
+  after the imports and the bytes of the loaded vertex and face arrays) and, for the
+  record, beyond the read's own peak (``read``, which holds the file's bytes and the
+  triangle soup, so it hides what the read needs).
 
 Then the end-to-end wall time of ``trihydro gz`` (37 heels) and ``trihydro hydrostatics``
 (63 drafts) on the 116k-triangle DTC ASCII STL when ../shared/reference-hulls has it, with
@@ -45,15 +45,21 @@ import json, logging, resource, sys, time, tracemalloc
 sys.path.insert(0, %(engine)r)
 logging.disable(logging.WARNING)
 import numpy as np
-def rss():
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024.0
-def rss_now():
-    # The resident set now (ru_maxrss of a child starts from its parent's at the fork).
+def _status(key):
+    # /proc/self/status: VmHWM (the peak) and VmRSS (now) of this program alone; the
+    # ru_maxrss of a child starts from its parent's at the fork.
     try:
-        with open("/proc/self/statm") as fh:
-            return int(fh.read().split()[1]) * resource.getpagesize()
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith(key + ":"):
+                    return float(line.split()[1]) * 1024.0
     except OSError:
-        return rss()
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024.0
+def rss():
+    return _status("VmHWM")
+def rss_now():
+    return _status("VmRSS")
 clock = time.perf_counter
 cpu = time.process_time
 t0, c0 = clock(), cpu()
