@@ -71,9 +71,16 @@ def _resolve(name, known):
     return None
 
 
+@functools.lru_cache(maxsize=None)
+def _source(path):
+    """(text, syntax tree) of a file, parsed once for every test of this module."""
+    src = open(path, encoding="utf-8").read()
+    return src, ast.parse(src, path)
+
+
 def imports(mod, path, known=MODULES):
     """The engine modules that ``mod`` imports anywhere in its file, as {name: line}."""
-    tree = ast.parse(open(path, encoding="utf-8").read(), path)
+    tree = _source(path)[1]
     is_pkg = os.path.basename(path) == "__init__.py"
     base = mod.split(".") if is_pkg else mod.split(".")[:-1]
     out = {}
@@ -236,11 +243,11 @@ def _oversized():
     out = {}
     for mod, path in MODULES.items():
         rel = os.path.relpath(path, PKG).replace(os.sep, "/")
-        src = open(path, encoding="utf-8").read()
+        src, tree = _source(path)
         n = len(src.splitlines())
         if n > MAX_MODULE_LINES:
             out[rel] = n
-        for node in ast.walk(ast.parse(src, path)):
+        for node in ast.walk(tree):
             if isinstance(node, ast.ClassDef):
                 size = node.end_lineno - node.lineno + 1
                 if size > MAX_CLASS_LINES:
