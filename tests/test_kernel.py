@@ -349,3 +349,35 @@ def test_wet_moments_equal_every_triangle_clipped():
             order = np.lexsort(keys.T)
             assert np.array_equal(keys[order], keys2[np.lexsort(keys2.T)])
             assert np.array_equal(seg[order], seg2[np.lexsort(keys2.T)])
+
+
+def test_prefix_sums_at_leaf_rows_give_the_full_prefix_answers(monkeypatch):
+    """Above Solid.LEAF_SUMS_MIN triangles the prefix sums are kept at the tree's leaf
+    boundaries only (and T) and the whole triangles of the leaves a plane opens are summed
+    directly: the same integrals, to round-off, at any plane, with weights too."""
+    from trihydro.geometry.plane import Plane as P
+    from trihydro.hydro.body import Solid
+    from trihydro.hydro.kernel import wet_state
+    v, f = shapes.sphere(2.0, (0.0, 0.0, 2.0), n=37)
+    bv, bf = shapes.box(3.0, 2.0, 1.5, origin=(-0.5, 0.0, 0.5), n=(5, 3, 2))
+    parts = [Component("ball", "hull", v, f), Component("box", "hull", bv, bf)]
+    full = Body(parts[:1])
+    weighted = Solid(parts, weights=[1.0, -0.9])
+    monkeypatch.setattr(Solid, "LEAF_SUMS_MIN", 0)
+    leaf = Body(parts[:1])
+    leaf_weighted = Solid(parts, weights=[1.0, -0.9])
+    assert full.cum_stride == 1 and leaf.cum_stride == leaf.tree.leaf == 8
+    assert len(leaf.faces) % 8 and len(leaf.cum) == -(-len(leaf.faces) // 8) + 1
+    rng = np.random.default_rng(3)
+    for _ in range(30):
+        n = rng.normal(size=3)
+        n[2] = abs(n[2]) + 0.2
+        plane = P([rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0.2, 3.8)], n)
+        for a, b in ((leaf, full), (leaf_weighted, weighted)):
+            x, y = wet_state(a, plane, check=False), wet_state(b, plane, check=False)
+            for q in ("volume", "awp", "it", "il", "ixy"):
+                assert getattr(x, q) == pytest.approx(getattr(y, q), rel=1e-12, abs=1e-12), q
+            assert x.cob == pytest.approx(y.cob, rel=1e-12, abs=1e-12)
+            assert x.cof == pytest.approx(y.cof, rel=1e-12, abs=1e-12)
+    assert hydrostatics(leaf, draft=2.0).volume == pytest.approx(
+        hydrostatics(full, draft=2.0).volume, rel=1e-13)

@@ -463,8 +463,20 @@ class Solid:
         self.contact_area = 0.0
         if self.weight is None:
             self._contacts(parts)
-        self.cum = moment_prefix(self.tris, self.origin, self.weight, self.area_weight)
         self.tree = TriangleTree(self.tris)
+        T = len(self.tris)
+        if T > self.LEAF_SUMS_MIN:
+            # Rows at the tree's leaf boundaries only (and T): the kernel's ranges are
+            # whole nodes; the few whole triangles of the leaves it opens are summed
+            # directly. The same bits on those rows; 31 bytes a triangle, not 248.
+            self.cum_stride = self.tree.leaf
+            rows = np.arange(0, T + self.cum_stride, self.cum_stride)
+            rows[-1] = T
+            self.cum = moment_prefix(self.tris, self.origin, self.weight, self.area_weight,
+                                     rows=rows)
+        else:
+            self.cum_stride = 1
+            self.cum = moment_prefix(self.tris, self.origin, self.weight, self.area_weight)
         self._upright = None
 
     def _contacts(self, parts):
@@ -517,6 +529,10 @@ class Solid:
         # Elementwise: cheaper than a matrix product that builds the (N, 3) differences.
         s = (v[:, 0] - p[0]) * k[0] + (v[:, 1] - p[1]) * k[1] + (v[:, 2] - p[2]) * k[2]
         return float(s.min()), float(s.max())
+
+    #: Above this many triangles the body keeps its prefix sums (:attr:`cum`) only at the
+    #: boundaries of the tree's leaves (``cum_stride`` triangles apart), not all of them.
+    LEAF_SUMS_MIN = 500_000
 
     #: Above this many triangles the upright index keeps not all its prefix sums (248
     #: bytes per triangle) but every UPRIGHT_STRIDE-th row: a table's rows are summed

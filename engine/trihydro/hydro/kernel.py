@@ -475,15 +475,26 @@ def _wet_moments(body, plane, known=None):
     tris = np.take(body.tris, cand, axis=0)            # (np.take: a third of the time)
     sf = heights(tris, plane)
     code, nwet = wet_codes(sf)
-    whole = cand[nwet >= 2]
-    if len(whole):
-        # Runs of consecutive indices: [first, last + 1) of each.
-        run = np.flatnonzero(whole[1:] != whole[:-1] + 1)
-        starts = np.concatenate([starts, whole[:1], whole[run + 1]])
-        ends = np.concatenate([ends, whole[run] + 1, whole[-1:] + 1])
     cum = body.cum
-    # Differences first, then their sum: less round-off than two big sums.
-    mom = (np.take(cum, ends, axis=0) - np.take(cum, starts, axis=0)).sum(axis=0)
+    st = getattr(body, "cum_stride", None) or 1
+    if st == 1:
+        whole = cand[nwet >= 2]
+        if len(whole):
+            # Runs of consecutive indices: [first, last + 1) of each.
+            run = np.flatnonzero(whole[1:] != whole[:-1] + 1)
+            starts = np.concatenate([starts, whole[:1], whole[run + 1]])
+            ends = np.concatenate([ends, whole[run] + 1, whole[-1:] + 1])
+        # Differences first, then their sum: less round-off than two big sums.
+        mom = (np.take(cum, ends, axis=0) - np.take(cum, starts, axis=0)).sum(axis=0)
+    else:
+        # Prefix sums at leaf boundaries (see Solid): the tree's ranges end on them (or
+        # at T, the last row), so row ⌈b / st⌉; the whole triangles of the opened
+        # leaves are summed directly.
+        mom = (np.take(cum, -(-ends // st), axis=0)
+               - np.take(cum, -(-starts // st), axis=0)).sum(axis=0)
+        full = nwet >= 2
+        if full.any():
+            mom = mom + _direct_moments(body, tris[full], cand[full])
     (a, pab, pac), sign, sel, seg, keys, s_range = lone_tips(tris, sf, code, nwet, body.faces,
                                                              cand, len(body.vertices))
     if known is not None and s_range is not None:
@@ -501,6 +512,20 @@ def _wet_moments(body, plane, known=None):
     return mom + part @ sign, seg, keys
 
 
+def _direct_moments(body, tris, idx):
+    """Σ of the (weighted) packed moments of triangles ``tris`` (n, 3, 3), rows ``idx`` of
+    the body's, about its origin, shape (31,): what their rows of the prefix sums add."""
+    R = np.ascontiguousarray((tris - body.origin).transpose(1, 2, 0))      # (3, 3, n)
+    m = moments_cm(R[0], R[1], R[2])                                         # (31, n)
+    w = getattr(body, "weight", None)
+    if w is not None:
+        m = m * w[idx]
+    aw = getattr(body, "area_weight", None)
+    if aw is not None:
+        m[0] *= aw[idx]
+    return m.sum(axis=1)
+
+
 def _composite_moments(body, plane, parts):
     """:func:`wet_moments` of a body with ``weighted_parts``: its own triangles plus
     Σ w_i × each part's (solids about the same origin). The waterline is the body's own:
@@ -515,8 +540,8 @@ def _composite_moments(body, plane, parts):
 class _Own:
     """A view of a solid without its weighted parts (its own triangles only)."""
 
-    __slots__ = ("tree", "cum", "tris", "faces", "vertices", "origin", "weight", "area_weight",
-                 "contact_patch")
+    __slots__ = ("tree", "cum", "cum_stride", "tris", "faces", "vertices", "origin", "weight",
+                 "area_weight", "contact_patch")
 
     def __init__(self, body):
         for k in self.__slots__:
