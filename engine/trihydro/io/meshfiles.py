@@ -45,6 +45,13 @@ def read_stl(path):
     """
     name = os.path.splitext(os.path.basename(path))[0]
     with open(path, "rb") as fh:
+        size = os.fstat(fh.fileno()).st_size
+        head = fh.read(84)
+        if len(head) == 84:
+            n = int(np.frombuffer(head, "<u4", 1, 80)[0])
+            if n and size == 84 + 50 * n:
+                return [(name,) + _binary_mapped(path, fh, n)]
+        fh.seek(0)
         data = fh.read()
     if len(data) < 1024 and not data.strip():
         raise TrihydroError("%s: empty or truncated file (%d bytes)" % (path, len(data)))
@@ -64,6 +71,24 @@ def read_stl(path):
         "(its header says %d triangles, which take %d bytes, but the file has %d)%s"
         % (path, n, 84 + 50 * n, len(data),
            "; it looks truncated" if len(data) < 84 + 50 * n else ""))
+
+
+def _binary_mapped(path, fh, n):
+    """:func:`_binary` on the file mapped into memory: the records are read where the
+    page cache holds them (no copy of the file first); the weld copies what it keeps."""
+    import mmap
+    try:
+        mm = mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ)
+    except (OSError, ValueError):
+        fh.seek(0)
+        return _binary(path, fh.read(), n)
+    try:
+        return _binary(path, mm, n)
+    finally:
+        try:
+            mm.close()
+        except BufferError:         # a view held by an error's traceback: closed with it
+            pass
 
 
 def _binary(path, data, n):
