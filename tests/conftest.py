@@ -13,7 +13,7 @@ import pytest
 
 def _import_unrewritten(name):
     """Import a module past pytest's assertion rewriting. pytest rewrites every module
-    of a plugin's distribution, so all of hypothesis (a pytest plugin), about a second of
+    of a plugin's distribution, so all of hypothesis (a pytest plugin), about 0.7 s of
     each worker's start; its asserts are not the suite's."""
     hooks = [f for f in sys.meta_path if type(f).__name__ == "AssertionRewritingHook"]
     for f in hooks:

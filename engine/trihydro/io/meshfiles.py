@@ -5,11 +5,12 @@ Every reader checks the raw coordinates for NaN and infinities before anything e
 file is empty, truncated or not what its extension claims.
 
 STL is read without trimesh (and so without importing scipy): a binary STL is one
-``np.frombuffer`` over its 50-byte records; in an ASCII STL, each ``solid`` block becomes one
-part, its keywords blanked by one ``bytes.translate`` and its numbers parsed by one
-``np.fromstring`` when the block is well formed, else by a regular expression over its
-``vertex`` lines (which names the bad line). Triangle soups are welded on the bit patterns
-of their coordinates (float32 for binary, float64 for ASCII).
+``np.frombuffer`` over its 50-byte records (the file mapped into memory, not copied); in an
+ASCII STL, each ``solid`` block becomes one part, its keywords blanked by one
+``bytes.translate`` and its numbers parsed by one ``np.fromstring`` when the block is well
+formed, else by a regular expression over its ``vertex`` lines (which names the bad line).
+Triangle soups are welded on the bit patterns of their coordinates (float32 for binary,
+float64 for ASCII).
 """
 from __future__ import annotations
 
