@@ -164,3 +164,35 @@ def test_booklet_numbers_never_show_a_negative_zero():
     assert fmt_number(-2.7e-16) == "0.0000" and fmt_number(-0.00004) == "0.0000"
     assert fmt_number(-0.0001) == "-0.0001" and fmt_number(-150.004) == "-150.00"
     assert fmt_number(None) == "–" and fmt_number(1e5) == "100000.0"
+
+
+def test_an_xlsx_booklet_draws_no_figures(tmp_path, capsys):
+    """An XLSX booklet has no figures, so none are drawn (nor matplotlib imported for
+    them); a booklet built so cannot be written as HTML or PDF, and says why."""
+    import openpyxl
+    import trihydro
+    from trihydro import TrihydroError
+    from trihydro.report import figures
+    from trihydro.report.booklet import BookletOptions, build_booklet
+    from trihydro.report.render import needs_figures, write_booklet
+    assert needs_figures("b.html") and needs_figures("b.PDF") and not needs_figures("b.XLSX")
+    drawn = []
+    orig = figures.svg
+    figures.svg = lambda fig: drawn.append(fig) or orig(fig)
+    try:
+        bk = build_booklet(trihydro.load(MODEL), CONDITIONS[:1], BookletOptions(
+            heels=tuple(float(h) for h in range(0, 91, 10)), kn_masses=(1400.0,),
+            lkg_displacements=(1500.0,), lkg_tol=0.05, drafts=(3.0, 3.3), figures=False))
+        assert bk.figures is None and not drawn
+        out = tmp_path / "b.xlsx"
+        write_booklet(bk, str(out))
+        assert "summary" in openpyxl.load_workbook(str(out)).sheetnames
+        with pytest.raises(TrihydroError, match="built without its figures"):
+            write_booklet(bk, str(tmp_path / "b.html"))
+        # The command draws them only for HTML and PDF.
+        assert main(["report", MODEL, "--loading", CONDITIONS[0], "--heel", "0:90:10",
+                     "--lkg-displacements", "1500", "-o", str(tmp_path / "c.xlsx")]) == 0
+        assert not drawn
+    finally:
+        figures.svg = orig
+    capsys.readouterr()

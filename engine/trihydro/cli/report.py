@@ -10,6 +10,7 @@ from ..errors import TrihydroError
 
 def options_from_args(args, body):
     from ..report.booklet import BookletOptions
+    from ..report.render import needs_figures
     from .stability import _downflooding
     check_positive(args.rho, "--rho")
     heels = parse_numbers(args.heel, "--heel")
@@ -29,7 +30,8 @@ def options_from_args(args, body):
             raise TrihydroError("--damage-heel: heels on the side the ship heels to, >= 0 deg")
     if args.damage_stages < 1:
         raise TrihydroError("--damage-stages must be at least 1 (got %d)" % args.damage_stages)
-    return BookletOptions(damage_cases=args.damage_cases, damage_criteria=args.damage_criteria,
+    return BookletOptions(figures=needs_figures(args.output),
+                          damage_cases=args.damage_cases, damage_criteria=args.damage_criteria,
                           damage_method=args.damage_method, damage_stages=args.damage_stages,
                           damage_heels=dheels,
                           rho=args.rho, heels=tuple(heels), criteria=args.criteria,

@@ -54,7 +54,9 @@ class BookletOptions:
     ``tank_rows``: soundings per tank table. ``damage_cases``: a damage cases file (the
     damage chapter, for every condition); ``damage_criteria``: its residual criteria (a
     file or a bundled name); ``damage_method``, ``damage_stages``, ``damage_heels``: as
-    :func:`trihydro.damage.solve`'s ``method``, ``stages``, ``heels``.
+    :func:`trihydro.damage.solve`'s ``method``, ``stages``, ``heels``. ``figures``: draw
+    the figures (matplotlib; an XLSX booklet has none: see
+    :func:`trihydro.report.render.needs_figures`).
     """
 
     rho: float = RHO_SEA
@@ -74,6 +76,7 @@ class BookletOptions:
     damage_method: str = "lost-buoyancy"
     damage_stages: int = 5
     damage_heels: Optional[tuple] = None
+    figures: bool = True
 
 
 def table(tid, title, columns, rows, note=""):
@@ -475,11 +478,13 @@ def _build_booklet(body, loadings, opt, title, tick):
                                "; intermediate stages by added weight (%d stages)"
                                % opt.damage_stages if opt.damage_method == "added-weight"
                                else "", perp_source)}
-    figs = {"hydrostatics": figures.hydrostatics_svg(hyd),
-            "kn": figures.kn_svg(kn),
-            "gz": figures.gz_svgs(conds),
-            "limiting_kg": figures.limiting_kg_svg(lkg, conds),
-            "damage": figures.damage_svgs(damage) if damage else []}
+    figs = None
+    if opt.figures:
+        figs = {"hydrostatics": figures.hydrostatics_svg(hyd),
+                "kn": figures.kn_svg(kn),
+                "gz": figures.gz_svgs(conds),
+                "limiting_kg": figures.limiting_kg_svg(lkg, conds),
+                "damage": figures.damage_svgs(damage) if damage else []}
     tick()
     sections = [
         {"id": "particulars", "title": "1. Particulars and general description",

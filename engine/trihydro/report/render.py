@@ -38,8 +38,17 @@ def _cls(v):
     return ""
 
 
+def needs_figures(path):
+    """Whether a booklet written to ``path`` shows figures (HTML and PDF do, XLSX not)."""
+    return os.path.splitext(str(path))[1].lower() != ".xlsx"
+
+
 def render_html(booklet):
     """One self-contained HTML file: inline SVG figures, print CSS, no external files."""
+    if booklet.figures is None:
+        raise TrihydroError("report: this booklet was built without its figures "
+                            "(BookletOptions(figures=False)): it can be written as .xlsx "
+                            "only")
     jinja2 = require("jinja2", "the HTML booklet")
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(os.path.join(os.path.dirname(__file__), "templates")),

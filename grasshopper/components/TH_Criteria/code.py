@@ -76,8 +76,9 @@ class THCriteria(Grasshopper.Kernel.GH_ScriptInstance):
                 raise TrihydroError("a booklet needs the body of TH Body and the loading "
                                     "files of its conditions")
             from trihydro.report.booklet import BookletOptions, build_booklet
-            from trihydro.report.render import write_booklet
-            bk = build_booklet(body.body, files, BookletOptions(criteria=rules or None))
+            from trihydro.report.render import needs_figures, write_booklet
+            bk = build_booklet(body.body, files, BookletOptions(
+                criteria=rules or None, figures=needs_figures(booklet)))
             write_booklet(bk, booklet)
             written = booklet
         return (table, res["passed"], [r["id"] for r in rows], [r["actual"] for r in rows],
