@@ -169,30 +169,26 @@ def test_booklet_numbers_never_show_a_negative_zero():
 def test_an_xlsx_booklet_draws_no_figures(tmp_path, capsys):
     """An XLSX booklet has no figures, so none are drawn (nor matplotlib imported for
     them); a booklet built so cannot be written as HTML or PDF, and says why."""
+    import types
+
     import openpyxl
-    import trihydro
     from trihydro import TrihydroError
     from trihydro.report import figures
-    from trihydro.report.booklet import BookletOptions, build_booklet
     from trihydro.report.render import needs_figures, write_booklet
     assert needs_figures("b.html") and needs_figures("b.PDF") and not needs_figures("b.XLSX")
     drawn = []
     orig = figures.svg
     figures.svg = lambda fig: drawn.append(fig) or orig(fig)
     try:
-        bk = build_booklet(trihydro.load(MODEL), CONDITIONS[:1], BookletOptions(
-            heels=tuple(float(h) for h in range(0, 91, 10)), kn_masses=(1400.0,),
-            lkg_displacements=(1500.0,), lkg_tol=0.05, drafts=(3.0, 3.3), figures=False))
-        assert bk.figures is None and not drawn
-        out = tmp_path / "b.xlsx"
-        write_booklet(bk, str(out))
-        assert "summary" in openpyxl.load_workbook(str(out)).sheetnames
-        with pytest.raises(TrihydroError, match="built without its figures"):
-            write_booklet(bk, str(tmp_path / "b.html"))
-        # The command draws them only for HTML and PDF.
+        out = tmp_path / "c.xlsx"
         assert main(["report", MODEL, "--loading", CONDITIONS[0], "--heel", "0:90:10",
-                     "--lkg-displacements", "1500", "-o", str(tmp_path / "c.xlsx")]) == 0
+                     "--lkg-displacements", "1500", "-o", str(out)]) == 0
         assert not drawn
+        assert "summary" in openpyxl.load_workbook(str(out)).sheetnames
     finally:
         figures.svg = orig
     capsys.readouterr()
+    for ext in ("html", "pdf"):
+        with pytest.raises(TrihydroError, match="built without its figures"):
+            write_booklet(types.SimpleNamespace(figures=None), str(tmp_path / ("b." + ext)))
+    assert not list(tmp_path.glob("b.*"))
