@@ -255,7 +255,7 @@ def moment_prefix(tris, origin, weight=None, area_weight=None, order=None, chunk
         e = min(T, s + chunk)
         buf = np.empty((NCOL, e - s + 1))
         buf[:, 0] = carry
-        _weighted_moments_cm(tris, origin, weight, area_weight, order, s, e, buf[:, 1:])
+        weighted_moments_cm(tris, origin, weight, area_weight, order, s, e, buf[:, 1:])
         np.cumsum(buf, axis=1, out=buf)
         carry = buf[:, -1].copy()
         if rows is None:
@@ -266,7 +266,7 @@ def moment_prefix(tris, origin, weight=None, area_weight=None, order=None, chunk
     return out if rows is None else res
 
 
-def _weighted_moments_cm(tris, origin, weight, area_weight, order, s, e, out):
+def weighted_moments_cm(tris, origin, weight, area_weight, order, s, e, out):
     """:func:`weighted_moments` written component-major into ``out`` (31, e − s)."""
     idx = slice(s, e) if order is None else order[s:e]
     r = np.asarray(tris[idx], float)

@@ -26,7 +26,8 @@ import numpy as np
 from ..geometry.clip import chain_loops, clip_below, clip_tips, lone_tips, wet_codes
 from ..constants import G, RHO_SEA
 from ..errors import TrihydroError, note
-from ..geometry.moments import moments_cm, to_plane_batch, triangle_moments
+from ..geometry.moments import (NCOL, moments_cm, to_plane_batch, triangle_moments,
+                                weighted_moments_cm)
 from ..geometry.plane import Plane
 from ..geometry.contact import wet_areas
 from ..geometry.tree import ranges_to_indices
@@ -477,8 +478,8 @@ def _wet_moments(body, plane, known=None):
     code, nwet = wet_codes(sf)
     cum = body.cum
     st = getattr(body, "cum_stride", None) or 1
+    whole = cand[nwet >= 2]
     if st == 1:
-        whole = cand[nwet >= 2]
         if len(whole):
             # Runs of consecutive indices: [first, last + 1) of each.
             run = np.flatnonzero(whole[1:] != whole[:-1] + 1)
@@ -492,9 +493,11 @@ def _wet_moments(body, plane, known=None):
         # leaves are summed directly.
         mom = (np.take(cum, -(-ends // st), axis=0)
                - np.take(cum, -(-starts // st), axis=0)).sum(axis=0)
-        full = nwet >= 2
-        if full.any():
-            mom = mom + _direct_moments(body, tris[full], cand[full])
+        if len(whole):
+            m = np.empty((NCOL, len(whole)))
+            weighted_moments_cm(body.tris, body.origin, getattr(body, "weight", None),
+                                getattr(body, "area_weight", None), whole, 0, len(whole), m)
+            mom = mom + m.sum(axis=1)
     (a, pab, pac), sign, sel, seg, keys, s_range = lone_tips(tris, sf, code, nwet, body.faces,
                                                              cand, len(body.vertices))
     if known is not None and s_range is not None:
@@ -510,20 +513,6 @@ def _wet_moments(body, plane, known=None):
     if aw is not None:
         part[0] *= aw[cand[sel]]
     return mom + part @ sign, seg, keys
-
-
-def _direct_moments(body, tris, idx):
-    """Σ of the (weighted) packed moments of triangles ``tris`` (n, 3, 3), rows ``idx`` of
-    the body's, about its origin, shape (31,): what their rows of the prefix sums add."""
-    R = np.ascontiguousarray((tris - body.origin).transpose(1, 2, 0))      # (3, 3, n)
-    m = moments_cm(R[0], R[1], R[2])                                         # (31, n)
-    w = getattr(body, "weight", None)
-    if w is not None:
-        m = m * w[idx]
-    aw = getattr(body, "area_weight", None)
-    if aw is not None:
-        m[0] *= aw[idx]
-    return m.sum(axis=1)
 
 
 def _composite_moments(body, plane, parts):
