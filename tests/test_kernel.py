@@ -381,3 +381,43 @@ def test_prefix_sums_at_leaf_rows_give_the_full_prefix_answers(monkeypatch):
             assert x.cof == pytest.approx(y.cof, rel=1e-12, abs=1e-12)
     assert hydrostatics(leaf, draft=2.0).volume == pytest.approx(
         hydrostatics(full, draft=2.0).volume, rel=1e-13)
+
+
+def test_small_paths_of_the_moments_and_the_tips_give_the_same_bits(monkeypatch):
+    """moments_cm and lone_tips work on whole blocks up to a size (fewer numpy calls) and
+    row by row above it: the same operations in the same order, so bit for bit the same
+    results, with vertices on the plane (s = ±0) among the cut triangles."""
+    from trihydro.geometry import clip, moments
+    from trihydro.geometry.clip import lone_tips, wet_codes
+    from trihydro.geometry.moments import moments_cm
+    rng = np.random.default_rng(11)
+    cases = []
+    for m in (0, 1, 7, 64, 700):
+        tris = rng.normal(size=(m, 3, 3)) * 10.0
+        s = rng.normal(size=(m, 3))
+        s[rng.random(size=(m, 3)) < 0.2] = 0.0
+        s[rng.random(size=(m, 3)) < 0.1] = -0.0
+        faces = rng.integers(0, 500, size=(m + 3, 3))
+        rows = rng.permutation(m + 3)[:m]
+        cases.append((tris, s, faces, rows))
+
+    def run():
+        out = []
+        for tris, s, faces, rows in cases:
+            code, nwet = wet_codes(s)
+            tip, *rest = lone_tips(tris, s, code, nwet, faces, rows, 500)
+            out.append([np.array(x) for x in tip] + [np.array(x) for x in rest[:4]]
+                       + [rest[4], moments_cm(*tip), moments_cm(*(t[:, ::-1] for t in tip))])
+        return out
+
+    small = run()
+    assert sum(len(c[3]) for c in small) > 300          # cut triangles, of both kinds
+    monkeypatch.setattr(moments, "SMALL", -1)
+    monkeypatch.setattr(clip, "SMALL_CUT", -1)
+    for a, b in zip(small, run()):
+        for x, y in zip(a, b):
+            if isinstance(x, np.ndarray):
+                assert x.shape == y.shape and x.dtype == y.dtype
+                assert np.array_equal(x.view(np.uint8), y.view(np.uint8))
+            else:
+                assert x == y

@@ -261,6 +261,45 @@ def _cut_cm(w, d, sw, sd):
     return np.where(sd == 0.0, d, w + t * (d - w))
 
 
+#: Per 3-bit wet code, the rolled corners [a, wet end of ab, its dry end, wet end of ac,
+#: its dry end] (a the lone vertex): edges a → b, a → c from a wet a; b → a, c → a from
+#: the wet b and c of a dry a.
+_CUT = np.where((_NWET == 1)[:, None],
+                np.stack([_ROLL[:, 0], _ROLL[:, 0], _ROLL[:, 1], _ROLL[:, 0], _ROLL[:, 2]], 1),
+                np.stack([_ROLL[:, 0], _ROLL[:, 1], _ROLL[:, 0], _ROLL[:, 2], _ROLL[:, 0]], 1))
+#: Up to this many cut triangles, :func:`lone_tips` cuts both edges of all of them in one
+#: go (fewer numpy calls, which cost more than the arithmetic on a few); above it, per
+#: group on slices (less data moved). The same operations, so the same bits either way.
+SMALL_CUT = 2048
+
+
+def _lone_tips_small(tris, s, code, faces, rows, nv, sel, n1):
+    """:func:`lone_tips` for a few cut triangles ``sel`` (the n1 one-wet ones first)."""
+    m = len(sel)
+    J = _CUT[code[sel]].T                                                   # (5, m)
+    at = 3 * sel + J
+    P = np.ascontiguousarray(np.take(tris.reshape(-1, 3), at, axis=0).transpose(0, 2, 1))
+    S = np.take(s, at)                                                      # (5, m)
+    g = np.take(faces, 3 * rows[sel] + J)
+    w, d = P[1::2], P[2::2]                                   # (2, 3, m): edges ab, ac
+    sw, sd = S[1::2], S[2::2]
+    t = sw / (sw - sd)
+    cut = np.where((sd == 0.0)[:, None], d, w + t[:, None] * (d - w))
+    gw, gd = g[1::2], g[2::2]
+    kk = np.where(sd == 0.0, gd, nv + np.minimum(gw, gd) * nv + np.maximum(gw, gd))
+    # Cap orientation: (p_ac, p_ab) where the lone vertex is wet, (p_ab, p_ac) where dry.
+    seg = np.empty((m, 2, 3))
+    keys = np.empty((m, 2), dtype=np.int64)
+    seg[:n1, 0], seg[:n1, 1] = cut[1, :, :n1].T, cut[0, :, :n1].T
+    seg[n1:, 0], seg[n1:, 1] = cut[0, :, n1:].T, cut[1, :, n1:].T
+    keys[:n1, 0], keys[:n1, 1] = kk[1, :n1], kk[0, :n1]
+    keys[n1:, 0], keys[n1:, 1] = kk[0, n1:], kk[1, n1:]
+    sign = np.ones(m)
+    sign[n1:] = -1.0
+    s_range = (float(S.min()), float(S.max())) if m else None
+    return (P[0], cut[0], cut[1]), sign, sel, seg, keys, s_range
+
+
 def lone_tips(tris, s, code, nwet, faces, rows, nv):
     """The lone-vertex tips of the triangles a plane cuts, for "wet = tip or whole − tip".
 
@@ -299,6 +338,8 @@ def lone_tips(tris, s, code, nwet, faces, rows, nv):
     n1 = len(one)
     sel = np.concatenate([one, two])
     m = len(sel)
+    if m <= SMALL_CUT:
+        return _lone_tips_small(tris, s, code, faces, rows, nv, sel, n1)
     # Flat gathers (np.take) of the rolled vertices: row i·3 + roll.
     idx = _ROLL[code[sel]]
     at = (3 * sel)[:, None] + idx

@@ -79,6 +79,8 @@ def moments_cm(r0, r1, r2, out=None):
     T = r0.shape[1]
     if out is None:
         out = np.empty((NCOL, T))
+    if T <= SMALL:
+        return _moments_cm_small(r0, r1, r2, out)
     u = r1 - r0
     v = r2 - r0
     h = out[1:4]                                                  # A·n = ½ u × v
@@ -97,6 +99,32 @@ def moments_cm(r0, r1, r2, out=None):
     for i, (a, b) in enumerate(_PAIRS):
         q = (r0[a] * r0[b] + r1[a] * r1[b] + r2[a] * r2[b] + 9.0 * c[a] * c[b]) / 12.0
         np.multiply(q, h, out=out[13 + 3 * i:16 + 3 * i])
+    return out
+
+
+#: Up to this many triangles, :func:`moments_cm` works on whole (3, T) and (6, T) blocks:
+#: fewer numpy calls, which cost more than the arithmetic on a few triangles; above it,
+#: row by row (no temporaries of several rows). The same operations in the same order,
+#: so the same bits either way.
+SMALL = 512
+
+
+def _moments_cm_small(r0, r1, r2, out):
+    """:func:`moments_cm` in a few block operations (for T <= :data:`SMALL`)."""
+    T = r0.shape[1]
+    u = r1 - r0
+    v = r2 - r0
+    h = out[1:4]                                                  # A·n = ½ u × v
+    h[0] = u[1] * v[2] - u[2] * v[1]
+    h[1] = u[2] * v[0] - u[0] * v[2]
+    h[2] = u[0] * v[1] - u[1] * v[0]
+    h *= 0.5
+    np.sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2], out=out[0])
+    c = (r0 + r1 + r2) / 3.0
+    out[4:13] = (c[:, None] * h[None]).reshape(9, T)
+    q = (r0[_PA] * r0[_PB] + r1[_PA] * r1[_PB] + r2[_PA] * r2[_PB]
+         + 9.0 * c[_PA] * c[_PB]) / 12.0                          # (6, T)
+    out[13:31] = (q[:, None] * h[None]).reshape(18, T)
     return out
 
 
