@@ -48,8 +48,11 @@ class TriangleTree:
         Triangles per leaf.
     """
 
-    #: The level the walk starts at (2**START_LEVEL nodes at most).
-    START_LEVEL = 7
+    #: The level the walk starts at (2**START_LEVEL nodes at most): every level costs a
+    #: dozen numpy calls whatever its size, and up to a few thousand nodes the arithmetic
+    #: is cheaper than a call, so the walk starts deep (measured: 11 is fastest from the
+    #: 652-triangle barge, where it is the leaves, to the 116k-triangle DTC).
+    START_LEVEL = 11
 
     def __init__(self, tris, leaf=8):
         T = len(tris)
@@ -90,8 +93,7 @@ class TriangleTree:
         # max |coordinate| from the boxes (no (T, 3, 3) temporary of |tris|).
         scale = max(float(-tlo.min()), float(thi.max()), 0.0) if T else 1.0
         self.eps = 1e-12 * max(scale, 1.0)
-        # The walk starts at this level with all its nodes (fewer, larger levels: each
-        # level costs a few numpy calls whatever its size).
+        # The walk starts at this level with all its nodes (fewer, larger levels).
         self.start = min(self.H, self.START_LEVEL)
         self.start_nodes = np.nonzero(self.box[self.start][:, 6] == 0.0)[0]
 
