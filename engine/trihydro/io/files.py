@@ -24,12 +24,67 @@ def check_plot_path(path, inputs=()):
     check_output(path, "--plot", inputs=inputs, allow_stdout=False, extensions=PLOT_FORMATS)
 
 
+#: Resolution of raster plots (dots per inch); the plots are drawn at it (plots.common).
+PLOT_DPI = 130
+
+
 def save_figure(fig, path, what="--plot"):
     """Save a matplotlib figure through :func:`write_output`; the format follows the
-    extension (one of :data:`PLOT_FORMATS`)."""
+    extension (one of :data:`PLOT_FORMATS`), cropped to what is drawn with a margin of
+    ``savefig.pad_inches`` (matplotlib's ``bbox_inches="tight"``)."""
     ext = os.path.splitext(os.fspath(path))[1].lstrip(".").lower() or "png"
     if ext not in PLOT_FORMATS:
         check_plot_path(path)
-    buf = io.BytesIO()
-    fig.savefig(buf, format=ext, dpi=130, bbox_inches="tight")
-    return write_output(path, buf.getvalue(), what=what)
+    data = _png_cropped(fig, PLOT_DPI) if ext == "png" else None
+    if data is None:
+        buf = io.BytesIO()
+        fig.savefig(buf, format=ext, dpi=PLOT_DPI, bbox_inches="tight")
+        data = buf.getvalue()
+    return write_output(path, data, what=what)
+
+
+def _png_cropped(fig, dpi):
+    """The figure as PNG bytes, drawn once and cropped to its drawn pixels plus
+    ``savefig.pad_inches``; None when matplotlib's own tight box is needed.
+
+    ``bbox_inches="tight"`` lays the whole figure out once more (a draw pass) to find a
+    box that the plot's tight_layout has already fitted inside the canvas; the pixels
+    give that box at the cost of a scan. Anything drawn on the canvas's edge may have
+    been cut there (tight_layout could not fit it): then None, and matplotlib's tight box
+    enlarges the canvas to hold it. So does a figure whose background is not opaque.
+    """
+    import numpy as np
+    import matplotlib
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.colors import to_rgba
+    from PIL import Image, PngImagePlugin
+    face = to_rgba(fig.get_facecolor())
+    rc = matplotlib.rcParams
+    if face[3] != 1.0 or rc["savefig.facecolor"] != "auto" or rc["savefig.transparent"]:
+        return None
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    old = fig.dpi
+    try:
+        fig.set_dpi(dpi)
+        canvas.draw()
+        rgba = np.asarray(canvas.buffer_rgba())
+        # Opaque background: the image is its RGB (a quarter less to encode and store).
+        rgb = rgba[..., :3]
+        ink = (rgb != np.round(np.array(face[:3]) * 255).astype(np.uint8)).any(axis=2)
+        if ink[0].any() or ink[-1].any() or ink[:, 0].any() or ink[:, -1].any():
+            return None
+        rows, cols = np.flatnonzero(ink.any(axis=1)), np.flatnonzero(ink.any(axis=0))
+        if not rows.size:
+            return None
+        pad = int(round(rc["savefig.pad_inches"] * dpi))
+        r0, r1 = max(rows[0] - pad, 0), min(rows[-1] + 1 + pad, rgb.shape[0])
+        c0, c1 = max(cols[0] - pad, 0), min(cols[-1] + 1 + pad, rgb.shape[1])
+        im = Image.fromarray(np.ascontiguousarray(rgb[r0:r1, c0:c1]))
+        info = PngImagePlugin.PngInfo()
+        info.add_text("Software", "Matplotlib version%s, https://matplotlib.org/"
+                      % matplotlib.__version__)
+        buf = io.BytesIO()
+        im.save(buf, format="png", dpi=(dpi, dpi), pnginfo=info)
+        return buf.getvalue()
+    finally:
+        fig.set_dpi(old)

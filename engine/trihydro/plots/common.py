@@ -3,11 +3,24 @@ from __future__ import annotations
 
 from ..errors import require
 
+_PYPLOT = []
+
 
 def _plt():
-    matplotlib = require("matplotlib", "plotting (--plot)")
-    matplotlib.use("Agg")
-    return require("matplotlib.pyplot", "plotting (--plot)")
+    """matplotlib.pyplot on the Agg backend (imported and set once)."""
+    if not _PYPLOT:
+        matplotlib = require("matplotlib", "plotting (--plot)")
+        matplotlib.use("Agg")
+        _PYPLOT.append(require("matplotlib.pyplot", "plotting (--plot)"))
+    return _PYPLOT[0]
+
+
+def subplots(*args, **kwargs):
+    """``pyplot.subplots`` at the resolution the figure is saved at
+    (:data:`trihydro.io.files.PLOT_DPI`): tight_layout then measures the text with the
+    renderer, and the text caches, that the saved image is drawn with."""
+    from ..io.files import PLOT_DPI
+    return _plt().subplots(*args, dpi=PLOT_DPI, **kwargs)
 
 
 def plot_hydrostatics(rows, title=None):
@@ -18,9 +31,8 @@ def plot_hydrostatics(rows, title=None):
     rows : list of dict
         Public hydrostatics rows (``draft``, ``displacement``, ``lcb``, ...).
     """
-    plt = _plt()
     d = [r["draft"] for r in rows]
-    fig, axes = plt.subplots(2, 3, figsize=(13, 7.5), sharey=True)
+    fig, axes = subplots(2, 3, figsize=(13, 7.5), sharey=True)
     panels = [
         (("displacement", "t"), ("volume", "m³")),
         (("lcb", "m"), ("lcf", "m")),

@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 import os
 
-from .common import _plt
+from .common import _plt, subplots
 
 
 def plot_comparison(cmp, directory, title=None):
@@ -28,7 +28,7 @@ def plot_comparison(cmp, directory, title=None):
         rows = [r for r in cmp.rows if r.quantity == q and math.isfinite(r.x)]
         if not rows:
             continue
-        fig, (ax, ax2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True,
+        fig, (ax, ax2) = subplots(2, 1, figsize=(9, 6.5), sharex=True,
                                       gridspec_kw={"height_ratios": [3, 1]})
         series = []
         for r in rows:

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from .common import _plt  # noqa: F401 -- the one matplotlib import (the plot extra)
+from .common import subplots
 
 
 def plot_damage(cases, title=None, max_cases=12):
@@ -20,13 +20,12 @@ def plot_damage(cases, title=None, max_cases=12):
     max_cases : int
         Panels drawn at most (the rest are listed in the figure's title).
     """
-    plt = _plt()
     shown = [c for c in cases if c.get("gz")][:max_cases]
     others = [c["name"] for c in cases if c not in shown]
     n = max(1, len(shown))
     cols = min(3, n)
     rows = int(math.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 3.9 * rows), squeeze=False)
+    fig, axes = subplots(rows, cols, figsize=(5.2 * cols, 3.9 * rows), squeeze=False)
     for ax in axes.flat[n:]:
         ax.axis("off")
     for ax, c in zip(axes.flat, shown):

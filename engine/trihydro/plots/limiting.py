@@ -1,7 +1,7 @@
 """Limiting KG curve (maximum VCG against displacement), headless."""
 from __future__ import annotations
 
-from .common import _plt
+from .common import subplots
 
 
 def plot_limiting_kg(result, title=None, ax=None):
@@ -17,9 +17,8 @@ def plot_limiting_kg(result, title=None, ax=None):
     -------
     matplotlib Figure
     """
-    plt = _plt()
     if ax is None:
-        fig, ax = plt.subplots(figsize=(9, 5.5))
+        fig, ax = subplots(figsize=(9, 5.5))
     else:
         fig = ax.figure
     trims = sorted({r.trim for r in result.rows})

@@ -6,15 +6,9 @@ import math
 
 import numpy as np
 
-from ..errors import require
+from .common import _plt, subplots
 
 DEG = math.pi / 180.0
-
-
-def _plt():
-    matplotlib = require("matplotlib", "plotting (--plot)")
-    matplotlib.use("Agg")
-    return require("matplotlib.pyplot", "plotting (--plot)")
 
 
 def plot_gz(result, criteria=None, title=None):
@@ -28,13 +22,12 @@ def plot_gz(result, criteria=None, title=None):
         at the required angle for ``angle_of_max``, the interval of each ``area`` check
         with its required and actual area; and lw1/lw2 of the weather criterion.
     """
-    plt = _plt()
     # The curve on the side of the list (heel magnitudes to port when it lists to port).
     h, gz = result.side_curve() if hasattr(result, "side_curve") else (
         np.array([p.heel for p in result.curve_points]),
         np.array([p.gz for p in result.curve_points]))
     s = result.summary
-    fig, ax = plt.subplots(figsize=(10, 6))
+    fig, ax = subplots(figsize=(10, 6))
     ax.axhline(0.0, color="k", lw=0.8)
     ax.plot(h, gz, "-", color="C0", lw=2, label="GZ (%s trim)" % (
         "free" if result.trim_mode == "free" else "fixed"))
@@ -153,7 +146,7 @@ def plot_kn(result, title=None):
     """KN cross curves: KN against displacement, one line per heel (or KN against heel
     for a single displacement)."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(9, 6))
+    fig, ax = subplots(figsize=(9, 6))
     if len(result.masses) > 1:
         plt_cm = plt.get_cmap("turbo")
         n = max(1, len(result.heels) - 1)
@@ -181,8 +174,7 @@ def plot_kn(result, title=None):
 def plot_equilibrium(body, result, title=None):
     """Section at x = LCB and profile at y = TCB of the body, with the waterline, B and G."""
     from ..hydro.kernel import section_segments
-    plt = _plt()
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5), gridspec_kw={"width_ratios": [1, 2]})
+    fig, axes = subplots(1, 2, figsize=(13, 5), gridspec_kw={"width_ratios": [1, 2]})
     p, k = result.plane.point, result.plane.normal
     B, G = result.cob, result.cog
     views = ((axes[0], np.array([B[0], 0.0, 0.0]), np.array([1.0, 0.0, 0.0]), (1, 2),

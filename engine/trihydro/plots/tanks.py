@@ -1,7 +1,7 @@
 """Plots for tanks: calibration curves and the ballast sweep (the seed's figs. 10–11)."""
 from __future__ import annotations
 
-from .common import _plt
+from .common import subplots
 
 
 def plot_ballast_sweep(rows, tank=None, title=None, method=None):
@@ -15,9 +15,8 @@ def plot_ballast_sweep(rows, tank=None, title=None, method=None):
         Rows of :func:`trihydro.loading.studies.ballast_sweep` (``fill`` in %, ``trim`` deg,
         ``sinkage``, ``lcg``, ``vcg``, ``kg_v``, ``vcb``, ``km``, ``gm``, ``gm_eff`` m).
     """
-    plt = _plt()
     x = [r["fill"] / 100.0 for r in rows]
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
+    fig, axes = subplots(2, 2, figsize=(11, 7.5), sharex=True)
     ax = axes[0, 0]
     ax.plot(x, [r["trim"] for r in rows], "o-", label="trim [deg]")
     ax.set_ylabel("trim [deg] (> 0 bow down)")
@@ -67,8 +66,7 @@ def plot_calibration(tables, heel=0.0, trim=0.0):
     tables : list of (Tank, rows)
         Rows of :func:`trihydro.hydro.tanks.calibration_table`.
     """
-    plt = _plt()
-    fig, axes = plt.subplots(1, 3, figsize=(13, 5), sharey=True)
+    fig, axes = subplots(1, 3, figsize=(13, 5), sharey=True)
     for tank, rows in tables:
         s = [r["sounding"] for r in rows]
         axes[0].plot([r["volume"] for r in rows], s, label=tank.name)
