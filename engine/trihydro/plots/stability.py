@@ -182,9 +182,11 @@ def plot_equilibrium(body, result, title=None):
              (axes[1], np.array([0.0, B[1], 0.0]), np.array([0.0, 1.0, 0.0]), (0, 2),
               "profile at y = %.3f m" % B[1], "x [m]"))
     for ax, q, n, (i, j), name, xlabel in views:
-        seg = section_segments(body, q, n)
-        for s in seg:
-            ax.plot(s[:, i], s[:, j], "-", color="k", lw=0.8)
+        seg = np.asarray(section_segments(body, q, n)).reshape(-1, 2, 3)
+        # One line through every segment, NaN between them: one artist, not thousands.
+        pts = np.full((len(seg), 3, 2), np.nan)
+        pts[:, :2, 0], pts[:, :2, 1] = seg[:, :, i], seg[:, :, j]
+        ax.plot(pts[:, :, 0].ravel(), pts[:, :, 1].ravel(), "-", color="k", lw=0.8)
         # The waterline in this view: points r with r·n = q·n and (r − p)·k = 0.
         lo, hi = body.lo, body.hi
         span = float(np.max(hi - lo))
