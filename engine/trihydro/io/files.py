@@ -38,9 +38,33 @@ def save_figure(fig, path, what="--plot"):
     data = _png_cropped(fig, PLOT_DPI) if ext == "png" else None
     if data is None:
         buf = io.BytesIO()
-        fig.savefig(buf, format=ext, dpi=PLOT_DPI, bbox_inches="tight")
+        fig.savefig(buf, format=ext, dpi=PLOT_DPI, bbox_inches=tight_box(fig))
         data = buf.getvalue()
     return write_output(path, data, what=what)
+
+
+def tight_box(fig):
+    """Where ``bbox_inches="tight"`` crops ``fig`` (inches, ``savefig.pad_inches`` round
+    it), for ``savefig(bbox_inches=...)``, without the layout pass savefig makes for it.
+
+    savefig finds the tight box by drawing the whole figure once with drawing switched
+    off, and makes that pass as well for any figure with a layout engine, which
+    tight_layout leaves behind as a placeholder. Here the box is measured with the
+    figure's own Agg renderer, whose text metrics tight_layout has cached, and the
+    placeholder is dropped (the layout is done): the figure is then drawn once, for the
+    file. A figure with a live layout engine (constrained) or a canvas not Agg's gets
+    ``"tight"``: savefig's own pass.
+    """
+    import matplotlib
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+    engine = fig.get_layout_engine()
+    if not isinstance(fig.canvas, FigureCanvasAgg) or not (
+            engine is None or isinstance(engine, PlaceHolderLayoutEngine)):
+        return "tight"
+    fig.set_layout_engine(None)
+    box = fig.get_tightbbox(fig.canvas.get_renderer())
+    return box.padded(matplotlib.rcParams["savefig.pad_inches"])
 
 
 def _png_cropped(fig, dpi):
@@ -50,8 +74,9 @@ def _png_cropped(fig, dpi):
     ``bbox_inches="tight"`` lays the whole figure out once more (a draw pass) to find a
     box that the plot's tight_layout has already fitted inside the canvas; the pixels
     give that box at the cost of a scan. Anything drawn on the canvas's edge may have
-    been cut there (tight_layout could not fit it): then None, and matplotlib's tight box
-    enlarges the canvas to hold it. So does a figure whose background is not opaque.
+    been cut there (tight_layout could not fit it): then None, and the tight box
+    (:func:`tight_box`) enlarges the canvas to hold it. So does a figure whose background
+    is not opaque.
     """
     import numpy as np
     import matplotlib

@@ -16,10 +16,12 @@ def _plt():
 
 
 def svg(fig):
-    """The figure as an <svg> element (the XML prolog and DOCTYPE dropped)."""
+    """The figure as an <svg> element (the XML prolog and DOCTYPE dropped), cropped to
+    its tight box (drawn once: :func:`trihydro.io.files.tight_box`)."""
+    from ..io.files import tight_box
     plt = _plt()
     buf = io.StringIO()
-    fig.savefig(buf, format="svg", bbox_inches="tight")
+    fig.savefig(buf, format="svg", bbox_inches=tight_box(fig))
     plt.close(fig)
     text = buf.getvalue()
     i = text.find("<svg")
