@@ -141,7 +141,9 @@ def limiting_kg_svg(lkg, conds):
 def damage_svgs(reports):
     """One residual GZ figure per damage case, all on the same axes limits: GZ by lost
     buoyancy and by added weight, θe, θf, the range beyond θe shaded, the required GZmax.
-    A case that does not float gets no curve (an empty string)."""
+    A case that does not float gets no curve (an empty string); each curve is drawn by
+    :func:`trihydro.plots.damage.residual_gz`, as ``trihydro damage --plot`` draws it."""
+    from ..plots.damage import residual_gz
     plt = _plt()
     curves = [r.result.get("gz") for r in reports]
     drawn = [g for g in curves if g and g.get("points")]
@@ -157,31 +159,8 @@ def damage_svgs(reports):
             out.append("")
             continue
         res = rep.result
-        h = np.array([p["heel"] for p in g["points"]])
-        lb = np.array([p["gz"] for p in g["points"]])
-        aw = np.array([p["gz_aw"] for p in g["points"]])
         fig, ax = plt.subplots(figsize=(10, 4.0))
-        ax.axhline(0.0, color="k", lw=0.8)
-        ax.plot(h, lb, "-", color="C0", lw=2,
-                label="GZ, lost buoyancy (Δ = %.1f t)" % g["displacement"])
-        ax.plot(h, aw, "--", color="C1", lw=1.3, label="GZ, added weight (the same RM)")
-        te = g["theta_e"]
-        ax.axvline(te, color="C3", lw=1.2, label="θe = %.2f°" % te)
-        end = te + (g.get("range") or 0.0)
-        if g.get("theta_f") is not None and g["theta_f"] <= hmax:
-            ax.axvline(g["theta_f"], color="C4", ls=":", lw=1.4,
-                       label="θf = %.1f° (opening to progressive flooding)" % g["theta_f"])
-            end = min(end, g["theta_f"])
-        if end > te:
-            xs = np.linspace(te, end, 80)
-            ax.fill_between(xs, 0, np.clip(np.interp(xs, h, lb), 0, None), color="C2",
-                            alpha=0.25, label="range %.1f° beyond θe" % (end - te))
-        req = [c for c in res.get("criteria") or [] if c["unit"] == "m"
-               and c["id"].startswith("gz") and c.get("required") is not None]
-        if req:
-            c = max(req, key=lambda c: c["required"])
-            ax.axhline(c["required"], color="0.35", lw=0.9, ls="--",
-                       label="GZmax required %.3f m (%s)" % (c["required"], c["id"]))
+        residual_gz(ax, g, res.get("criteria") or [], look="booklet", hmax=hmax)
         failed = [c["id"] for c in res.get("criteria") or [] if c["passed"] is False]
         ax.set_xlim(0, hmax)
         ax.set_ylim(*ylim)
