@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 import os
 
-from .common import _plt, subplots
+from .common import _plt, layout, subplots
 
 
 def plot_comparison(cmp, directory, title=None):
@@ -59,7 +59,7 @@ def plot_comparison(cmp, directory, title=None):
         ax.set_title("%s: %s%s" % (q, QUANTITIES[q][1], "" if tol is None else
                                    " (band %s)" % tol.text())
                      + (" — %s" % title if title else ""), fontsize=10)
-        fig.tight_layout()
+        layout(fig)
         path = os.path.join(directory, "compare_%s.png" % q)
         save_figure_atomic(fig, path)
         plt.close(fig)

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from .common import subplots
+from .common import layout, subplots
 
 
 #: The two looks of a case's curve: a panel of ``--plot`` (compact labels) and the booklet's
@@ -105,5 +105,5 @@ def plot_damage(cases, title=None, max_cases=12):
     if others:
         head += "\n(not drawn: %s)" % ", ".join(others)
     fig.suptitle(head, fontsize=11)
-    fig.tight_layout()
+    layout(fig)
     return fig

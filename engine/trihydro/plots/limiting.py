@@ -1,7 +1,7 @@
 """Limiting KG curve (maximum VCG against displacement), headless."""
 from __future__ import annotations
 
-from .common import subplots
+from .common import layout, subplots
 
 
 def plot_limiting_kg(result, title=None, ax=None):
@@ -39,5 +39,5 @@ def plot_limiting_kg(result, title=None, ax=None):
     ax.legend(fontsize=8, title="below the line: the criteria pass", title_fontsize=8)
     ax.set_title("Limiting KG, %s" % result.criteria + (" — %s" % title if title else ""),
                  fontsize=10)
-    fig.tight_layout()
+    layout(fig)
     return fig

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from .common import _plt, subplots
+from .common import _plt, layout, subplots
 
 DEG = math.pi / 180.0
 
@@ -99,7 +99,7 @@ def plot_gz(result, criteria=None, title=None):
     ax.legend(fontsize=7, loc="upper left", framealpha=0.85)
     ax.set_title("GZ curve, displacement %.1f t, KG %.3f m" % (s["displacement"], s["kg"])
                  + (" — %s" % title if title else ""))
-    fig.tight_layout()
+    layout(fig)
     return fig
 
 
@@ -167,7 +167,7 @@ def plot_kn(result, title=None):
     ax.grid(True, alpha=0.3)
     ax.set_title("KN cross curves (G on the baseline, free trim)"
                  + (" — %s" % title if title else ""))
-    fig.tight_layout()
+    layout(fig)
     return fig
 
 
@@ -214,5 +214,5 @@ def plot_equilibrium(body, result, title=None):
                  % ("%.4f" % result.draft if math.isfinite(result.draft) else "-",
                     result.heel, result.trim, result.displacement)
                  + (" — %s" % title if title else ""), fontsize=10)
-    fig.tight_layout()
+    layout(fig)
     return fig

@@ -1,7 +1,7 @@
 """Plots for tanks: calibration curves and the ballast sweep (the seed's figs. 10–11)."""
 from __future__ import annotations
 
-from .common import subplots
+from .common import layout, subplots
 
 
 def plot_ballast_sweep(rows, tank=None, title=None, method=None):
@@ -54,7 +54,7 @@ def plot_ballast_sweep(rows, tank=None, title=None, method=None):
     if method:
         sub.append("fluids: %s" % method)
     fig.suptitle("Ballast sweep" + (" — " + ", ".join(sub) if sub else ""))
-    fig.tight_layout()
+    layout(fig)
     return fig
 
 
@@ -78,5 +78,5 @@ def plot_calibration(tables, heel=0.0, trim=0.0):
         a.legend(fontsize=8)
     axes[0].set_ylabel("sounding [m]")
     fig.suptitle("Tank calibration (heel %g°, trim %g°)" % (heel, trim))
-    fig.tight_layout()
+    layout(fig)
     return fig

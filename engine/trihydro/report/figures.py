@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 
+from ..plots.common import layout
+
 
 def _plt():
     from ..errors import require
@@ -41,7 +43,7 @@ def hydrostatics_svg(rows):
         ax.legend(fontsize=8)
     axes[0].set_ylabel("draft [m]")
     fig.suptitle("Upright hydrostatic curves", fontsize=10)
-    fig.tight_layout()
+    layout(fig)
     return svg(fig)
 
 
@@ -57,7 +59,7 @@ def kn_svg(kn):
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7, ncol=5, title="heel", title_fontsize=7)
     ax.set_title("KN cross curves (free trim)", fontsize=10)
-    fig.tight_layout()
+    layout(fig)
     return svg(fig)
 
 
@@ -112,7 +114,7 @@ def gz_svgs(conds):
         ax.legend(fontsize=7, loc="upper right")
         ax.set_title("%s: righting levers (same scales for every condition)" % c.name,
                      fontsize=10)
-        fig.tight_layout()
+        layout(fig)
         out.append(svg(fig))
     return out
 
@@ -134,7 +136,7 @@ def limiting_kg_svg(lkg, conds):
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     ax.set_title("Limiting KG (maximum VCG): a condition passes below the curve", fontsize=10)
-    fig.tight_layout()
+    layout(fig)
     return svg(fig)
 
 
@@ -173,6 +175,6 @@ def damage_svgs(reports):
                      "case)" % (rep.condition, rep.name, rep.verdict,
                                 " (%s)" % ", ".join(failed) if failed else ""),
                      fontsize=10, color="C3" if res.get("passed") is False else "k")
-        fig.tight_layout()
+        layout(fig)
         out.append(svg(fig))
     return out
