@@ -11,6 +11,7 @@ from __future__ import annotations
 import io
 import os
 
+from ..errors import require
 from ..fileio import (STDOUT, Terminated, check_output, clean_stale, output_file,  # noqa: F401
                       same_file, write_output)
 
@@ -55,9 +56,11 @@ def tight_box(fig):
     file. A figure with a live layout engine (constrained) or a canvas not Agg's gets
     ``"tight"``: savefig's own pass.
     """
-    import matplotlib
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+    matplotlib = require("matplotlib", "plotting (--plot)")
+    FigureCanvasAgg = require("matplotlib.backends.backend_agg", "plotting (--plot)"
+                              ).FigureCanvasAgg
+    PlaceHolderLayoutEngine = require("matplotlib.layout_engine", "plotting (--plot)"
+                                      ).PlaceHolderLayoutEngine
     engine = fig.get_layout_engine()
     if not isinstance(fig.canvas, FigureCanvasAgg) or not (
             engine is None or isinstance(engine, PlaceHolderLayoutEngine)):
@@ -79,11 +82,12 @@ def _png_cropped(fig, dpi):
     is not opaque.
     """
     import numpy as np
-    import matplotlib
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.colors import to_rgba
-    from PIL import Image, PngImagePlugin
-    face = to_rgba(fig.get_facecolor())
+    matplotlib = require("matplotlib", "plotting (--plot)")
+    FigureCanvasAgg = require("matplotlib.backends.backend_agg", "plotting (--plot)"
+                              ).FigureCanvasAgg
+    Image = require("PIL.Image", "plotting (--plot)", extra="plot")
+    PngImagePlugin = require("PIL.PngImagePlugin", "plotting (--plot)", extra="plot")
+    face = require("matplotlib.colors", "plotting (--plot)").to_rgba(fig.get_facecolor())
     rc = matplotlib.rcParams
     if face[3] != 1.0 or rc["savefig.facecolor"] != "auto" or rc["savefig.transparent"]:
         return None

@@ -3,16 +3,13 @@ from __future__ import annotations
 
 from ..errors import require
 
-_PYPLOT = []
-
 
 def _plt():
-    """matplotlib.pyplot on the Agg backend (imported and set once)."""
-    if not _PYPLOT:
-        matplotlib = require("matplotlib", "plotting (--plot)")
-        matplotlib.use("Agg")
-        _PYPLOT.append(require("matplotlib.pyplot", "plotting (--plot)"))
-    return _PYPLOT[0]
+    """matplotlib.pyplot on the Agg backend (through require, every time: a missing
+    matplotlib is one line of error however it went missing)."""
+    matplotlib = require("matplotlib", "plotting (--plot)")
+    matplotlib.use("Agg")
+    return require("matplotlib.pyplot", "plotting (--plot)")
 
 
 def subplots(*args, **kwargs):
