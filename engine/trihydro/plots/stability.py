@@ -6,15 +6,9 @@ import math
 
 import numpy as np
 
-from ..errors import require
+from .common import _plt, layout, subplots
 
 DEG = math.pi / 180.0
-
-
-def _plt():
-    matplotlib = require("matplotlib", "plotting (--plot)")
-    matplotlib.use("Agg")
-    return require("matplotlib.pyplot", "plotting (--plot)")
 
 
 def plot_gz(result, criteria=None, title=None):
@@ -28,13 +22,12 @@ def plot_gz(result, criteria=None, title=None):
         at the required angle for ``angle_of_max``, the interval of each ``area`` check
         with its required and actual area; and lw1/lw2 of the weather criterion.
     """
-    plt = _plt()
     # The curve on the side of the list (heel magnitudes to port when it lists to port).
     h, gz = result.side_curve() if hasattr(result, "side_curve") else (
         np.array([p.heel for p in result.curve_points]),
         np.array([p.gz for p in result.curve_points]))
     s = result.summary
-    fig, ax = plt.subplots(figsize=(10, 6))
+    fig, ax = subplots(figsize=(10, 6))
     ax.axhline(0.0, color="k", lw=0.8)
     ax.plot(h, gz, "-", color="C0", lw=2, label="GZ (%s trim)" % (
         "free" if result.trim_mode == "free" else "fixed"))
@@ -106,7 +99,7 @@ def plot_gz(result, criteria=None, title=None):
     ax.legend(fontsize=7, loc="upper left", framealpha=0.85)
     ax.set_title("GZ curve, displacement %.1f t, KG %.3f m" % (s["displacement"], s["kg"])
                  + (" — %s" % title if title else ""))
-    fig.tight_layout()
+    layout(fig)
     return fig
 
 
@@ -153,7 +146,7 @@ def plot_kn(result, title=None):
     """KN cross curves: KN against displacement, one line per heel (or KN against heel
     for a single displacement)."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(9, 6))
+    fig, ax = subplots(figsize=(9, 6))
     if len(result.masses) > 1:
         plt_cm = plt.get_cmap("turbo")
         n = max(1, len(result.heels) - 1)
@@ -174,15 +167,14 @@ def plot_kn(result, title=None):
     ax.grid(True, alpha=0.3)
     ax.set_title("KN cross curves (G on the baseline, free trim)"
                  + (" — %s" % title if title else ""))
-    fig.tight_layout()
+    layout(fig)
     return fig
 
 
 def plot_equilibrium(body, result, title=None):
     """Section at x = LCB and profile at y = TCB of the body, with the waterline, B and G."""
     from ..hydro.kernel import section_segments
-    plt = _plt()
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5), gridspec_kw={"width_ratios": [1, 2]})
+    fig, axes = subplots(1, 2, figsize=(13, 5), gridspec_kw={"width_ratios": [1, 2]})
     p, k = result.plane.point, result.plane.normal
     B, G = result.cob, result.cog
     views = ((axes[0], np.array([B[0], 0.0, 0.0]), np.array([1.0, 0.0, 0.0]), (1, 2),
@@ -190,9 +182,11 @@ def plot_equilibrium(body, result, title=None):
              (axes[1], np.array([0.0, B[1], 0.0]), np.array([0.0, 1.0, 0.0]), (0, 2),
               "profile at y = %.3f m" % B[1], "x [m]"))
     for ax, q, n, (i, j), name, xlabel in views:
-        seg = section_segments(body, q, n)
-        for s in seg:
-            ax.plot(s[:, i], s[:, j], "-", color="k", lw=0.8)
+        seg = np.asarray(section_segments(body, q, n)).reshape(-1, 2, 3)
+        # One line through every segment, NaN between them: one artist, not thousands.
+        pts = np.full((len(seg), 3, 2), np.nan)
+        pts[:, :2, 0], pts[:, :2, 1] = seg[:, :, i], seg[:, :, j]
+        ax.plot(pts[:, :, 0].ravel(), pts[:, :, 1].ravel(), "-", color="k", lw=0.8)
         # The waterline in this view: points r with r·n = q·n and (r − p)·k = 0.
         lo, hi = body.lo, body.hi
         span = float(np.max(hi - lo))
@@ -220,5 +214,5 @@ def plot_equilibrium(body, result, title=None):
                  % ("%.4f" % result.draft if math.isfinite(result.draft) else "-",
                     result.heel, result.trim, result.displacement)
                  + (" — %s" % title if title else ""), fontsize=10)
-    fig.tight_layout()
+    layout(fig)
     return fig
