@@ -6,6 +6,9 @@
 """
 from __future__ import annotations
 
+import bisect
+import math
+
 import numpy as np
 
 from ..geometry.topology import group_rows
@@ -71,6 +74,7 @@ class CurveEval:
         ts = [np.linspace(b[i], b[i + 1], per_span + 1)[:-1] for i in range(len(b) - 1)]
         self.breaks = b
         self.ts = np.concatenate(ts + [np.array([self.t1])]) if ts else np.array([self.t0, self.t1])
+        self._tl = self.ts.tolist()                 # for bisect
         self.pts = np.array([f(t) for t in self.ts], float)
         # The table's segments, for the nearest-segment search of each projection.
         self._A = self.pts[:-1]
@@ -78,55 +82,110 @@ class CurveEval:
         self._L2 = np.maximum((self._AB ** 2).sum(axis=1), 1e-300)
 
     def project(self, x, lo=None, hi=None):
-        """Parameter of the closest point to x (Gauss-Newton from the table), and distance."""
+        """Parameter of the closest point to x (Gauss-Newton from the table), and distance.
+
+        Parameters
+        ----------
+        x : array_like, shape (3,)
+        lo, hi : float, optional
+            The parameter range searched (default: the whole curve).
+
+        Returns
+        -------
+        t : float
+        dist : float
+            |f(t) − x|.
+        """
         x = np.asarray(x, float)
-        lo = self.t0 if lo is None else lo
-        hi = self.t1 if hi is None else hi
-        # The table points in [lo, hi] (the table is sorted): a run of it.
-        i0 = int(np.searchsorted(self.ts, lo - 1e-15, side="left"))
-        i1 = int(np.searchsorted(self.ts, hi + 1e-15, side="right"))
-        if i1 - i0 >= 2:
-            ts = self.ts[i0:i1]
-            A, AB, L2 = self._A[i0:i1 - 1], self._AB[i0:i1 - 1], self._L2[i0:i1 - 1]
-        else:
-            ts = np.array([lo, hi])
-            pts = np.array([self.f(lo), self.f(hi)], float)
-            A = pts[:-1]
-            AB = pts[1:] - A
-            L2 = np.maximum((AB ** 2).sum(axis=1), 1e-300)
+        ts, A, AB, L2 = self._run(lo, hi)
         # Nearest table *segment*: on a closed curve the first and last table points are
         # the same point, but only one of the two end segments passes near x.
         s = np.clip(((x - A) * AB).sum(axis=1) / L2, 0.0, 1.0)
         d2 = ((A + s[:, None] * AB - x) ** 2).sum(axis=1)
         k = int(np.argmin(d2))
-        a = max(ts[max(k - 1, 0)], lo)
-        b = min(ts[min(k + 2, len(ts) - 1)], hi)
-        t = float(ts[k] + s[k] * (ts[k + 1] - ts[k]))
-        span = max(self.t1 - self.t0, 1e-300)
+        return self._newton(x, ts, k, float(s[k]), lo, hi)
+
+    def project_many(self, X, lo=None, hi=None):
+        """:meth:`project` of each row of X: parameters (N,) and distances (N,).
+
+        The nearest table segment of every point at once, as an (N, M) array (the same
+        arithmetic as :meth:`project`), then each point's Newton iterations.
+        """
+        X = np.asarray(X, float).reshape(-1, 3)
+        t = np.empty(len(X))
+        dist = np.empty(len(X))
+        if not len(X):
+            return t, dist
+        ts, A, AB, L2 = self._run(lo, hi)
+        s = np.clip(((X[:, None, :] - A) * AB).sum(axis=2) / L2, 0.0, 1.0)      # (N, M)
+        d2 = ((A + s[:, :, None] * AB - X[:, None, :]) ** 2).sum(axis=2)
+        ks = np.argmin(d2, axis=1)
+        sk = s[np.arange(len(X)), ks]
+        for n in range(len(X)):
+            t[n], dist[n] = self._newton(X[n], ts, int(ks[n]), float(sk[n]), lo, hi)
+        return t, dist
+
+    def _run(self, lo, hi):
+        """The table's parameters and segments within [lo, hi]: (ts, A, AB, L2)."""
+        if lo is None and hi is None:
+            return self.ts, self._A, self._AB, self._L2
+        lo = self.t0 if lo is None else lo
+        hi = self.t1 if hi is None else hi
+        # The table points in [lo, hi] (the table is sorted): a run of it.
+        i0 = bisect.bisect_left(self._tl, lo - 1e-15)
+        i1 = bisect.bisect_right(self._tl, hi + 1e-15)
+        if i1 - i0 >= 2:
+            return (self.ts[i0:i1], self._A[i0:i1 - 1], self._AB[i0:i1 - 1],
+                    self._L2[i0:i1 - 1])
+        ts = np.array([lo, hi])
+        pts = np.array([self.f(lo), self.f(hi)], float)
+        AB = pts[1:] - pts[:-1]
+        return ts, pts[:-1], AB, np.maximum((AB ** 2).sum(axis=1), 1e-300)
+
+    def _newton(self, x, ts, k, sk, lo, hi):
+        """Newton on |f(t) − x|² from segment k at fraction sk: (t, distance).
+
+        t ← t − (r · f′) / (f′ · f′), r = f(t) − x, f′ by a central difference of step
+        10⁻⁶ × the domain, clamped to the segments either side of k. Plain floats: the
+        3-vectors are too small for numpy to pay off.
+        """
+        lo = self.t0 if lo is None else lo
+        hi = self.t1 if hi is None else hi
+        a = max(float(ts[max(k - 1, 0)]), lo)
+        b = min(float(ts[min(k + 2, len(ts) - 1)]), hi)
+        t = float(ts[k] + sk * (ts[k + 1] - ts[k]))
+        x0, x1, x2 = float(x[0]), float(x[1]), float(x[2])
+        f, t0, t1 = self.f, self.t0, self.t1
+        span = max(t1 - t0, 1e-300)
         h = 1e-6 * span
-        best_t, best_d = t, np.inf
+        best_t, best_d = t, math.inf
         for _ in range(25):
-            p = np.asarray(self.f(t), float)
-            tp, tm = min(t + h, self.t1), max(t - h, self.t0)
-            d = (np.asarray(self.f(tp), float) - np.asarray(self.f(tm), float)) / (tp - tm)
-            r = p - x
-            dist = float(np.sqrt(r @ r))
+            p0, p1, p2 = f(t)
+            r0, r1, r2 = p0 - x0, p1 - x1, p2 - x2
+            dist = math.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
             if dist < best_d:
                 best_t, best_d = t, dist
-            dd = float(d @ d)
+            tp, tm = min(t + h, t1), max(t - h, t0)
+            if not tp > tm:
+                break
+            q0, q1, q2 = f(tp)
+            m0, m1, m2 = f(tm)
+            w = tp - tm
+            d0, d1, d2 = (q0 - m0) / w, (q1 - m1) / w, (q2 - m2) / w
+            dd = d0 * d0 + d1 * d1 + d2 * d2
             if dd <= 0.0:
                 break
-            tn = min(max(t - float(r @ d) / dd, a), b)
+            tn = min(max(t - (r0 * d0 + r1 * d1 + r2 * d2) / dd, a), b)
             if abs(tn - t) <= 1e-15 * span:
                 break
             t = tn
         else:
-            # Out of iterations: the last step's point is not evaluated yet (after a
-            # break, p is already f(t)).
-            p = np.asarray(self.f(t), float)
-        dist = float(np.sqrt(((p - x) ** 2).sum()))
-        if dist < best_d:
-            best_t, best_d = t, dist
+            # Out of iterations: the last step's point is not evaluated yet.
+            p0, p1, p2 = f(t)
+            r0, r1, r2 = p0 - x0, p1 - x1, p2 - x2
+            dist = math.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+            if dist < best_d:
+                best_t, best_d = t, dist
         return best_t, best_d
 
 
