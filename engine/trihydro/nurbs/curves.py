@@ -165,6 +165,8 @@ class CurveEval:
             dist = math.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
             if dist < best_d:
                 best_t, best_d = t, dist
+            if dist == 0.0 and a <= t <= b:
+                break               # on x: the step would be 0, skip its derivative
             tp, tm = min(t + h, t1), max(t - h, t0)
             if not tp > tm:
                 break

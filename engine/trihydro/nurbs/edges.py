@@ -69,12 +69,9 @@ def offer_side_params(ctx, job):
                 inner = par[(par > lo + eps) & (par < hi - eps)]
                 kin = set(float(k) for k in knots)
                 lo_t, hi_t = min(m.ta, m.tb), max(m.ta, m.tb)
-                prio, mid = [], []
-                for s in inner:
-                    p = sc.f(s)
-                    t, _ = cv.project(np.asarray(p, float), lo_t, hi_t)
-                    (prio if float(s) in kin else mid).append(t)
-                le.cands.append((prio, mid))
+                ts = cv.project_many(np.array([sc.f(s) for s in inner], float), lo_t, hi_t)[0]
+                at_knot = np.array([float(s) in kin for s in inner], bool)
+                le.cands.append((ts[at_knot].tolist(), ts[~at_knot].tolist()))
 
 
 def side_items(ctx, job, side, sc):

@@ -108,7 +108,7 @@ def side_points(ctx, job, side):
         return [ids[0], ids[0]], np.array([a, b])
     sc = side_curve(job, side)
     P = ctx.pool
-    t = np.array([sc.project(np.asarray(P[i], float))[0] for i in ids])
+    t = sc.project_many(np.array([P[i] for i in ids], float))[0]
     t[0], t[-1] = a, b
     if np.any(np.diff(t) < -1e-9 * (b - a)):
         raise TrihydroError(
@@ -128,12 +128,7 @@ def mesh_grid(ctx, job):
     if len(V) < 3:
         V = np.array([V[0], 0.5 * (V[0] + V[-1]), V[-1]])
     nu, nv = len(U) - 1, len(V) - 1
-    node = np.empty((nu + 1, nv + 1), dtype=np.int64)
-    nodeP = np.zeros((nu + 1, nv + 1, 3))
-    for i in range(1, nu):
-        for j in range(1, nv):
-            nodeP[i, j] = xyz(f.PointAt(U[i], V[j]))
-            node[i, j] = ctx.add_point(nodeP[i, j])
+    node, nodeP = grid_nodes(ctx, f, U, V)
     tris = []
     # Interior quads (i, j) -> (i+1, j) -> (i+1, j+1) -> (i, j+1): CCW in (u, v).
     if nu >= 3 and nv >= 3:
@@ -176,6 +171,32 @@ def mesh_grid(ctx, job):
         strips.append(g[ok])
     tris.extend(strips)
     return np.concatenate(tris) if tris else np.zeros((0, 3), np.int64)
+
+
+def grid_nodes(ctx, f, U, V):
+    """The interior nodes (U[i], V[j]), 0 < i < nu, 0 < j < nv, evaluated into the pool.
+
+    Returns
+    -------
+    node : ndarray of int, shape (nu + 1, nv + 1)
+        Pool ids (interior entries only; the boundary ones are undefined).
+    nodeP : ndarray, shape (nu + 1, nv + 1, 3)
+        Their points (zero on the boundary).
+    """
+    nu, nv = len(U) - 1, len(V) - 1
+    node = np.empty((nu + 1, nv + 1), dtype=np.int64)
+    nodeP = np.zeros((nu + 1, nv + 1, 3))
+    if nu < 2 or nv < 2:
+        return node, nodeP
+    pa = f.PointAt
+    vs = V[1:nv].tolist()
+    pts = [xyz(pa(u, v)) for u in U[1:nu].tolist() for v in vs]
+    nodeP[1:nu, 1:nv] = np.array(pts, float).reshape(nu - 1, nv - 1, 3)
+    # Row by row (i, then j), as the pool ids have always been given.
+    base = len(ctx.pool)
+    ctx.pool.extend(nodeP[1:nu, 1:nv].reshape(-1, 3))
+    node[1:nu, 1:nv] = base + np.arange((nu - 1) * (nv - 1)).reshape(nu - 1, nv - 1)
+    return node, nodeP
 
 
 def mesh_uv(ctx, job):

@@ -241,7 +241,15 @@ def is_planar(ctx, job):
 
 
 def side_curve(job, side):
-    """The side S, E, N or W of the face's domain as a CurveEval."""
+    """The side S, E, N or W of the face's domain as a CurveEval (made once per job)."""
+    sc = job.curves.get(side)
+    if sc is None:
+        sc = job.curves[side] = _side_curve(job, side)
+    return sc
+
+
+def _side_curve(job, side):
+    """A new CurveEval of the side S, E, N or W of the face's domain."""
     u0, u1, v0, v1 = job.dom
     f = job.face
     if side in ("S", "N"):

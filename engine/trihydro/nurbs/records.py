@@ -346,14 +346,17 @@ class FaceJob:
     mesh : tuple or None
         Render faces: (V, F, boundary ids) of the render mesh.
     patch : int
+    curves : dict
+        Side → its CurveEval (:func:`trihydro.nurbs.planning.side_curve`), made once.
     """
 
     __slots__ = ("brep", "index", "face", "label", "reversed", "loops", "kind", "U", "V",
                  "fine", "fine_uv", "sides", "size", "dom", "singular", "mesh", "patch",
-                 "spans")
+                 "spans", "curves")
 
     def __init__(self, brep, index, face, label):
         """A face job with nothing planned yet."""
         self.brep, self.index, self.face, self.label = brep, index, face, label
         self.mesh = None
         self.sides = None
+        self.curves = {}
