@@ -5,8 +5,10 @@ Two things live here:
 1. :func:`wrap` turns rhino3dm objects into objects with RhinoCommon's spellings: collections
    with ``Count`` (and no ``len``), iterable points, ``Vector3d.Length`` as a property,
    ``BrepTrim.Edge`` / ``IsReversed()`` / ``StartVertex``, ``BrepEdge.EdgeIndex``, mesh faces
-   as ``MeshFace`` structs, and ``BrepFace.NormalAt`` that follows the face orientation (as
-   RhinoCommon's does). Sampling a wrapped Brep with
+   as ``MeshFace`` structs, ``BrepFace.NormalAt`` that follows the face orientation (as
+   RhinoCommon's does), and ``BrepFace.ToNurbsSurface`` whose control points are
+   ``ControlPoint`` structs (Euclidean ``Location`` and ``Weight``; rhino3dm's are
+   homogeneous 4D points). Sampling a wrapped Brep with
    :class:`trihydro.nurbs.sampler.RhinoCommonAdapter` must give bit for bit the mesh that rhino3dm
    gives: that shows the sampler only uses the shared subset of the two APIs.
 2. :func:`trimmed_cylinder` builds an analytic Brep, in the same RhinoCommon spelling,
@@ -213,6 +215,67 @@ class BrepFace:
             return None
         m = self._f.GetMesh(rhino3dm.MeshType.Render)
         return None if m is None else Mesh.from_rhino3dm(m)
+
+    def ToNurbsSurface(self):
+        ns = self._f.ToNurbsSurface()
+        return None if ns is None else NurbsSurface(ns)
+
+
+class ControlPoint:
+    """RhinoCommon's ControlPoint: the Euclidean ``Location`` and its ``Weight``."""
+
+    __slots__ = ("Location", "Weight")
+
+    def __init__(self, location, weight):
+        self.Location, self.Weight = location, float(weight)
+
+
+class NurbsSurfacePointList:
+    def __init__(self, points):
+        self._pl = points
+
+    @property
+    def CountU(self):
+        return self._pl.CountU
+
+    @property
+    def CountV(self):
+        return self._pl.CountV
+
+    def GetControlPoint(self, u, v):
+        # rhino3dm gives the homogeneous (x w, y w, z w, w); RhinoCommon the location.
+        q = self._pl.GetControlPoint(u, v)
+        return ControlPoint(Point3d(q.X / q.W, q.Y / q.W, q.Z / q.W), q.W)
+
+
+class NurbsSurface:
+    def __init__(self, ns):
+        self._ns = ns
+        self.Points = NurbsSurfacePointList(ns.Points)
+        self.KnotsU = _List(ns.KnotsU[i] for i in range(len(ns.KnotsU)))
+        self.KnotsV = _List(ns.KnotsV[i] for i in range(len(ns.KnotsV)))
+
+    def Degree(self, direction):
+        return self._ns.Degree(direction)
+
+    @property
+    def OrderU(self):
+        return self._ns.OrderU
+
+    @property
+    def OrderV(self):
+        return self._ns.OrderV
+
+    @property
+    def IsRational(self):
+        return self._ns.IsRational
+
+    def Domain(self, direction):
+        d = self._ns.Domain(direction)
+        return Interval(d.T0, d.T1)
+
+    def PointAt(self, u, v):
+        return _p(self._ns.PointAt(u, v))
 
 
 class Brep:

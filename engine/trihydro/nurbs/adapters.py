@@ -3,7 +3,8 @@
 The sampler calls the geometry API that rhino3dm and RhinoCommon share on the surfaces
 themselves (``face.Domain(d)``, ``face.PointAt(u, v)``, ``face.GetSpanVector(d)``,
 ``face.OrientationIsReversed``, ``edge.Domain``, ``edge.PointAt(t)``). Where the two
-differ (list access, trims, knots, meshes, enums) it asks an adapter:
+differ (list access, trims, knots, meshes, enums, the control points of a face's NURBS
+form) it asks an adapter:
 :class:`Rhino3dmAdapter` (headless) or :class:`RhinoCommonAdapter` (inside Rhino). Neither
 library is imported here; the caller passes the module.
 """
@@ -70,6 +71,23 @@ class Rhino3dmAdapter:
         try:
             return face.GetMesh(self.m.MeshType.Render)
         except Exception:            # noqa: BLE001 -- a face without a mesh is normal
+            return None
+
+    def nurbs_form(self, face):
+        """(knots u, knots v, degree u, degree v, P (nu, nv, 3), w (nu, nv)), or None.
+
+        rhino3dm's control points are homogeneous (x w, y w, z w, w).
+        """
+        try:
+            ns = face.ToNurbsSurface()
+            pl = ns.Points
+            cu, cv = pl.CountU, pl.CountV
+            H = np.array([[_xyzw(pl.GetControlPoint(i, j)) for j in range(cv)]
+                          for i in range(cu)], float).reshape(cu, cv, 4)
+            ku = [ns.KnotsU[i] for i in range(len(ns.KnotsU))]
+            kv = [ns.KnotsV[i] for i in range(len(ns.KnotsV))]
+            return ku, kv, ns.Degree(0), ns.Degree(1), H[:, :, :3] / H[:, :, 3:], H[:, :, 3]
+        except Exception:            # noqa: BLE001 -- no NURBS form: evaluate point by point
             return None
 
     def mesh_arrays(self, mesh):
@@ -152,6 +170,24 @@ class RhinoCommonAdapter:
         except Exception:            # noqa: BLE001
             return None
 
+    def nurbs_form(self, face):
+        """(knots u, knots v, degree u, degree v, P (nu, nv, 3), w (nu, nv)), or None.
+
+        RhinoCommon's ``ControlPoint`` has the Euclidean ``Location`` and its ``Weight``.
+        """
+        try:
+            ns = face.ToNurbsSurface()
+            pl = ns.Points
+            cu, cv = pl.CountU, pl.CountV
+            cps = [[pl.GetControlPoint(i, j) for j in range(cv)] for i in range(cu)]
+            P = np.array([[_xyz(c.Location) for c in row] for row in cps], float)
+            w = np.array([[c.Weight for c in row] for row in cps], float)
+            ku = [ns.KnotsU[i] for i in range(ns.KnotsU.Count)]
+            kv = [ns.KnotsV[i] for i in range(ns.KnotsV.Count)]
+            return ku, kv, ns.Degree(0), ns.Degree(1), P.reshape(cu, cv, 3), w.reshape(cu, cv)
+        except Exception:            # noqa: BLE001 -- no NURBS form: evaluate point by point
+            return None
+
     def mesh_arrays(self, mesh):
         """Vertices (N, 3) and triangles (T, 3) of a mesh; quads split along 0-2."""
         vl = mesh.Vertices
@@ -167,6 +203,16 @@ class RhinoCommonAdapter:
     def brep_from_surface(self, surface):
         """A one-face Brep of a surface (None if it is invalid)."""
         return self.g.Brep.CreateFromSurface(surface)
+
+
+def _xyz(p):
+    """(x, y, z) of a point."""
+    return (p.X, p.Y, p.Z)
+
+
+def _xyzw(p):
+    """(x, y, z, w) of a 4D point."""
+    return (p.X, p.Y, p.Z, p.W)
 
 
 def split_quads(quads):

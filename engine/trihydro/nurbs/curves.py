@@ -2,7 +2,8 @@
 
 - :func:`weld_points` merges points closer than a tolerance (shifted grids, no tree);
 - :class:`CurveEval` is a parametric curve with a lookup table, for projections;
-- :func:`polyline_need` counts the intervals a chord tolerance needs along polylines.
+- :func:`polyline_need` counts the intervals a chord tolerance needs along polylines;
+- :func:`bspline_basis` and :func:`nurbs_grid` evaluate a NURBS surface on a grid.
 """
 from __future__ import annotations
 
@@ -117,12 +118,16 @@ class CurveEval:
         if not len(X):
             return t, dist
         ts, A, AB, L2 = self._run(lo, hi)
-        s = np.clip(((X[:, None, :] - A) * AB).sum(axis=2) / L2, 0.0, 1.0)      # (N, M)
-        d2 = ((A + s[:, :, None] * AB - X[:, None, :]) ** 2).sum(axis=2)
-        ks = np.argmin(d2, axis=1)
-        sk = s[np.arange(len(X)), ks]
-        for n in range(len(X)):
-            t[n], dist[n] = self._newton(X[n], ts, int(ks[n]), float(sk[n]), lo, hi)
+        step = max(1, 2 ** 16 // len(A))           # (N, M) blocks of at most 64 k pairs
+        for c in range(0, len(X), step):
+            Xc = X[c:c + step]
+            s = np.clip(((Xc[:, None, :] - A) * AB).sum(axis=2) / L2, 0.0, 1.0)
+            d2 = ((A + s[:, :, None] * AB - Xc[:, None, :]) ** 2).sum(axis=2)
+            ks = np.argmin(d2, axis=1)
+            sk = s[np.arange(len(Xc)), ks]
+            for n in range(len(Xc)):
+                t[c + n], dist[c + n] = self._newton(Xc[n], ts, int(ks[n]), float(sk[n]),
+                                                     lo, hi)
         return t, dist
 
     def _run(self, lo, hi):
@@ -231,3 +236,67 @@ def polyline_need(P, tol):
     seg[:, -1] += 0.5 * ang[:, -1]
     need = np.sqrt(np.maximum(cl * seg, 0.0) / (8.0 * tol)).sum(axis=1)
     return need, length, ang.sum(axis=1)
+
+
+def bspline_basis(knots, degree, t):
+    """The B-spline basis functions of an openNURBS knot vector at parameters t.
+
+    Parameters
+    ----------
+    knots : array_like, shape (n + p − 1,)
+        openNURBS knots (no superfluous end knots) of n control points, degree p.
+    degree : int
+    t : array_like, shape (m,)
+
+    Returns
+    -------
+    B : ndarray, shape (m, n)
+        B[a, i] = N_i,p(t_a) (Cox–de Boor, The NURBS Book A2.2); a row sums to 1.
+    """
+    T = np.asarray(knots, float)
+    t = np.asarray(t, float)
+    p = int(degree)
+    n = len(T) - p + 1
+    # Span s holds t in [T[s + p − 1], T[s + p]) and uses control points s .. s + p.
+    s = np.clip(np.searchsorted(T, t, side="right") - p, 0, n - p - 1)
+    N = np.zeros((len(t), p + 1))
+    N[:, 0] = 1.0
+    left = np.zeros((len(t), p + 1))
+    right = np.zeros((len(t), p + 1))
+    for r in range(1, p + 1):
+        left[:, r] = t - T[s + p - r]
+        right[:, r] = T[s + p + r - 1] - t
+        saved = np.zeros(len(t))
+        for q in range(r):
+            den = right[:, q + 1] + left[:, r - q]
+            temp = N[:, q] / np.where(den != 0.0, den, 1.0)
+            N[:, q] = saved + right[:, q + 1] * temp
+            saved = left[:, r - q] * temp
+        N[:, r] = saved
+    B = np.zeros((len(t), n))
+    rows = np.arange(len(t))[:, None]
+    B[rows, s[:, None] + np.arange(p + 1)] = N
+    return B
+
+
+def nurbs_grid(form, U, V):
+    """Points of a NURBS surface at the grid U × V.
+
+    Parameters
+    ----------
+    form : tuple
+        (knots u, knots v, degree u, degree v, P, w): openNURBS knots, Euclidean control
+        points P (nu, nv, 3) and weights w (nu, nv).
+    U, V : array_like, shape (a,), (b,)
+
+    Returns
+    -------
+    ndarray, shape (a, b, 3)
+        S(u, v) = Σ_ij N_i(u) N_j(v) w_ij P_ij / Σ_ij N_i(u) N_j(v) w_ij.
+    """
+    ku, kv, pu, pv, P, w = form
+    Bu = bspline_basis(ku, pu, U)
+    Bv = bspline_basis(kv, pv, V)
+    H = np.concatenate([P * w[:, :, None], w[:, :, None]], axis=2)        # (nu, nv, 4)
+    H = np.einsum("ai,ijc,bj->abc", Bu, H, Bv)
+    return H[:, :, :3] / H[:, :, 3:]

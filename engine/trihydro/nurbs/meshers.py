@@ -3,7 +3,9 @@
 - :func:`mesh_planar`: a planar face (deck, transom, cap), trimmed or not, ear-clipped from
   its 3D edge loops;
 - :func:`mesh_grid`: an untrimmed face, a structured grid whose boundary strips are zipped
-  to the shared edge samples (a singular side is one vertex: its strip is a fan);
+  to the shared edge samples (a singular side is one vertex: its strip is a fan); its nodes
+  come from the face's NURBS form in one pass where that form has the face's parameters
+  (:func:`face_points`);
 - :func:`mesh_uv`: a curved trimmed face, its loops pulled back to (u, v); grid cells well
   inside the trim are kept and the band between them and the trim is ear-clipped;
 - :func:`mesh_render`: the render mesh saved in the file, its boundary points on the edge
@@ -21,7 +23,7 @@ import numpy as np
 
 from ..errors import TrihydroError
 from ..geometry.polygon import area2, near_segments, points_in_polygon, triangulate_polygon
-from .curves import xyz
+from .curves import nurbs_grid, xyz
 from .edges import render_arrays
 from .planning import pull, side_curve
 from .records import fmt_point
@@ -128,7 +130,7 @@ def mesh_grid(ctx, job):
     if len(V) < 3:
         V = np.array([V[0], 0.5 * (V[0] + V[-1]), V[-1]])
     nu, nv = len(U) - 1, len(V) - 1
-    node, nodeP = grid_nodes(ctx, f, U, V)
+    node, nodeP = grid_nodes(ctx, job, U, V)
     tris = []
     # Interior quads (i, j) -> (i+1, j) -> (i+1, j+1) -> (i, j+1): CCW in (u, v).
     if nu >= 3 and nv >= 3:
@@ -173,7 +175,7 @@ def mesh_grid(ctx, job):
     return np.concatenate(tris) if tris else np.zeros((0, 3), np.int64)
 
 
-def grid_nodes(ctx, f, U, V):
+def grid_nodes(ctx, job, U, V):
     """The interior nodes (U[i], V[j]), 0 < i < nu, 0 < j < nv, evaluated into the pool.
 
     Returns
@@ -188,15 +190,60 @@ def grid_nodes(ctx, f, U, V):
     nodeP = np.zeros((nu + 1, nv + 1, 3))
     if nu < 2 or nv < 2:
         return node, nodeP
-    pa = f.PointAt
-    vs = V[1:nv].tolist()
-    pts = [xyz(pa(u, v)) for u in U[1:nu].tolist() for v in vs]
-    nodeP[1:nu, 1:nv] = np.array(pts, float).reshape(nu - 1, nv - 1, 3)
+    nodeP[1:nu, 1:nv] = face_points(ctx, job, U[1:nu], V[1:nv])
     # Row by row (i, then j), as the pool ids have always been given.
     base = len(ctx.pool)
     ctx.pool.extend(nodeP[1:nu, 1:nv].reshape(-1, 3))
     node[1:nu, 1:nv] = base + np.arange((nu - 1) * (nv - 1)).reshape(nu - 1, nv - 1)
     return node, nodeP
+
+
+def face_points(ctx, job, U, V):
+    """The face's points at the grid U × V, shape (len(U), len(V), 3).
+
+    From its NURBS form (:func:`nurbs_points`) where that serves, else point by point
+    with ``PointAt``.
+    """
+    X = nurbs_points(ctx, job, U, V)
+    if X is not None:
+        return X
+    pa = job.face.PointAt
+    vs = V.tolist()
+    pts = [xyz(pa(u, v)) for u in U.tolist() for v in vs]
+    return np.array(pts, float).reshape(len(U), len(V), 3)
+
+
+def nurbs_points(ctx, job, U, V):
+    """The face's points at the grid U × V from its NURBS form in one pass, or None.
+
+    :func:`nurbs_grid` serves when the NURBS form has the face's own parameters: checked
+    against ``PointAt`` at a node inside each knot span and at a few others, within
+    10⁻¹² × the face's size (the two differ by round-off only). None otherwise (a surface
+    of revolution, whose NURBS form is parametrised differently; no NURBS form).
+    """
+    f = job.face
+    get = getattr(ctx.adapter, "nurbs_form", None)
+    form = get(f) if get is not None and len(U) and len(V) else None
+    if form is None:
+        return None
+    X = nurbs_grid(form, U, V)
+    ii, jj = check_nodes(U, job.spans[0]), check_nodes(V, job.spans[1])
+    k = max(len(ii), len(jj))
+    ci, cj = np.resize(ii, k), np.resize(jj, k)
+    ref = np.array([xyz(f.PointAt(float(U[i]), float(V[j]))) for i, j in zip(ci, cj)])
+    if np.all(np.isfinite(X)) and np.abs(X[ci, cj] - ref).max() <= 1e-12 * job.size:
+        return X
+    return None
+
+
+def check_nodes(T, spans):
+    """Indices into T of the node nearest the middle of each knot span, and of T's
+    first, middle and last nodes and those at 0.31 and 0.73 of it (unique, sorted)."""
+    mids = 0.5 * (spans[:-1] + spans[1:])
+    near = np.abs(T[:, None] - mids[None, :]).argmin(axis=0)
+    n = len(T) - 1
+    extra = np.array([0, int(0.31 * n), n // 2, int(0.73 * n), n])
+    return np.unique(np.concatenate([near, extra]))
 
 
 def mesh_uv(ctx, job):
@@ -294,12 +341,14 @@ def mesh_uv(ctx, job):
     full = remove_pinches(full)
     tris = []
     node_id = {}
+    G = nurbs_points(ctx, job, U, V)
 
     def nid(i, j):
         """Pool id of grid node (i, j), evaluated on first use."""
         k = (i, j)
         if k not in node_id:
-            node_id[k] = ctx.add_point(np.asarray(xyz(f.PointAt(U[i], V[j])), float))
+            p = G[i, j] if G is not None else np.asarray(xyz(f.PointAt(U[i], V[j])), float)
+            node_id[k] = ctx.add_point(p)
         return node_id[k]
 
     if full.any():

@@ -8,7 +8,8 @@ the sampler calls on the surfaces themselves:
   ``face.OrientationIsReversed``;
 - ``edge.Domain.T0 / .T1`` and ``edge.PointAt(t)`` on Brep edges (curves).
 
-Where the two libraries differ (list access, trims, knots, meshes, enums), an *adapter*
+Where the two libraries differ (list access, trims, knots, meshes, enums, the control points
+of ``face.ToNurbsSurface()``, which evaluates a face's grid in one numpy pass), an *adapter*
 object does the talking (:mod:`.adapters`). The sampler never imports either library; the
 caller passes the module to the adapter.
 
