@@ -220,6 +220,11 @@ class BrepFace:
         ns = self._f.ToNurbsSurface()
         return None if ns is None else NurbsSurface(ns)
 
+    def GetNurbsFormParameterFromSurfaceParameter(self, u, v):
+        # (bool, nurbsS, nurbsT): the out parameters as Python.NET returns them.
+        ok, s, t = self._f.GetNurbsFormParameterFromSurfaceParameter(u, v)
+        return bool(ok), float(s), float(t)
+
 
 class ControlPoint:
     """RhinoCommon's ControlPoint: the Euclidean ``Location`` and its ``Weight``."""

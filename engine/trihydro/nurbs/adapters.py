@@ -90,6 +90,14 @@ class Rhino3dmAdapter:
         except Exception:            # noqa: BLE001 -- no NURBS form: evaluate point by point
             return None
 
+    def nurbs_parameter(self, face, u, v):
+        """The parameters (s, t) of the face's NURBS form at its own (u, v), or None."""
+        try:
+            ok, s, t = face.GetNurbsFormParameterFromSurfaceParameter(u, v)
+        except Exception:            # noqa: BLE001 -- no such map: no NURBS evaluation
+            return None
+        return (float(s), float(t)) if ok else None
+
     def mesh_arrays(self, mesh):
         """Vertices (N, 3) and triangles (T, 3) of a mesh; quads split along 0-2."""
         vl = mesh.Vertices
@@ -187,6 +195,14 @@ class RhinoCommonAdapter:
             return ku, kv, ns.Degree(0), ns.Degree(1), P.reshape(cu, cv, 3), w.reshape(cu, cv)
         except Exception:            # noqa: BLE001 -- no NURBS form: evaluate point by point
             return None
+
+    def nurbs_parameter(self, face, u, v):
+        """The parameters (s, t) of the face's NURBS form at its own (u, v), or None."""
+        try:
+            ok, s, t = face.GetNurbsFormParameterFromSurfaceParameter(u, v)
+        except Exception:            # noqa: BLE001 -- no such map: no NURBS evaluation
+            return None
+        return (float(s), float(t)) if ok else None
 
     def mesh_arrays(self, mesh):
         """Vertices (N, 3) and triangles (T, 3) of a mesh; quads split along 0-2."""

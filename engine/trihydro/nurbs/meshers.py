@@ -216,22 +216,34 @@ def face_points(ctx, job, U, V):
 def nurbs_points(ctx, job, U, V):
     """The face's points at the grid U × V from its NURBS form in one pass, or None.
 
-    :func:`nurbs_grid` serves when the NURBS form has the face's own parameters: checked
-    against ``PointAt`` at a node inside each knot span and at a few others, within
-    10⁻¹² × the face's size (the two differ by round-off only). None otherwise (a surface
-    of revolution, whose NURBS form is parametrised differently; no NURBS form).
+    :func:`nurbs_grid` at (U, V) serves when the NURBS form has the face's own parameters;
+    else at the NURBS parameters of U along the middle of V and of V along the middle of U
+    (a surface of revolution: its angle maps alone). Either is checked against
+    ``PointAt`` at a node inside each knot span and at a few others, within 10⁻¹² × the
+    face's size (they differ by round-off only). None when neither passes, or the face has
+    no NURBS form.
     """
     f = job.face
-    get = getattr(ctx.adapter, "nurbs_form", None)
+    ad = ctx.adapter
+    get = getattr(ad, "nurbs_form", None)
     form = get(f) if get is not None and len(U) and len(V) else None
     if form is None:
         return None
-    X = nurbs_grid(form, U, V)
     ii, jj = check_nodes(U, job.spans[0]), check_nodes(V, job.spans[1])
     k = max(len(ii), len(jj))
     ci, cj = np.resize(ii, k), np.resize(jj, k)
     ref = np.array([xyz(f.PointAt(float(U[i]), float(V[j]))) for i, j in zip(ci, cj)])
-    if np.all(np.isfinite(X)) and np.abs(X[ci, cj] - ref).max() <= 1e-12 * job.size:
+    tol = 1e-12 * job.size
+    X = nurbs_grid(form, U, V)
+    if np.all(np.isfinite(X)) and np.abs(X[ci, cj] - ref).max() <= tol:
+        return X
+    um, vm = float(U[len(U) // 2]), float(V[len(V) // 2])
+    su = [ad.nurbs_parameter(f, float(u), vm) for u in U]
+    tv = [ad.nurbs_parameter(f, um, float(v)) for v in V]
+    if any(x is None for x in su + tv):
+        return None
+    X = nurbs_grid(form, [x[0] for x in su], [x[1] for x in tv])
+    if np.all(np.isfinite(X)) and np.abs(X[ci, cj] - ref).max() <= tol:
         return X
     return None
 
