@@ -76,6 +76,9 @@ class CurveEval:
         self.breaks = b
         self.ts = np.concatenate(ts + [np.array([self.t1])]) if ts else np.array([self.t0, self.t1])
         self._tl = self.ts.tolist()                 # for bisect
+        # Projections already made, by (x, lo, hi): the faces on both sides of an edge
+        # often offer it the very same points.
+        self._done = {}
         self.pts = np.array([f(t) for t in self.ts], float)
         # The table's segments, for the nearest-segment search of each projection.
         self._A = self.pts[:-1]
@@ -154,12 +157,20 @@ class CurveEval:
         10⁻⁶ × the domain, clamped to the segments either side of k. Plain floats: the
         3-vectors are too small for numpy to pay off.
         """
+        x0, x1, x2 = float(x[0]), float(x[1]), float(x[2])
+        key = (x0, x1, x2, lo, hi)
+        out = self._done.get(key)
+        if out is None:
+            out = self._done[key] = self._iterate(x0, x1, x2, ts, k, sk, lo, hi)
+        return out
+
+    def _iterate(self, x0, x1, x2, ts, k, sk, lo, hi):
+        """The iterations of :meth:`_newton`."""
         lo = self.t0 if lo is None else lo
         hi = self.t1 if hi is None else hi
         a = max(float(ts[max(k - 1, 0)]), lo)
         b = min(float(ts[min(k + 2, len(ts) - 1)]), hi)
         t = float(ts[k] + sk * (ts[k + 1] - ts[k]))
-        x0, x1, x2 = float(x[0]), float(x[1]), float(x[2])
         f, t0, t1 = self.f, self.t0, self.t1
         span = max(t1 - t0, 1e-300)
         h = 1e-6 * span

@@ -251,14 +251,22 @@ def side_curve(job, side):
 def _side_curve(job, side):
     """A new CurveEval of the side S, E, N or W of the face's domain."""
     u0, u1, v0, v1 = job.dom
-    f = job.face
+    pa = job.face.PointAt
     if side in ("S", "N"):
         v = v0 if side == "S" else v1
-        brk = job.spans[0]
-        return CurveEval(lambda t: xyz(f.PointAt(t, v)), u0, u1, brk)
+
+        def at(t):
+            """(x, y, z) at (t, v): one call, for the projections' many evaluations."""
+            p = pa(t, v)
+            return (p.X, p.Y, p.Z)
+        return CurveEval(at, u0, u1, job.spans[0])
     u = u0 if side == "W" else u1
-    brk = job.spans[1]
-    return CurveEval(lambda t: xyz(f.PointAt(u, t)), v0, v1, brk)
+
+    def at(t):
+        """(x, y, z) at (u, t)."""
+        p = pa(u, t)
+        return (p.X, p.Y, p.Z)
+    return CurveEval(at, v0, v1, job.spans[1])
 
 
 def classify(ctx, job):

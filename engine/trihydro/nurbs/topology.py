@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry.topology import Edges, connected_components
-from .curves import CurveEval, weld_points, xyz
+from .curves import CurveEval, weld_points
 from .records import BrepRecord, LogicalEdge, LoopItem, Piece, Topology, Trim
 
 
@@ -46,7 +46,7 @@ def read_breps(adapter, breps):
         curves = []
         for e in edges:
             d = e.Domain
-            f = (lambda c: (lambda t: xyz(c.PointAt(t))))(e)
+            f = _evaluator(e.PointAt)
             curves.append(CurveEval(f, d.T0, d.T1, ad.curve_breaks(e)))
         floops = []
         for fi, face in enumerate(faces):
@@ -73,6 +73,15 @@ def read_breps(adapter, breps):
                                   verts=verts, curves=curves, loops=floops, uses=uses,
                                   evert=evert))
     return records, lo, hi
+
+
+def _evaluator(point_at):
+    """t -> (x, y, z) of an edge's ``PointAt``: one Python call per evaluation."""
+    def at(t):
+        """(x, y, z) at t."""
+        p = point_at(t)
+        return (p.X, p.Y, p.Z)
+    return at
 
 
 def build(ctx, records):
