@@ -10,6 +10,8 @@ library is imported here; the caller passes the module.
 """
 from __future__ import annotations
 
+import operator
+
 import numpy as np
 
 class Rhino3dmAdapter:
@@ -25,6 +27,11 @@ class Rhino3dmAdapter:
         """The Brep's faces, as a list."""
         fl = brep.Faces
         return [fl[i] for i in range(len(fl))]
+
+    def point_reader(self):
+        """p -> (x, y, z) of a Point3d: its ``Encode()`` dict, one call where three
+        attribute reads take longer (the same floats; 15 % of an evaluation)."""
+        return _encoded_xyz if hasattr(self.m.Point3d, "Encode") else _xyz
 
     def edges(self, brep):
         """The Brep's edges (curves), as a list."""
@@ -130,6 +137,10 @@ class RhinoCommonAdapter:
         fl = brep.Faces
         return [fl[i] for i in range(fl.Count)]
 
+    def point_reader(self):
+        """p -> (x, y, z) of a Point3d."""
+        return _xyz
+
     def edges(self, brep):
         """The Brep's edges (curves), as a list."""
         el = brep.Edges
@@ -224,6 +235,14 @@ class RhinoCommonAdapter:
 def _xyz(p):
     """(x, y, z) of a point."""
     return (p.X, p.Y, p.Z)
+
+
+_XYZ = operator.itemgetter("X", "Y", "Z")
+
+
+def _encoded_xyz(p):
+    """(x, y, z) of a rhino3dm point, from its ``Encode()`` dict."""
+    return _XYZ(p.Encode())
 
 
 def _xyzw(p):

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import TrihydroError
 from ..geometry.polygon import area2, near_segments, points_in_polygon, triangulate_polygon
-from .curves import nurbs_grid, xyz
+from .curves import nurbs_grid
 from .edges import render_arrays
 from .planning import pull, side_curve
 from .records import fmt_point
@@ -122,7 +122,6 @@ def side_points(ctx, job, side):
 
 def mesh_grid(ctx, job):
     """Triangles of an untrimmed face: an interior grid, zipped to its four sides."""
-    f = job.face
     U, V = job.U, job.V
     # Structured interior needs two intervals each way.
     if len(U) < 3:
@@ -209,7 +208,8 @@ def face_points(ctx, job, U, V):
         return X
     pa = job.face.PointAt
     vs = V.tolist()
-    pts = [xyz(pa(u, v)) for u in U.tolist() for v in vs]
+    read = job.read
+    pts = [read(pa(u, v)) for u in U.tolist() for v in vs]
     return np.array(pts, float).reshape(len(U), len(V), 3)
 
 
@@ -232,7 +232,7 @@ def nurbs_points(ctx, job, U, V):
     ii, jj = check_nodes(U, job.spans[0]), check_nodes(V, job.spans[1])
     k = max(len(ii), len(jj))
     ci, cj = np.resize(ii, k), np.resize(jj, k)
-    ref = np.array([xyz(f.PointAt(float(U[i]), float(V[j]))) for i, j in zip(ci, cj)])
+    ref = np.array([job.read(f.PointAt(float(U[i]), float(V[j]))) for i, j in zip(ci, cj)])
     tol = 1e-12 * job.size
     X = nurbs_grid(form, U, V)
     if np.all(np.isfinite(X)) and np.abs(X[ci, cj] - ref).max() <= tol:
@@ -359,7 +359,7 @@ def mesh_uv(ctx, job):
         """Pool id of grid node (i, j), evaluated on first use."""
         k = (i, j)
         if k not in node_id:
-            p = G[i, j] if G is not None else np.asarray(xyz(f.PointAt(U[i], V[j])), float)
+            p = G[i, j] if G is not None else np.asarray(job.read(f.PointAt(U[i], V[j])), float)
             node_id[k] = ctx.add_point(p)
         return node_id[k]
 

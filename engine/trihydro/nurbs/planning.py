@@ -24,12 +24,14 @@ from .records import FaceJob, Tolerances
 from .topology import face_sequence
 
 
-def face_jobs(records):
+def face_jobs(records, read=xyz):
     """A FaceJob per face of every Brep, with its domain, orientation and fine sample.
 
     Parameters
     ----------
     records : list of BrepRecord
+    read : callable, optional
+        Point3d -> (x, y, z) (:func:`trihydro.nurbs.topology.reader`).
 
     Returns
     -------
@@ -39,6 +41,7 @@ def face_jobs(records):
     for bi, b in enumerate(records):
         for fi, face in enumerate(b.faces):
             job = FaceJob(bi, fi, face, b.label)
+            job.read = read
             job.reversed = bool(face.OrientationIsReversed)
             d0, d1 = face.Domain(0), face.Domain(1)
             job.dom = (d0.T0, d0.T1, d1.T0, d1.T1)
@@ -185,7 +188,7 @@ def face_grid(job):
     fine = np.empty((len(uf), len(vf), 3))
     for i, u in enumerate(uf):
         for j, v in enumerate(vf):
-            fine[i, j] = xyz(face.PointAt(u, v))
+            fine[i, j] = job.read(face.PointAt(u, v))
     job.fine = fine
     job.fine_uv = (uf, vf)
     flat = fine.reshape(-1, 3)
@@ -251,21 +254,19 @@ def side_curve(job, side):
 def _side_curve(job, side):
     """A new CurveEval of the side S, E, N or W of the face's domain."""
     u0, u1, v0, v1 = job.dom
-    pa = job.face.PointAt
+    pa, read = job.face.PointAt, job.read
     if side in ("S", "N"):
         v = v0 if side == "S" else v1
 
         def at(t):
             """(x, y, z) at (t, v): one call, for the projections' many evaluations."""
-            p = pa(t, v)
-            return (p.X, p.Y, p.Z)
+            return read(pa(t, v))
         return CurveEval(at, u0, u1, job.spans[0])
     u = u0 if side == "W" else u1
 
     def at(t):
         """(x, y, z) at (u, t)."""
-        p = pa(u, t)
-        return (p.X, p.Y, p.Z)
+        return read(pa(u, t))
     return CurveEval(at, v0, v1, job.spans[1])
 
 
@@ -374,7 +375,7 @@ def pullback_probe(ctx, job):
 
 def pull(job, x, guess=None):
     """(u, v) of the point of the face closest to x (Gauss-Newton), and the distance."""
-    f = job.face
+    f, read = job.face, job.read
     u0, u1, v0, v1 = job.dom
     if guess is None:
         d2 = ((job.fine - x) ** 2).sum(axis=2)
@@ -385,15 +386,15 @@ def pull(job, x, guess=None):
     hu, hv = 1e-6 * (u1 - u0), 1e-6 * (v1 - v0)
     best = (u, v, np.inf)
     for _ in range(30):
-        p = np.asarray(xyz(f.PointAt(u, v)), float)
+        p = np.asarray(read(f.PointAt(u, v)), float)
         r = p - x
         dist = float(np.sqrt(r @ r))
         if dist < best[2]:
             best = (u, v, dist)
         ua, ub = max(u - hu, u0), min(u + hu, u1)
         va, vb = max(v - hv, v0), min(v + hv, v1)
-        su = (np.asarray(xyz(f.PointAt(ub, v))) - np.asarray(xyz(f.PointAt(ua, v)))) / (ub - ua)
-        sv = (np.asarray(xyz(f.PointAt(u, vb))) - np.asarray(xyz(f.PointAt(u, va)))) / (vb - va)
+        su = (np.asarray(read(f.PointAt(ub, v))) - np.asarray(read(f.PointAt(ua, v)))) / (ub - ua)
+        sv = (np.asarray(read(f.PointAt(u, vb))) - np.asarray(read(f.PointAt(u, va)))) / (vb - va)
         J = np.stack([su, sv], axis=1)
         JtJ = J.T @ J
         g = J.T @ r
@@ -408,7 +409,7 @@ def pull(job, x, guess=None):
             u, v = un, vn
             break
         u, v = un, vn
-    p = np.asarray(xyz(f.PointAt(u, v)), float)
+    p = np.asarray(read(f.PointAt(u, v)), float)
     dist = float(np.sqrt(((p - x) ** 2).sum()))
     if dist < best[2]:
         best = (u, v, dist)

@@ -16,6 +16,9 @@ from typing import Dict, List, NamedTuple, Optional, Tuple
 
 import numpy as np
 
+from .curves import xyz
+
+
 def fmt_point(p):
     """"(x, y, z)" of a point, 4 significant digits."""
     return "(%.4g, %.4g, %.4g)" % tuple(float(x) for x in p)
@@ -348,11 +351,13 @@ class FaceJob:
     patch : int
     curves : dict
         Side → its CurveEval (:func:`trihydro.nurbs.planning.side_curve`), made once.
+    read : callable
+        Point3d → (x, y, z), the adapter's reader.
     """
 
     __slots__ = ("brep", "index", "face", "label", "reversed", "loops", "kind", "U", "V",
                  "fine", "fine_uv", "sides", "size", "dom", "singular", "mesh", "patch",
-                 "spans", "curves")
+                 "spans", "curves", "read")
 
     def __init__(self, brep, index, face, label):
         """A face job with nothing planned yet."""
@@ -360,3 +365,4 @@ class FaceJob:
         self.mesh = None
         self.sides = None
         self.curves = {}
+        self.read = xyz

@@ -93,7 +93,7 @@ def sample_component(objects, adapter, resolution, join_tol=None, source=None, n
     ctx = Context(adapter, resolution, source, [] if notes is None else notes)
     records, lo, hi = topology.read_breps(adapter, breps)
     mesh_data = meshers.mesh_objects(adapter, meshes)
-    ctx.jobs = planning.face_jobs(records)
+    ctx.jobs = planning.face_jobs(records, topology.reader(adapter))
     ctx.tol = planning.tolerances(lo, hi, mesh_data, ctx.jobs, resolution, join_tol)
     topology.build(ctx, records)
     planning.plan_faces(ctx)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry.topology import Edges, connected_components
-from .curves import CurveEval, weld_points
+from .curves import CurveEval, weld_points, xyz
 from .records import BrepRecord, LogicalEdge, LoopItem, Piece, Topology, Trim
 
 
@@ -36,6 +36,7 @@ def read_breps(adapter, breps):
         Box of the edge samples and vertices (infinite when there are none).
     """
     ad = adapter
+    read = reader(ad)
     records = []
     lo = np.full(3, np.inf)
     hi = np.full(3, -np.inf)
@@ -46,7 +47,7 @@ def read_breps(adapter, breps):
         curves = []
         for e in edges:
             d = e.Domain
-            f = _evaluator(e.PointAt)
+            f = _evaluator(e.PointAt, read)
             curves.append(CurveEval(f, d.T0, d.T1, ad.curve_breaks(e)))
         floops = []
         for fi, face in enumerate(faces):
@@ -75,12 +76,17 @@ def read_breps(adapter, breps):
     return records, lo, hi
 
 
-def _evaluator(point_at):
+def reader(adapter):
+    """The adapter's point reader p -> (x, y, z), or :func:`xyz`."""
+    get = getattr(adapter, "point_reader", None)
+    return get() if get is not None else xyz
+
+
+def _evaluator(point_at, read):
     """t -> (x, y, z) of an edge's ``PointAt``: one Python call per evaluation."""
     def at(t):
         """(x, y, z) at t."""
-        p = point_at(t)
-        return (p.X, p.Y, p.Z)
+        return read(point_at(t))
     return at
 
 
