@@ -309,5 +309,8 @@ def nurbs_grid(form, U, V):
     Bu = bspline_basis(ku, pu, U)
     Bv = bspline_basis(kv, pv, V)
     H = np.concatenate([P * w[:, :, None], w[:, :, None]], axis=2)        # (nu, nv, 4)
-    H = np.einsum("ai,ijc,bj->abc", Bu, H, Bv)
+    nu, nv = w.shape
+    # Two matrix products (u, then v): a three-operand einsum loops over every index.
+    Q = (Bu @ H.reshape(nu, nv * 4)).reshape(len(Bu), nv, 4)               # (a, nv, 4)
+    H = Bv @ Q                                                             # (a, b, 4)
     return H[:, :, :3] / H[:, :, 3:]
