@@ -110,7 +110,9 @@ def side_points(ctx, job, side):
         return [ids[0], ids[0]], np.array([a, b])
     sc = side_curve(job, side)
     P = ctx.pool
-    t = sc.project_many(np.array([P[i] for i in ids], float))[0]
+    # The ends are the domain's corners: only the points between them are projected.
+    t = np.empty(len(ids))
+    t[1:-1] = sc.project_many(np.array([P[i] for i in ids[1:-1]], float))[0]
     t[0], t[-1] = a, b
     if np.any(np.diff(t) < -1e-9 * (b - a)):
         raise TrihydroError(
