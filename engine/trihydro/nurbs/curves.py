@@ -304,13 +304,21 @@ def nurbs_grid(form, U, V):
     -------
     ndarray, shape (a, b, 3)
         S(u, v) = Σ_ij N_i(u) N_j(v) w_ij P_ij / Σ_ij N_i(u) N_j(v) w_ij.
+
+    Raises
+    ------
+    ValueError
+        Knots that do not fit the control points.
     """
     ku, kv, pu, pv, P, w = form
     Bu = bspline_basis(ku, pu, U)
     Bv = bspline_basis(kv, pv, V)
-    H = np.concatenate([P * w[:, :, None], w[:, :, None]], axis=2)        # (nu, nv, 4)
     nu, nv = w.shape
+    if Bu.shape[1] != nu or Bv.shape[1] != nv:
+        raise ValueError("knots and control points do not match")
+    H = np.concatenate([P * w[:, :, None], w[:, :, None]], axis=2)        # (nu, nv, 4)
     # Two matrix products (u, then v): a three-operand einsum loops over every index.
     Q = (Bu @ H.reshape(nu, nv * 4)).reshape(len(Bu), nv, 4)               # (a, nv, 4)
     H = Bv @ Q                                                             # (a, b, 4)
-    return H[:, :, :3] / H[:, :, 3:]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return H[:, :, :3] / H[:, :, 3:]

@@ -236,18 +236,27 @@ def nurbs_points(ctx, job, U, V):
     ci, cj = np.resize(ii, k), np.resize(jj, k)
     ref = np.array([job.read(f.PointAt(float(U[i]), float(V[j]))) for i, j in zip(ci, cj)])
     tol = 1e-12 * job.size
-    X = nurbs_grid(form, U, V)
-    if np.all(np.isfinite(X)) and np.abs(X[ci, cj] - ref).max() <= tol:
+    X = _grid_or_none(form, U, V)
+    if X is not None and np.abs(X[ci, cj] - ref).max() <= tol:
         return X
     um, vm = float(U[len(U) // 2]), float(V[len(V) // 2])
     su = [ad.nurbs_parameter(f, float(u), vm) for u in U]
     tv = [ad.nurbs_parameter(f, um, float(v)) for v in V]
     if any(x is None for x in su + tv):
         return None
-    X = nurbs_grid(form, [x[0] for x in su], [x[1] for x in tv])
-    if np.all(np.isfinite(X)) and np.abs(X[ci, cj] - ref).max() <= tol:
+    X = _grid_or_none(form, [x[0] for x in su], [x[1] for x in tv])
+    if X is not None and np.abs(X[ci, cj] - ref).max() <= tol:
         return X
     return None
+
+
+def _grid_or_none(form, U, V):
+    """:func:`nurbs_grid`, or None when the form does not evaluate to finite points."""
+    try:
+        X = nurbs_grid(form, U, V)
+    except (ValueError, IndexError):
+        return None
+    return X if np.all(np.isfinite(X)) else None
 
 
 def check_nodes(T, spans):
