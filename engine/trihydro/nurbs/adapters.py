@@ -3,11 +3,14 @@
 The sampler calls the geometry API that rhino3dm and RhinoCommon share on the surfaces
 themselves (``face.Domain(d)``, ``face.PointAt(u, v)``, ``face.GetSpanVector(d)``,
 ``face.OrientationIsReversed``, ``edge.Domain``, ``edge.PointAt(t)``). Where the two
-differ (list access, trims, knots, meshes, enums) it asks an adapter:
+differ (list access, trims, knots, meshes, enums, the control points of a face's NURBS
+form) it asks an adapter:
 :class:`Rhino3dmAdapter` (headless) or :class:`RhinoCommonAdapter` (inside Rhino). Neither
 library is imported here; the caller passes the module.
 """
 from __future__ import annotations
+
+import operator
 
 import numpy as np
 
@@ -24,6 +27,11 @@ class Rhino3dmAdapter:
         """The Brep's faces, as a list."""
         fl = brep.Faces
         return [fl[i] for i in range(len(fl))]
+
+    def point_reader(self):
+        """p -> (x, y, z) of a Point3d: its ``Encode()`` dict, one call where three
+        attribute reads take longer (the same floats; 15 % of an evaluation)."""
+        return _encoded_xyz if hasattr(self.m.Point3d, "Encode") else _xyz
 
     def edges(self, brep):
         """The Brep's edges (curves), as a list."""
@@ -72,6 +80,31 @@ class Rhino3dmAdapter:
         except Exception:            # noqa: BLE001 -- a face without a mesh is normal
             return None
 
+    def nurbs_form(self, face):
+        """(knots u, knots v, degree u, degree v, P (nu, nv, 3), w (nu, nv)), or None.
+
+        rhino3dm's control points are homogeneous (x w, y w, z w, w).
+        """
+        try:
+            ns = face.ToNurbsSurface()
+            pl = ns.Points
+            cu, cv = pl.CountU, pl.CountV
+            H = np.array([[_xyzw(pl.GetControlPoint(i, j)) for j in range(cv)]
+                          for i in range(cu)], float).reshape(cu, cv, 4)
+            ku = [ns.KnotsU[i] for i in range(len(ns.KnotsU))]
+            kv = [ns.KnotsV[i] for i in range(len(ns.KnotsV))]
+            return ku, kv, ns.Degree(0), ns.Degree(1), H[:, :, :3] / H[:, :, 3:], H[:, :, 3]
+        except Exception:            # noqa: BLE001 -- no NURBS form: evaluate point by point
+            return None
+
+    def nurbs_parameter(self, face, u, v):
+        """The parameters (s, t) of the face's NURBS form at its own (u, v), or None."""
+        try:
+            ok, s, t = face.GetNurbsFormParameterFromSurfaceParameter(u, v)
+        except Exception:            # noqa: BLE001 -- no such map: no NURBS evaluation
+            return None
+        return (float(s), float(t)) if ok else None
+
     def mesh_arrays(self, mesh):
         """Vertices (N, 3) and triangles (T, 3) of a mesh; quads split along 0-2."""
         vl = mesh.Vertices
@@ -103,6 +136,10 @@ class RhinoCommonAdapter:
         """The Brep's faces, as a list."""
         fl = brep.Faces
         return [fl[i] for i in range(fl.Count)]
+
+    def point_reader(self):
+        """p -> (x, y, z) of a Point3d."""
+        return _xyz
 
     def edges(self, brep):
         """The Brep's edges (curves), as a list."""
@@ -152,6 +189,32 @@ class RhinoCommonAdapter:
         except Exception:            # noqa: BLE001
             return None
 
+    def nurbs_form(self, face):
+        """(knots u, knots v, degree u, degree v, P (nu, nv, 3), w (nu, nv)), or None.
+
+        RhinoCommon's ``ControlPoint`` has the Euclidean ``Location`` and its ``Weight``.
+        """
+        try:
+            ns = face.ToNurbsSurface()
+            pl = ns.Points
+            cu, cv = pl.CountU, pl.CountV
+            cps = [[pl.GetControlPoint(i, j) for j in range(cv)] for i in range(cu)]
+            P = np.array([[_xyz(c.Location) for c in row] for row in cps], float)
+            w = np.array([[c.Weight for c in row] for row in cps], float)
+            ku = [ns.KnotsU[i] for i in range(ns.KnotsU.Count)]
+            kv = [ns.KnotsV[i] for i in range(ns.KnotsV.Count)]
+            return ku, kv, ns.Degree(0), ns.Degree(1), P.reshape(cu, cv, 3), w.reshape(cu, cv)
+        except Exception:            # noqa: BLE001 -- no NURBS form: evaluate point by point
+            return None
+
+    def nurbs_parameter(self, face, u, v):
+        """The parameters (s, t) of the face's NURBS form at its own (u, v), or None."""
+        try:
+            ok, s, t = face.GetNurbsFormParameterFromSurfaceParameter(u, v)
+        except Exception:            # noqa: BLE001 -- no such map: no NURBS evaluation
+            return None
+        return (float(s), float(t)) if ok else None
+
     def mesh_arrays(self, mesh):
         """Vertices (N, 3) and triangles (T, 3) of a mesh; quads split along 0-2."""
         vl = mesh.Vertices
@@ -167,6 +230,24 @@ class RhinoCommonAdapter:
     def brep_from_surface(self, surface):
         """A one-face Brep of a surface (None if it is invalid)."""
         return self.g.Brep.CreateFromSurface(surface)
+
+
+def _xyz(p):
+    """(x, y, z) of a point."""
+    return (p.X, p.Y, p.Z)
+
+
+_XYZ = operator.itemgetter("X", "Y", "Z")
+
+
+def _encoded_xyz(p):
+    """(x, y, z) of a rhino3dm point, from its ``Encode()`` dict."""
+    return _XYZ(p.Encode())
+
+
+def _xyzw(p):
+    """(x, y, z, w) of a 4D point."""
+    return (p.X, p.Y, p.Z, p.W)
 
 
 def split_quads(quads):

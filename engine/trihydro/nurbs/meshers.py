@@ -3,7 +3,9 @@
 - :func:`mesh_planar`: a planar face (deck, transom, cap), trimmed or not, ear-clipped from
   its 3D edge loops;
 - :func:`mesh_grid`: an untrimmed face, a structured grid whose boundary strips are zipped
-  to the shared edge samples (a singular side is one vertex: its strip is a fan);
+  to the shared edge samples (a singular side is one vertex: its strip is a fan); its nodes
+  come from the face's NURBS form in one pass where that form has the face's parameters
+  (:func:`face_points`);
 - :func:`mesh_uv`: a curved trimmed face, its loops pulled back to (u, v); grid cells well
   inside the trim are kept and the band between them and the trim is ear-clipped;
 - :func:`mesh_render`: the render mesh saved in the file, its boundary points on the edge
@@ -21,7 +23,7 @@ import numpy as np
 
 from ..errors import TrihydroError
 from ..geometry.polygon import area2, near_segments, points_in_polygon, triangulate_polygon
-from .curves import xyz
+from .curves import nurbs_grid
 from .edges import render_arrays
 from .planning import pull, side_curve
 from .records import fmt_point
@@ -108,7 +110,9 @@ def side_points(ctx, job, side):
         return [ids[0], ids[0]], np.array([a, b])
     sc = side_curve(job, side)
     P = ctx.pool
-    t = np.array([sc.project(np.asarray(P[i], float))[0] for i in ids])
+    # The ends are the domain's corners: only the points between them are projected.
+    t = np.empty(len(ids))
+    t[1:-1] = sc.project_many(np.array([P[i] for i in ids[1:-1]], float))[0]
     t[0], t[-1] = a, b
     if np.any(np.diff(t) < -1e-9 * (b - a)):
         raise TrihydroError(
@@ -120,7 +124,6 @@ def side_points(ctx, job, side):
 
 def mesh_grid(ctx, job):
     """Triangles of an untrimmed face: an interior grid, zipped to its four sides."""
-    f = job.face
     U, V = job.U, job.V
     # Structured interior needs two intervals each way.
     if len(U) < 3:
@@ -128,12 +131,7 @@ def mesh_grid(ctx, job):
     if len(V) < 3:
         V = np.array([V[0], 0.5 * (V[0] + V[-1]), V[-1]])
     nu, nv = len(U) - 1, len(V) - 1
-    node = np.empty((nu + 1, nv + 1), dtype=np.int64)
-    nodeP = np.zeros((nu + 1, nv + 1, 3))
-    for i in range(1, nu):
-        for j in range(1, nv):
-            nodeP[i, j] = xyz(f.PointAt(U[i], V[j]))
-            node[i, j] = ctx.add_point(nodeP[i, j])
+    node, nodeP = grid_nodes(ctx, job, U, V)
     tris = []
     # Interior quads (i, j) -> (i+1, j) -> (i+1, j+1) -> (i, j+1): CCW in (u, v).
     if nu >= 3 and nv >= 3:
@@ -176,6 +174,99 @@ def mesh_grid(ctx, job):
         strips.append(g[ok])
     tris.extend(strips)
     return np.concatenate(tris) if tris else np.zeros((0, 3), np.int64)
+
+
+def grid_nodes(ctx, job, U, V):
+    """The interior nodes (U[i], V[j]), 0 < i < nu, 0 < j < nv, evaluated into the pool.
+
+    Returns
+    -------
+    node : ndarray of int, shape (nu + 1, nv + 1)
+        Pool ids (interior entries only; the boundary ones are undefined).
+    nodeP : ndarray, shape (nu + 1, nv + 1, 3)
+        Their points (zero on the boundary).
+    """
+    nu, nv = len(U) - 1, len(V) - 1
+    node = np.empty((nu + 1, nv + 1), dtype=np.int64)
+    nodeP = np.zeros((nu + 1, nv + 1, 3))
+    if nu < 2 or nv < 2:
+        return node, nodeP
+    nodeP[1:nu, 1:nv] = face_points(ctx, job, U[1:nu], V[1:nv])
+    # Row by row (i, then j), as the pool ids have always been given.
+    base = len(ctx.pool)
+    ctx.pool.extend(nodeP[1:nu, 1:nv].reshape(-1, 3))
+    node[1:nu, 1:nv] = base + np.arange((nu - 1) * (nv - 1)).reshape(nu - 1, nv - 1)
+    return node, nodeP
+
+
+def face_points(ctx, job, U, V):
+    """The face's points at the grid U × V, shape (len(U), len(V), 3).
+
+    From its NURBS form (:func:`nurbs_points`) where that serves, else point by point
+    with ``PointAt``.
+    """
+    X = nurbs_points(ctx, job, U, V)
+    if X is not None:
+        return X
+    pa = job.face.PointAt
+    vs = V.tolist()
+    read = job.read
+    pts = [read(pa(u, v)) for u in U.tolist() for v in vs]
+    return np.array(pts, float).reshape(len(U), len(V), 3)
+
+
+def nurbs_points(ctx, job, U, V):
+    """The face's points at the grid U × V from its NURBS form in one pass, or None.
+
+    :func:`nurbs_grid` at (U, V) serves when the NURBS form has the face's own parameters;
+    else at the NURBS parameters of U along the middle of V and of V along the middle of U
+    (a surface of revolution: its angle maps alone). Either is checked against
+    ``PointAt`` at a node inside each knot span and at a few others, within 10⁻¹² × the
+    face's size (they differ by round-off only). None when neither passes, or the face has
+    no NURBS form.
+    """
+    f = job.face
+    ad = ctx.adapter
+    get = getattr(ad, "nurbs_form", None)
+    form = get(f) if get is not None and len(U) and len(V) else None
+    if form is None:
+        return None
+    ii, jj = check_nodes(U, job.spans[0]), check_nodes(V, job.spans[1])
+    k = max(len(ii), len(jj))
+    ci, cj = np.resize(ii, k), np.resize(jj, k)
+    ref = np.array([job.read(f.PointAt(float(U[i]), float(V[j]))) for i, j in zip(ci, cj)])
+    tol = 1e-12 * job.size
+    X = _grid_or_none(form, U, V)
+    if X is not None and np.abs(X[ci, cj] - ref).max() <= tol:
+        return X
+    um, vm = float(U[len(U) // 2]), float(V[len(V) // 2])
+    su = [ad.nurbs_parameter(f, float(u), vm) for u in U]
+    tv = [ad.nurbs_parameter(f, um, float(v)) for v in V]
+    if any(x is None for x in su + tv):
+        return None
+    X = _grid_or_none(form, [x[0] for x in su], [x[1] for x in tv])
+    if X is not None and np.abs(X[ci, cj] - ref).max() <= tol:
+        return X
+    return None
+
+
+def _grid_or_none(form, U, V):
+    """:func:`nurbs_grid`, or None when the form does not evaluate to finite points."""
+    try:
+        X = nurbs_grid(form, U, V)
+    except (ValueError, IndexError):
+        return None
+    return X if np.all(np.isfinite(X)) else None
+
+
+def check_nodes(T, spans):
+    """Indices into T of the node nearest the middle of each knot span, and of T's
+    first, middle and last nodes and those at 0.31 and 0.73 of it (unique, sorted)."""
+    mids = 0.5 * (spans[:-1] + spans[1:])
+    near = np.abs(T[:, None] - mids[None, :]).argmin(axis=0)
+    n = len(T) - 1
+    extra = np.array([0, int(0.31 * n), n // 2, int(0.73 * n), n])
+    return np.unique(np.concatenate([near, extra]))
 
 
 def mesh_uv(ctx, job):
@@ -273,12 +364,14 @@ def mesh_uv(ctx, job):
     full = remove_pinches(full)
     tris = []
     node_id = {}
+    G = nurbs_points(ctx, job, U, V)
 
     def nid(i, j):
         """Pool id of grid node (i, j), evaluated on first use."""
         k = (i, j)
         if k not in node_id:
-            node_id[k] = ctx.add_point(np.asarray(xyz(f.PointAt(U[i], V[j])), float))
+            p = G[i, j] if G is not None else np.asarray(job.read(f.PointAt(U[i], V[j])), float)
+            node_id[k] = ctx.add_point(p)
         return node_id[k]
 
     if full.any():

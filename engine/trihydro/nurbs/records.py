@@ -16,6 +16,9 @@ from typing import Dict, List, NamedTuple, Optional, Tuple
 
 import numpy as np
 
+from .curves import xyz
+
+
 def fmt_point(p):
     """"(x, y, z)" of a point, 4 significant digits."""
     return "(%.4g, %.4g, %.4g)" % tuple(float(x) for x in p)
@@ -346,14 +349,20 @@ class FaceJob:
     mesh : tuple or None
         Render faces: (V, F, boundary ids) of the render mesh.
     patch : int
+    curves : dict
+        Side → its CurveEval (:func:`trihydro.nurbs.planning.side_curve`), made once.
+    read : callable
+        Point3d → (x, y, z), the adapter's reader.
     """
 
     __slots__ = ("brep", "index", "face", "label", "reversed", "loops", "kind", "U", "V",
                  "fine", "fine_uv", "sides", "size", "dom", "singular", "mesh", "patch",
-                 "spans")
+                 "spans", "curves", "read")
 
     def __init__(self, brep, index, face, label):
         """A face job with nothing planned yet."""
         self.brep, self.index, self.face, self.label = brep, index, face, label
         self.mesh = None
         self.sides = None
+        self.curves = {}
+        self.read = xyz

@@ -8,7 +8,8 @@ the sampler calls on the surfaces themselves:
   ``face.OrientationIsReversed``;
 - ``edge.Domain.T0 / .T1`` and ``edge.PointAt(t)`` on Brep edges (curves).
 
-Where the two libraries differ (list access, trims, knots, meshes, enums), an *adapter*
+Where the two libraries differ (list access, trims, knots, meshes, enums, the control points
+of ``face.ToNurbsSurface()``, which evaluates a face's grid in one numpy pass), an *adapter*
 object does the talking (:mod:`.adapters`). The sampler never imports either library; the
 caller passes the module to the adapter.
 
@@ -92,7 +93,7 @@ def sample_component(objects, adapter, resolution, join_tol=None, source=None, n
     ctx = Context(adapter, resolution, source, [] if notes is None else notes)
     records, lo, hi = topology.read_breps(adapter, breps)
     mesh_data = meshers.mesh_objects(adapter, meshes)
-    ctx.jobs = planning.face_jobs(records)
+    ctx.jobs = planning.face_jobs(records, topology.reader(adapter))
     ctx.tol = planning.tolerances(lo, hi, mesh_data, ctx.jobs, resolution, join_tol)
     topology.build(ctx, records)
     planning.plan_faces(ctx)
