@@ -2,6 +2,7 @@ import collections
 import copy
 import functools
 import hashlib
+import inspect
 import json
 import logging
 import os
@@ -117,17 +118,30 @@ class _Memo:
     Each hit returns a deep copy (a test may change what it gets) and replays the notes
     the call logged, so a command's standard error is what a fresh call would give.
     Exceptions are not cached: each failing call runs again. The ``size`` most recently
-    used answers are kept (the generated models of the fuzz tests never come back).
+    used answers are kept (the generated models of the fuzz tests never come back; 256,
+    so that the many small models of a session do not push the samples out before the
+    last test that reads them).
     """
 
-    def __init__(self, fn, key, size=64):
+    def __init__(self, fn, key, size=256):
         self.fn, self.key, self.size = fn, key, size
+        self.signature = inspect.signature(fn)
         self.store = collections.OrderedDict()
         self.misses = self.hits = 0
         functools.update_wrapper(self, fn)
 
+    def _key(self, *args, **kw):
+        """The key of the call with every argument bound to its parameter, defaults
+        filled in: ``load_3dm(p)`` and ``load_3dm(p, resolution=None)`` are one call."""
+        try:
+            bound = self.signature.bind(*args, **kw)
+        except TypeError:
+            return None                 # the function's own error, uncached
+        bound.apply_defaults()
+        return self.key(*bound.args, **bound.kwargs)
+
     def __call__(self, *args, **kw):
-        key = self.key(*args, **kw)
+        key = self._key(*args, **kw)
         if key is None:
             return self.fn(*args, **kw)
         hit = self.store.get(key)
