@@ -6,6 +6,7 @@ import inspect
 import json
 import logging
 import os
+import pickle
 import sys
 
 import numpy as np
@@ -140,11 +141,19 @@ class _Memo:
         bound.apply_defaults()
         return self.key(*bound.args, **bound.kwargs)
 
+    def _reuse(self, key, args, kw):
+        """An answer stored under another key that is this call's too (None: none)."""
+        return None
+
     def __call__(self, *args, **kw):
         key = self._key(*args, **kw)
         if key is None:
             return self.fn(*args, **kw)
         hit = self.store.get(key)
+        if hit is None:
+            hit = self._reuse(key, args, kw)
+            if hit is not None:
+                self.store[key] = hit
         log = logging.getLogger("trihydro")
         if hit is None:
             self.misses += 1
@@ -208,7 +217,7 @@ def _geometry_key(geom):
 
 def _sampling_key(objects, adapter, resolution=None, join_tolerance=None, source=None):
     """:func:`trihydro.nurbs.sampler.sample_objects`'s key: every object's kind, label
-    and content, the adapter, the resolution and the tolerance."""
+    and content, the adapter, the resolution and the tolerance, then the file name."""
     objs = []
     for kind, geom, label in objects:
         g = _geometry_key(geom)
@@ -217,6 +226,24 @@ def _sampling_key(objects, adapter, resolution=None, join_tolerance=None, source
         objs.append((kind, label, g))
     return (tuple(objs), type(adapter).__module__, type(adapter).__name__,
             _option_key(resolution), repr(join_tolerance), source)
+
+
+class _SamplingMemo(_Memo):
+    """:class:`_Memo` of ``sample_objects``, which uses ``source`` (the file name) only
+    in its messages: a sample whose notes and log never name its file is the same for
+    any file name, so the same objects read from a copy of a model (the OUT.3dm a
+    drawing was written to, a document of another name) reuse it."""
+
+    def _reuse(self, key, args, kw):
+        for other, (value, records) in reversed(self.store.items()):
+            if other[:-1] != key[:-1]:
+                continue
+            named = (other[-1] or "model").encode()
+            if named in pickle.dumps(value) or any(
+                    named in r.getMessage().encode() for r in records):
+                continue
+            return value, records
+        return None
 
 
 def _install_sample_caches():
@@ -231,7 +258,7 @@ def _install_sample_caches():
     if not isinstance(file3dm.load_3dm, _Memo):
         file3dm.load_3dm = _Memo(file3dm.load_3dm, _file_key)
     if not isinstance(sampler.sample_objects, _Memo):
-        sampler.sample_objects = _Memo(sampler.sample_objects, _sampling_key)
+        sampler.sample_objects = _SamplingMemo(sampler.sample_objects, _sampling_key)
     if not isinstance(loaders.load, _Memo):
         loaders.load = _Memo(loaders.load, _file_key)
     return file3dm.load_3dm, sampler.sample_objects, loaders.load
