@@ -54,6 +54,22 @@ def reference_hull(name):
     return path
 
 
+@functools.lru_cache(maxsize=None)
+def reference_mesh(name):
+    """(vertices, faces) of a gzipped STL reference hull, read once per session (the DTC,
+    0.7 s to read, is checked by test_kernel and test_reference_hulls); read-only, so no
+    test can change another's. Skips the test when the folder is absent."""
+    import gzip
+    import io
+
+    import trimesh
+    with gzip.open(reference_hull(name), "rb") as fh:
+        m = trimesh.load(io.BytesIO(fh.read()), file_type="stl")
+    v, f = np.array(m.vertices), np.array(m.faces)
+    v.flags.writeable = f.flags.writeable = False
+    return v, f
+
+
 def slope(ns, errs):
     """Log-log slope of error against count: the convergence order."""
     return -np.polyfit(np.log(ns), np.log(np.abs(errs)), 1)[0]

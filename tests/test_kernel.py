@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from conftest import make_body, reference_hull, slope
+from conftest import make_body, reference_mesh, slope
 from trihydro import Body, Component, Plane, hydrostatics, upright_table
 from trihydro.geometry import shapes
 from trihydro.hydro.kernel import ROW_KEYS, polygon_properties
@@ -138,15 +138,12 @@ def test_against_trimesh_slice_and_cap(shape):
 
 
 def test_dtc_against_trimesh():
-    import gzip, io
-    path = reference_hull("DTC-scaled.stl.gz")
-    with gzip.open(path, "rb") as fh:
-        m = trimesh.load(io.BytesIO(fh.read()), file_type="stl")
-    body = make_body((m.vertices, m.faces))
+    v, f = reference_mesh("DTC-scaled.stl.gz")
+    body = make_body((v, f))
     for heel in (0.0, 20.0):
         plane = Plane.from_draft(0.244, heel, 0.5, 3.0)
         h = hydrostatics(body, plane=plane)
-        vol, cm = trimesh_below(m.vertices, m.faces, plane)
+        vol, cm = trimesh_below(v, f, plane)
         assert h.volume == pytest.approx(vol, rel=1e-9)
         np.testing.assert_allclose(h.cob, cm, atol=1e-9 * 6)
 

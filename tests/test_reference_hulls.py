@@ -4,13 +4,10 @@ The meshes live in ../shared/reference-hulls (test data, not part of the project
 test skips when its file is absent. The published figures are of the smooth hulls, so the
 only difference allowed is the meshes' faceting, which the bands below state.
 """
-import gzip
-import io
 
 import pytest
-import trimesh
 
-from conftest import make_body, reference_hull
+from conftest import make_body, reference_hull, reference_mesh
 from trihydro import hydrostatics, load
 
 
@@ -19,10 +16,7 @@ def test_dtc_model_against_its_particulars():
     # Ship Technology Research 59(3), 2012): full-scale displacement volume 173 467 m³
     # and wetted surface 22 032 m² (without rudder) at T = 14.5 m; C_B = 0.661 on
     # L_pp = 355 m and B = 51 m.
-    path = reference_hull("DTC-scaled.stl.gz")
-    with gzip.open(path, "rb") as fh:
-        m = trimesh.load(io.BytesIO(fh.read()), file_type="stl")
-    body = make_body((m.vertices, m.faces), name="DTC")
+    body = make_body(reference_mesh("DTC-scaled.stl.gz"), name="DTC")
     s = 59.407
     h = hydrostatics(body, draft=14.5 / s)
     assert h.volume == pytest.approx(173467.0 / s ** 3, rel=2e-3)
