@@ -254,9 +254,14 @@ class _SamplingMemo(_Memo):
         for other, (value, records) in reversed(self.store.items()):
             if other[:-1] != key[:-1]:
                 continue
-            named = (other[-1] or "model").encode()
-            if named in pickle.dumps(value) or any(
-                    named in r.getMessage().encode() for r in records):
+            # The file as the messages name it ("model" for none), or its last part.
+            named = other[-1] or "model"
+            try:
+                text = pickle.dumps(value) + "\n".join(
+                    r.getMessage() for r in records).encode()
+            except Exception:       # noqa: BLE001 -- cannot tell: sample it again
+                continue
+            if any(n.encode() in text for n in {named, os.path.basename(named)}):
                 continue
             return value, records
         return None
