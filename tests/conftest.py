@@ -2,9 +2,11 @@ import collections
 import copy
 import functools
 import hashlib
+import inspect
 import json
 import logging
 import os
+import pickle
 import sys
 
 import numpy as np
@@ -50,6 +52,22 @@ def reference_hull(name):
     if not os.path.exists(path):
         pytest.skip("reference hull %s not present" % name)
     return path
+
+
+@functools.lru_cache(maxsize=None)
+def reference_mesh(name):
+    """(vertices, faces) of a gzipped STL reference hull, read once per session (the DTC,
+    0.7 s to read, is checked by test_kernel and test_reference_hulls); read-only, so no
+    test can change another's. Skips the test when the folder is absent."""
+    import gzip
+    import io
+
+    import trimesh
+    with gzip.open(reference_hull(name), "rb") as fh:
+        m = trimesh.load(io.BytesIO(fh.read()), file_type="stl")
+    v, f = np.array(m.vertices), np.array(m.faces)
+    v.flags.writeable = f.flags.writeable = False
+    return v, f
 
 
 def slope(ns, errs):
@@ -117,20 +135,41 @@ class _Memo:
     Each hit returns a deep copy (a test may change what it gets) and replays the notes
     the call logged, so a command's standard error is what a fresh call would give.
     Exceptions are not cached: each failing call runs again. The ``size`` most recently
-    used answers are kept (the generated models of the fuzz tests never come back).
+    used answers are kept (the generated models of the fuzz tests never come back; 256,
+    so that the many small models of a session do not push the samples out before the
+    last test that reads them).
     """
 
-    def __init__(self, fn, key, size=64):
+    def __init__(self, fn, key, size=256):
         self.fn, self.key, self.size = fn, key, size
+        self.signature = inspect.signature(fn)
         self.store = collections.OrderedDict()
         self.misses = self.hits = 0
         functools.update_wrapper(self, fn)
 
+    def _key(self, *args, **kw):
+        """The key of the call with every argument bound to its parameter, defaults
+        filled in: ``load_3dm(p)`` and ``load_3dm(p, resolution=None)`` are one call."""
+        try:
+            bound = self.signature.bind(*args, **kw)
+        except TypeError:
+            return None                 # the function's own error, uncached
+        bound.apply_defaults()
+        return self.key(*bound.args, **bound.kwargs)
+
+    def _reuse(self, key, args, kw):
+        """An answer stored under another key that is this call's too (None: none)."""
+        return None
+
     def __call__(self, *args, **kw):
-        key = self.key(*args, **kw)
+        key = self._key(*args, **kw)
         if key is None:
             return self.fn(*args, **kw)
         hit = self.store.get(key)
+        if hit is None:
+            hit = self._reuse(key, args, kw)
+            if hit is not None:
+                self.store[key] = hit
         log = logging.getLogger("trihydro")
         if hit is None:
             self.misses += 1
@@ -194,7 +233,7 @@ def _geometry_key(geom):
 
 def _sampling_key(objects, adapter, resolution=None, join_tolerance=None, source=None):
     """:func:`trihydro.nurbs.sampler.sample_objects`'s key: every object's kind, label
-    and content, the adapter, the resolution and the tolerance."""
+    and content, the adapter, the resolution and the tolerance, then the file name."""
     objs = []
     for kind, geom, label in objects:
         g = _geometry_key(geom)
@@ -203,6 +242,29 @@ def _sampling_key(objects, adapter, resolution=None, join_tolerance=None, source
         objs.append((kind, label, g))
     return (tuple(objs), type(adapter).__module__, type(adapter).__name__,
             _option_key(resolution), repr(join_tolerance), source)
+
+
+class _SamplingMemo(_Memo):
+    """:class:`_Memo` of ``sample_objects``, which uses ``source`` (the file name) only
+    in its messages: a sample whose notes and log never name its file is the same for
+    any file name, so the same objects read from a copy of a model (the OUT.3dm a
+    drawing was written to, a document of another name) reuse it."""
+
+    def _reuse(self, key, args, kw):
+        for other, (value, records) in reversed(self.store.items()):
+            if other[:-1] != key[:-1]:
+                continue
+            # The file as the messages name it ("model" for none), or its last part.
+            named = other[-1] or "model"
+            try:
+                text = pickle.dumps(value) + "\n".join(
+                    r.getMessage() for r in records).encode()
+            except Exception:       # noqa: BLE001 -- cannot tell: sample it again
+                continue
+            if any(n.encode() in text for n in {named, os.path.basename(named)}):
+                continue
+            return value, records
+        return None
 
 
 def _install_sample_caches():
@@ -217,7 +279,7 @@ def _install_sample_caches():
     if not isinstance(file3dm.load_3dm, _Memo):
         file3dm.load_3dm = _Memo(file3dm.load_3dm, _file_key)
     if not isinstance(sampler.sample_objects, _Memo):
-        sampler.sample_objects = _Memo(sampler.sample_objects, _sampling_key)
+        sampler.sample_objects = _SamplingMemo(sampler.sample_objects, _sampling_key)
     if not isinstance(loaders.load, _Memo):
         loaders.load = _Memo(loaders.load, _file_key)
     return file3dm.load_3dm, sampler.sample_objects, loaders.load
