@@ -26,6 +26,15 @@ def _import_unrewritten(name):
         sys.meta_path[:0] = hooks
 
 
+# Hypothesis keeps a cache (.hypothesis/) in the working directory even without an
+# example database: a temporary one instead, as for every file a test writes.
+if "HYPOTHESIS_STORAGE_DIRECTORY" not in os.environ:
+    import atexit
+    import shutil
+    import tempfile
+    _HYPOTHESIS_HOME = tempfile.mkdtemp(prefix="trihydro-hypothesis-")
+    os.environ["HYPOTHESIS_STORAGE_DIRECTORY"] = _HYPOTHESIS_HOME
+    atexit.register(shutil.rmtree, _HYPOTHESIS_HOME, True)
 _import_unrewritten("hypothesis")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
