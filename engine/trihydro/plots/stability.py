@@ -11,6 +11,10 @@ from .common import _plt, layout, subplots
 DEG = math.pi / 180.0
 
 
+#: A light box behind a criterion's label on a plot.
+_LABEL_BOX = dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8)
+
+
 def plot_gz(result, criteria=None, title=None):
     """The GZ curve with GM0's tangent, GZmax, θf, θd, θv and the IS-Code areas shaded.
 
@@ -27,7 +31,7 @@ def plot_gz(result, criteria=None, title=None):
         np.array([p.heel for p in result.curve_points]),
         np.array([p.gz for p in result.curve_points]))
     s = result.summary
-    fig, ax = subplots(figsize=(10, 6))
+    fig, ax = subplots(figsize=(12, 6))
     ax.axhline(0.0, color="k", lw=0.8)
     ax.plot(h, gz, "-", color="C0", lw=2, label="GZ (%s trim)" % (
         "free" if result.trim_mode == "free" else "fixed"))
@@ -76,13 +80,18 @@ def plot_gz(result, criteria=None, title=None):
                 b = d.get("upto_deg", top)
                 ax.plot([a, b], [r.required, r.required], "-", color="C3", lw=1,
                         alpha=0.7)
-                ax.annotate("%s >= %g m" % (r.id, r.required), (a, r.required),
-                            fontsize=7, color="C3", xytext=(2, 3), textcoords="offset points")
+                # At the level's far end, on a light box: legible over lines and fills.
+                ax.annotate("%s >= %g m" % (r.id, r.required), (b, r.required),
+                            fontsize=7, color="C3", xytext=(-2, 3), textcoords="offset points",
+                            ha="right", va="bottom", bbox=_LABEL_BOX)
             elif r.unit == "deg" and "gz_max" in d:
                 ax.axvline(r.required, color="C3", ls="-.", lw=0.8, alpha=0.6)
-                ax.annotate("%s >= %g deg" % (r.id, r.required), (r.required, 0),
-                            fontsize=7, color="C3", rotation=90, xytext=(-9, 3),
-                            textcoords="offset points")
+                # At the top of the axes, right of its line: above the curve's maximum
+                # (the axes hold GM's tangent up to 1.15 GZmax), clear of the areas.
+                ax.annotate("%s >= %g deg" % (r.id, r.required), (r.required, 1.0),
+                            xycoords=("data", "axes fraction"), fontsize=7, color="C3",
+                            xytext=(3, -4), textcoords="offset points", ha="left", va="top",
+                            bbox=_LABEL_BOX)
         w = getattr(criteria, "weather", None)
         if w is not None:
             _weather_marks(ax, h, gz, w)
@@ -96,7 +105,10 @@ def plot_gz(result, criteria=None, title=None):
     ax.set_xlabel("heel to port [deg]" if getattr(result, "side", 1) < 0 else "heel [deg]")
     ax.set_ylabel("GZ [m]")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, loc="upper left", framealpha=0.85)
+    # The legend sits outside the axes, right of the plot, above the verdict: never on the
+    # curve, the tangent or a criterion's mark.
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
+              framealpha=0.9)
     ax.set_title("GZ curve, displacement %.1f t, KG %.3f m" % (s["displacement"], s["kg"])
                  + (" — %s" % title if title else ""))
     layout(fig)
@@ -157,7 +169,9 @@ def plot_kn(result, title=None):
             ax.plot(result.masses, result.kn[:, j], "-", marker=marks[j % len(marks)], ms=3,
                     color=plt_cm(0.05 + 0.9 * j / n), label="%g deg" % hdeg)
         ax.set_xlabel("displacement [t]")
-        ax.legend(fontsize=7, ncol=2, title="heel")
+        # Outside the axes, right of the plot: a legend of many heels would cover curves.
+        ax.legend(fontsize=7, ncol=1 if len(result.heels) <= 20 else 2, title="heel",
+                  loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     else:
         ax.plot(result.heels, result.kn[0], "-o", ms=3,
                 label="displacement %.1f t" % result.masses[0])

@@ -38,7 +38,12 @@ def plot_ballast_sweep(rows, tank=None, title=None, method=None):
                          ("kg_v", "KG_v [m]", "s--"), ("vcb", "VCB [m]", "^-")):
         ax.plot(x, [r[key] for r in rows], st, label=lab)
     ax.set_ylabel("height above base [m]")
-    ax.legend(fontsize=8)
+    # One row in headroom above KM: "best" put it on KM's markers, and KM, KG and VCB
+    # leave no place that is free on every model.
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, hi + 0.18 * (hi - lo))
+    ax.legend(fontsize=8, ncol=4, loc="upper center", borderaxespad=0.3, columnspacing=1.0,
+              handlelength=1.8)
     ax = axes[1, 1]
     for key, lab, st in (("gm", "GM [m]", "o-"), ("gm_eff", "GM_eff = GM - GG_v [m]", "s--")):
         ax.plot(x, [r[key] for r in rows], st, label=lab)
