@@ -263,25 +263,6 @@ class NurbsSurface:
     def Degree(self, direction):
         return self._ns.Degree(direction)
 
-    @property
-    def OrderU(self):
-        return self._ns.OrderU
-
-    @property
-    def OrderV(self):
-        return self._ns.OrderV
-
-    @property
-    def IsRational(self):
-        return self._ns.IsRational
-
-    def Domain(self, direction):
-        d = self._ns.Domain(direction)
-        return Interval(d.T0, d.T1)
-
-    def PointAt(self, u, v):
-        return _p(self._ns.PointAt(u, v))
-
 
 class Brep:
     def __init__(self, brep):

@@ -99,11 +99,7 @@ class Rhino3dmAdapter:
 
     def nurbs_parameter(self, face, u, v):
         """The parameters (s, t) of the face's NURBS form at its own (u, v), or None."""
-        try:
-            ok, s, t = face.GetNurbsFormParameterFromSurfaceParameter(u, v)
-        except Exception:            # noqa: BLE001 -- no such map: no NURBS evaluation
-            return None
-        return (float(s), float(t)) if ok else None
+        return _nurbs_parameter(face, u, v)
 
     def mesh_arrays(self, mesh):
         """Vertices (N, 3) and triangles (T, 3) of a mesh; quads split along 0-2."""
@@ -209,11 +205,7 @@ class RhinoCommonAdapter:
 
     def nurbs_parameter(self, face, u, v):
         """The parameters (s, t) of the face's NURBS form at its own (u, v), or None."""
-        try:
-            ok, s, t = face.GetNurbsFormParameterFromSurfaceParameter(u, v)
-        except Exception:            # noqa: BLE001 -- no such map: no NURBS evaluation
-            return None
-        return (float(s), float(t)) if ok else None
+        return _nurbs_parameter(face, u, v)
 
     def mesh_arrays(self, mesh):
         """Vertices (N, 3) and triangles (T, 3) of a mesh; quads split along 0-2."""
@@ -230,6 +222,16 @@ class RhinoCommonAdapter:
     def brep_from_surface(self, surface):
         """A one-face Brep of a surface (None if it is invalid)."""
         return self.g.Brep.CreateFromSurface(surface)
+
+
+def _nurbs_parameter(face, u, v):
+    """``GetNurbsFormParameterFromSurfaceParameter``, spelt alike in rhino3dm and
+    RhinoCommon (Python.NET returns the out parameters): (s, t), or None."""
+    try:
+        ok, s, t = face.GetNurbsFormParameterFromSurfaceParameter(u, v)
+    except Exception:            # noqa: BLE001 -- no such map: no NURBS evaluation
+        return None
+    return (float(s), float(t)) if ok else None
 
 
 def _xyz(p):
