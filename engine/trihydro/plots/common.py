@@ -4,12 +4,12 @@ from __future__ import annotations
 from ..errors import require
 
 
-def _plt():
+def _plt(what="plotting (--plot)"):
     """matplotlib.pyplot on the Agg backend (through require, every time: a missing
-    matplotlib is one line of error however it went missing)."""
-    matplotlib = require("matplotlib", "plotting (--plot)")
+    matplotlib is one line of error, naming ``what`` needed it, however it went missing)."""
+    matplotlib = require("matplotlib", what)
     matplotlib.use("Agg")
-    return require("matplotlib.pyplot", "plotting (--plot)")
+    return require("matplotlib.pyplot", what)
 
 
 def subplots(*args, **kwargs):

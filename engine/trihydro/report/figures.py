@@ -7,14 +7,12 @@ import math
 
 import numpy as np
 
+from ..plots.common import _plt as _pyplot
 from ..plots.common import layout
 
 
 def _plt():
-    from ..errors import require
-    matplotlib = require("matplotlib", "the booklet's figures")
-    matplotlib.use("Agg")
-    return require("matplotlib.pyplot", "the booklet's figures")
+    return _pyplot("the booklet's figures")
 
 
 def svg(fig):
