@@ -1,6 +1,7 @@
 import collections
 import copy
 import functools
+import gc
 import hashlib
 import inspect
 import json
@@ -11,6 +12,14 @@ import sys
 
 import numpy as np
 import pytest
+
+
+# Full garbage collections scan every tracked object: with pytest's rewriting, hypothesis,
+# matplotlib and the session caches alive, each took 100-160 ms, 25-30 times per worker
+# (about 4 s of each worker's CPU). The collector waits until the tests are collected, and
+# what exists then (modules, rewritten tests, the libraries the tests use) is frozen out of
+# its scans (see pytest_collection_finish).
+gc.disable()
 
 
 def _import_unrewritten(name):
@@ -295,3 +304,19 @@ def _install_sample_caches():
 
 
 SAMPLED, SAMPLED_OBJECTS, LOADED = _install_sample_caches()
+
+
+def pytest_collection_finish(session):
+    """Import the heavy libraries that most workers' tests use, then freeze all that is
+    alive into the collector's permanent generation and turn it back on: later
+    collections scan only what the tests make (see the top of this file)."""
+    for name in ("matplotlib", "matplotlib.pyplot", "scipy.spatial", "trimesh", "rhino3dm",
+                 "shapely"):
+        try:
+            __import__(name)
+        except ImportError:         # a missing one fails its own tests, not this hook
+            continue
+        if name == "matplotlib":
+            sys.modules[name].use("Agg")
+    gc.freeze()
+    gc.enable()

@@ -202,7 +202,10 @@ def test_every_loader_corrupted(tmp_path, capsys, fmt, how, where, byte):
 # ---------------------------------------------------------------------------------------
 # The JSON payload's values
 
-JUNK = st.one_of(st.none(), st.booleans(), st.text(max_size=6),
+# Text of any characters but surrogates, as st.text()'s default alphabet (the UTF-8 codec)
+# gives, without that codec's one-off scan of all of Unicode (1.7 s of CPU).
+JUNK = st.one_of(st.none(), st.booleans(),
+                 st.text(st.characters(exclude_categories=("Cs",)), max_size=6),
                  st.integers(-2 ** 70, 2 ** 70), st.floats(allow_nan=True, allow_infinity=True),
                  st.lists(st.integers(-3, 3), max_size=4), st.just({}))
 
