@@ -21,7 +21,9 @@ choice, for the library called from elsewhere), and reports:
 Then the end-to-end wall time of ``trihydro gz`` (37 heels) and ``trihydro hydrostatics``
 (63 drafts) on the 116k-triangle DTC ASCII STL when ../shared/reference-hulls has it, with
 the engine's bytecode compiled once before the timed runs (as ``pip install`` compiles it:
-a user never waits for the compiler; ``PYTHONDONTWRITEBYTECODE`` is overridden for them).
+a user never waits for the compiler; ``PYTHONDONTWRITEBYTECODE`` is overridden for them):
+without the cache of loaded models, on a first run that stores the model in it, and on
+the later runs that read it (:mod:`trihydro.io.modelcache`).
 """
 import gzip
 import json
@@ -133,27 +135,38 @@ def run_case(path, numpy_hugepages=False):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def cli_wall(args, pycache, repeat=3, numpy_hugepages=False):
-    """(best wall, median wall, best CPU) seconds of ``trihydro ARGS`` as a whole process;
-    the CPU (user + system of the child) is the better guide on a shared machine. The
-    engine's bytecode goes to ``pycache``, written by an untimed first run."""
+def cli_wall(args, pycache, cache, repeat=3, numpy_hugepages=False):
+    """{mode: (best wall, median wall, best CPU)} seconds of ``trihydro ARGS`` as a whole
+    process; the CPU (user + system of the child) is the better guide on a shared machine.
+    The engine's bytecode goes to ``pycache``, written by an untimed first run. The modes
+    of the cache of loaded models (folder ``cache``): ``off`` (``--no-cache``), ``first``
+    (the cache emptied before each run: the load plus storing it) and ``cached`` (read
+    from it)."""
     import resource
-    env = dict(os.environ, PYTHONPATH=ENGINE, PYTHONPYCACHEPREFIX=pycache)
+    env = dict(os.environ, PYTHONPATH=ENGINE, PYTHONPYCACHEPREFIX=pycache,
+               TRIHYDRO_CACHE="on", TRIHYDRO_CACHE_DIR=cache)
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     if numpy_hugepages:
         env["NUMPY_MADVISE_HUGEPAGE"] = "1"     # the command would turn it off otherwise
-    subprocess.run([sys.executable, "-m", "trihydro.cli"] + args, env=env, check=True,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    best, cpus = [], []
-    for _ in range(repeat):
-        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "trihydro.cli"] + args, env=env, check=True,
-                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        best.append(time.perf_counter() - t)
-        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
-    return min(best), sorted(best)[len(best) // 2], min(cpus)
+
+    def run(extra=()):
+        subprocess.run([sys.executable, "-m", "trihydro.cli"] + list(extra) + args, env=env,
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    run(["--no-cache"])
+    out = {}
+    for mode in ("off", "first", "cached"):
+        best, cpus = [], []
+        for _ in range(repeat):
+            if mode == "first":
+                shutil.rmtree(cache, ignore_errors=True)
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t = time.perf_counter()
+            run(["--no-cache"] if mode == "off" else [])
+            best.append(time.perf_counter() - t)
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
+        out[mode] = (min(best), sorted(best)[len(best) // 2], min(cpus))
+    return out
 
 
 def main(argv=None):
@@ -190,13 +203,19 @@ def main(argv=None):
             with gzip.open(DTC, "rb") as src, open(stl, "wb") as dst:
                 shutil.copyfileobj(src, dst)
             pycache = os.path.join(tmp, "pycache")
+            cache = os.path.join(tmp, "model-cache")
             gz = cli_wall(["gz", stl, "--mass", "0.8", "--cog", "3,0,0.2", "--heel", "0:90:2.5",
-                           "--fixed-trim"], pycache, numpy_hugepages=hugepages)
-            hy = cli_wall(["hydrostatics", stl, "--drafts", "0.05:0.36:0.005"], pycache,
+                           "--fixed-trim"], pycache, cache, numpy_hugepages=hugepages)
+            hy = cli_wall(["hydrostatics", stl, "--drafts", "0.05:0.36:0.005"], pycache, cache,
                           numpy_hugepages=hugepages)
-            print("DTC (116k triangles, ASCII STL), end to end: trihydro gz (37 heels) "
-                  "%.2f s (median %.2f; CPU %.2f s), trihydro hydrostatics (63 drafts) %.2f s "
-                  "(median %.2f; CPU %.2f s)" % (gz[0], gz[1], gz[2], hy[0], hy[1], hy[2]))
+            print("DTC (116k triangles, ASCII STL), end to end, best wall (median; best CPU) s:")
+            print("%-46s %-22s %s" % ("", "trihydro gz (37 heels)",
+                                      "trihydro hydrostatics (63 drafts)"))
+            for mode, what in (("off", "without the cache (--no-cache)"),
+                               ("first", "first run (the load stored in the cache)"),
+                               ("cached", "later runs (the load from the cache)")):
+                print("%-46s %-22s %s" % (what, "%.2f (%.2f; %.2f)" % gz[mode],
+                                          "%.2f (%.2f; %.2f)" % hy[mode]))
         print("load average at the end: %s" % " ".join("%.2f" % x for x in os.getloadavg()))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -46,6 +46,18 @@ if "HYPOTHESIS_STORAGE_DIRECTORY" not in os.environ:
     atexit.register(shutil.rmtree, _HYPOTHESIS_HOME, True)
 _import_unrewritten("hypothesis")
 
+# The command line's cache of loaded models (trihydro.io.modelcache) is off for the suite,
+# so each test loads what it names (tests/test_modelcache.py turns it on in a temporary
+# folder); and never in the user's own cache folder.
+os.environ.setdefault("TRIHYDRO_CACHE", "off")
+if "TRIHYDRO_CACHE_DIR" not in os.environ:
+    import atexit
+    import shutil
+    import tempfile
+    _MODEL_CACHE = tempfile.mkdtemp(prefix="trihydro-model-cache-")
+    os.environ["TRIHYDRO_CACHE_DIR"] = _MODEL_CACHE
+    atexit.register(shutil.rmtree, _MODEL_CACHE, True)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "engine"))
 REFERENCE_HULLS = os.path.join(os.path.dirname(ROOT), "shared", "reference-hulls")

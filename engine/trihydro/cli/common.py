@@ -109,14 +109,21 @@ def check_positive(value, what):
 # The model and the load
 
 def load_model(args):
-    """Load MODEL with the reading options (once per command: the body is kept on args)."""
+    """Load MODEL with the reading options (once per command: the body is kept on args),
+    through the cache of loaded models (:mod:`trihydro.io.modelcache`) unless
+    ``--no-cache``."""
     import numpy as np
     body = getattr(args, "_body", None)
     if body is None:
         from ..io.loaders import load
         from ..nurbs.resolution import resolution_from_args
-        body = load(args.model, units=args.units, resolution=resolution_from_args(args),
+        opts = dict(units=args.units, resolution=resolution_from_args(args),
                     mirror=getattr(args, "mirror", None), tanks=getattr(args, "tank_shell", None))
+        if getattr(args, "no_cache", False):
+            body = load(args.model, **opts)
+        else:
+            from ..io.modelcache import cached_load
+            body = cached_load(load, args.model, **opts)
         args._body = body
     from ..io.output import set_snap_scale
     # Round-off below 1e-12 of the body's size is printed as 0 in every output.
