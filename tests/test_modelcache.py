@@ -196,16 +196,20 @@ def test_prune_keeps_the_most_recently_used(tmp_path):
 def test_two_processes_share_the_cache(tmp_path):
     """The real thing: a first command stores (its writer thread finishes before the
     process ends), a second one reads (and marks the entry used); the same output."""
-    model = str(tmp_path / "trimaran.3dm")          # sampled: well over MIN_SECONDS
-    shutil.copy(os.path.join(ROOT, "samples", "trimaran.3dm"), model)
+    model = model_copy(tmp_path)
     folder = tmp_path / "c"
-    env = {"TRIHYDRO_CACHE": "on", "TRIHYDRO_CACHE_DIR": str(folder)}
-    args = ["hydrostatics", model, "--drafts", "3"]
+    env = {"TRIHYDRO_CACHE": "on", "TRIHYDRO_CACHE_DIR": str(folder),
+           "TRIHYDRO_CACHE_MIN_SECONDS": "0"}
+    args = ["hydrostatics", model, "--drafts", "10"]
     first = run_subprocess(*args, env=env)
-    assert first.returncode == 0, first.stderr
+    assert first.returncode == 0 and "touch over" in first.stderr, first.stderr
     (name,) = os.listdir(folder)
     assert name.endswith(".pickle")
     os.utime(folder / name, (1000.0, 1000.0))
     second = run_subprocess(*args, env=env)
     assert (second.stdout, second.stderr) == (first.stdout, first.stderr)
     assert os.listdir(folder) == [name] and os.stat(folder / name).st_mtime > 1000.0
+    # A load quicker than the threshold is not stored.
+    env["TRIHYDRO_CACHE_MIN_SECONDS"] = "1e9"
+    run_subprocess(*args, env=dict(env, TRIHYDRO_CACHE_DIR=str(tmp_path / "d")))
+    assert not os.path.exists(tmp_path / "d")

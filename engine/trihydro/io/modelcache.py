@@ -20,7 +20,7 @@ What makes an entry the same load, all of which is in its key:
 An entry holds the loaded :class:`~trihydro.hydro.body.Body` and the notes the load
 logged, which a hit logs again: a command's output is the same, byte for byte, with or
 without the cache (tests/test_modelcache.py). Loads that fail are never stored; loads
-faster than :data:`MIN_SECONDS` are not worth storing.
+faster than :data:`MIN_SECONDS` are not worth storing (``TRIHYDRO_CACHE_MIN_SECONDS``).
 
 Where: ``$TRIHYDRO_CACHE_DIR``, else ``$XDG_CACHE_HOME/trihydro``, else
 ``~/.cache/trihydro`` (on Windows ``%LOCALAPPDATA%\\trihydro\\cache``). The folder is
@@ -41,7 +41,8 @@ import sys
 import tempfile
 import time
 
-#: Loads faster than this (seconds) are not stored: reading them is as quick as the cache.
+#: Loads faster than this (seconds) are not stored: reading them is as quick as the cache
+#: (``TRIHYDRO_CACHE_MIN_SECONDS`` sets another).
 MIN_SECONDS = 0.2
 #: The most the folder holds (bytes); the least recently used entries are removed first.
 MAX_BYTES = 2 << 30
@@ -55,6 +56,13 @@ def enabled(environ=None):
     environ = os.environ if environ is None else environ
     return environ.get("TRIHYDRO_CACHE", "").strip().lower() not in ("0", "off", "no",
                                                                      "false")
+
+
+def _min_seconds():
+    try:
+        return float(os.environ["TRIHYDRO_CACHE_MIN_SECONDS"])
+    except (KeyError, ValueError):
+        return MIN_SECONDS
 
 
 def cache_dir(environ=None):
@@ -292,7 +300,7 @@ def cached_load(load, path, **options):
             lg = logging.getLogger(logger)
             if lg.isEnabledFor(lvl):
                 lg.log(lvl, "%s", message)
-    if time.perf_counter() - t0 >= MIN_SECONDS:
+    if time.perf_counter() - t0 >= _min_seconds():
         trusted = _private_dir(folder, create=True)
         if trusted:
             _store(trusted, name, {"format": FORMAT, "body": body, "notes": grab.records})
