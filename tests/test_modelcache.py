@@ -213,3 +213,17 @@ def test_two_processes_share_the_cache(tmp_path):
     env["TRIHYDRO_CACHE_MIN_SECONDS"] = "1e9"
     run_subprocess(*args, env=dict(env, TRIHYDRO_CACHE_DIR=str(tmp_path / "d")))
     assert not os.path.exists(tmp_path / "d")
+
+
+def test_the_digest_reads_regular_files_only(tmp_path):
+    model = model_copy(tmp_path)
+    with open(model, "rb") as fh:
+        data = fh.read()
+    import hashlib
+    assert modelcache.file_digest(model) == (len(data), hashlib.sha1(data).hexdigest())
+    assert modelcache.file_digest(str(tmp_path / "missing.stl")) is None
+    assert modelcache.file_digest(str(tmp_path)) is None            # a folder
+    if hasattr(os, "mkfifo"):
+        fifo = tmp_path / "pipe.stl"
+        os.mkfifo(fifo)
+        assert modelcache.file_digest(str(fifo)) is None     # neither opened nor read

@@ -117,11 +117,36 @@ def _option(value):
     return repr(value)
 
 
-def entry_key(path, data, options):
-    """The hex digest that names the entry of one load."""
+def file_digest(path):
+    """(size, SHA-1 hex digest) of a regular file's bytes, read in 1 MB blocks; None for
+    anything else (a FIFO is never read twice) or a file that cannot be read (the loader
+    then says what is wrong with it)."""
+    try:
+        if not stat.S_ISREG(os.stat(path).st_mode):     # opening a FIFO would wait
+            return None
+        with open(path, "rb") as fh:
+            if not stat.S_ISREG(os.fstat(fh.fileno()).st_mode):
+                return None
+            h = hashlib.sha1()
+            size = 0
+            block = bytearray(1 << 20)
+            view = memoryview(block)
+            while True:
+                n = fh.readinto(block)
+                if not n:
+                    break
+                h.update(view[:n])
+                size += n
+    except OSError:
+        return None
+    return size, h.hexdigest()
+
+
+def entry_key(path, digest, options):
+    """The hex digest that names the entry of one load: ``digest`` is
+    :func:`file_digest`'s."""
     ext = os.path.splitext(path)[1].lower()
-    parts = (engine_fingerprint(), os.fspath(path), len(data),
-             hashlib.sha1(data).hexdigest(), _reader_version(ext),
+    parts = (engine_fingerprint(), os.fspath(path), digest, _reader_version(ext),
              tuple((k, _option(v)) for k, v in sorted(options.items())))
     return hashlib.sha1(repr(parts).encode()).hexdigest()
 
@@ -238,12 +263,23 @@ def _remove(p):
 
 
 class _Capture(logging.Handler):
+    """Keeps (logger name, level, message) of each record, for :func:`_replay`."""
+
     def __init__(self):
         logging.Handler.__init__(self)
         self.records = []
 
     def emit(self, record):
         self.records.append((record.name, record.levelno, record.getMessage()))
+
+
+def _replay(records):
+    """Log captured records again, each through its own logger and only if enabled (so
+    ``-q`` silences them as it would the first time)."""
+    for logger, level, message in records:
+        lg = logging.getLogger(logger)
+        if lg.isEnabledFor(level):
+            lg.log(level, "%s", message)
 
 
 def cached_load(load, path, **options):
@@ -263,26 +299,16 @@ def cached_load(load, path, **options):
         The loaded body; the notes the load logged are logged (again, on a hit).
     """
     path = os.fspath(path)
-    folder = cache_dir() if enabled() else None
-    data = None
-    if folder is not None:
-        try:
-            if stat.S_ISREG(os.stat(path).st_mode):     # never read a FIFO twice
-                with open(path, "rb") as fh:
-                    data = fh.read()
-        except OSError:
-            data = None         # the loader names what is wrong with the file
-    if data is None:
+    digest = file_digest(path) if enabled() else None
+    if digest is None:
         return load(path, **options)
-    name = entry_key(path, data, options)
+    folder = cache_dir()
+    name = entry_key(path, digest, options)
     log = logging.getLogger("trihydro")
     trusted = _private_dir(folder, create=False)
     entry = _read(os.path.join(trusted, name + _SUFFIX)) if trusted else None
     if entry is not None:
-        for logger, level, message in entry["notes"]:
-            lg = logging.getLogger(logger)
-            if lg.isEnabledFor(level):
-                lg.log(level, "%s", message)
+        _replay(entry["notes"])
         return entry["body"]
     grab = _Capture()
     handlers, level, propagate = log.handlers[:], log.level, log.propagate
@@ -296,10 +322,7 @@ def cached_load(load, path, **options):
         log.handlers[:] = handlers
         log.setLevel(level)
         log.propagate = propagate
-        for logger, lvl, message in grab.records:
-            lg = logging.getLogger(logger)
-            if lg.isEnabledFor(lvl):
-                lg.log(lvl, "%s", message)
+        _replay(grab.records)
     if time.perf_counter() - t0 >= _min_seconds():
         trusted = _private_dir(folder, create=True)
         if trusted:
