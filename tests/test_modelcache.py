@@ -227,3 +227,16 @@ def test_the_digest_reads_regular_files_only(tmp_path):
         fifo = tmp_path / "pipe.stl"
         os.mkfifo(fifo)
         assert modelcache.file_digest(str(fifo)) is None     # neither opened nor read
+
+
+def test_the_batch_runner_does_not_fill_the_cache(cache, monkeypatch):
+    """A batch loads each model once itself; its shipped copies and generated variants
+    would only fill the cache."""
+    folder, calls = cache
+    monkeypatch.setenv("TRIHYDRO_CACHE_MIN_SECONDS", "0")      # its pool's processes too
+    from trihydro.batch import Case, run
+    cases = [Case("c%d" % i, "hydrostatics", {"model": SEMISUB, "drafts": "10"})
+             for i in range(2)]
+    for workers in (1, 2):
+        assert all(r["ok"] for r in run(cases, workers=workers))
+    assert not os.path.exists(folder)

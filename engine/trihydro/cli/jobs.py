@@ -246,6 +246,10 @@ def load(case):
     """The case's model, loaded as the command would load it: ``(body, notes)``."""
     from .common import load_model
     args = _parse(case)
+    # The runner loads each model once per run and hands it to its cases itself; the cache
+    # of loaded models (for commands run one after another) would only fill with bodies
+    # of shipped copies and generated variants that no later command names.
+    args.no_cache = True
     with _notes() as notes:
         body = load_model(args)
     return body, list(dict.fromkeys(notes + list(body.notes)))

@@ -6,7 +6,8 @@ criteria, the booklet); each would read the file again, run the mesh checks (wel
 shells, open edges, crossing surfaces) and build the tree and the prefix sums. For the
 116k-triangle DTC that is about 0.6 s of a 0.9 s ``trihydro gz``; from the cache it is
 about 0.05 s (BENCHMARKS.md). The engine's own :func:`trihydro.load` never uses it: only
-:func:`trihydro.cli.common.load_model`.
+:func:`trihydro.cli.common.load_model`, and not for the batch runner (which loads each
+model once per run itself).
 
 What makes an entry the same load, all of which is in its key:
 
