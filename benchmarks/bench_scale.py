@@ -150,7 +150,7 @@ def cli_wall(args, pycache, cache, repeat=3, numpy_hugepages=False):
         env["NUMPY_MADVISE_HUGEPAGE"] = "1"     # the command would turn it off otherwise
 
     def run(extra=()):
-        subprocess.run([sys.executable, "-m", "trihydro.cli"] + list(extra) + args, env=env,
+        subprocess.run([sys.executable, "-m", "trihydro.cli"] + args + list(extra), env=env,
                        check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     run(["--no-cache"])
     out = {}

@@ -49,7 +49,7 @@ def model_copy(tmp_path, name="semisub.stl"):
 def test_a_hit_gives_the_same_output_byte_for_byte(cache, tmp_path):
     folder, calls = cache
     model = model_copy(tmp_path)
-    fresh = run_cli("--no-cache", GZ[0], model, *GZ[1:])
+    fresh = run_cli(GZ[0], model, "--no-cache", *GZ[1:])
     assert fresh.returncode == 0 and "touch over" in fresh.stderr
     assert entries(folder) == [] and len(calls) == 1
     first = run_cli(GZ[0], model, *GZ[1:])             # loads and stores
@@ -60,12 +60,12 @@ def test_a_hit_gives_the_same_output_byte_for_byte(cache, tmp_path):
         assert (r.returncode, r.stdout, r.stderr) == (0, fresh.stdout, fresh.stderr)
     quiet = run_cli("-q", GZ[0], model, *GZ[1:])       # the replayed notes obey -q
     assert len(calls) == 2 and quiet.stderr == ""
-    assert quiet.stdout == run_cli("-q", "--no-cache", GZ[0], model, *GZ[1:]).stdout
+    assert quiet.stdout == run_cli("-q", GZ[0], model, "--no-cache", *GZ[1:]).stdout
     assert len(calls) == 3
     # Another command on the same model and options shares the entry.
     h = run_cli("hydrostatics", model, "--drafts", "10:20:5")
     assert h.returncode == 0 and len(calls) == 3
-    assert h.stdout == run_cli("--no-cache", "hydrostatics", model,
+    assert h.stdout == run_cli("hydrostatics", model, "--no-cache",
                                "--drafts", "10:20:5").stdout
 
 
@@ -85,7 +85,7 @@ def test_everything_a_load_depends_on_is_in_the_key(cache, tmp_path, monkeypatch
     with open(other, "r+b") as fh:
         fh.seek(84)
         fh.write(records.tobytes())
-    before = run_cli("--no-cache", "hydrostatics", other, "--drafts", "10")
+    before = run_cli("hydrostatics", other, "--no-cache", "--drafts", "10")
     after = run_cli("hydrostatics", other, "--drafts", "10")
     assert after.stdout == before.stdout and len(entries(folder)) == 4
     n = len(calls)
@@ -159,7 +159,7 @@ def _umask():
 def test_off_by_environment_or_option(cache, tmp_path, monkeypatch):
     folder, calls = cache
     model = model_copy(tmp_path)
-    assert run_cli("--no-cache", "hydrostatics", model, "--drafts", "10").returncode == 0
+    assert run_cli("hydrostatics", model, "--no-cache", "--drafts", "10").returncode == 0
     for off in ("off", "0", "no", "False"):
         monkeypatch.setenv("TRIHYDRO_CACHE", off)
         assert run_cli("hydrostatics", model, "--drafts", "10").returncode == 0

@@ -74,6 +74,10 @@ def add_model_arguments(p):
                    help="an inner shell of a mesh file is a tank named NAME (SHELL: its "
                         "index, as the error that names it says; COMPONENT:SHELL in a file "
                         "of several objects); repeatable")
+    p.add_argument("--no-cache", action="store_true",
+                   help="read and check MODEL anew, without the cache of loaded models "
+                        "(~/.cache/trihydro, or $TRIHYDRO_CACHE_DIR; TRIHYDRO_CACHE=off "
+                        "turns it off for good)")
     g = p.add_argument_group("NURBS sampling (.3dm)")
     from ..nurbs.resolution import add_resolution_arguments
     add_resolution_arguments(g)

@@ -176,7 +176,7 @@ def _reading_dests():
     from .args import add_model_arguments
     p = argparse.ArgumentParser(add_help=False)
     add_model_arguments(p)
-    return sorted(a.dest for a in p._actions if a.dest not in ("model", "help"))
+    return sorted(a.dest for a in p._actions if a.dest not in ("model", "help", "no_cache"))
 
 
 def model_key(case):

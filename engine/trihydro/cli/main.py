@@ -56,10 +56,6 @@ def build_parser(command=None):
         description="Exact triangle hydrostatics and intact stability of floating bodies.")
     parser.add_argument("--version", action="version", version="trihydro " + __version__)
     parser.add_argument("-q", "--quiet", action="store_true", help="do not print notes")
-    parser.add_argument("--no-cache", action="store_true",
-                        help="read and check MODEL anew, without the cache of loaded models "
-                             "(~/.cache/trihydro, or $TRIHYDRO_CACHE_DIR; TRIHYDRO_CACHE=off "
-                             "turns it off for good)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     family = COMMANDS.get(command)
     for f in (family,) if family else COMMAND_FAMILIES:

@@ -27,7 +27,7 @@ Where: ``$TRIHYDRO_CACHE_DIR``, else ``$XDG_CACHE_HOME/trihydro``, else
 ``~/.cache/trihydro`` (on Windows ``%LOCALAPPDATA%\\trihydro\\cache``). The folder is
 made private (0700) and is read only if it belongs to the user and nobody else may write
 to it, since its entries are pickles. It holds at most :data:`MAX_BYTES`; the entries
-used least recently go first. ``TRIHYDRO_CACHE=off`` (or ``trihydro --no-cache``)
+used least recently go first. ``TRIHYDRO_CACHE=off`` (or a command's ``--no-cache``)
 turns the cache off; deleting the folder is always safe. A cache that cannot be read or
 written (a full disk, a corrupt entry) is passed over: the model is loaded as without it.
 """
