@@ -240,3 +240,11 @@ def test_the_batch_runner_does_not_fill_the_cache(cache, monkeypatch):
     for workers in (1, 2):
         assert all(r["ok"] for r in run(cases, workers=workers))
     assert not os.path.exists(folder)
+
+
+def test_the_readers_versions_are_the_installed_ones():
+    from importlib.metadata import version
+    assert modelcache._reader_version(".3dm") == ("rhino3dm", version("rhino3dm"))
+    for ext in (".obj", ".ply", ".off"):
+        assert modelcache._reader_version(ext) == ("trimesh", version("trimesh"))
+    assert modelcache._reader_version(".stl") is None       # numpy's own reader

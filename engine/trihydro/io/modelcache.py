@@ -39,7 +39,6 @@ import os
 import pickle
 import stat
 import sys
-import tempfile
 import time
 
 #: Loads faster than this (seconds) are not stored: reading them is as quick as the cache
@@ -98,16 +97,24 @@ def engine_fingerprint():
 
 
 def _reader_version(ext):
-    """The version of the library that reads ``ext`` files, if one does."""
+    """(name, version) of the library that reads ``ext`` files, if one does: the version
+    of its installed distribution (the first ``NAME-VERSION.dist-info`` folder on
+    ``sys.path``, as import finds the package; importlib.metadata would cost 30 ms), or
+    None when it is not installed (the load then says so itself)."""
     name = {".3dm": "rhino3dm", ".obj": "trimesh", ".ply": "trimesh",
             ".off": "trimesh"}.get(ext)
     if name is None:
         return None
-    try:
-        from importlib.metadata import version
-        return name, version(name)
-    except Exception:       # noqa: BLE001 -- not installed: the load says so itself
-        return name, None
+    head = name + "-"
+    for entry in sys.path:
+        try:
+            names = os.listdir(entry or ".")
+        except OSError:
+            continue
+        for n in names:
+            if n.lower().startswith(head) and n.endswith((".dist-info", ".egg-info")):
+                return name, n[len(head):].rsplit(".", 1)[0]
+    return name, None
 
 
 def _option(value):
@@ -195,6 +202,7 @@ _WRITERS = []
 def _write(folder, name, data):
     """Write an entry's bytes atomically (a temporary in the folder, then ``os.replace``),
     then prune the folder; any failure leaves the cache as it was."""
+    import tempfile         # here: 4 ms of imports that a hit does not need
     try:
         fd, tmp = tempfile.mkstemp(prefix=".%s." % name[:12], suffix=".tmp", dir=folder)
     except OSError:
