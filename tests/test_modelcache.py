@@ -135,15 +135,20 @@ def test_a_corrupt_entry_is_loaded_again_and_replaced(cache, tmp_path):
 
 
 @pytest.mark.skipif(os.name != "posix", reason="POSIX permissions")
-def test_a_folder_others_may_write_to_is_not_trusted(cache, tmp_path):
+def test_a_folder_others_may_write_to_is_not_trusted(cache, tmp_path, monkeypatch):
     folder, calls = cache
+    monkeypatch.setattr(modelcache, "_UNTRUSTED", set())
     model = model_copy(tmp_path)
     run_cli("hydrostatics", model, "--drafts", "10")
     assert os.stat(folder).st_mode & 0o777 == 0o700 & ~_umask()
     os.chmod(folder, 0o777)
     try:
-        for _ in range(2):
-            assert run_cli("hydrostatics", model, "--drafts", "10").returncode == 0
+        said = "cache of loaded models in %s is not used: others may write to it (mode 777)" \
+            % folder
+        for k in range(2):
+            r = run_cli("hydrostatics", model, "--drafts", "10")
+            assert r.returncode == 0
+            assert (said in r.stderr) == (k == 0)       # once per process
         assert len(calls) == 3          # neither read nor written
         assert len(entries(folder)) == 1
     finally:

@@ -25,8 +25,8 @@ faster than :data:`MIN_SECONDS` are not worth storing (``TRIHYDRO_CACHE_MIN_SECO
 
 Where: ``$TRIHYDRO_CACHE_DIR``, else ``$XDG_CACHE_HOME/trihydro``, else
 ``~/.cache/trihydro`` (on Windows ``%LOCALAPPDATA%\\trihydro\\cache``). The folder is
-made private (0700) and is read only if it belongs to the user and nobody else may write
-to it, since its entries are pickles. It holds at most :data:`MAX_BYTES`; the entries
+made private (0700) and is used only if it belongs to the user and nobody else may write
+to it, since its entries are pickles (else a note says why it is not used). It holds at most :data:`MAX_BYTES`; the entries
 used least recently go first. ``TRIHYDRO_CACHE=off`` (or a command's ``--no-cache``)
 turns the cache off; deleting the folder is always safe. A cache that cannot be read or
 written (a full disk, a corrupt entry) is passed over: the model is loaded as without it.
@@ -168,10 +168,23 @@ def _private_dir(folder, create):
     except OSError:
         return None
     if not stat.S_ISDIR(st.st_mode):
-        return None
-    if os.name == "posix" and (st.st_uid != os.getuid() or st.st_mode & 0o022):
-        return None
-    return folder
+        why = "it is not a folder"
+    elif os.name == "posix" and st.st_uid != os.getuid():
+        why = "it belongs to another user"
+    elif os.name == "posix" and st.st_mode & 0o022:
+        why = "others may write to it (mode %o)" % (st.st_mode & 0o777)
+    else:
+        return folder
+    if folder not in _UNTRUSTED:
+        _UNTRUSTED.add(folder)
+        logging.getLogger("trihydro").warning(
+            "the cache of loaded models in %s is not used: %s, and its entries are pickles "
+            "(make it private with chmod 700, or set TRIHYDRO_CACHE_DIR)" % (folder, why))
+    return None
+
+
+#: Folders already named as not trusted (one note each per process).
+_UNTRUSTED = set()
 
 
 def _read(path):
