@@ -320,3 +320,37 @@ def test_kn_says_no_gm_note_and_each_note_once(tmp_path):
     r = run("gz", path, "--mass", repr(m), "--cog", "10,0,1", "--heel", "0,10,20",
             "-o", str(out))
     assert r.returncode == 0 and "kink" in out.read_text() and "kink" in r.stderr
+
+
+def test_the_equilibrium_figure_is_to_scale_with_no_empty_band(wigley_stl):
+    """Both views to scale over the body's heights; the title just above them (no empty
+    band), the legend right of the profile, and no "-0.000" for a TCB of round-off."""
+    from trihydro.io.loaders import load
+    from trihydro.plots.stability import plot_equilibrium
+    from trihydro.stability.equilibrium import solve_equilibrium
+    from trihydro.stability.loads import FixedWeight
+    body = load(wigley_stl)
+    res = solve_equilibrium(body, FixedWeight(2500.0, (45.0, 0.0, 4.5)))
+    assert abs(res.cob[1]) < 1e-9
+    fig = plot_equilibrium(body, res, title="wigley")
+    try:
+        sec, prof = fig.axes
+        assert [ax.get_title() for ax in fig.axes] == [
+            "section at x = %.3f m" % res.cob[0], "profile at y = 0.000 m"]
+        assert "-0.000" not in fig._suptitle.get_text()
+        for ax in fig.axes:
+            assert ax.get_aspect() == 1.0
+            assert ax.get_ylim()[0] < body.lo[2] and ax.get_ylim()[1] > body.hi[2]
+            span = body.hi[2] - body.lo[2]
+            assert ax.get_ylim()[1] - ax.get_ylim()[0] < 1.2 * span
+        r = fig.canvas.get_renderer()
+        top = max(ax.get_tightbbox(r).y1 for ax in fig.axes)
+        gap = fig._suptitle.get_window_extent(r).y0 - top
+        assert 0 <= gap <= 0.15 * fig.dpi
+        leg = prof.get_legend().get_window_extent(r)
+        assert leg.x0 > prof.get_window_extent(r).x1             # outside, on the right
+        assert [t.get_text() for t in prof.get_legend().get_texts()] == [
+            "hull", "waterline", "B (centre of buoyancy)", "G (centre of gravity)"]
+    finally:
+        import matplotlib.pyplot as plt
+        plt.close(fig)

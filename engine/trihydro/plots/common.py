@@ -12,6 +12,17 @@ def _plt(what="plotting (--plot)"):
     return require("matplotlib.pyplot", what)
 
 
+def fixed(value, digits):
+    """``value`` to ``digits`` decimals for a title or label: never a negative zero
+    (``-0.000`` for a TCB of -1e-12), ``-`` for a value that is not finite."""
+    import math
+    v = float(value)
+    if not math.isfinite(v):
+        return "-"
+    t = "%.*f" % (digits, v)
+    return t[1:] if t.startswith("-") and float(t) == 0.0 else t
+
+
 def subplots(*args, **kwargs):
     """``pyplot.subplots`` at the resolution the figure is saved at
     (:data:`trihydro.io.files.PLOT_DPI`): tight_layout then measures the text with the

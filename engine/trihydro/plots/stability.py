@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from .common import _plt, layout, subplots
+from .common import _plt, fixed, layout, subplots
 
 DEG = math.pi / 180.0
 
@@ -186,24 +186,42 @@ def plot_kn(result, title=None):
 
 
 def plot_equilibrium(body, result, title=None):
-    """Section at x = LCB and profile at y = TCB of the body, with the waterline, B and G."""
+    """Section at x = LCB and profile at y = TCB of the body, with the waterline, B and G.
+
+    Both views are to scale (equal aspect) over the same heights, which hold the body, B
+    and G with a margin of 8 % of that range; the figure is as tall as the views need at
+    its width, so no band of it is left empty. One legend, right of the profile.
+    """
     from ..hydro.kernel import section_segments
-    fig, axes = subplots(1, 2, figsize=(13, 5), gridspec_kw={"width_ratios": [1, 2]})
     p, k = result.plane.point, result.plane.normal
-    B, G = result.cob, result.cog
+    B, G = np.asarray(result.cob, float), np.asarray(result.cog, float)
+    pts = np.vstack([body.lo, body.hi, B, G])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    ext = np.maximum(hi - lo, 1e-9 * max(float(np.max(hi - lo)), 1.0))
+    zpad = 0.08 * ext[2]
+    pads = (0.06 * ext[1], 0.03 * ext[0])                   # section (y), profile (x)
+    # Widths section : profile as the views' own (a buoy's are alike), from 1 : 1 to 1 : 2
+    # (a ship's section stays readable); the axes' widths at 13 in (less the labels and
+    # the legend), and the height each view needs there: the figure's follows the taller.
+    ratio = min(max((ext[0] + 2 * pads[1]) / (ext[1] + 2 * pads[0]), 1.0), 2.0)
+    widths = (9.6 / (1.0 + ratio), 9.6 * ratio / (1.0 + ratio))
+    need = max(w * (ext[2] + 2 * zpad) / (ext[a] + 2 * pad)
+               for w, a, pad in zip(widths, (1, 0), pads))
+    fig, axes = subplots(1, 2, figsize=(13, min(max(need + 1.6, 3.2), 8.0)),
+                         gridspec_kw={"width_ratios": [1, ratio]})
     views = ((axes[0], np.array([B[0], 0.0, 0.0]), np.array([1.0, 0.0, 0.0]), (1, 2),
-              "section at x = %.3f m" % B[0], "y [m]"),
+              "section at x = %s m" % fixed(B[0], 3), "y [m]", pads[0]),
              (axes[1], np.array([0.0, B[1], 0.0]), np.array([0.0, 1.0, 0.0]), (0, 2),
-              "profile at y = %.3f m" % B[1], "x [m]"))
-    for ax, q, n, (i, j), name, xlabel in views:
+              "profile at y = %s m" % fixed(B[1], 3), "x [m]", pads[1]))
+    span = float(np.max(ext))
+    for ax, q, n, (i, j), name, xlabel, pad in views:
         seg = np.asarray(section_segments(body, q, n)).reshape(-1, 2, 3)
         # One line through every segment, NaN between them: one artist, not thousands.
-        pts = np.full((len(seg), 3, 2), np.nan)
-        pts[:, :2, 0], pts[:, :2, 1] = seg[:, :, i], seg[:, :, j]
-        ax.plot(pts[:, :, 0].ravel(), pts[:, :, 1].ravel(), "-", color="k", lw=0.8)
+        xy = np.full((len(seg), 3, 2), np.nan)
+        xy[:, :2, 0], xy[:, :2, 1] = seg[:, :, i], seg[:, :, j]
+        ax.plot(xy[:, :, 0].ravel(), xy[:, :, 1].ravel(), "-", color="k", lw=0.8,
+                label="hull")
         # The waterline in this view: points r with r·n = q·n and (r − p)·k = 0.
-        lo, hi = body.lo, body.hi
-        span = float(np.max(hi - lo))
         d = np.cross(n, k)
         if np.linalg.norm(d) > 1e-9:
             d = d / np.linalg.norm(d)
@@ -211,22 +229,30 @@ def plot_equilibrium(body, result, title=None):
             A = np.stack([n, k])
             b = np.array([q @ n, p @ k])
             r0 = np.linalg.lstsq(A, b, rcond=None)[0]
-            t = np.array([-1.0, 1.0]) * span
+            t = np.array([-2.0, 2.0]) * span
             line = r0[None, :] + t[:, None] * d[None, :]
             ax.plot(line[:, i], line[:, j], "-", color="C0", lw=1.5, label="waterline")
-        ax.plot([B[i]], [B[j]], "o", color="C0", label="B")
-        ax.plot([G[i]], [G[j]], "s", color="C3", label="G")
-        ax.set_xlim(lo[i] - 0.1 * span, hi[i] + 0.1 * span)
-        ax.set_ylim(lo[j] - 0.1 * span, hi[j] + 0.1 * span)
+        ax.plot([B[i]], [B[j]], "o", color="C0", label="B (centre of buoyancy)")
+        ax.plot([G[i]], [G[j]], "s", color="C3", label="G (centre of gravity)")
+        ax.set_xlim(lo[i] - pad, hi[i] + pad)
+        ax.set_ylim(lo[j] - zpad, hi[j] + zpad)
         ax.set_aspect("equal", adjustable="box")
         ax.set_xlabel(xlabel)
         ax.set_ylabel("z [m]")
         ax.set_title(name, fontsize=9)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle("Equilibrium: draft %s m, heel %.3f deg, trim %.3f deg, displacement %.2f t"
-                 % ("%.4f" % result.draft if math.isfinite(result.draft) else "-",
-                    result.heel, result.trim, result.displacement)
+    axes[1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                   borderaxespad=0.0)
+    fig.suptitle("Equilibrium: draft %s m, heel %s deg, trim %s deg, displacement %.2f t"
+                 % (fixed(result.draft, 4), fixed(result.heel, 3), fixed(result.trim, 3),
+                    result.displacement)
                  + (" — %s" % title if title else ""), fontsize=10)
     layout(fig)
+    # Equal aspect leaves the views shorter than their slots: the title goes down to sit
+    # just above them (the saved figure is cropped to what is drawn).
+    renderer = fig.canvas.get_renderer()
+    top = max(ax.get_tightbbox(renderer).y1 for ax in axes)
+    sup = fig._suptitle
+    sup.set_verticalalignment("bottom")
+    sup.set_y(min((top + 0.08 * fig.dpi) / fig.bbox.height, 0.98))
     return fig
