@@ -253,3 +253,18 @@ def test_the_readers_versions_are_the_installed_ones():
     for ext in (".obj", ".ply", ".off"):
         assert modelcache._reader_version(ext) == ("trimesh", version("trimesh"))
     assert modelcache._reader_version(".stl") is None       # numpy's own reader
+
+
+def test_a_body_too_big_for_an_entry_is_not_stored(cache, tmp_path, monkeypatch):
+    folder, calls = cache
+    model = model_copy(tmp_path)
+    body = loaders.load(model)
+    size = modelcache.array_bytes(body)
+    import pickle
+    assert 0.9 < size / len(pickle.dumps(body, protocol=pickle.HIGHEST_PROTOCOL)) <= 1.0
+    monkeypatch.setattr(modelcache, "MAX_ENTRY_BYTES", size - 1)
+    assert run_cli("hydrostatics", model, "--drafts", "10").returncode == 0
+    assert entries(folder) == []
+    monkeypatch.setattr(modelcache, "MAX_ENTRY_BYTES", size)
+    assert run_cli("hydrostatics", model, "--drafts", "10").returncode == 0
+    assert len(entries(folder)) == 1

@@ -13,7 +13,7 @@ What makes an entry the same load, all of which is in its key:
 
 - the file's bytes (SHA-1 of the whole content) and the path as typed (the notes name
   it);
-- every reading option (units, resolution, mirror, tank shells, role);
+- every reading option (units, resolution, mirror, tank shells);
 - the engine: its version, the size and modification time of each of its source
   files (an edited engine is another engine), the Python and numpy versions, and
   rhino3dm's or trimesh's version for the formats they read.
@@ -26,10 +26,12 @@ faster than :data:`MIN_SECONDS` are not worth storing (``TRIHYDRO_CACHE_MIN_SECO
 Where: ``$TRIHYDRO_CACHE_DIR``, else ``$XDG_CACHE_HOME/trihydro``, else
 ``~/.cache/trihydro`` (on Windows ``%LOCALAPPDATA%\\trihydro\\cache``). The folder is
 made private (0700) and is used only if it belongs to the user and nobody else may write
-to it, since its entries are pickles (else a note says why it is not used). It holds at most :data:`MAX_BYTES`; the entries
-used least recently go first. ``TRIHYDRO_CACHE=off`` (or a command's ``--no-cache``)
-turns the cache off; deleting the folder is always safe. A cache that cannot be read or
-written (a full disk, a corrupt entry) is passed over: the model is loaded as without it.
+to it, since its entries are pickles (else a note says why it is not used). It holds at
+most :data:`MAX_BYTES`; the entries used least recently go first, and a body whose
+arrays exceed :data:`MAX_ENTRY_BYTES` is not stored (its pickle would be held in memory
+besides it). ``TRIHYDRO_CACHE=off`` (or a command's ``--no-cache``) turns the cache off;
+deleting the folder is always safe. A cache that cannot be read or written (a full disk,
+a corrupt entry) is passed over: the model is loaded as without it.
 """
 from __future__ import annotations
 
@@ -46,6 +48,9 @@ import time
 MIN_SECONDS = 0.2
 #: The most the folder holds (bytes); the least recently used entries are removed first.
 MAX_BYTES = 2 << 30
+#: The largest body stored (bytes of its arrays): the 1M-triangle sphere's 213 MB is, a
+#: 5M-triangle model's gigabyte is not.
+MAX_ENTRY_BYTES = 512 << 20
 #: Bump when an entry's layout changes.
 FORMAT = 1
 _SUFFIX = ".pickle"
@@ -78,7 +83,7 @@ def cache_dir(environ=None):
 
 def engine_fingerprint():
     """A digest of the engine: version, Python, numpy, and every source file's size and
-    modification time (about 130 ``stat`` calls, 1 ms)."""
+    modification time (about 130 ``stat`` calls, 2 ms)."""
     import numpy as np
 
     from .._version import __version__
@@ -229,10 +234,30 @@ def _write(folder, name, data):
         _remove(tmp)
 
 
+def array_bytes(obj, depth=3):
+    """The bytes of the numpy arrays that ``obj`` holds (in its attributes, lists, tuples
+    and dicts, ``depth`` levels down): about the size of its pickle."""
+    import numpy as np
+    if isinstance(obj, np.ndarray):
+        return obj.nbytes
+    if depth <= 0 or isinstance(obj, (str, bytes, int, float, bool)) or obj is None:
+        return 0
+    if isinstance(obj, dict):
+        items = obj.values()
+    elif isinstance(obj, (list, tuple)):
+        items = obj
+    else:
+        items = list(getattr(obj, "__dict__", {}).values()) + [
+            getattr(obj, k, None) for k in getattr(type(obj), "__slots__", ())]
+    return sum(array_bytes(v, depth - 1) for v in items)
+
+
 def _store(folder, name, entry):
     """Pickle the entry now (a snapshot: the command goes on using the body), and write
     it on a thread, which overlaps the command's work (the DTC's 50 MB take about 0.1 s
     of system time). The interpreter waits for the thread before it exits."""
+    if array_bytes(entry["body"]) > MAX_ENTRY_BYTES:
+        return
     try:
         data = pickle.dumps(entry, protocol=pickle.HIGHEST_PROTOCOL)
     except (pickle.PicklingError, TypeError, AttributeError):
