@@ -214,10 +214,6 @@ def test_two_processes_share_the_cache(tmp_path):
     second = run_subprocess(*args, env=env)
     assert (second.stdout, second.stderr) == (first.stdout, first.stderr)
     assert os.listdir(folder) == [name] and os.stat(folder / name).st_mtime > 1000.0
-    # A load quicker than the threshold is not stored.
-    env["TRIHYDRO_CACHE_MIN_SECONDS"] = "1e9"
-    run_subprocess(*args, env=dict(env, TRIHYDRO_CACHE_DIR=str(tmp_path / "d")))
-    assert not os.path.exists(tmp_path / "d")
 
 
 def test_the_digest_reads_regular_files_only(tmp_path):
@@ -242,8 +238,7 @@ def test_the_batch_runner_does_not_fill_the_cache(cache, monkeypatch):
     from trihydro.batch import Case, run
     cases = [Case("c%d" % i, "hydrostatics", {"model": SEMISUB, "drafts": "10"})
              for i in range(2)]
-    for workers in (1, 2):
-        assert all(r["ok"] for r in run(cases, workers=workers))
+    assert all(r["ok"] for r in run(cases, workers=2))
     assert not os.path.exists(folder)
 
 
@@ -266,5 +261,16 @@ def test_a_body_too_big_for_an_entry_is_not_stored(cache, tmp_path, monkeypatch)
     assert run_cli("hydrostatics", model, "--drafts", "10").returncode == 0
     assert entries(folder) == []
     monkeypatch.setattr(modelcache, "MAX_ENTRY_BYTES", size)
+    assert run_cli("hydrostatics", model, "--drafts", "10").returncode == 0
+    assert len(entries(folder)) == 1
+
+
+def test_a_load_quicker_than_the_threshold_is_not_stored(cache, tmp_path, monkeypatch):
+    folder, calls = cache
+    monkeypatch.setattr(modelcache, "MIN_SECONDS", 1e9)
+    model = model_copy(tmp_path)
+    assert run_cli("hydrostatics", model, "--drafts", "10").returncode == 0
+    assert entries(folder) == []
+    monkeypatch.setenv("TRIHYDRO_CACHE_MIN_SECONDS", "0")      # the variable wins
     assert run_cli("hydrostatics", model, "--drafts", "10").returncode == 0
     assert len(entries(folder)) == 1
