@@ -354,3 +354,32 @@ def test_the_equilibrium_figure_is_to_scale_with_no_empty_band(wigley_stl):
     finally:
         import matplotlib.pyplot as plt
         plt.close(fig)
+
+
+@pytest.mark.parametrize("cog", ["50,0,4.5", "50,0.3,4.5"])        # upright, listing
+def test_the_gz_plot_keeps_gms_tangent_below_the_angle_label(wigley_stl, tmp_path, cog,
+                                                             monkeypatch):
+    """GM's tangent stops 5 % above GZmax; the band above it, to 1.15 GZmax, holds the
+    label of the angle of GZmax, which it once ran into."""
+    from trihydro.plots import stability as plots
+    figs = []
+    real = plots.plot_gz
+    monkeypatch.setattr(plots, "plot_gz", lambda *a, **k: figs.append(real(*a, **k))
+                        or figs[-1])
+    r = run("criteria", wigley_stl, "--mass", 2500, "--cog", cog, "--plot", tmp_path / "c.png")
+    assert r.returncode == 0, r.stderr
+    (fig,) = figs
+    try:
+        ax = fig.axes[0]
+        rend = fig.canvas.get_renderer()
+        label, = [t for t in ax.texts if t.get_text().startswith("angle_gz_max >=")]
+        box = label.get_bbox_patch().get_window_extent(rend)
+        tangent, = [ln for ln in ax.lines if ln.get_label().startswith("GM =")]
+        tips = ax.transData.transform(tangent.get_xydata())
+        gz = [ln for ln in ax.lines if ln.get_label().startswith("GZ (")][0].get_ydata()
+        assert tangent.get_ydata().max() <= 1.05 * gz.max() + 1e-12
+        assert ax.get_ylim()[1] >= 1.15 * gz.max() - 1e-12
+        assert tips[:, 1].max() < box.y0
+    finally:
+        import matplotlib.pyplot as plt
+        plt.close(fig)

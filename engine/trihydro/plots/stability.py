@@ -42,9 +42,10 @@ def plot_gz(result, criteria=None, title=None):
         # The tangent at the equilibrium heel (0° upright, the list otherwise).
         g_e = float(np.interp(phe, h, gz))
         # Up to one radian, or to where it leaves the curve's height (the axes stay the
-        # curve's, the slope stays GM).
+        # curve's, the slope stays GM), 5 % above GZmax: the band above, to 1.15 GZmax,
+        # holds the criteria's angle labels (see the end).
         span = 57.2958
-        cap = 1.15 * max(float(np.max(gz)), 1e-9)
+        cap = 1.05 * max(float(np.max(gz)), 1e-9)
         if gm0 > 0 and g_e + gm0 * span * DEG > cap:
             span = (cap - g_e) / (gm0 * DEG)
         x = np.array([phe, phe + max(span, 0.0)])
@@ -102,6 +103,9 @@ def plot_gz(result, criteria=None, title=None):
         ax.text(1.01, 0.0, "%s\n%s" % (verdict, txt), transform=ax.transAxes, ha="left",
                 va="bottom", fontsize=7, family="monospace", multialignment="left",
                 bbox=dict(boxstyle="round", fc="white", alpha=0.9))
+    gmax = float(np.max(gz))
+    if gmax > 0 and ax.get_ylim()[1] < 1.15 * gmax:
+        ax.set_ylim(top=1.15 * gmax)            # room above the curve and the tangent
     ax.set_xlabel("heel to port [deg]" if getattr(result, "side", 1) < 0 else "heel [deg]")
     ax.set_ylabel("GZ [m]")
     ax.grid(True, alpha=0.3)
