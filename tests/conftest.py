@@ -200,22 +200,11 @@ class _Memo:
             hit = self._reuse(key, args, kw)
             if hit is not None:
                 self.store[key] = hit
-        log = logging.getLogger("trihydro")
+        from trihydro.errors import captured, replay
         if hit is None:
             self.misses += 1
-            records = []
-            grab = logging.Handler()
-            grab.emit = records.append
-            handlers, level, propagate = log.handlers[:], log.level, log.propagate
-            log.handlers[:] = [grab]
-            log.setLevel(logging.DEBUG)
-            log.propagate = False
-            try:
+            with captured(logging.DEBUG) as records:
                 value = self.fn(*args, **kw)
-            finally:
-                log.handlers[:] = handlers
-                log.setLevel(level)
-                log.propagate = propagate
             hit = self.store[key] = (value, records)
             if len(self.store) > self.size:
                 self.store.popitem(last=False)
@@ -223,9 +212,7 @@ class _Memo:
             self.hits += 1
             self.store.move_to_end(key)
         value, records = hit
-        for rec in records:
-            if log.isEnabledFor(rec.levelno):
-                log.handle(rec)
+        replay(records)
         return copy.deepcopy(value)
 
 
@@ -288,7 +275,7 @@ class _SamplingMemo(_Memo):
             named = other[-1] or "model"
             try:
                 text = pickle.dumps(value) + "\n".join(
-                    r.getMessage() for r in records).encode()
+                    message for _, _, message in records).encode()
             except Exception:       # noqa: BLE001 -- cannot tell: sample it again
                 continue
             if any(n.encode() in text for n in {named, os.path.basename(named)}):

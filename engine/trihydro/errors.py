@@ -50,6 +50,42 @@ def muted(containing=None):
         log.removeFilter(f)
 
 
+class _Grab(logging.Handler):
+    def __init__(self, into):
+        logging.Handler.__init__(self)
+        self.into = into
+
+    def emit(self, record):
+        self.into.append((record.name, record.levelno, record.getMessage()))
+
+
+@contextlib.contextmanager
+def captured(level=logging.WARNING):
+    """Take the ``trihydro`` log's records of ``level`` and above for a while, instead of
+    its handlers: yields the list that gets (logger name, level, message) of each, in
+    order; the handlers, level and propagation are put back after. See :func:`replay`."""
+    records = []
+    saved = (log.handlers[:], log.level, log.propagate)
+    log.handlers[:] = [_Grab(records)]
+    log.setLevel(level)
+    log.propagate = False
+    try:
+        yield records
+    finally:
+        log.handlers[:] = saved[0]
+        log.setLevel(saved[1])
+        log.propagate = saved[2]
+
+
+def replay(records):
+    """Log :func:`captured` records again, each through its own logger and only where it
+    is enabled (so ``-q`` silences them as it would have the first time)."""
+    for name, level, message in records:
+        lg = logging.getLogger(name)
+        if lg.isEnabledFor(level):
+            lg.log(level, "%s", message)
+
+
 #: The optional dependencies and the extra of ``setup.cfg`` that installs each.
 EXTRAS = {
     "trimesh": "mesh",

@@ -11,12 +11,11 @@ import argparse
 import contextlib
 import io
 import json
-import logging
 import os
 import threading
 import time
 
-from ..errors import TrihydroError
+from ..errors import TrihydroError, captured
 
 #: Options the batch sets itself (the record is the output).
 RESERVED = ("format", "output")
@@ -219,29 +218,6 @@ def inputs(case):
     return [_path(case, case.options["model"])] + list(input_files(case).values())
 
 
-class _Capture(logging.Handler):
-    def __init__(self):
-        logging.Handler.__init__(self)
-        self.messages = []
-
-    def emit(self, record):
-        self.messages.append(record.getMessage())
-
-
-@contextlib.contextmanager
-def _notes():
-    log = logging.getLogger("trihydro")
-    h = _Capture()
-    saved = (log.handlers[:], log.propagate, log.level)
-    log.handlers[:] = [h]
-    log.propagate = False
-    log.setLevel(logging.WARNING)
-    try:
-        yield h.messages
-    finally:
-        log.handlers[:], log.propagate, log.level = saved[0], saved[1], saved[2]
-
-
 def load(case):
     """The case's model, loaded as the command would load it: ``(body, notes)``."""
     from .common import load_model
@@ -250,9 +226,9 @@ def load(case):
     # of loaded models (for commands run one after another) would only fill with bodies
     # of shipped copies and generated variants that no later command names.
     args.no_cache = True
-    with _notes() as notes:
+    with captured() as notes:
         body = load_model(args)
-    return body, list(dict.fromkeys(notes + list(body.notes)))
+    return body, list(dict.fromkeys([m for _, _, m in notes] + list(body.notes)))
 
 
 def execute(case, body, files):
@@ -278,7 +254,7 @@ def _execute(case, body, files):
             setattr(args, dest, path)
     args._body = body
     out, err = io.StringIO(), io.StringIO()
-    with _notes() as notes, contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+    with captured() as notes, contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         try:
             status = args.func(args)
         except TrihydroError as exc:
@@ -298,7 +274,8 @@ def _execute(case, body, files):
 
 
 def _collect(notes, err):
-    lines = list(notes)
+    """The messages of the captured notes, then any other line of standard error."""
+    lines = [message for _, _, message in notes]
     for line in err.getvalue().splitlines():
         line = line.strip()
         if line.startswith("trihydro: note: "):

@@ -43,6 +43,8 @@ import stat
 import sys
 import time
 
+from ..errors import captured, note, replay
+
 #: Loads faster than this (seconds) are not stored: reading them is as quick as the cache
 #: (``TRIHYDRO_CACHE_MIN_SECONDS`` sets another).
 MIN_SECONDS = 0.2
@@ -182,9 +184,9 @@ def _private_dir(folder, create):
         return folder
     if folder not in _UNTRUSTED:
         _UNTRUSTED.add(folder)
-        logging.getLogger("trihydro").warning(
-            "the cache of loaded models in %s is not used: %s, and its entries are pickles "
-            "(make it private with chmod 700, or set TRIHYDRO_CACHE_DIR)" % (folder, why))
+        note(None, "the cache of loaded models in %s is not used: %s, and its entries are "
+             "pickles (make it private with chmod 700, or set TRIHYDRO_CACHE_DIR)"
+             % (folder, why))
     return None
 
 
@@ -219,7 +221,12 @@ _WRITERS = []
 
 def _write(folder, name, data):
     """Write an entry's bytes atomically (a temporary in the folder, then ``os.replace``),
-    then prune the folder; any failure leaves the cache as it was."""
+    then prune the folder; any failure leaves the cache as it was.
+
+    Not :func:`trihydro.fileio.write_output`, the writer of output files: that one syncs
+    each file to disk (here 50 MB the command's exit would wait for, for an entry that a
+    crash may lose: a corrupt one is loaded again) and gives the umask's mode, not 0600.
+    """
     import tempfile         # here: 4 ms of imports that a hit does not need
     try:
         fd, tmp = tempfile.mkstemp(prefix=".%s." % name[:12], suffix=".tmp", dir=folder)
@@ -309,26 +316,6 @@ def _remove(p):
         pass
 
 
-class _Capture(logging.Handler):
-    """Keeps (logger name, level, message) of each record, for :func:`_replay`."""
-
-    def __init__(self):
-        logging.Handler.__init__(self)
-        self.records = []
-
-    def emit(self, record):
-        self.records.append((record.name, record.levelno, record.getMessage()))
-
-
-def _replay(records):
-    """Log captured records again, each through its own logger and only if enabled (so
-    ``-q`` silences them as it would the first time)."""
-    for logger, level, message in records:
-        lg = logging.getLogger(logger)
-        if lg.isEnabledFor(level):
-            lg.log(level, "%s", message)
-
-
 def cached_load(load, path, **options):
     """``load(path, **options)``, through the cache when it is on and ``path`` a file.
 
@@ -351,27 +338,19 @@ def cached_load(load, path, **options):
         return load(path, **options)
     folder = cache_dir()
     name = entry_key(path, digest, options)
-    log = logging.getLogger("trihydro")
     trusted = _private_dir(folder, create=False)
     entry = _read(os.path.join(trusted, name + _SUFFIX)) if trusted else None
     if entry is not None:
-        _replay(entry["notes"])
+        replay(entry["notes"])
         return entry["body"]
-    grab = _Capture()
-    handlers, level, propagate = log.handlers[:], log.level, log.propagate
-    log.handlers[:] = [grab]
-    log.setLevel(logging.DEBUG)
-    log.propagate = False
     t0 = time.perf_counter()
     try:
-        body = load(path, **options)
+        with captured(logging.DEBUG) as notes:
+            body = load(path, **options)
     finally:
-        log.handlers[:] = handlers
-        log.setLevel(level)
-        log.propagate = propagate
-        _replay(grab.records)
+        replay(notes)
     if time.perf_counter() - t0 >= _min_seconds():
         trusted = _private_dir(folder, create=True)
         if trusted:
-            _store(trusted, name, {"format": FORMAT, "body": body, "notes": grab.records})
+            _store(trusted, name, {"format": FORMAT, "body": body, "notes": notes})
     return body
