@@ -14,6 +14,9 @@ import operator
 
 import numpy as np
 
+from .curves import xyz
+
+
 class Rhino3dmAdapter:
     """Talks to rhino3dm (headless). ``module`` is the imported ``rhino3dm`` module."""
 
@@ -31,7 +34,7 @@ class Rhino3dmAdapter:
     def point_reader(self):
         """p -> (x, y, z) of a Point3d: its ``Encode()`` dict, one call where three
         attribute reads take longer (the same floats; 15 % of an evaluation)."""
-        return _encoded_xyz if hasattr(self.m.Point3d, "Encode") else _xyz
+        return _encoded_xyz if hasattr(self.m.Point3d, "Encode") else xyz
 
     def edges(self, brep):
         """The Brep's edges (curves), as a list."""
@@ -135,7 +138,7 @@ class RhinoCommonAdapter:
 
     def point_reader(self):
         """p -> (x, y, z) of a Point3d."""
-        return _xyz
+        return xyz
 
     def edges(self, brep):
         """The Brep's edges (curves), as a list."""
@@ -195,7 +198,7 @@ class RhinoCommonAdapter:
             pl = ns.Points
             cu, cv = pl.CountU, pl.CountV
             cps = [[pl.GetControlPoint(i, j) for j in range(cv)] for i in range(cu)]
-            P = np.array([[_xyz(c.Location) for c in row] for row in cps], float)
+            P = np.array([[xyz(c.Location) for c in row] for row in cps], float)
             w = np.array([[c.Weight for c in row] for row in cps], float)
             ku = [ns.KnotsU[i] for i in range(ns.KnotsU.Count)]
             kv = [ns.KnotsV[i] for i in range(ns.KnotsV.Count)]
@@ -232,11 +235,6 @@ def _nurbs_parameter(face, u, v):
     except Exception:            # noqa: BLE001 -- no such map: no NURBS evaluation
         return None
     return (float(s), float(t)) if ok else None
-
-
-def _xyz(p):
-    """(x, y, z) of a point."""
-    return (p.X, p.Y, p.Z)
 
 
 _XYZ = operator.itemgetter("X", "Y", "Z")
