@@ -1,3 +1,4 @@
+import atexit
 import collections
 import copy
 import functools
@@ -8,7 +9,9 @@ import json
 import logging
 import os
 import pickle
+import shutil
 import sys
+import tempfile
 
 import numpy as np
 import pytest
@@ -38,9 +41,6 @@ def _import_unrewritten(name):
 # Hypothesis keeps a cache (.hypothesis/) in the working directory even without an
 # example database: a temporary one instead, as for every file a test writes.
 if "HYPOTHESIS_STORAGE_DIRECTORY" not in os.environ:
-    import atexit
-    import shutil
-    import tempfile
     _HYPOTHESIS_HOME = tempfile.mkdtemp(prefix="trihydro-hypothesis-")
     os.environ["HYPOTHESIS_STORAGE_DIRECTORY"] = _HYPOTHESIS_HOME
     atexit.register(shutil.rmtree, _HYPOTHESIS_HOME, True)
@@ -51,9 +51,6 @@ _import_unrewritten("hypothesis")
 # folder); and never in the user's own cache folder.
 os.environ.setdefault("TRIHYDRO_CACHE", "off")
 if "TRIHYDRO_CACHE_DIR" not in os.environ:
-    import atexit
-    import shutil
-    import tempfile
     _MODEL_CACHE = tempfile.mkdtemp(prefix="trihydro-model-cache-")
     os.environ["TRIHYDRO_CACHE_DIR"] = _MODEL_CACHE
     atexit.register(shutil.rmtree, _MODEL_CACHE, True)

@@ -87,8 +87,9 @@ def plot_gz(result, criteria=None, title=None):
                             ha="right", va="bottom", bbox=_LABEL_BOX)
             elif r.unit == "deg" and "gz_max" in d:
                 ax.axvline(r.required, color="C3", ls="-.", lw=0.8, alpha=0.6)
-                # At the top of the axes, right of its line: above the curve's maximum
-                # (the axes hold GM's tangent up to 1.15 GZmax), clear of the areas.
+                # At the top of the axes, right of its line: in the band above the curve's
+                # maximum and GM's tangent (they stop at 1.05 GZmax, the axes reach 1.15
+                # GZmax), clear of the areas.
                 ax.annotate("%s >= %g deg" % (r.id, r.required), (r.required, 1.0),
                             xycoords=("data", "axes fraction"), fontsize=7, color="C3",
                             xytext=(3, -4), textcoords="offset points", ha="left", va="top",
