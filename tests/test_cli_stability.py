@@ -154,6 +154,27 @@ def test_errors_are_one_line(wigley_stl, args, message):
     assert message in r.stderr and "Traceback" not in r.stderr
 
 
+@pytest.mark.parametrize("args, message", [
+    (["gz", "--cog", "50,0,5"], "give the load: --mass T"),
+    (["equilibrium", "--mass", "2500"], "give the load: --cog X,Y,Z"),
+    (["criteria", "--mass", "0", "--cog", "50,0,5"], "--mass must be a positive"),
+    (["gz", "--mass", "2500", "--cog", "50,0"], "expected 3 comma-separated"),
+    (["equilibrium", "--loading", "x.toml", "--mass", "2500"], "leave out --mass"),
+])
+def test_load_options_are_checked_before_the_model_is_read(tmp_path, monkeypatch, args,
+                                                           message):
+    """A forgotten --mass is said at once, not after the model has been read."""
+    from trihydro.cli import common
+    from trihydro.io import loaders
+
+    def no_read(*a, **k):
+        raise AssertionError("the model was read")
+    monkeypatch.setattr(loaders, "load", no_read)
+    monkeypatch.setattr(common, "load_model", no_read)
+    r = run(args[0], tmp_path / "model.stl", *args[1:])
+    assert r.returncode == 2 and message in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr
+
 def test_load_options_are_shared_argument_groups(wigley_stl, capsys):
     """Every load-taking command has --mass/--cog and the loading options, built by the
     same helpers; load_from_args turns them into the load (no run-time hooks)."""

@@ -174,10 +174,6 @@ def resolve_loading(args, body):
 
 def _loading_load(args, body):
     """The load of ``--loading`` for a stability command (and its one-line summary)."""
-    for opt in ("mass", "cog", "lcg", "tcg", "vcg", "kg"):
-        if getattr(args, opt, None) is not None:
-            raise TrihydroError("--loading gives the mass and centre of gravity: leave out "
-                                "--%s" % opt)
     loading = resolve_loading(args, body)
     load = loading.load(rho=getattr(args, "rho", RHO_SEA))
     ld = load.loading
@@ -194,10 +190,27 @@ def load_from_args(args, body):
     Returns an object with ``gravity(plane) -> (mass, cog)``. ``--mass`` and ``--cog`` are
     optional for argparse (``--loading`` replaces them), so they are checked here.
     """
+    g = check_load_args(args)
+    if g is None:
+        return _loading_load(args, body)
+    from ..stability.loads import FixedWeight, check_cog
+    check_cog(body, g, "--cog", allow=getattr(args, "allow_outside_cog", False))
+    return FixedWeight(args.mass, g)
+
+
+def check_load_args(args):
+    """The checks of the load options that need no model, so that a command says them
+    before it spends time loading one: ``--loading`` or else both ``--mass`` and ``--cog``.
+
+    Returns the centre of gravity of ``--cog`` (3,), or None with ``--loading``.
+    """
     check_loading_options(args)
     if getattr(args, "loading", None) is not None:
-        return _loading_load(args, body)
-    from ..stability.loads import FixedWeight
+        for opt in ("mass", "cog", "lcg", "tcg", "vcg", "kg"):
+            if getattr(args, opt, None) is not None:
+                raise TrihydroError("--loading gives the mass and centre of gravity: leave "
+                                    "out --%s" % opt)
+        return None
     mass, cog = getattr(args, "mass", None), getattr(args, "cog", None)
     if mass is None or cog is None:
         missing = " and ".join(n for n, v in (("--mass T", mass), ("--cog X,Y,Z", cog))
@@ -205,10 +218,7 @@ def load_from_args(args, body):
         raise TrihydroError("%s: give the load: %s (the mass in t and the centre of gravity "
                             "in body axes, m)" % (args.command, missing))
     check_positive(mass, "--mass")
-    from ..stability.loads import check_cog
-    g = parse_vector(cog, 3, "--cog")
-    check_cog(body, g, "--cog", allow=getattr(args, "allow_outside_cog", False))
-    return FixedWeight(mass, g)
+    return parse_vector(cog, 3, "--cog")
 
 
 # ---------------------------------------------------------------------------------------

@@ -7,8 +7,8 @@ import sys
 
 from .args import (add_loading_arguments, add_mass_arguments, add_model_arguments,
                    add_output_arguments, add_rho_argument)
-from .common import (check_positive, emit, load_from_args, load_model, parse_numbers,
-                     render)
+from .common import (check_load_args, check_positive, emit, load_from_args, load_model,
+                     parse_numbers, render)
 from ..errors import TrihydroError
 from ..io.output import format_table
 
@@ -63,9 +63,11 @@ def cmd_compare(args):
     tol = load_tolerances(args.tolerances)
     files = [read_theirs(p, fmt=args.their_format, their_units=args.their_units,
                          mapping=args.mapping, decimal=args.decimal) for p in args.theirs]
+    given = args.loading or args.mass is not None or args.cog is not None
+    if given:
+        check_load_args(args)
     body = load_model(args)
-    load = (load_from_args(args, body)
-            if args.loading or args.mass is not None or args.cog is not None else None)
+    load = load_from_args(args, body) if given else None
     cmp = compare(body, files, tol, rho=args.rho, x_ref=args.x_ref, loading=load)
     if args.plot_dir:
         from ..plots.compare import plot_comparison
@@ -83,8 +85,10 @@ def cmd_export(args):
     from ..io.export import WRITERS, hydro_rows
     from ..stability.gz import gz_curve
     check_positive(args.rho, "--rho")
-    body = load_model(args)
     drafts = parse_numbers(args.drafts, "--drafts") if args.drafts else None
+    if args.loading or args.mass is not None:
+        check_load_args(args)
+    body = load_model(args)
     gz = None
     if args.loading or args.mass is not None:
         load = load_from_args(args, body)

@@ -14,8 +14,8 @@ from ..io.output import format_table
 from .args import (add_loading_arguments, add_mass_arguments, add_model_arguments,
                    add_output_arguments, add_perpendicular_arguments, add_rho_argument,
                    add_x_origin_argument, heel_angle, number, trim_angle)
-from .common import (check_loading_options, check_rho, fmt as _fmt, origin_from_args,
-                     origin_text, load_from_args, load_model, parse_heels,
+from .common import (check_load_args, check_loading_options, check_rho, fmt as _fmt,
+                     origin_from_args, origin_text, load_from_args, load_model, parse_heels,
                      notes_text as _notes_text, parse_numbers, parse_vector, progress, render,
                      resolve_loading, write_plot)
 
@@ -39,6 +39,7 @@ EQ_KEYS = tuple(EQ_UNITS)
 def cmd_equilibrium(args):
     from ..stability.equilibrium import solve_equilibrium
     check_rho(args.rho)
+    check_load_args(args)
     body = load_model(args)
     load = load_from_args(args, body)
     _say_perpendiculars(args, body)
@@ -220,6 +221,7 @@ def _summary_text(summary, origin=None):
 def cmd_gz(args):
     check_rho(args.rho)
     heels = parse_heels(args.heel)
+    check_load_args(args)
     body = load_model(args)
     load = load_from_args(args, body)
     res = _run_gz(args, body, load, heels)
@@ -343,6 +345,7 @@ def cmd_criteria(args):
     check_rho(args.rho)
     heels = parse_heels(args.heel)
     rules = load_criteria(args.criteria)
+    check_load_args(args)
     body = load_model(args)
     load = load_from_args(args, body)
     res = _run_gz(args, body, load, heels)
