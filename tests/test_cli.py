@@ -242,7 +242,7 @@ def test_hydrostatics_of_one_hull_says_nothing_of_other_hulls(wigley_stl):
 def test_the_service_reports_the_same_coefficients_per_hull(tmp_path):
     """What the plugin and TH Hydrostatics get: the command line's per-hull records."""
     from trihydro.io.loaders import load
-    from trihydro.service.transport import handle
+    from trihydro.service.protocol import handle
     path = _boxes_payload(tmp_path, [("big", (0.0, 4.0, 0.0), (40.0, 8.0, 6.0)),
                                      ("small", (10.0, -6.0, 1.0), (30.0, -4.0, 6.0))])
     out = handle({"command": "hydrostatics", "drafts": [3.0], "loops": False},

@@ -10,7 +10,7 @@ from test_plugin import _fresh_doc, doc_objects, run_command
 
 from trihydro.rhino import draw
 from trihydro.rhino.file3dm import load_3dm
-from trihydro.service.transport import handle
+from trihydro.service.protocol import handle
 
 
 def damage_model(path):

@@ -296,7 +296,7 @@ def test_criteria_of_a_listed_loading_condition_with_tanks(box_body, tmp_path):
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(io.StringIO()):
         from trihydro.cli.main import main
-        from trihydro.service.transport import DEFAULT_HEELS
+        from trihydro.service.protocol import DEFAULT_HEELS
         assert main(["criteria", box_body["path"], "--loading", str(cond), "--weather",
                      "--heel", ",".join("%g" % h for h in DEFAULT_HEELS),
                      "--format", "json"]) == 0

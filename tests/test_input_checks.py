@@ -315,7 +315,7 @@ def test_payload_fluid_name_and_whole_float_indices(tmp_path, capsys):
 
 
 def test_engine_requests_are_checked():
-    from trihydro.service.transport import _number, _numbers
+    from trihydro.service.protocol import _number, _numbers
     with pytest.raises(TrihydroError, match="not plausible; densities are in t/m³"):
         _number({"command": "gz", "rho": 1025}, "rho")
     with pytest.raises(TrihydroError, match="200000 values, more than the limit of 100000$"):

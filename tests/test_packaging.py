@@ -25,7 +25,7 @@ HEAVY = ("numpy", "scipy", "trimesh", "matplotlib", "rhino3dm", "tqdm", "shapely
 
 #: The modules the Rhino plugin uses in a Python that may have no numpy.
 PLUGIN_MODULES = ("trihydro.errors", "trihydro.rhino.draw", "trihydro.rhino.convert",
-                  "trihydro.service.transport")
+                  "trihydro.service.protocol", "trihydro.service.transport")
 
 BLOCKER = r"""
 import sys
@@ -262,7 +262,7 @@ def test_every_version_is_the_engine_version():
     assert proj["identity"]["version"] == v
     gh = open(os.path.join(ROOT, "grasshopper", "README.md"), encoding="utf-8").read()
     assert set(re.findall(r"--version (\S+)", gh)) <= {v}
-    from trihydro.service.transport import handle
+    from trihydro.service.protocol import handle
     assert handle({"command": "ping"})["result"]["version"] == v
 
 

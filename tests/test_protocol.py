@@ -10,8 +10,8 @@ from trihydro.cli.main import main
 from trihydro.errors import TrihydroError
 from trihydro.geometry import shapes
 from trihydro.service import transport
-from trihydro.service.transport import (PROTOCOL, InProcessTransport, SubprocessTransport,
-                                        handle, stamp, unwrap)
+from trihydro.service.protocol import PROTOCOL, handle, stamp, unwrap
+from trihydro.service.transport import InProcessTransport, SubprocessTransport
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ENV = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "engine"))

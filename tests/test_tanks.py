@@ -10,8 +10,8 @@ from trihydro.geometry import shapes
 from trihydro.hydro.body import Solid
 from trihydro.hydro.kernel import wet_state
 from trihydro.geometry.plane import normal_from_angles
-from trihydro.hydro.tanks import (FLUIDS, Tank, TankGroup, calibration_table, fluid_density,
-                            max_free_surface_moment)
+from trihydro.hydro.calibration import calibration_table, max_free_surface_moment
+from trihydro.hydro.tanks import FLUIDS, Tank, TankGroup, fluid_density
 
 L, B, D = 10.0, 4.0, 3.0
 X0, Z0 = 20.0, 1.0          # the box tank spans x 20..30, y ±2, z 1..4

@@ -204,7 +204,7 @@ def test_rhino_rules_know_every_role():
 def test_the_service_evaluates_the_weather_from_the_models_windage():
     # What the Rhino commands and the components get: every criterion evaluated, the
     # weather one from the model's own windage, with no input the plugin cannot give.
-    from trihydro.service.transport import handle
+    from trihydro.service.protocol import handle
     body = _body([W1, W2])
     out = handle({"command": "gz", "mass": RHO * L * B * T, "cog": [20.0, 0.0, 3.5],
                   "heels": list(range(0, 61, 2))}, body=body)
@@ -280,7 +280,7 @@ def test_listed_weather_curve_runs_on_both_sides_of_the_list(tmp_path, capsys):
     """The service (the plugin's and the components' path) and the CLI both compute the
     other side of a listed curve, so that the weather criterion is evaluated: no mirror of
     an asymmetric curve, no "not evaluated"."""
-    from trihydro.service.transport import handle
+    from trihydro.service.protocol import handle
     body = _listed_box()
     out = handle({"command": "gz", "mass": LB_M, "cog": list(LB_G),
                   "heels": list(range(0, 61, 2))}, body=body)

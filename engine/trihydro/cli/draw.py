@@ -148,7 +148,7 @@ def cmd_draw(args):
 
 def cmd_run(args):
     from ..io.output import to_json
-    from ..service.transport import PROTOCOL, handle
+    from ..service.protocol import PROTOCOL, handle
 
     def fail(msg):
         sys.stdout.write(to_json({"ok": False, "protocol": PROTOCOL, "error": msg}))

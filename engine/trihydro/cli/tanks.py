@@ -50,7 +50,7 @@ def _tank_objects(args, body):
 
 
 def cmd_tank(args):
-    from ..hydro.tanks import CALIBRATION_KEYS, CALIBRATION_UNITS, calibration_table
+    from ..hydro.calibration import CALIBRATION_KEYS, CALIBRATION_UNITS, calibration_table
     body = load_model(args)
     tanks = _tank_objects(args, body)
     soundings = parse_numbers(args.soundings, "--soundings") if args.soundings else None

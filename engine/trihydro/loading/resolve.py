@@ -14,7 +14,8 @@ import math
 from ..constants import RHO_SEA
 from ..errors import ConvergenceError, TrihydroError
 from ..geometry.plane import normal_from_angles
-from ..hydro.tanks import Tank, max_free_surface_moment
+from ..hydro.calibration import max_free_surface_moment
+from ..hydro.tanks import Tank
 from .fluids import FluidShift, FreeSurfaceCorrection
 from .schema import (META_COG, META_MASS, METHODS, NOMINALLY_FULL, Item, TankFill, _Where,
                      check_fsm_trim, parse_into, read_file)

@@ -69,7 +69,7 @@ def plot_calibration(tables, heel=0.0, trim=0.0):
     Parameters
     ----------
     tables : list of (Tank, rows)
-        Rows of :func:`trihydro.hydro.tanks.calibration_table`.
+        Rows of :func:`trihydro.hydro.calibration.calibration_table`.
     """
     fig, axes = subplots(1, 3, figsize=(13, 5), sharey=True)
     for tank, rows in tables:

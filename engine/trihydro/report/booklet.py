@@ -293,7 +293,8 @@ def build_booklet(body, loadings, options=None, title=None, progress=None):
 def _build_booklet(body, loadings, opt, title, tick):
     """:func:`build_booklet`, calling ``tick()`` after each step."""
     from ..hydro.kernel import upright_table
-    from ..hydro.tanks import Tank, calibration_table
+    from ..hydro.calibration import calibration_table
+    from ..hydro.tanks import Tank
     from ..stability.criteria import load_criteria
     from ..stability.gz import kn_curves
     from ..stability.limiting_kg import LimitingKGOptions, LimitingKGResult, limiting_kg_point

@@ -51,7 +51,8 @@ class THCriteria(Grasshopper.Kernel.GH_ScriptInstance):
     def _run(self, gz, rules, body, loadings, booklet, loading=None, weather=None):
         from trihydro.rhino import convert as rc
         from trihydro.errors import TrihydroError
-        from trihydro.service.transport import InProcessTransport, unwrap
+        from trihydro.service.protocol import unwrap
+        from trihydro.service.transport import InProcessTransport
         req = rc.criteria_request(rc.result_data(gz, "gz"), rules or None, loading or None,
                                   weather or None, isinstance(body, rc.RhinoBody))
         env = InProcessTransport().envelope(req, body=body.body if "loading_file" in req
