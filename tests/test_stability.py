@@ -15,8 +15,8 @@ from trihydro import TrihydroError
 from trihydro.geometry import shapes
 from trihydro.stability.criteria import area_under, evaluate, load_criteria
 from trihydro.stability.equilibrium import TOL_FORCE, TOL_LEVER, equilibrium
-from trihydro.stability.gz import (deck_edge_points, gz_curve_mass, immersion_angle, kn_curves,
-                                read_points, upright_lcb)
+from trihydro.stability.gz import gz_curve_mass, kn_curves, upright_lcb
+from trihydro.stability.openings import deck_edge_points, immersion_angle, read_points
 
 DEG = math.pi / 180
 
@@ -376,7 +376,7 @@ def test_deck_edge_of_the_trimaran_sample_is_its_sheer():
     """Bands that hold only raked-stem points are not taken for the deck edge."""
     import os
     from trihydro import load
-    from trihydro.stability.gz import deck_edge_points
+    from trihydro.stability.openings import deck_edge_points
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     body = load(os.path.join(root, "samples", "trimaran.3dm"))
     pts, owner = deck_edge_points(body)

@@ -127,7 +127,7 @@ def _downflooding(args, body):
     ``Downflooding`` layer), then ``--downflooding`` and ``--downflooding-file``: the one
     rule of every command that takes openings."""
     import numpy as np          # in the commands, not at the top: --help stays numpy-free
-    from ..stability.gz import model_downflooding, read_points
+    from ..stability.openings import model_downflooding, read_points
     pts = model_downflooding(body)
     for i, text in enumerate(args.downflooding, 1):
         name, _, coords = text.rpartition("=")
@@ -158,7 +158,7 @@ def _deck_edge(args):
     if args.no_deck_edge:
         return None
     if args.deck_edge_file:
-        from ..stability.gz import read_points
+        from ..stability.openings import read_points
         return np.array([p for _, p in read_points(args.deck_edge_file)])
     return "auto"
 

@@ -39,7 +39,8 @@ from ..hydro.kernel import wet_state
 from ..hydro.references import perpendiculars
 from ..jsonable import plain
 from ..stability.equilibrium import solve_equilibrium
-from ..stability.gz import deck_edge_points, gz_curve
+from ..stability.gz import gz_curve
+from ..stability.openings import deck_edge_points
 from ..stability.loads import FixedWeight
 from . import criteria as dcrit
 from .cases import DamageCase, Opening

@@ -17,7 +17,8 @@ import numpy as np
 from ..errors import ConvergenceError, TrihydroError, note
 from ..hydro.tanks import Tank, TankGroup
 from ..stability.equilibrium import solve_equilibrium, virtual_rise
-from ..stability.gz import deck_edge_points, gz_curve
+from ..stability.gz import gz_curve
+from ..stability.openings import deck_edge_points
 from . import criteria as dcrit
 from .records import _KINK, TOL_LEVER, _equilibrium_dict, _quiet_kinks
 

@@ -146,7 +146,8 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     from ..loading.resolve import read_loading
     from ..stability.criteria import evaluate
     from ..stability.equilibrium import solve_equilibrium
-    from ..stability.gz import gz_curve, immersion_angle
+    from ..stability.gz import gz_curve
+    from ..stability.openings import immersion_angle
     from ..stability.limiting_kg import weather_ship_data
     cond = read_loading(path).resolve(body)
     load = cond.load(rho=opt.rho)

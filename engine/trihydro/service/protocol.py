@@ -273,7 +273,7 @@ def _gz(body, req):
     heels = _numbers(req, "heels") or list(DEFAULT_HEELS)
     flood = []
     if req.get("downflooding") is None:
-        from ..stability.gz import model_downflooding
+        from ..stability.openings import model_downflooding
         flood = model_downflooding(body)
     for i, p in enumerate(req.get("downflooding") or []):
         try:

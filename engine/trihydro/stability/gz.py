@@ -1,4 +1,5 @@
-"""Righting levers (GZ curves), cross curves (KN), deck-edge and downflooding angles.
+"""Righting levers (GZ curves) and cross curves (KN), with the deck-edge and downflooding
+angles.
 
 GZ at a prescribed heel (METHOD.md §4)
 --------------------------------------
@@ -36,19 +37,11 @@ KN being the lever of buoyancy about the point K on the baseline under G (at the
 found for the actual G). Cross curves (:func:`kn_curves`) put G itself at K, so there
 KN = GZ.
 
-Deck edge and downflooding
---------------------------
-A point P is immersed when its height above the waterplane, s = (P − p)·k, is negative.
-The immersion angle between two computed heels is interpolated linearly in s. The deck
-edge is found by :func:`deck_edge_points` (rule in its docstring) or given by the user.
+The deck edge and the downflooding openings: :mod:`trihydro.stability.openings`.
 """
 from __future__ import annotations
 
-import csv
-import io
-import json
 import math
-import os
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
@@ -62,6 +55,7 @@ from ..constants import RHO_SEA
 from ..hydro.kernel import check_open_edges
 from ..hydro.references import draft_marks, perpendiculars
 from .loads import FixedWeight
+from .openings import deck_edge_points, immersion_angle, unique_sorted
 
 DEG = math.pi / 180.0
 #: Trims are kept within ±89.9° (at ±90° the heel is undefined).
@@ -89,194 +83,6 @@ class HeelSolution(NamedTuple):
     mass: float          #: t
     cog: np.ndarray      #: G (3,), m, body axes
     iterations: int
-
-
-# ---------------------------------------------------------------------------------------
-# Points: deck edge and downflooding openings
-
-def deck_edge_points(body, stations=200, tol=0.05):
-    """Deck-edge (sheer line) points of each hull component, shape (N, 3).
-
-    Rule: each hull component is cut into ``stations`` equal bands along x. In each band,
-    the vertices within ``tol`` × (the component's height) of the band's highest vertex
-    are the deck there; its two outermost vertices (least and greatest y) are the deck
-    edge at that station. A band whose highest vertex lies more than that below the
-    highest of the bands within two stations of it holds no deck (only, say, points of a
-    raked stem between two sheer samples) and is skipped. On a flat or gently cambered deck these are the two sheer
-    points of the section; for a box, the four top corners. A deck whose camber or steps
-    exceed ``tol`` of the depth needs a user-given deck edge.
-
-    Returns
-    -------
-    points : ndarray, shape (N, 3)
-    owner : ndarray of int, shape (N,)
-        Index of the hull component (in ``body.hulls``) each point belongs to.
-    """
-    pts, owner = [], []
-    for i, comp in enumerate(body.hulls):
-        v = comp.vertices
-        x0, x1 = float(v[:, 0].min()), float(v[:, 0].max())
-        height = float(np.ptp(v[:, 2])) or 1.0
-        span = (x1 - x0) or 1.0
-        band = np.minimum(((v[:, 0] - x0) / span * stations).astype(np.int64), stations - 1)
-        top = np.full(stations, -np.inf)
-        np.maximum.at(top, band, v[:, 2])
-        # A band that no deck vertex falls in (a raked stem between two sheer samples)
-        # would offer its stem points as "deck edge": keep only bands whose top is level
-        # with the highest top within two bands on either side.
-        pad = np.pad(top, 2, constant_values=-np.inf)
-        env = np.max(np.stack([pad[i:i + stations] for i in range(5)]), axis=0)
-        top[top < env - tol * height] = np.inf
-        deck = v[:, 2] >= top[band] - tol * height
-        idx = np.nonzero(deck)[0]
-        b = band[idx]
-        y = v[idx, 1]
-        # Outermost deck vertex per band: sort by (band, y), take the first and last.
-        order = np.lexsort((y, b))
-        bs = b[order]
-        first = np.r_[True, bs[1:] != bs[:-1]]
-        last = np.r_[bs[1:] != bs[:-1], True]
-        sel = _unique(np.concatenate([idx[order][first], idx[order][last]]))
-        pts.append(v[sel])
-        owner.append(np.full(len(sel), i))
-    if not pts:
-        return np.zeros((0, 3)), np.zeros(0, dtype=np.int64)
-    return np.concatenate(pts), np.concatenate(owner)
-
-
-def read_points(path):
-    """Named points from a file: a list of ``(name, ndarray (3,))``.
-
-    Formats (by extension):
-
-    - ``.json``: ``[{"name": "vent", "x": 1, "y": 2, "z": 3}, ...]``, or items
-      ``{"name": ..., "position": [x, y, z]}``, or ``[[x, y, z], ...]``, or
-      ``{"vent": [x, y, z], ...}``, or any of these under a key ``"points"``;
-    - ``.toml``: ``[[point]]`` tables with ``name`` and ``x, y, z`` or ``position``;
-    - ``.csv`` / ``.txt``: rows ``name, x, y, z`` or ``x, y, z`` (a header row is skipped).
-
-    Unnamed points are called ``P1, P2, ...``.
-    """
-    name = os.path.basename(str(path))
-    if not os.path.exists(path):
-        raise TrihydroError("%s: no such file" % path)
-    ext = os.path.splitext(str(path))[1].lower()
-    try:
-        with open(path, "rb") as fh:
-            raw = fh.read().decode("utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise TrihydroError("%s: cannot read the points file (%s)" % (name, exc))
-    items = []
-    if ext in (".csv", ".txt"):
-        for n, row in enumerate(csv.reader(io.StringIO(raw)), 1):
-            row = [c.strip() for c in row if c.strip() != ""]
-            if not row or row[0].startswith("#"):
-                continue
-            try:
-                nums = [float(c) for c in row[-3:]]
-            except ValueError:
-                if n == 1:
-                    continue            # a header
-                raise TrihydroError("%s: line %d: expected name,x,y,z or x,y,z" % (name, n))
-            if len(row) not in (3, 4) or len(nums) != 3:
-                raise TrihydroError("%s: line %d: expected name,x,y,z or x,y,z" % (name, n))
-            items.append((row[0] if len(row) == 4 else None, nums))
-    elif ext in (".json", ".toml"):
-        try:
-            if ext == ".json":
-                data = json.loads(raw)
-            else:
-                from .criteria.files import toml as _toml
-                data = _toml.loads(raw)
-        except Exception as exc:          # syntax errors of either parser
-            raise TrihydroError("%s: cannot parse the points file (%s)" % (name, exc))
-        if isinstance(data, dict):
-            for key in ("points", "point", "downflooding", "deck_edge"):
-                if key in data:
-                    data = data[key]
-                    break
-        if isinstance(data, dict):
-            data = [{"name": k, "position": v} for k, v in data.items()]
-        if not isinstance(data, list):
-            raise TrihydroError("%s: expected a list of points" % name)
-        for n, it in enumerate(data, 1):
-            if isinstance(it, dict):
-                if "position" in it:
-                    pos = it["position"]
-                else:
-                    pos = [it.get("x"), it.get("y"), it.get("z")]
-                items.append((it.get("name"), pos))
-            else:
-                items.append((None, it))
-    else:
-        raise TrihydroError("%s: unknown points file type %r (use .json, .toml or .csv)"
-                            % (name, ext))
-    out = []
-    for n, (nm, pos) in enumerate(items, 1):
-        try:
-            p = np.asarray(pos, dtype=float).reshape(3)
-        except (TypeError, ValueError):
-            raise TrihydroError("%s: point %d: expected three coordinates x, y, z (got %r)"
-                                % (name, n, pos))
-        if not np.all(np.isfinite(p)):
-            raise TrihydroError("%s: point %d: coordinates must be finite" % (name, n))
-        out.append((str(nm) if nm is not None else "P%d" % n, p))
-    if not out:
-        raise TrihydroError("%s: no points in the file" % name)
-    return out
-
-
-def model_downflooding(body):
-    """The model's own downflooding points, ``[(name, ndarray (3,))]`` (m, body axes).
-
-    The one rule for openings that come with the model: ``body.meta["downflooding"]``, a
-    list of ``{"name", "point": [x, y, z]}`` (the .3dm loader fills it from the point
-    objects on a ``Downflooding`` layer). ``gz``, ``criteria``, ``draw`` and the plugin's
-    service all read it here.
-    """
-    out = []
-    for i, p in enumerate((getattr(body, "meta", None) or {}).get("downflooding") or [], 1):
-        try:
-            xyz = np.asarray(p["point"], dtype=float).reshape(3)
-        except (KeyError, TypeError, ValueError):
-            raise TrihydroError("%s: downflooding point %d of the model must be {\"name\", "
-                                "\"point\": [x, y, z]}" % (body.source or "model", i))
-        out.append((str(p.get("name") or "point %d" % i), xyz))
-    return out
-
-
-def immersion_angle(heels, heights):
-    """First heel ≥ 0 at which a point goes under water, interpolated.
-
-    Parameters
-    ----------
-    heels : ndarray, shape (n,)
-        Increasing heels (deg) starting at 0 (the positive branch).
-    heights : ndarray, shape (n,) or (n, P)
-        Signed heights s of the point(s) above the waterplane at each heel.
-
-    Returns
-    -------
-    float or None
-        φ_i + (φ_{i+1} − φ_i) s_i / (s_i − s_{i+1}) at the first interval where
-        min over points of s goes from ≥ 0 to < 0; 0 if under water at the first heel;
-        None if never under water in the range.
-    """
-    s = np.asarray(heights, dtype=float)
-    if s.ndim == 2:
-        if s.shape[1] == 0:
-            return None
-        s = s.min(axis=1)
-    h = np.asarray(heels, dtype=float)
-    if not len(h):
-        return None
-    if s[0] < 0:
-        return float(h[0])
-    down = np.nonzero((s[:-1] >= 0) & (s[1:] < 0))[0]
-    if not len(down):
-        return None
-    i = int(down[0])
-    return float(h[i] + (h[i + 1] - h[i]) * s[i] / (s[i] - s[i + 1]))
 
 
 # ---------------------------------------------------------------------------------------
@@ -660,13 +466,6 @@ def _schedule(targets, max_gap):
     return path
 
 
-def _unique(a):
-    """Sorted distinct values of a 1-D array: ``np.unique`` without its first-call import
-    of ``numpy.ma`` (10 ms of a command's start)."""
-    a = np.sort(np.asarray(a).reshape(-1))
-    return a[np.concatenate([[True], a[1:] != a[:-1]])] if len(a) else a
-
-
 def _validate_heels(heels):
     h = np.atleast_1d(np.asarray(heels, dtype=float)).reshape(-1)
     if not len(h):
@@ -676,7 +475,7 @@ def _validate_heels(heels):
     if np.any(np.abs(h) > 180.0):
         raise TrihydroError("GZ: heel angles must lie within [-180, 180] deg (got %g)"
                             % h[np.argmax(np.abs(h))])
-    return _unique(h)
+    return unique_sorted(h)
 
 
 def _sweep(sw, heels, fixed_theta, progress=None, max_gap=5.0, start=None, c0=0.0):
@@ -891,7 +690,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
             side, listed = 1, False
             note(notes, "the body lists to port (GZ(0) = %.4g m) but only heels to starboard "
                  "were asked for: the figures are read to starboard, from 0 deg" % g0)
-    all_heels = _unique(np.append(heels, 0.0))
+    all_heels = unique_sorted(np.append(heels, 0.0))
     zero, sols = _sweep(sw, all_heels, theta, progress, max_gap, start=r0)
     wanted = set(heels.tolist())
     list_angle = 0.0
@@ -906,7 +705,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
             phi_e, r_e = list_angle
             list_angle = phi_e
             sols[phi_e] = r_e
-            all_heels = _unique(np.append(all_heels, phi_e))
+            all_heels = unique_sorted(np.append(all_heels, phi_e))
             wanted.add(phi_e)
             note(notes, "%s: the equilibrium heel is %.4f deg (%s); the summary's areas are "
                  "measured from %s" % (
@@ -922,7 +721,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
         pts, owner = deck_edge_points(body)
         wet = zero.state.plane.heights(pts) < 0
         if wet.any():
-            names = [body.hulls[i].name for i in _unique(owner[wet])]
+            names = [body.hulls[i].name for i in unique_sorted(owner[wet])]
             note(notes, "deck edge: %d of %d points (of component(s) %s) are under water at "
                  "0 deg (a pontoon, or a deck already awash) and are left out of the "
                  "deck-edge immersion angle" % (int(wet.sum()), len(pts),
