@@ -276,7 +276,7 @@ def test_open_polysurface_below_the_waterline(tmp_path):
     assert "(0, -2, 0)" in msg or "(10, -2, 0)" in msg or "(0, 2, 0)" in msg or "(10, 2, 0)" in msg
     # A mesh edge of the component maps back to the Brep edge it came from.
     from trihydro.nurbs.sampler import naked_edge_at
-    from trihydro.hydro.body import mesh_edges
+    from trihydro.geometry.topology import mesh_edges
     E, cnt, _ = mesh_edges(leaky.faces)
     a, b = E[cnt == 1][0]
     ne = naked_edge_at(leaky, 0.5 * (leaky.vertices[a] + leaky.vertices[b]), tol=1e-9)

@@ -22,7 +22,8 @@ import rhino3dm as r3  # noqa: E402  (a hard dependency: fail, never skip)
 
 from trihydro.nurbs import sampler as S  # noqa: E402
 from trihydro.geometry.polygon import area2  # noqa: E402
-from trihydro.hydro.body import Body, Component, mesh_edges  # noqa: E402
+from trihydro.geometry.topology import mesh_edges  # noqa: E402
+from trihydro.hydro.body import Body, Component  # noqa: E402
 from trihydro.geometry.clip import clip_below, chain_loops      # noqa: E402
 from trihydro.errors import TrihydroError              # noqa: E402
 import fake_rhinocommon as FR                          # noqa: E402

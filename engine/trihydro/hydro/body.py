@@ -14,12 +14,12 @@ import numpy as np
 
 from ..errors import TrihydroError, note
 from ..geometry.moments import moment_prefix, prefix_rows
-from ..geometry.topology import (Edges, box_overlap_pairs, compact,  # noqa: F401
-                                 face_areas, face_normals, face_volumes, mesh_edges, orient,
-                                 overlapping_shells, remove_coincident, shell_boxes,
-                                 signed_volume, weld, weld_close, winding_numbers)
+from ..geometry.topology import (Edges, box_overlap_pairs, compact, face_normals,
+                                 face_volumes, orient, overlapping_shells, remove_coincident,
+                                 shell_boxes, signed_volume, weld, weld_close,
+                                 winding_numbers)
 from ..geometry.contact import contact_patch
-from ..geometry.tree import TriangleTree, morton_codes, morton_order  # noqa: F401
+from ..geometry.tree import TriangleTree, morton_codes
 from .roles import ROLES  # noqa: F401 -- the one tuple of roles
 
 
@@ -128,7 +128,7 @@ class Component:
         if not self._welded:
             v, f, _ = weld(v, f)
         scale = float(np.ptp(v, axis=0).max()) or 1.0
-        f = self._drop_bad(v, f, scale)
+        f = drop_bad_faces(v, f, scale, where, self.notes)
         v, f = compact(v, f)
         e = Edges(f, len(v))
         nopen = int((e.count == 1).sum())
@@ -144,7 +144,7 @@ class Component:
                 note(self.notes, "%s: merged %d vertices closer than %.3g m to their "
                      "neighbours (open edges: %d before, %d after)"
                      % (where, merged, tol, nopen, left))
-                f2 = self._drop_bad(v2, f2, scale)
+                f2 = drop_bad_faces(v2, f2, scale, where, self.notes)
                 v, f = compact(v2, f2)
                 e = Edges(f, len(v))
         self.vertices = v
@@ -190,41 +190,6 @@ class Component:
         self._shells(shell, e)
         if not np.any(self.shell_volumes != 0):
             raise TrihydroError("%s: the mesh encloses no volume" % where)
-
-    def _drop_bad(self, v, f, scale):
-        """Faces without degenerate and coincident triangles (each counted in a note)."""
-        where = self.where()
-        n = face_normals(v, f)
-        area2 = n[:, 0] ** 2 + n[:, 1] ** 2 + n[:, 2] ** 2        # (2 × area)²
-        del n
-        degenerate = ((f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 0] == f[:, 2])
-                      | (area2 <= (1e-14 * scale) ** 4))
-        if degenerate.any():
-            note(self.notes, "%s: dropped %d degenerate (zero-area) triangles of %d"
-                 % (where, int(degenerate.sum()), len(f)))
-            f, area2 = f[~degenerate], area2[~degenerate]
-            if len(f) == 0:
-                raise TrihydroError("%s: every triangle is degenerate" % where)
-        # The same triangle twice counts twice in every integral; a triangle and its
-        # reverse cancel in the volume but not in the wetted area.
-        keep, dups, pairs = remove_coincident(f)
-        if dups or pairs:
-            gone = float(0.5 * np.sqrt(area2[~keep]).sum())
-            what = []
-            if dups:
-                what.append("%d repeated triangles (the same face given twice: a doubled "
-                            "shell or face)" % dups)
-            if pairs:
-                what.append("%d pairs of coincident triangles facing opposite ways (a "
-                            "zero-thickness fin, the wall between two parts that touch, or "
-                            "a shell given twice with opposite normals)" % pairs)
-            note(self.notes, "%s: removed %s, %.6g m² of surface in all; the volume, "
-                 "waterplane and wetted area leave them out" % (where, " and ".join(what), gone))
-            f = f[keep]
-            if len(f) == 0:
-                raise TrihydroError("%s: every triangle cancels against a coincident one "
-                                    "(the mesh encloses no volume)" % where)
-        return f
 
     def _shells(self, shell, e):
         """Orient each shell by containment: outward at even depth, inward (a void) at odd.
@@ -332,6 +297,46 @@ class Component:
     def __repr__(self):
         return "Component(%r, %r, %d vertices, %d faces)" % (
             self.name, self.role, len(self.vertices), len(self.faces))
+
+
+def drop_bad_faces(v, f, scale, where, notes):
+    """The faces (T', 3) less degenerate and coincident triangles, each kind counted in a
+    note of ``notes``.
+
+    Degenerate: two equal indices, or |n|² = (2 × area)² ≤ (1e-14 × ``scale``)⁴. Coincident
+    (:func:`trihydro.geometry.topology.remove_coincident`): the same triangle twice counts
+    twice in every integral, and a triangle and its reverse cancel in the volume but not in
+    the wetted area, so both go. ``where`` names the component in the messages.
+    """
+    n = face_normals(v, f)
+    area2 = n[:, 0] ** 2 + n[:, 1] ** 2 + n[:, 2] ** 2        # (2 × area)²
+    del n
+    degenerate = ((f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 0] == f[:, 2])
+                  | (area2 <= (1e-14 * scale) ** 4))
+    if degenerate.any():
+        note(notes, "%s: dropped %d degenerate (zero-area) triangles of %d"
+             % (where, int(degenerate.sum()), len(f)))
+        f, area2 = f[~degenerate], area2[~degenerate]
+        if len(f) == 0:
+            raise TrihydroError("%s: every triangle is degenerate" % where)
+    keep, dups, pairs = remove_coincident(f)
+    if dups or pairs:
+        gone = float(0.5 * np.sqrt(area2[~keep]).sum())
+        what = []
+        if dups:
+            what.append("%d repeated triangles (the same face given twice: a doubled "
+                        "shell or face)" % dups)
+        if pairs:
+            what.append("%d pairs of coincident triangles facing opposite ways (a "
+                        "zero-thickness fin, the wall between two parts that touch, or "
+                        "a shell given twice with opposite normals)" % pairs)
+        note(notes, "%s: removed %s, %.6g m² of surface in all; the volume, "
+             "waterplane and wetted area leave them out" % (where, " and ".join(what), gone))
+        f = f[keep]
+        if len(f) == 0:
+            raise TrihydroError("%s: every triangle cancels against a coincident one "
+                                "(the mesh encloses no volume)" % where)
+    return f
 
 
 def _fmt(p):
@@ -684,7 +689,7 @@ class Body(Solid):
         found = overlapping_shells(self.vertices, faces, shell, pairs)
         if not found:
             return
-        pts, kind, part, other = [], [], [], []
+        pts, part, other = [], [], []
         for a, b, inside, sampled in found:
             pa, pb = part_of[a], part_of[b]
             z = self.vertices[inside, 2]
