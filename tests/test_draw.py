@@ -14,7 +14,8 @@ from collections import Counter
 import pytest
 
 from stubs.docs3dm import ROOT, box_model, read_objects, sample, shoelace
-from trihydro.rhino import draw
+from trihydro.errors import TrihydroError
+from trihydro.rhino import canvas, charts, draw
 from trihydro.cli.main import main
 from conftest import run_cli as cli
 
@@ -68,7 +69,7 @@ def test_draw_writes_every_layer_and_keeps_the_model(trimaran_drawn):
         assert layers[path] == n, path
     # Layers carry the drawing's colours.
     colours = {ly.FullPath: tuple(ly.Color) for ly in trimaran_drawn["model"].Layers}
-    for key, (path, col) in draw.LAYERS.items():
+    for key, (path, col) in canvas.LAYERS.items():
         if path in colours:
             assert colours[path] == col, path
 
@@ -126,7 +127,7 @@ def test_chart_curves_map_back_to_the_json_numbers(trimaran_drawn, tmp_path):
         key = ut["trihydro.quantity"]
         seen.add(key)
         assert ut["trihydro.chart.y"] == "draft" and ut["trihydro.chart.x"] == key
-        got = [draw.read_chart_point(ut, p) for p in o["points"]]
+        got = [charts.read_chart_point(ut, p) for p in o["points"]]
         assert len(got) == len(rows)
         for (value, draft_), row in zip(got, rows):
             assert draft_ == pytest.approx(row["draft"], rel=1e-9, abs=1e-9)
@@ -177,7 +178,7 @@ def test_gz_chart_maps_back_and_shows_the_criteria(trimaran_drawn):
     curve = [o for o in by_layer(objs, "TriHydro::GZ::Curve", "polyline")
              if o["user_text"]["trihydro.kind"] == "gz_curve"]
     assert len(curve) == 1
-    got = [draw.read_chart_point(curve[0]["user_text"], p) for p in curve[0]["points"]]
+    got = [charts.read_chart_point(curve[0]["user_text"], p) for p in curve[0]["points"]]
     assert [h for h, _ in got] == pytest.approx(gz["curve"]["heel"], abs=1e-9)
     assert [g for _, g in got] == pytest.approx(gz["curve"]["gz"], abs=1e-9)
     marks = {o["user_text"]["trihydro.quantity"]: o
@@ -186,7 +187,7 @@ def test_gz_chart_maps_back_and_shows_the_criteria(trimaran_drawn):
     # The GM tangent's slope in chart values is GM (m/rad), wherever the chart clips it.
     tan = [o for o in objs if o["user_text"].get("trihydro.kind") == "gm0_tangent"]
     assert len(tan) == 1
-    (h0, g0), (h1, g1) = [draw.read_chart_point(curve[0]["user_text"], p)
+    (h0, g0), (h1, g1) = [charts.read_chart_point(curve[0]["user_text"], p)
                           for p in tan[0]["points"]]
     assert (g1 - g0) / math.radians(h1 - h0) == pytest.approx(gz["summary"]["gm0"], rel=1e-9)
     crit = [o for o in by_layer(objs, "TriHydro::GZ::Criteria", "text")
@@ -195,8 +196,8 @@ def test_gz_chart_maps_back_and_shows_the_criteria(trimaran_drawn):
     for o, row in zip(crit, gz["criteria"]):
         want = {True: "PASS", False: "FAIL", None: "n/a"}[row["passed"]]
         assert o["user_text"]["trihydro.passed"] == want and o["text"].startswith(want)
-        assert o["color"] == {"PASS": draw.PASS_COLOUR, "FAIL": draw.FAIL_COLOUR,
-                              "n/a": draw.NA_COLOUR}[want]
+        assert o["color"] == {"PASS": canvas.PASS_COLOUR, "FAIL": canvas.FAIL_COLOUR,
+                              "n/a": canvas.NA_COLOUR}[want]
 
 
 def test_rerunning_replaces_the_drawing(trimaran_drawn, tmp_path):
@@ -335,8 +336,8 @@ def test_millimetre_document_scales_drawing_and_values(box_files, tmp_path):
         cmm = [o for o in by_layer(omm, "TriHydro::Hydrostatics::Curves", "polyline")
                if o["user_text"]["trihydro.quantity"] == key][0]
         for pa, pb in zip(cm["points"], cmm["points"]):
-            va, ta = draw.read_chart_point(cm["user_text"], pa)
-            vb, tb = draw.read_chart_point(cmm["user_text"], pb)
+            va, ta = charts.read_chart_point(cm["user_text"], pa)
+            vb, tb = charts.read_chart_point(cmm["user_text"], pb)
             assert vb == pytest.approx(factor * va, rel=1e-9, abs=1e-6)
             assert tb == pytest.approx(1000.0 * ta, rel=1e-9)
     # The centres, in mm.
@@ -377,14 +378,14 @@ def test_loading_draws_free_surfaces_parallel_to_the_sea(box_files, tmp_path):
 # The library itself
 
 def test_nice_ranges_and_labels():
-    assert draw.nice_range(0.8, 7.0) == pytest.approx((0.0, 8.0, 2.0))
-    assert draw.nice_range(0.8, 7.0, 12) == pytest.approx((0.0, 7.0, 1.0))
-    assert draw.nice_range(13.0, 1234.0, include_zero=True) == (0.0, 1250.0, 250.0)
-    s0, s1, st = draw.nice_range(-0.31, 1.97, 6, include_zero=True)
+    assert charts.nice_range(0.8, 7.0) == pytest.approx((0.0, 8.0, 2.0))
+    assert charts.nice_range(0.8, 7.0, 12) == pytest.approx((0.0, 7.0, 1.0))
+    assert charts.nice_range(13.0, 1234.0, include_zero=True) == (0.0, 1250.0, 250.0)
+    s0, s1, st = charts.nice_range(-0.31, 1.97, 6, include_zero=True)
     assert s0 <= -0.31 and s1 >= 1.97 and st in (0.5, 0.25)
-    assert draw.nice_range(5.0, 5.0)[0] < 5.0 < draw.nice_range(5.0, 5.0)[1]
-    assert draw.fmt(2.5, 2.5) == "2.5" and draw.fmt(1250.0, 250.0) == "1250"
-    assert draw.fmt(-1e-13, 0.001) == "0.000" and draw.fmt(None) == "-"
+    assert charts.nice_range(5.0, 5.0)[0] < 5.0 < charts.nice_range(5.0, 5.0)[1]
+    assert canvas.fmt(2.5, 2.5) == "2.5" and canvas.fmt(1250.0, 250.0) == "1250"
+    assert canvas.fmt(-1e-13, 0.001) == "0.000" and canvas.fmt(None) == "-"
 
 
 def test_units_and_user_text_values():
@@ -392,7 +393,7 @@ def test_units_and_user_text_values():
     assert u.unit == "mm" and u.length(1.5) == 1500.0
     assert u.value(2.0, "m2") == 2e6 and u.value(3.0, "t") == 3.0 and u.label("m3") == "mm3"
     assert draw.Units.from_name("UnitSystem.Feet").unit == "ft"
-    with pytest.raises(draw.TrihydroError, match="not supported"):
+    with pytest.raises(TrihydroError, match="not supported"):
         draw.Units.from_name("CustomUnits")
     tv = draw.text_values({"a": 0.1, "trihydro.b": [1, 2.5], "c": None, "d": True})
     assert tv == {"trihydro.a": "0.1", "trihydro.b": "1.0,2.5", "trihydro.c": "",
@@ -412,8 +413,8 @@ def test_recording_document_replaces_on_clear(box_files):
     assert len(doc.objects) == n
     kinds = Counter(o["kind"] for o in doc.objects)
     assert kinds["polyline"] > 0 and kinds["text"] > 0
-    with pytest.raises(draw.TrihydroError, match="at least two drafts"):
-        draw.hydrostatic_chart(doc, dict(res, rows=res["rows"][:1]))
+    with pytest.raises(TrihydroError, match="at least two drafts"):
+        charts.hydrostatic_chart(doc, dict(res, rows=res["rows"][:1]))
 
 
 def test_draw_module_needs_neither_numpy_nor_rhino():

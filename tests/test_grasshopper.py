@@ -20,7 +20,7 @@ import pytest
 
 from stubs import rhino_host
 from stubs.docs3dm import ROOT, box_model, sample
-from trihydro.rhino import draw
+from trihydro.rhino import charts, draw
 from trihydro.stability.criteria import evaluate
 from trihydro.stability.equilibrium import equilibrium
 from trihydro.hydro.kernel import upright_table
@@ -230,12 +230,12 @@ def test_gz_matches_the_engine_and_draws_in_the_given_plane(box_body):
     from trihydro.rhino.convert import plane_from_rhino
     P = pts(curve)
     assert all(abs(p[1]) < 1e-9 for p in P) and len(P) == len(heel)
-    fr = draw.Frame(*plane_from_rhino(plane))
+    fr = charts.Frame(*plane_from_rhino(plane))
     local = [fr.local(p) for p in P]
     assert all(b[0] > a[0] for a, b in zip(local, local[1:]))
     # ... with the chart's own axis mapping (read_chart_point gives heel and GZ back).
     rec = draw.RecordingDocument()
-    info = draw.gz_chart(rec, result.data, fr)
+    info = charts.gz_chart(rec, result.data, fr)
     back = [(info["heel_axis"].invert(u), info["gz_axis"].invert(v)) for u, v in local]
     assert [h for h, _ in back] == pytest.approx(heel, abs=1e-9)
     assert [g for _, g in back] == pytest.approx(gz, abs=1e-9)

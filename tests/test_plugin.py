@@ -18,7 +18,7 @@ import pytest
 
 from stubs import rhino_host
 from stubs.docs3dm import ROOT, box_model, read_objects, sample, shoelace
-from trihydro.rhino import draw
+from trihydro.rhino import canvas, draw
 from trihydro.service import transport
 from trihydro.cli.main import main
 
@@ -390,7 +390,7 @@ def test_rhinodoc_and_file3dm_documents_draw_the_same(box, tmp_path):
         doc_objs = doc_objects(doc)
         # Nested layers with the drawing's colours.
         paths = {ly.FullPath: ly for ly in doc.Layers}
-        for path_, col in draw.LAYERS.values():
+        for path_, col in canvas.LAYERS.values():
             if path_ in paths:
                 assert tuple(paths[path_].Color) == col
         assert "TriHydro" in paths and "TriHydro::Hydrostatics" in paths

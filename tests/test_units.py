@@ -51,11 +51,11 @@ def test_each_factor_is_written_once(literal, home):
 
 
 def test_the_tables_agree():
-    from trihydro.rhino import draw, file3dm
+    from trihydro.rhino import canvas, file3dm
     assert set(units.RHINO_METRES) == set(units.RHINO_UNIT_SYSTEMS)
     for name, short in units.RHINO_UNIT_SYSTEMS.items():
         assert file3dm.UNIT_METRES[name] == units.METRES[short]
-        assert draw.UNIT_SYSTEMS[name] == (short, units.METRES[short])
+        assert canvas.UNIT_SYSTEMS[name] == (short, units.METRES[short])
     assert units.RHINO_METRES["Feet"] == 0.3048 and units.RHINO_METRES["NauticalMiles"] == 1852
     assert units.METRES["ft"] == pytest.approx(12 * units.METRES["in"], rel=1e-15)
     assert units.METRES["yd"] == pytest.approx(3 * units.METRES["ft"], rel=1e-15)

@@ -17,7 +17,7 @@ in a Rhino whose Python cannot load numpy.
 from __future__ import annotations
 
 from ..errors import TrihydroError
-from .draw import Units
+from .canvas import Units
 
 # ---------------------------------------------------------------------------------------
 # Collections and points

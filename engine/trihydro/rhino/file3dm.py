@@ -59,7 +59,7 @@ from ..errors import TrihydroError, require
 from ..units import RHINO_METRES, RHINO_UNIT_SYSTEMS
 from ..nurbs import sampler as _sampler
 from . import document as _document
-from .draw import Document, Units, text_values
+from .canvas import Document, Units, text_values
 from .rules import parse_user_value, role_from_layer  # noqa: F401 -- the shared rules
 
 MAGIC = b"3D Geometry File Format "

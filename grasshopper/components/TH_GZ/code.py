@@ -53,7 +53,7 @@ class THGZ(Grasshopper.Kernel.GH_ScriptInstance):
                           weather)
 
     def _run(self, body, mass, cog, heels, plane, rho, loading=None, weather=None):
-        from trihydro.rhino import draw
+        from trihydro.rhino import canvas, charts
         from trihydro.rhino import convert as rc
         from trihydro.service import transport
         from trihydro.errors import TrihydroError
@@ -71,9 +71,9 @@ class THGZ(Grasshopper.Kernel.GH_ScriptInstance):
         if hs:
             req["heels"] = [float(h) for h in hs]
         res = transport.InProcessTransport().run(req, body=body.body)
-        frame = draw.Frame(*rc.plane_from_rhino(plane)) if plane is not None else None
-        rec = draw.RecordingDocument(u)
-        draw.gz_chart(rec, res, frame)
+        frame = charts.Frame(*rc.plane_from_rhino(plane)) if plane is not None else None
+        rec = canvas.RecordingDocument(u)
+        charts.gz_chart(rec, res, frame)
         G = Rhino.Geometry
         curve, chart = [], []
         for o in rec.objects:
