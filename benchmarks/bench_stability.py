@@ -31,7 +31,8 @@ import numpy as np  # noqa: E402
 from trihydro import Body, Component, load# noqa: E402
 from trihydro.geometry import shapes
 from trihydro.stability.equilibrium import equilibrium  # noqa: E402
-from trihydro.stability.gz import gz_curve_mass, kn_curves  # noqa: E402
+from trihydro.stability.gz import gz_curve_mass  # noqa: E402
+from trihydro.stability.kn import kn_curves  # noqa: E402
 
 DTC = os.path.join(os.path.dirname(ROOT), "shared", "reference-hulls", "DTC-scaled.stl.gz")
 HEELS = np.arange(0.0, 90.0 + 1e-9, 2.5)

@@ -239,7 +239,7 @@ def test_xlsx_tables_read_like_csv(body, tmp_path):
 
 
 def test_kn_table_and_loading_condition(body, tmp_path):
-    from trihydro.stability.gz import kn_curves
+    from trihydro.stability.kn import kn_curves
     from trihydro.loading.resolve import load_loading
     kn = kn_curves(body, [1400.0], [10.0, 30.0])
     t = tmp_path / "kn.csv"

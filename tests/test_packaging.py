@@ -113,7 +113,8 @@ def test_the_kernel_on_a_json_payload_imports_no_optional_extra(tmp_path):
 
 def test_the_flat_api_is_resolved_on_first_use():
     from trihydro.hydro.kernel import hydrostatics
-    from trihydro.stability.gz import gz_curve, kn_curves
+    from trihydro.stability.gz import gz_curve
+    from trihydro.stability.kn import kn_curves
     assert trihydro.hydrostatics is hydrostatics
     assert trihydro.gz_curve is gz_curve and trihydro.kn_curves is kn_curves
     for name in trihydro.__all__:

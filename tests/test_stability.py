@@ -15,7 +15,8 @@ from trihydro import TrihydroError
 from trihydro.geometry import shapes
 from trihydro.stability.criteria import area_under, evaluate, load_criteria
 from trihydro.stability.equilibrium import TOL_FORCE, TOL_LEVER, equilibrium
-from trihydro.stability.gz import gz_curve_mass, kn_curves, upright_lcb
+from trihydro.stability.gz import gz_curve_mass
+from trihydro.stability.kn import kn_curves, upright_lcb
 from trihydro.stability.openings import deck_edge_points, immersion_angle, read_points
 
 DEG = math.pi / 180

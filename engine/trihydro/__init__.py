@@ -29,7 +29,7 @@ _API = {
     "FixedWeight": ".stability.loads",
     "solve_equilibrium": ".stability.equilibrium",
     "gz_curve": ".stability.gz",
-    "kn_curves": ".stability.gz",
+    "kn_curves": ".stability.kn",
 }
 
 __all__ = ["__version__"] + sorted(_API)

@@ -264,7 +264,7 @@ def _kn_loading(args):
 
 
 def cmd_kn(args):
-    from ..stability.gz import kn_curves
+    from ..stability.kn import kn_curves
     _kn_loading(args)
     check_rho(args.rho)
     if (args.mass is None) == (args.masses is None):

@@ -373,7 +373,8 @@ def _gz_load(ctx, their, rec):
 
 
 def _curve(ctx, their, rec):
-    from ..stability.gz import gz_curve, kn_curves
+    from ..stability.gz import gz_curve
+    from ..stability.kn import kn_curves
     heels = sorted({float(p["heel"]) for p in rec.points})
     bad = [h for h in heels if not -180.0 <= h <= 180.0]
     if bad:

@@ -20,7 +20,7 @@ def plot_gz(result, criteria=None, title=None):
 
     Parameters
     ----------
-    result : trihydro.stability.gz.GZResult
+    result : trihydro.stability.records.GZResult
     criteria : trihydro.stability.criteria.CriteriaResults, optional
         Marks each check's required value: a level for ``gz_at`` (from its angle), a line
         at the required angle for ``angle_of_max``, the interval of each ``area`` check

@@ -297,7 +297,7 @@ def _build_booklet(body, loadings, opt, title, tick):
     from ..hydro.calibration import calibration_table
     from ..hydro.tanks import Tank
     from ..stability.criteria import load_criteria
-    from ..stability.gz import kn_curves
+    from ..stability.kn import kn_curves
     from ..stability.limiting_kg import LimitingKGOptions, LimitingKGResult, limiting_kg_point
     from . import figures
     if not loadings:

@@ -42,7 +42,6 @@ The deck edge and the downflooding openings: :mod:`trihydro.stability.openings`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -56,6 +55,9 @@ from ..hydro.kernel import check_open_edges
 from ..hydro.references import draft_marks, perpendiculars
 from .loads import FixedWeight
 from .openings import deck_edge_points, immersion_angle, unique_sorted
+from .records import GZPoint, GZResult
+from .search import (SLOPE_STEP, gz_of, hermite, list_heel, refine_zero, slope_at,
+                     upright_slope)
 
 DEG = math.pi / 180.0
 #: Trims are kept within ±89.9° (at ±90° the heel is undefined).
@@ -83,139 +85,6 @@ class HeelSolution(NamedTuple):
     mass: float          #: t
     cog: np.ndarray      #: G (3,), m, body axes
     iterations: int
-
-
-# ---------------------------------------------------------------------------------------
-# The results
-
-@dataclass
-class GZPoint:
-    """One heel of a GZ curve (body axes; m, t, degrees).
-
-    ``residual`` has ``force`` (|ρV − m|/m) and ``moment`` (|R1|, the trimming lever in m,
-    zero to tolerance with free trim). ``deck_edge_height`` is the lowest height of the
-    deck edge above the water (negative: immersed); ``downflooding`` the names of the
-    downflooding points under water; ``dynamic`` the area under the curve from 0° (m·rad).
-    """
-
-    heel: float
-    gz: float
-    kn: float
-    trim: float
-    draft: float
-    displacement: float
-    volume: float
-    cob: np.ndarray
-    cog: np.ndarray
-    plane: object
-    gmt: float
-    gml: float
-    residual: dict
-    iterations: int
-    deck_edge_height: float = math.nan
-    deck_edge_immersed: bool = False
-    downflooding: list = field(default_factory=list)
-    downflooding_heights: np.ndarray = None
-    dynamic: float = math.nan
-    marks: dict = field(default_factory=dict)
-
-    def as_dict(self):
-        return {"heel": self.heel, "gz": self.gz, "kn": self.kn, "trim": self.trim,
-                "draft": self.draft, "displacement": self.displacement, "volume": self.volume,
-                "cob": [float(x) for x in self.cob], "cog": [float(x) for x in self.cog],
-                "waterplane": self.plane.as_dict(), "gmt": self.gmt, "gml": self.gml,
-                "dynamic": self.dynamic, "deck_edge_height": self.deck_edge_height,
-                "deck_edge_immersed": self.deck_edge_immersed,
-                "downflooding": list(self.downflooding), "residual": dict(self.residual),
-                "iterations": self.iterations, **self.marks}
-
-
-@dataclass
-class GZResult:
-    """A GZ curve: the requested points (increasing heel) and its derived figures.
-
-    ``summary`` holds ``list_angle`` (the equilibrium heel, 0 upright; signed, body
-    axes), ``list_side`` ("starboard", "port" or None), ``loll``, ``areas_from``, ``gm0``
-    (GM_T at the equilibrium heel from the hydrostatics, ``gm_upright`` at 0°),
-    ``gm0_slope`` (the exact slope of the curve there), ``gz_max, theta_max, theta_v, area_30, area_40, area_theta_f,
-    area_40_theta_f`` (m·rad), ``theta_f`` (first downflooding angle) with
-    ``theta_f_point``, ``theta_d`` (deck-edge immersion), ``displacement``, ``mass``,
-    ``kg``, ``trim_mode``, ``evaluations``. Angles in degrees; ``None`` where undefined
-    (beyond the computed range, or no such point). The angles and areas are read on the
-    side of the list (``side`` = −1: to port, as magnitudes; ``theta_*_heel`` then give
-    the signed heels); ``theta_f_other_side`` is the first opening to go under heeling
-    the other way (signed heel and point), if the curve goes there.
-    """
-
-    points: list
-    summary: dict
-    load: dict
-    rho: float
-    x_ref: float
-    trim_mode: str
-    notes: list = field(default_factory=list)
-    curve_points: list = field(default_factory=list, repr=False)
-    upright: object = field(default=None, repr=False)
-    side: int = 1
-
-    @property
-    def heel(self):
-        return np.array([p.heel for p in self.points])
-
-    @property
-    def gz(self):
-        return np.array([p.gz for p in self.points])
-
-    @property
-    def kn(self):
-        return np.array([p.kn for p in self.points])
-
-    def equilibrium_point(self):
-        """The :class:`GZPoint` of the condition's own equilibrium: at the list (or the
-        angle of loll) when the body lists and its equilibrium heel was found, else the
-        0° point."""
-        phi = self.summary.get("list_angle") or 0.0
-        if phi and self.summary.get("list_side") is not None:
-            for p in self.curve_points:
-                if p.heel == phi:
-                    return p
-        return self.upright
-
-    def side_curve(self):
-        """(heel, gz) arrays on the side of the list, increasing: φ' = s φ, GZ' = s GZ with
-        s = ``side`` (−1 when the body lists to port)."""
-        h = self.side * np.array([p.heel for p in self.curve_points])
-        g = self.side * np.array([p.gz for p in self.curve_points])
-        o = np.argsort(h, kind="stable")
-        return h[o], g[o]
-
-    def curve(self):
-        """:class:`~trihydro.stability.criteria.GZCurve` of the computed curve (0° included),
-        on the side of the list (:meth:`side_curve`), with the list angle as a magnitude."""
-        s = self.summary
-        h, g = self.side_curve()
-        return GZCurve(heel_deg=h, gz=g, gm0=s["gm0"], theta_f=s["theta_f"],
-                       theta_d=s["theta_d"], displacement=s["displacement"],
-                       list_angle=abs(s.get("list_angle") or 0.0))
-
-    def rows(self):
-        """Table rows: heel, gz, kn, trim, draft, displacement, dynamic, flags, plane."""
-        out = []
-        for p in self.points:
-            out.append({"heel": p.heel, "gz": p.gz, "kn": p.kn, "trim": p.trim,
-                        "draft": p.draft, "displacement": p.displacement,
-                        "lcb": float(p.cob[0]), "tcb": float(p.cob[1]), "vcb": float(p.cob[2]),
-                        "dynamic": p.dynamic, "deck_edge": p.deck_edge_immersed,
-                        "downflooding": " ".join(p.downflooding) if p.downflooding else "-",
-                        "residual_force": p.residual["force"],
-                        "residual_moment": p.residual["moment"], **p.marks,
-                        "waterplane": p.plane.as_dict()})
-        return out
-
-    def as_dict(self):
-        return {"points": [p.as_dict() for p in self.points], "summary": dict(self.summary),
-                "load": self.load, "rho": self.rho, "x_ref": self.x_ref,
-                "trim_mode": self.trim_mode, "notes": list(self.notes)}
 
 
 # ---------------------------------------------------------------------------------------
@@ -430,28 +299,6 @@ class _Sweep:
             "tolerance %.3g m)" % (math.degrees(phi), gt, self.tol_l))
 
 
-def _hermite(hist, x):
-    """Extrapolate (θ, c) to heel x from [(φ, θ, c, θ′, c′), ...] (the last ≤ 2).
-
-    The polynomial of degree 2n − 1 through the n values and slopes: the tangent line
-    for n = 1; for n = 2 the cubic Hermite in its closed form, with h = φ1 − φ0 and
-    t = (x − φ0)/h, f = (2t³ − 3t² + 1) f0 + (t³ − 2t² + t) h f0′ + (3t² − 2t³) f1
-    + (t³ − t²) h f1′.
-    """
-    p1, th1, c1, dth1, dc1 = hist[-1]
-    if len(hist) == 1:
-        u = x - p1
-        return float(th1 + dth1 * u), float(c1 + dc1 * u)
-    p0, th0, c0, dth0, dc0 = hist[-2]
-    h = p1 - p0
-    t = (x - p0) / h
-    t2, t3 = t * t, t * t * t
-    a0, b0 = 2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + t) * h
-    a1, b1 = 3 * t2 - 2 * t3, (t3 - t2) * h
-    return (float(a0 * th0 + b0 * dth0 + a1 * th1 + b1 * dth1),
-            float(a0 * c0 + b0 * dc0 + a1 * c1 + b1 * dc1))
-
-
 def _schedule(targets, max_gap):
     """Heels from 0 outward to each target (sorted away from 0), gaps ≤ max_gap."""
     path = []
@@ -466,7 +313,9 @@ def _schedule(targets, max_gap):
     return path
 
 
-def _validate_heels(heels):
+def validate_heels(heels):
+    """The heels (deg) of a GZ or KN request, shape (H,): finite, within [−180, 180],
+    sorted and without repeats; an error names what is wrong."""
     h = np.atleast_1d(np.asarray(heels, dtype=float)).reshape(-1)
     if not len(h):
         raise TrihydroError("GZ: give at least one heel angle")
@@ -507,7 +356,7 @@ def _sweep(sw, heels, fixed_theta, progress=None, max_gap=5.0, start=None, c0=0.
         hist = [(0.0,) + sw.tangent(0.0, sol[0.0], fixed)]
         for h, wanted in _schedule(list(branch), max_gap):
             phi = math.radians(h)
-            th, c = _hermite(hist, phi)
+            th, c = hermite(hist, phi)
             if fixed:
                 th = fixed_theta
             else:
@@ -634,7 +483,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
         raise TrihydroError("GZ: areas_from must be 'equilibrium' or 'zero' (got %r)"
                             % (areas_from,))
     x_ref = body.x_mid if x_ref is None else float(x_ref)
-    heels = _validate_heels(heels)
+    heels = validate_heels(heels)
     sw = _Sweep(body, load, rho, tol_force, tol_lever, max_iter)
     notes = []
     a_p, f_p, how = perpendiculars(body, ap, fp, say=False)   # the source says how
@@ -669,7 +518,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     # The side of the list. GZ(0) < 0 heels the body to starboard (φ > 0), GZ(0) > 0 to
     # port; GZ(0) = 0 with a falling curve (GM < 0 upright) lolls, starboard first.
     r0 = _sweep(sw, np.array([0.0]), theta, None, max_gap, c0=c_start)[0]
-    g0 = _gz_of(r0)
+    g0 = gz_of(r0)
     tol0 = 1e-9 * L
     loll = False
     if g0 < -tol0:
@@ -678,7 +527,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
         side = -1
     else:
         side = 1
-        loll = _upright_slope(sw, r0, theta is None) < 0.0
+        loll = upright_slope(sw, r0, theta is None) < 0.0
     listed = abs(g0) > tol0 or loll
     if side < 0 and heels.min() >= 0.0:
         if to_list_side:
@@ -695,7 +544,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     wanted = set(heels.tolist())
     list_angle = 0.0
     if listed:
-        list_angle = _list_heel(sw, sols, side, theta)
+        list_angle = list_heel(sw, sols, side, theta)
         if list_angle is None:
             note(notes, "%s: GZ does not come back to zero on the side of the list within "
                  "the heels computed: no equilibrium heel (the body capsizes, or extend the "
@@ -779,7 +628,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                 i = max(0, min(i, len(h_pos) - 2))
                 a, b = float(side * h_pos[i]), float(side * h_pos[i + 1])
                 q = np.asarray(flood[j][1], dtype=float).reshape(1, 3)
-                theta_f = abs(_refine_zero(
+                theta_f = abs(refine_zero(
                     sw, a, sols[a], b, sols[b], theta,
                     lambda r: float(r.state.plane.heights(q)[0])))
         # The openings on the other side too: the first immersion going the other way.
@@ -813,7 +662,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     if len(far):
         jn = int(far[np.argmin(off[far])])
         near = (float(h_all[jn]), sols[float(h_all[jn])])
-    slope, slope_l, slope_r = (_slope_at(sw, float(h_all[ie]), re_, theta, near)
+    slope, slope_l, slope_r = (slope_at(sw, float(h_all[ie]), re_, theta, near)
                                if gm_slope else (None, None, None))
     if slope is not None and abs(expect) > 1e-12 * L:
         # Only a kink at the equilibrium itself (a waterplane that jumps there) makes GM
@@ -869,204 +718,6 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                     notes=notes, curve_points=pts_all, upright=pz, side=side)
 
 
-#: Heel step (deg) of the exact one-sided slopes of GZ beside the equilibrium.
-SLOPE_STEP = 0.01
-
-
-def _gz_of(r):
-    """GZ = (G − B)·e2 (m) of a :class:`HeelSolution`."""
-    return float((r.cog - r.state.cob) @ r.state.frame[1])
-
-
-def _solve_near(sw, h, r, theta, start=None):
-    """The solution at heel h (deg) started from the solution r at a nearby heel, or from
-    ``start`` = (θ, c) when given."""
-    fixed = theta is not None
-    th, c = (r.theta, r.c) if start is None else start
-    q = sw.solve(math.radians(h), theta if fixed else th, c, fixed)
-    if not fixed and sw.gml(q) < 0:
-        alt = sw.stable_trim(math.radians(h), q)
-        if alt is not None:
-            q = alt
-    return q
-
-
-def _upright_slope(sw, r0, free):
-    """dGZ/dφ at 0 from the GM matrix there (Schur complement with the trim free)."""
-    H = gm_matrix(r0.state, r0.cog, virtual_rise(sw.load, r0.state.plane))
-    return H[0, 0] - (H[0, 1] ** 2 / H[1, 1] if free and H[1, 1] > 0 else 0.0)
-
-
-def _slope_at(sw, h, r, theta, near=None):
-    """(central, left, right) slopes of the exact GZ (m/rad) at h ± SLOPE_STEP deg.
-
-    ``near`` = (heel, solution) of a computed heel beside h: each side is then started
-    from the cubic Hermite through both solutions and their tangents, so close to its
-    own solution that the first kernel evaluation usually meets the tolerances
-    (otherwise from the tangent at h alone).
-    """
-    if abs(h) + SLOPE_STEP > 180.0:
-        return None, None, None
-    fixed = theta is not None
-    hist = [] if near is None else [(math.radians(near[0]),) + sw.tangent(
-        math.radians(near[0]), near[1], fixed)]
-    hist.append((math.radians(h),) + sw.tangent(math.radians(h), r, fixed))
-
-    def start(x):
-        return _hermite(hist, math.radians(x))
-
-    try:
-        gl = _gz_of(_solve_near(sw, h - SLOPE_STEP, r, theta, start(h - SLOPE_STEP)))
-        gr = _gz_of(_solve_near(sw, h + SLOPE_STEP, r, theta, start(h + SLOPE_STEP)))
-    except ConvergenceError:
-        return None, None, None
-    g = _gz_of(r)
-    d = SLOPE_STEP * DEG
-    return (gr - gl) / (2 * d), (g - gl) / d, (gr - g) / d
-
-
-def _refine_zero(sw, a, ra, b, rb, theta, fn, tol=None):
-    """Heel (deg) in [a, b] where ``fn(solution)`` vanishes, on the sweep's own curve.
-
-    Illinois false position on f(φ) = fn(solution at φ), every solution an exact solve
-    at its heel (started from the nearer bracket end), to |f| <= ``tol`` (default
-    1e-12 L) or a bracket of 1e-13 deg. f(a) and f(b) must differ in sign.
-    """
-    return _refine(sw, a, ra, b, rb, theta, fn, tol)[0]
-
-
-def _refine(sw, a, ra, b, rb, theta, fn, tol=None):
-    fa, fb = fn(ra), fn(rb)
-    if fa == 0.0:
-        return float(a), ra
-    if fb == 0.0:
-        return float(b), rb
-    tol = 1e-12 * sw.body.length if tol is None else tol
-    t, r, last = b, rb, 0
-    for _ in range(100):
-        t = (a * fb - b * fa) / (fb - fa)
-        r = _solve_near(sw, t, ra if abs(t - a) < abs(t - b) else rb, theta)
-        ft = fn(r)
-        if abs(ft) <= tol or abs(b - a) <= 1e-13 * max(1.0, abs(t)):
-            break
-        if (ft > 0) == (fb > 0):
-            b, fb, rb = t, ft, r
-            if last == -1:
-                fa *= 0.5
-            last = -1
-        else:
-            a, fa, ra = t, ft, r
-            if last == 1:
-                fb *= 0.5
-            last = 1
-    return float(t), r
-
-
-def _list_heel(sw, sols, side, theta):
-    """The equilibrium heel on the side of the list: the first heel beyond 0 (on that side)
-    where s·GZ rises through zero, on the sweep's own curve (:func:`_refine`, to
-    |GZ| <= 1e-12 L). Returns (heel, solution) or None."""
-    hs = sorted((h for h in sols if side * h >= 0.0), key=lambda h: side * h)
-    f = [side * _gz_of(sols[h]) for h in hs]
-    for i in range(len(hs) - 1):
-        if f[i] < 0.0 <= f[i + 1]:
-            break
-    else:
-        return None
-    return _refine(sw, hs[i], sols[hs[i]], hs[i + 1], sols[hs[i + 1]], theta,
-                   lambda r: side * _gz_of(r))
-
-
 def gz_curve_mass(body, mass, cog, heels, rho=RHO_SEA, **kw):
     """:func:`gz_curve` for a fixed weight: mass (t) at cog (3,) (m)."""
     return gz_curve(body, FixedWeight(mass, cog), heels, rho=rho, **kw)
-
-
-# ---------------------------------------------------------------------------------------
-# Cross curves
-
-@dataclass
-class KNResult:
-    """KN cross curves: ``kn[i, j]`` (m) at ``masses[i]`` (t) and ``heels[j]`` (deg).
-
-    G is at the baseline, K = (lcg[i], 0, 0), so KN = GZ; ``lcg[i]`` defaults to the LCB
-    of the upright, level floating condition at that mass. ``trim`` and ``draft`` are the
-    free-trim attitude at each point; ``points[i][j]`` the full :class:`GZPoint`.
-    """
-
-    masses: np.ndarray
-    heels: np.ndarray
-    kn: np.ndarray
-    trim: np.ndarray
-    draft: np.ndarray
-    lcg: np.ndarray
-    points: list
-    rho: float
-    notes: list = field(default_factory=list)
-
-    def as_dict(self):
-        return {"heels": self.heels.tolist(), "masses": self.masses.tolist(),
-                "rho": self.rho,
-                "curves": [{"mass": float(m), "displacement": float(m), "lcg": float(l),
-                            "points": [{"heel": p.heel, "kn": p.kn, "trim": p.trim,
-                                        "draft": p.draft, "cob": [float(x) for x in p.cob],
-                                        "waterplane": p.plane.as_dict(),
-                                        "residual": dict(p.residual)} for p in row]}
-                           for m, l, row in zip(self.masses, self.lcg, self.points)],
-                "notes": list(self.notes)}
-
-
-def upright_lcb(body, mass, rho=RHO_SEA):
-    """LCB (m) of the upright, level floating condition at ``mass`` (t)."""
-    ev = Counter(body)
-    check_mass(body, mass, rho, volume=ev.body_volume)
-    _, st = solve_offset(ev, np.array([0.0, 0.0, 1.0]), mass / rho, 0.0)
-    return float(st.cob[0])
-
-
-def kn_curves(body, masses, heels, rho=RHO_SEA, lcg=None, x_ref=None, tol_force=TOL_FORCE,
-              tol_lever=TOL_LEVER, progress=None):
-    """KN cross curves over masses (t) and heels (deg), free trim, G at the baseline.
-
-    Parameters
-    ----------
-    body : Body
-    masses : array_like, shape (M,)
-    heels : array_like, shape (H,)
-    rho : float
-    lcg : float, optional
-        x of G (m) for every mass; default the upright LCB of each mass (trim stays small).
-    progress : callable, optional
-        As in :func:`gz_curve`, wrapped around the masses.
-
-    Returns
-    -------
-    KNResult
-    """
-    m = np.atleast_1d(np.asarray(masses, dtype=float)).reshape(-1)
-    if not len(m):
-        raise TrihydroError("KN: give at least one mass")
-    ev = Counter(body)
-    for x in m:
-        check_mass(body, float(x), rho, what="KN mass", volume=ev.body_volume)
-    heels = _validate_heels(heels)
-    x_ref = body.x_mid if x_ref is None else float(x_ref)
-    rows, lcgs, notes = [], [], []
-    it = range(len(m))
-    bar = progress(total=len(m)) if progress else None
-    for i in it:
-        xg = upright_lcb(body, float(m[i]), rho) if lcg is None else float(lcg)
-        res = gz_curve(body, FixedWeight(float(m[i]), [xg, 0.0, 0.0]), heels, rho=rho,
-                       x_ref=x_ref, deck_edge=None, tol_force=tol_force, tol_lever=tol_lever,
-                       gm_slope=False)
-        rows.append(res.points)
-        lcgs.append(xg)
-        notes.extend(n for n in res.notes if n not in notes)
-        if bar is not None:
-            bar.update(1)
-    if bar is not None:
-        bar.close()
-    return KNResult(masses=m, heels=heels, kn=np.array([[p.kn for p in r] for r in rows]),
-                    trim=np.array([[p.trim for p in r] for r in rows]),
-                    draft=np.array([[p.draft for p in r] for r in rows]),
-                    lcg=np.array(lcgs), points=rows, rho=float(rho), notes=notes)

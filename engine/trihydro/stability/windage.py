@@ -271,7 +271,7 @@ def condition_weather(body, result, rho, lever="centroid", windage=True):
     """The weather criterion's inputs from a loading condition's own GZ result.
 
     Δ, d, KG, B, L_wl and C_B come from the hydrostatics at the condition's own
-    equilibrium (:meth:`~trihydro.stability.gz.GZResult.equilibrium_point`: the listed
+    equilibrium (:meth:`~trihydro.stability.records.GZResult.equilibrium_point`: the listed
     waterplane when the body lists or lolls, its sinkage and trim included; the 0° point
     of an upright body), GM from the curve's summary (the slope at that heel, corrected
     for free surfaces), OG = KG − d; C_B is the overall one for a monohull and the main

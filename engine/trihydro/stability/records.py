@@ -1,0 +1,142 @@
+"""The records of a GZ curve: each heel's :class:`GZPoint` and the curve's :class:`GZResult`
+(its derived figures in ``summary``), as :func:`trihydro.stability.gz.gz_curve` returns
+them.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .criteria import GZCurve
+
+
+@dataclass
+class GZPoint:
+    """One heel of a GZ curve (body axes; m, t, degrees).
+
+    ``residual`` has ``force`` (|ρV − m|/m) and ``moment`` (|R1|, the trimming lever in m,
+    zero to tolerance with free trim). ``deck_edge_height`` is the lowest height of the
+    deck edge above the water (negative: immersed); ``downflooding`` the names of the
+    downflooding points under water; ``dynamic`` the area under the curve from 0° (m·rad).
+    """
+
+    heel: float
+    gz: float
+    kn: float
+    trim: float
+    draft: float
+    displacement: float
+    volume: float
+    cob: np.ndarray
+    cog: np.ndarray
+    plane: object
+    gmt: float
+    gml: float
+    residual: dict
+    iterations: int
+    deck_edge_height: float = math.nan
+    deck_edge_immersed: bool = False
+    downflooding: list = field(default_factory=list)
+    downflooding_heights: np.ndarray = None
+    dynamic: float = math.nan
+    marks: dict = field(default_factory=dict)
+
+    def as_dict(self):
+        return {"heel": self.heel, "gz": self.gz, "kn": self.kn, "trim": self.trim,
+                "draft": self.draft, "displacement": self.displacement, "volume": self.volume,
+                "cob": [float(x) for x in self.cob], "cog": [float(x) for x in self.cog],
+                "waterplane": self.plane.as_dict(), "gmt": self.gmt, "gml": self.gml,
+                "dynamic": self.dynamic, "deck_edge_height": self.deck_edge_height,
+                "deck_edge_immersed": self.deck_edge_immersed,
+                "downflooding": list(self.downflooding), "residual": dict(self.residual),
+                "iterations": self.iterations, **self.marks}
+
+
+@dataclass
+class GZResult:
+    """A GZ curve: the requested points (increasing heel) and its derived figures.
+
+    ``summary`` holds ``list_angle`` (the equilibrium heel, 0 upright; signed, body
+    axes), ``list_side`` ("starboard", "port" or None), ``loll``, ``areas_from``, ``gm0``
+    (GM_T at the equilibrium heel from the hydrostatics, ``gm_upright`` at 0°),
+    ``gm0_slope`` (the exact slope of the curve there), ``gz_max, theta_max, theta_v, area_30, area_40, area_theta_f,
+    area_40_theta_f`` (m·rad), ``theta_f`` (first downflooding angle) with
+    ``theta_f_point``, ``theta_d`` (deck-edge immersion), ``displacement``, ``mass``,
+    ``kg``, ``trim_mode``, ``evaluations``. Angles in degrees; ``None`` where undefined
+    (beyond the computed range, or no such point). The angles and areas are read on the
+    side of the list (``side`` = −1: to port, as magnitudes; ``theta_*_heel`` then give
+    the signed heels); ``theta_f_other_side`` is the first opening to go under heeling
+    the other way (signed heel and point), if the curve goes there.
+    """
+
+    points: list
+    summary: dict
+    load: dict
+    rho: float
+    x_ref: float
+    trim_mode: str
+    notes: list = field(default_factory=list)
+    curve_points: list = field(default_factory=list, repr=False)
+    upright: object = field(default=None, repr=False)
+    side: int = 1
+
+    @property
+    def heel(self):
+        return np.array([p.heel for p in self.points])
+
+    @property
+    def gz(self):
+        return np.array([p.gz for p in self.points])
+
+    @property
+    def kn(self):
+        return np.array([p.kn for p in self.points])
+
+    def equilibrium_point(self):
+        """The :class:`GZPoint` of the condition's own equilibrium: at the list (or the
+        angle of loll) when the body lists and its equilibrium heel was found, else the
+        0° point."""
+        phi = self.summary.get("list_angle") or 0.0
+        if phi and self.summary.get("list_side") is not None:
+            for p in self.curve_points:
+                if p.heel == phi:
+                    return p
+        return self.upright
+
+    def side_curve(self):
+        """(heel, gz) arrays on the side of the list, increasing: φ' = s φ, GZ' = s GZ with
+        s = ``side`` (−1 when the body lists to port)."""
+        h = self.side * np.array([p.heel for p in self.curve_points])
+        g = self.side * np.array([p.gz for p in self.curve_points])
+        o = np.argsort(h, kind="stable")
+        return h[o], g[o]
+
+    def curve(self):
+        """:class:`~trihydro.stability.criteria.GZCurve` of the computed curve (0° included),
+        on the side of the list (:meth:`side_curve`), with the list angle as a magnitude."""
+        s = self.summary
+        h, g = self.side_curve()
+        return GZCurve(heel_deg=h, gz=g, gm0=s["gm0"], theta_f=s["theta_f"],
+                       theta_d=s["theta_d"], displacement=s["displacement"],
+                       list_angle=abs(s.get("list_angle") or 0.0))
+
+    def rows(self):
+        """Table rows: heel, gz, kn, trim, draft, displacement, dynamic, flags, plane."""
+        out = []
+        for p in self.points:
+            out.append({"heel": p.heel, "gz": p.gz, "kn": p.kn, "trim": p.trim,
+                        "draft": p.draft, "displacement": p.displacement,
+                        "lcb": float(p.cob[0]), "tcb": float(p.cob[1]), "vcb": float(p.cob[2]),
+                        "dynamic": p.dynamic, "deck_edge": p.deck_edge_immersed,
+                        "downflooding": " ".join(p.downflooding) if p.downflooding else "-",
+                        "residual_force": p.residual["force"],
+                        "residual_moment": p.residual["moment"], **p.marks,
+                        "waterplane": p.plane.as_dict()})
+        return out
+
+    def as_dict(self):
+        return {"points": [p.as_dict() for p in self.points], "summary": dict(self.summary),
+                "load": self.load, "rho": self.rho, "x_ref": self.x_ref,
+                "trim_mode": self.trim_mode, "notes": list(self.notes)}

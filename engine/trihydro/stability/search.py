@@ -1,0 +1,151 @@
+"""Exact searches along a GZ sweep's own curve: between two heels, an exact solve at every
+trial heel (no interpolation of the curve).
+
+- :func:`list_heel`: the equilibrium heel of a listing ship (where s·GZ rises through 0);
+- :func:`refine_zero`: the heel where any function of the solution vanishes (a point's
+  immersion, by Illinois false position);
+- :func:`slope_at`: the exact slope dGZ/dφ at a heel (central and one-sided differences
+  over ``SLOPE_STEP`` degrees); :func:`upright_slope` the slope at 0° from the GM matrix;
+- :func:`hermite`: the cubic Hermite start (θ, c) between solved heels.
+
+``sw`` is the sweep of :func:`trihydro.stability.gz.gz_curve` (its ``solve``,
+``tangent``, ``gml``, ``stable_trim``, ``load`` and ``body``).
+"""
+from __future__ import annotations
+
+import math
+
+from ..errors import ConvergenceError
+from .equilibrium import gm_matrix, virtual_rise
+
+DEG = math.pi / 180.0
+
+
+def hermite(hist, x):
+    """Extrapolate (θ, c) to heel x from [(φ, θ, c, θ′, c′), ...] (the last ≤ 2).
+
+    The polynomial of degree 2n − 1 through the n values and slopes: the tangent line
+    for n = 1; for n = 2 the cubic Hermite in its closed form, with h = φ1 − φ0 and
+    t = (x − φ0)/h, f = (2t³ − 3t² + 1) f0 + (t³ − 2t² + t) h f0′ + (3t² − 2t³) f1
+    + (t³ − t²) h f1′.
+    """
+    p1, th1, c1, dth1, dc1 = hist[-1]
+    if len(hist) == 1:
+        u = x - p1
+        return float(th1 + dth1 * u), float(c1 + dc1 * u)
+    p0, th0, c0, dth0, dc0 = hist[-2]
+    h = p1 - p0
+    t = (x - p0) / h
+    t2, t3 = t * t, t * t * t
+    a0, b0 = 2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + t) * h
+    a1, b1 = 3 * t2 - 2 * t3, (t3 - t2) * h
+    return (float(a0 * th0 + b0 * dth0 + a1 * th1 + b1 * dth1),
+            float(a0 * c0 + b0 * dc0 + a1 * c1 + b1 * dc1))
+
+
+#: Heel step (deg) of the exact one-sided slopes of GZ beside the equilibrium.
+SLOPE_STEP = 0.01
+
+
+def gz_of(r):
+    """GZ = (G − B)·e2 (m) of a :class:`HeelSolution`."""
+    return float((r.cog - r.state.cob) @ r.state.frame[1])
+
+
+def solve_near(sw, h, r, theta, start=None):
+    """The solution at heel h (deg) started from the solution r at a nearby heel, or from
+    ``start`` = (θ, c) when given."""
+    fixed = theta is not None
+    th, c = (r.theta, r.c) if start is None else start
+    q = sw.solve(math.radians(h), theta if fixed else th, c, fixed)
+    if not fixed and sw.gml(q) < 0:
+        alt = sw.stable_trim(math.radians(h), q)
+        if alt is not None:
+            q = alt
+    return q
+
+
+def upright_slope(sw, r0, free):
+    """dGZ/dφ at 0 from the GM matrix there (Schur complement with the trim free)."""
+    H = gm_matrix(r0.state, r0.cog, virtual_rise(sw.load, r0.state.plane))
+    return H[0, 0] - (H[0, 1] ** 2 / H[1, 1] if free and H[1, 1] > 0 else 0.0)
+
+
+def slope_at(sw, h, r, theta, near=None):
+    """(central, left, right) slopes of the exact GZ (m/rad) at h ± SLOPE_STEP deg.
+
+    ``near`` = (heel, solution) of a computed heel beside h: each side is then started
+    from the cubic Hermite through both solutions and their tangents, so close to its
+    own solution that the first kernel evaluation usually meets the tolerances
+    (otherwise from the tangent at h alone).
+    """
+    if abs(h) + SLOPE_STEP > 180.0:
+        return None, None, None
+    fixed = theta is not None
+    hist = [] if near is None else [(math.radians(near[0]),) + sw.tangent(
+        math.radians(near[0]), near[1], fixed)]
+    hist.append((math.radians(h),) + sw.tangent(math.radians(h), r, fixed))
+
+    def start(x):
+        return hermite(hist, math.radians(x))
+
+    try:
+        gl = gz_of(solve_near(sw, h - SLOPE_STEP, r, theta, start(h - SLOPE_STEP)))
+        gr = gz_of(solve_near(sw, h + SLOPE_STEP, r, theta, start(h + SLOPE_STEP)))
+    except ConvergenceError:
+        return None, None, None
+    g = gz_of(r)
+    d = SLOPE_STEP * DEG
+    return (gr - gl) / (2 * d), (g - gl) / d, (gr - g) / d
+
+
+def refine_zero(sw, a, ra, b, rb, theta, fn, tol=None):
+    """Heel (deg) in [a, b] where ``fn(solution)`` vanishes, on the sweep's own curve.
+
+    Illinois false position on f(φ) = fn(solution at φ), every solution an exact solve
+    at its heel (started from the nearer bracket end), to |f| <= ``tol`` (default
+    1e-12 L) or a bracket of 1e-13 deg. f(a) and f(b) must differ in sign.
+    """
+    return refine(sw, a, ra, b, rb, theta, fn, tol)[0]
+
+
+def refine(sw, a, ra, b, rb, theta, fn, tol=None):
+    fa, fb = fn(ra), fn(rb)
+    if fa == 0.0:
+        return float(a), ra
+    if fb == 0.0:
+        return float(b), rb
+    tol = 1e-12 * sw.body.length if tol is None else tol
+    t, r, last = b, rb, 0
+    for _ in range(100):
+        t = (a * fb - b * fa) / (fb - fa)
+        r = solve_near(sw, t, ra if abs(t - a) < abs(t - b) else rb, theta)
+        ft = fn(r)
+        if abs(ft) <= tol or abs(b - a) <= 1e-13 * max(1.0, abs(t)):
+            break
+        if (ft > 0) == (fb > 0):
+            b, fb, rb = t, ft, r
+            if last == -1:
+                fa *= 0.5
+            last = -1
+        else:
+            a, fa, ra = t, ft, r
+            if last == 1:
+                fb *= 0.5
+            last = 1
+    return float(t), r
+
+
+def list_heel(sw, sols, side, theta):
+    """The equilibrium heel on the side of the list: the first heel beyond 0 (on that side)
+    where s·GZ rises through zero, on the sweep's own curve (:func:`refine`, to
+    |GZ| <= 1e-12 L). Returns (heel, solution) or None."""
+    hs = sorted((h for h in sols if side * h >= 0.0), key=lambda h: side * h)
+    f = [side * gz_of(sols[h]) for h in hs]
+    for i in range(len(hs) - 1):
+        if f[i] < 0.0 <= f[i + 1]:
+            break
+    else:
+        return None
+    return refine(sw, hs[i], sols[hs[i]], hs[i + 1], sols[hs[i + 1]], theta,
+                   lambda r: side * gz_of(r))
