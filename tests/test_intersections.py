@@ -76,7 +76,10 @@ def test_crossing_components_are_a_note_above_water_and_an_error_below():
     body = Body([Component("A", "hull", *a), Component("B", "hull", *b)])
     assert any('components "A" and "B" pass through each other (the surfaces cross' in n
                for n in body.notes)
-    assert not any("overlap" in n for n in body.notes)    # no vertex inside the other
+    assert not any("vertices of one lie inside" in n for n in body.notes)   # none is
+    # Their tops and bottoms coincide over the middle square, facing the same way.
+    assert any('"A" and "B" overlap: their faces coincide facing the same way' in n
+               for n in body.notes)
     with pytest.raises(TrihydroError, match=r'components "A" and "B" pass through each other '
                        r'under the waterline .* the deepest at \(-?0.5, -?0.5, 0\.'):
         hydrostatics(body, draft=0.5)
@@ -99,7 +102,8 @@ def test_slabs_crossing_at_a_shallow_angle_are_found():
     c, s = np.cos(np.radians(20)), np.sin(np.radians(20))
     v = (v - [3, 0, 0]) @ np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]]) + [3, 0, 0]
     body = Body([Component("A", "hull", *a), Component("B", "hull", v, f)])
-    assert not any("overlap" in n for n in body.notes)
+    assert not any("vertices of one lie inside" in n for n in body.notes)
+    assert any("faces coincide facing the same way" in n for n in body.notes)  # top, bottom
     with pytest.raises(TrihydroError, match='"A" and "B" pass through each other under'):
         hydrostatics(body, draft=0.5)
 

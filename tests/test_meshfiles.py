@@ -324,6 +324,40 @@ def test_touching_components_are_not_an_overlap():
                  Component("b", "hull", *shapes.box(2, 2, 2, origin=(2, 0, 0)))])
     assert not any("overlap" in n for n in body.notes)
     assert hydrostatics(body, draft=1.5).volume == pytest.approx(12.0, abs=1e-12)
+    # Stacked on the same footprint: their sides are coplanar and face the same way, but
+    # meet only along an edge (no common area).
+    body = Body([Component("a", "hull", *shapes.box(2, 2, 2)),
+                 Component("b", "hull", *shapes.box(2, 2, 2, origin=(0, 0, 2)))])
+    assert not any("overlap" in n for n in body.notes)
+    assert hydrostatics(body, draft=3.0).volume == pytest.approx(12.0, abs=1e-12)
+
+
+def test_a_hull_given_twice_is_an_overlap_at_any_draft():
+    """Every vertex of each lies on the other: no containment test sees it, and the
+    volume would come out doubled (2 x 8 m³ at 2 m). Their faces coincide facing the
+    same way over the whole surface, 2 (4·2 + 4·2 + 2·2) = 40 m²."""
+    from trihydro import Body, Component
+    box = shapes.box(4, 2, 2)
+    body = Body([Component("a", "hull", *box), Component("b", "hull", *box)])
+    said = [n for n in body.notes if 'components "a" and "b" overlap' in n]
+    assert len(said) == 1 and "coincide facing the same way over 40 m²" in said[0]
+    for draft in (0.1, 1.0, 2.5):
+        with pytest.raises(TrihydroError, match=r'components "a" and "b" overlap under the '
+                           r"waterline \(their common faces have \d+ corners under it"):
+            hydrostatics(body, draft=draft)
+
+
+def test_hulls_that_share_a_bottom_and_sides_overlap():
+    """b (x 3..7, z 0..1.5) overlaps a (x 0..4, z 0..2) over x 3..4 with every vertex of
+    each on the other's surface or outside it: the common faces are b's bottom and sides
+    over x 3..4, 1·2 + 2·(1·1.5) = 5 m²."""
+    from trihydro import Body, Component
+    body = Body([Component("a", "hull", *shapes.box(4, 2, 2)),
+                 Component("b", "hull", *shapes.box(4, 2, 1.5, origin=(3, 0, 0)))])
+    said = [n for n in body.notes if "coincide facing the same way" in n]
+    assert len(said) == 1 and "over 5 m²" in said[0], body.notes
+    with pytest.raises(TrihydroError, match=r'"a" and "b" overlap under the waterline'):
+        hydrostatics(body, draft=1.0)
 
 
 def test_a_non_manifold_edge_under_water_is_an_error_naming_where():

@@ -46,27 +46,10 @@ def contact_patch(vertices, faces, shell, max_pairs=50_000_000):
         The shells that touch.
     """
     v = np.asarray(vertices, float)
-    f = np.asarray(faces, np.int64)
     shell = np.asarray(shell, np.int64)
-    T = len(f)
-    if T == 0 or len(np.unique(shell)) < 2:
+    if len(faces) == 0 or len(np.unique(shell)) < 2:
         return None, 0.0, set()
-    r = v[f]
-    n = np.cross(r[:, 1] - r[:, 0], r[:, 2] - r[:, 0])
-    a2 = np.sqrt((n * n).sum(axis=1))
-    good = a2 > 0
-    nh = np.zeros_like(n)
-    nh[good] = n[good] / a2[good, None]
-    # Canonical orientation: the largest normal component positive; s says which side.
-    big = np.argmax(np.abs(nh), axis=1)
-    s = np.sign(nh[np.arange(T), big])
-    s[s == 0] = 1.0
-    cn = nh * s[:, None]
-    size = float(np.ptp(v, axis=0).max()) or 1.0
-    d = (cn * r.mean(axis=1)).sum(axis=1)
-    q = np.concatenate([np.round(cn * 1e9), np.round(d / (1e-9 * size))[:, None],
-                        big[:, None].astype(float)], axis=1).astype(np.int64)
-    order, starts, gid = group_rows(q.view(np.uint64))
+    r, cn, s, big, d, order, starts, gid, good, size = _plane_groups(v, faces)
     G = len(starts) - 1
     # Groups that hold both orientations.
     npos = np.bincount(gid, weights=(s > 0), minlength=G)
@@ -113,6 +96,106 @@ def contact_patch(vertices, faces, shell, max_pairs=50_000_000):
     total = float(face_areas(patch.reshape(-1, 3), np.arange(3 * len(patch)).reshape(-1, 3)
                              ).sum())
     return patch, total, touching
+
+
+def _plane_groups(v, faces):
+    """The faces grouped by plane: (r, cn, s, big, d, order, starts, gid, good, size).
+
+    r (T, 3, 3) the triangles; cn (T, 3) their unit normals made canonical (largest
+    component positive) and s (T,) the sign that undoes it (the orientation); big (T,)
+    that component's axis; d (T,) the plane offset cn·x; order, starts, gid the groups of
+    :func:`trihydro.geometry.topology.group_rows` on the key (normal and offset rounded to
+    1e-9 of the model's ``size``, axis); good (T,) the faces with an area.
+    """
+    f = np.asarray(faces, np.int64)
+    T = len(f)
+    r = v[f]
+    n = np.cross(r[:, 1] - r[:, 0], r[:, 2] - r[:, 0])
+    a2 = np.sqrt((n * n).sum(axis=1))
+    good = a2 > 0
+    nh = np.zeros_like(n)
+    nh[good] = n[good] / a2[good, None]
+    # Canonical orientation: the largest normal component positive; s says which side.
+    big = np.argmax(np.abs(nh), axis=1)
+    s = np.sign(nh[np.arange(T), big])
+    s[s == 0] = 1.0
+    cn = nh * s[:, None]
+    size = float(np.ptp(v, axis=0).max()) or 1.0
+    d = (cn * r.mean(axis=1)).sum(axis=1)
+    q = np.concatenate([np.round(cn * 1e9), np.round(d / (1e-9 * size))[:, None],
+                        big[:, None].astype(float)], axis=1).astype(np.int64)
+    order, starts, gid = group_rows(q.view(np.uint64))
+    return r, cn, s, big, d, order, starts, gid, good, size
+
+
+def coplanar_overlaps(vertices, faces, shell, max_pairs=50_000_000):
+    """Closed shells whose faces overlap in a plane *facing the same way*: their volumes
+    overlap there.
+
+    A face's inside lies on the side its normal points away from, so where faces of two
+    shells coincide over an area with the same orientation, the points just inside are
+    inside both: a hull given twice, or two hulls that overlap along a common bottom or
+    side, which the containment test (:func:`trihydro.geometry.topology.overlapping_shells`)
+    cannot see when every vertex of one lies on the other's surface. The faces are grouped
+    by plane as in :func:`contact_patch`, and the triangles of one orientation are clipped
+    against the overlapping ones of another shell.
+
+    Parameters
+    ----------
+    vertices : ndarray, shape (N, 3)
+    faces : ndarray of int, shape (T, 3)
+    shell : ndarray of int, shape (T,)
+        Shell of each face; only pairs of different shells count.
+
+    Returns
+    -------
+    dict {(a, b): (points, area)} with a < b
+        The corners of the common polygons, shape (K, 3), and their area (m²).
+    """
+    v = np.asarray(vertices, float)
+    shell = np.asarray(shell, np.int64)
+    if len(faces) == 0 or len(np.unique(shell)) < 2:
+        return {}
+    r, cn, s, big, d, order, starts, gid, good, size = _plane_groups(v, faces)
+    G = len(starts) - 1
+    # Groups whose faces come from more than one shell.
+    sg = shell[order]
+    lo = np.minimum.reduceat(sg, starts[:-1]) if G else sg[:0]
+    hi = np.maximum.reduceat(sg, starts[:-1]) if G else sg[:0]
+    out = {}
+    for g in np.nonzero((lo != hi) & good[order[starts[:-1]]])[0]:
+        idx = order[starts[g]:starts[g + 1]]
+        k = big[idx[0]]
+        axes = [i for i in range(3) if i != k]
+        for side in (1.0, -1.0):
+            S = idx[s[idx] == side]
+            if len(np.unique(shell[S])) < 2:
+                continue
+            t2 = r[S][:, :, axes]
+            ip, jn = _plane_pairs(t2, t2, max_pairs)
+            keep = shell[S][ip] < shell[S][jn]
+            ip, jn = ip[keep], jn[keep]
+            if not len(ip):
+                continue
+            poly, cnt = _clip_triangles(t2[ip], t2[jn])
+            area = _polygon_areas(poly, cnt)
+            ok = area > (1e-9 * size) ** 2
+            if not ok.any():
+                continue
+            poly, cnt, ip, jn, area = poly[ok], cnt[ok], ip[ok], jn[ok], area[ok]
+            a, b = shell[S][ip], shell[S][jn]
+            for x, y in set(zip(a.tolist(), b.tolist())):
+                sel = (a == x) & (b == y)
+                pts2 = np.concatenate([p[:c] for p, c in zip(poly[sel], cnt[sel])])
+                pts = np.empty((len(pts2), 3))
+                pts[:, axes[0]], pts[:, axes[1]] = pts2[:, 0], pts2[:, 1]
+                c3 = cn[S[ip[sel][0]]]
+                pts[:, k] = (d[S[ip[sel][0]]] - c3[axes[0]] * pts2[:, 0]
+                             - c3[axes[1]] * pts2[:, 1]) / c3[k]
+                old = out.get((x, y))
+                out[(x, y)] = (pts if old is None else np.concatenate([old[0], pts]),
+                               float(area[sel].sum()) + (0.0 if old is None else old[1]))
+    return out
 
 
 def _plane_pairs(A, B, max_pairs):

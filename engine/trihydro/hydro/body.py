@@ -18,7 +18,7 @@ from ..geometry.topology import (Edges, box_overlap_pairs, compact, face_normals
                                  face_volumes, orient, overlapping_shells, remove_coincident,
                                  shell_boxes, signed_volume, weld, weld_close,
                                  winding_numbers)
-from ..geometry.contact import contact_patch
+from ..geometry.contact import contact_patch, coplanar_overlaps
 from ..geometry.tree import TriangleTree, morton_codes
 from .roles import ROLES  # noqa: F401 -- the one tuple of roles
 
@@ -441,7 +441,9 @@ class Solid:
         self.dry_part = np.concatenate([np.full(len(e), i) for i, e in enumerate(nm)]
                                        ).astype(np.int64)
         self.dry_other = np.full(len(self.dry_edges), -1, np.int64)
-        # Surfaces that cross (see Body._crossings): [{"what", "points" (K, 3)}].
+        # Points that must stay above water with their message: surfaces that cross
+        # (Body._crossings), coplanar faces of overlapping shells (Body._overlaps):
+        # [{"what", "why", "points" (K, 3), "under" (optional)}].
         self.crossings = []
         self.lo = self.vertices.min(axis=0)
         self.hi = self.vertices.max(axis=0)
@@ -613,8 +615,9 @@ class Body(Solid):
                                 % (source or "model", held))
         Solid.__init__(self, hulls, source)
         if check:
-            self._overlaps(hulls)
+            common = self._overlaps(hulls)
             self._crossings(hulls)
+            self._common_faces(common)
         else:
             self.__dict__.pop("_morton", None)
 
@@ -656,12 +659,14 @@ class Body(Solid):
 
     def _overlaps(self, hulls):
         """Closed shells of different hull components (or of one, side by side) whose
-        volumes intersect: a note, and features that must stay above water."""
+        volumes intersect: a note, and features that must stay above water. Returns the
+        pairs found only by their common faces, [(a, b, what, points, area)], for
+        :meth:`_common_faces`."""
         offs = np.cumsum([0] + [len(c.vertices) for c in hulls])
         soffs = np.cumsum([0] + [int(c.shell.max()) + 1 if hasattr(c, "shell") else 1
                                  for c in hulls])
         if soffs[-1] < 2:
-            return
+            return []
         faces = np.concatenate([c.faces + o for c, o in zip(hulls, offs[:-1])])
         shell = np.concatenate([getattr(c, "shell", np.zeros(len(c.faces), np.int64)) + o
                                 for c, o in zip(hulls, soffs[:-1])])
@@ -685,20 +690,35 @@ class Body(Solid):
                     continue
             pairs.append((a, b))
         if not pairs:
-            return
+            return []
+
+        def overlap(a, b):
+            pa, pb = part_of[a], part_of[b]
+            if pa != pb:
+                return 'components "%s" and "%s" overlap' % (
+                    self.part_names[min(pa, pb)], self.part_names[max(pa, pb)])
+            return ('shells %d and %d of component "%s" overlap'
+                    % (a - soffs[pa], b - soffs[pa], self.part_names[pa]))
+
         found = overlapping_shells(self.vertices, faces, shell, pairs)
+        seen = {(min(a, b), max(a, b)) for a, b, _, _ in found}
+        # Shells whose every vertex lies on the other's surface (a hull given twice, two
+        # that share a bottom and sides) overlap where their faces coincide facing the
+        # same way (see _common_faces).
+        want = {(min(a, b), max(a, b)) for a, b in pairs} - seen
+        common = []
+        if want:
+            sel = np.isin(shell, sorted({x for ab in want for x in ab}))
+            common = [(a, b, overlap(a, b), pts, area) for (a, b), (pts, area) in sorted(
+                coplanar_overlaps(self.vertices, faces[sel], shell[sel]).items())
+                if (a, b) in want]
         if not found:
-            return
+            return common
         pts, part, other = [], [], []
         for a, b, inside, sampled in found:
             pa, pb = part_of[a], part_of[b]
             z = self.vertices[inside, 2]
-            if pa != pb:
-                what = 'components "%s" and "%s" overlap' % (
-                    self.part_names[min(pa, pb)], self.part_names[max(pa, pb)])
-            else:
-                what = ('shells %d and %d of component "%s" overlap'
-                        % (a - soffs[pa], b - soffs[pa], self.part_names[pa]))
+            what = overlap(a, b)
             note(self.notes, "%s: %s: %d vertices of one lie inside the other%s, between "
                  "z = %.4g and %.4g m, first at %s; their common volume counts twice, which "
                  "is an error once it is under water"
@@ -713,6 +733,24 @@ class Body(Solid):
         self.dry_kind = np.concatenate([self.dry_kind, np.ones(len(ids), np.int64)])
         self.dry_part = np.concatenate([self.dry_part] + part)
         self.dry_other = np.concatenate([self.dry_other] + other)
+        return common
+
+    def _common_faces(self, common):
+        """Overlapping shells found by their common faces (:func:`coplanar_overlaps`):
+        a note, and the corners of those faces must stay above water. Checked after the
+        crossings, so that shells that also cross are said to cross first."""
+        for a, b, what, pts, area in common:
+            low = pts[np.argmin(pts[:, 2])]
+            note(self.notes, "%s: %s: their faces coincide facing the same way over %.6g "
+                 "m² (z = %.4g to %.4g m, the lowest at %s), so their common volume counts "
+                 "twice, which is an error once it is under water"
+                 % (self.source or "model", what, area, pts[:, 2].min(), pts[:, 2].max(),
+                    _fmt(low)))
+            self.crossings.append({
+                "what": what, "points": pts,
+                "under": "their common faces have %d corners under it",
+                "why": "their common volume would count twice; make them touch without "
+                       "overlapping, or join them into one closed mesh"})
 
     @property
     def hulls(self):

@@ -121,7 +121,7 @@ def _check_crossings(body, plane):
         if under.any():
             p = c["points"][np.argmin(h)]
             raise TrihydroError(
-                "%s: %s under the waterline (the surfaces cross at %d points found "
-                "under it, the deepest at (%.4g, %.4g, %.4g)): %s"
-                % (body.source or "model", c["what"], int(under.sum()), p[0], p[1], p[2],
-                   c["why"]))
+                "%s: %s under the waterline (%s, the deepest at (%.4g, %.4g, %.4g)): %s"
+                % (body.source or "model", c["what"],
+                   c.get("under", "the surfaces cross at %d points found under it")
+                   % int(under.sum()), p[0], p[1], p[2], c["why"]))
