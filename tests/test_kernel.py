@@ -288,6 +288,29 @@ def test_loops_that_touch_at_one_point_stay_closed(draft):
     assert total == pytest.approx(2.0, rel=1e-13)
 
 
+def test_upright_tables_in_chunks_of_drafts_give_the_same_bits(monkeypatch):
+    """Drafts are cut in chunks of at most PAIRS_PER_CHUNK (triangle, draft) pairs: any
+    chunking, drafts in any order, gives every row to the last bit, loops included."""
+    from trihydro.hydro import kernel
+    body = make_body(shapes.wigley(nx=60, nz=20))
+    drafts = np.concatenate([np.arange(0.8, 7.01, 0.1), [3.05, 0.85, 6.95]])
+    whole = upright_table(body, drafts)
+    monkeypatch.setattr(kernel, "PAIRS_PER_CHUNK", 50)     # every draft its own chunk
+    chunked = upright_table(body, drafts)
+    for x, y in zip(whole, chunked):
+        assert x.as_dict() == y.as_dict()
+        assert [lp.tolist() for lp in x.loops()] == [lp.tolist() for lp in y.loops()]
+
+
+def test_an_upright_table_that_would_cut_too_many_triangles_is_refused(monkeypatch):
+    from trihydro import TrihydroError, limits
+    body = make_body(shapes.wigley(nx=60, nz=20))
+    monkeypatch.setattr(limits, "MAX_CUT_PAIRS", 1000)
+    with pytest.raises(TrihydroError, match=r"the waterlines of 621 drafts cross \d+ "
+                       r"triangles in all .* more than the limit of 1000 .*give fewer"):
+        upright_table(body, np.arange(0.8, 7.01, 0.01))
+
+
 def test_upright_tables_of_big_models_sum_again_the_same_bits():
     # Above UPRIGHT_SUMS_MAX triangles the index keeps only every UPRIGHT_STRIDE-th row
     # of its prefix sums: the rows the drafts need are summed from the checkpoint before

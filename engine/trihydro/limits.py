@@ -14,6 +14,9 @@ from .errors import TrihydroError
 MAX_POINTS = 100000
 #: The most triangles NURBS sampling may make for one model.
 MAX_TRIANGLES = 5000000
+#: The most (triangle, draft) crossings an upright table may hold: each is a waterline
+#: segment kept with its row (about 400 bytes at the peak), so 5 M is about 2 GB.
+MAX_CUT_PAIRS = 5_000_000
 #: Largest magnitude of a coordinate (m or model units): beyond it, squares and cross
 #: products of coordinates overflow float64 and the moments are not finite.
 MAX_COORDINATE = 1e100

@@ -23,15 +23,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..geometry.clip import chain_loops, clip_below, clip_tips, lone_tips, wet_codes
+from ..geometry.clip import chain_loops, clip_tips, lone_tips, wet_codes
 from ..constants import G, RHO_SEA
 from ..errors import TrihydroError, note
-from ..geometry.moments import (NCOL, moments_cm, to_plane_batch, triangle_moments,
-                                weighted_moments_cm)
+from ..geometry.moments import NCOL, moments_cm, to_plane_batch, weighted_moments_cm
 from ..geometry.plane import Plane
 from ..geometry.contact import wet_areas
 from ..geometry.tree import ranges_to_indices
 from .dry import check_open_edges, heights  # noqa: F401 -- re-exported
+from .sections import section_segments, submerged_section_area, submerged_section_areas
 
 
 #: Row keys of the public JSON format, in order, with their units.
@@ -233,70 +233,6 @@ def extents(x, y, row, nrows):
         out[has] = (np.maximum.reduceat(np.maximum(u[:, 0], u[:, 1]), first)
                     - np.minimum.reduceat(np.minimum(u[:, 0], u[:, 1]), first))
     return lwl, bwl
-
-
-def section_segments(body, point, normal):
-    """Oriented section of the hulls by the plane (point, normal).
-
-    Returns the cap segments, shape (S, 2, 3), of the part behind the plane (the side
-    that ``normal`` points away from), counter-clockwise about ``normal``. Only the
-    triangles the tree finds near the plane are looked at.
-    """
-    _, _, cand = body.tree.query(point, normal)
-    tris = np.take(body.tris, cand, axis=0)
-    t = heights(tris, Plane(point, normal))
-    cut = (t.min(axis=1) < 0) & (t.max(axis=1) >= 0)
-    _, seg, _ = clip_below(tris[cut], t[cut])
-    return seg
-
-
-def submerged_section_area(seg, point, frame):
-    """Area of a section below a waterplane, from its oriented segments.
-
-    The segments are clipped to z′ < 0 (z′ = height above the waterplane through
-    ``point``, along ``frame[2]``); the section is closed along the waterline chord,
-    which adds nothing to the shoelace sum about a point on that chord. Coordinates are
-    (y′, z′) along ``frame[1]`` and ``frame[2]``, right-handed about ``frame[0]``.
-    """
-    if len(seg) == 0:
-        return 0.0
-    rel = seg - point
-    return float(_wet_shoelace(rel @ frame[1], rel @ frame[2]))
-
-
-def submerged_section_areas(seg, drafts):
-    """Upright :func:`submerged_section_area` of one section (normal +x) at many drafts.
-
-    Parameters
-    ----------
-    seg : ndarray, shape (S, 2, 3)
-        Oriented section segments (normal +x), see :func:`section_segments`.
-    drafts : ndarray, shape (D,)
-
-    Returns
-    -------
-    ndarray, shape (D,)
-    """
-    if not len(seg):
-        return np.zeros(len(drafts))
-    z = seg[None, :, :, 2] - np.asarray(drafts, float)[:, None, None]      # (D, S, 2)
-    return _wet_shoelace(np.broadcast_to(seg[None, :, :, 1], z.shape), z)
-
-
-def _wet_shoelace(y, z):
-    """½ Σ (y_a z_b − y_b z_a) over segments clipped to z < 0; shapes (..., S, 2) -> (...)."""
-    wet = z < 0
-    one = wet[..., 0] ^ wet[..., 1]
-    t = np.where(one, z[..., 0] / np.where(one, z[..., 0] - z[..., 1], 1.0), 0.0)
-    yc = y[..., 0] + t * (y[..., 1] - y[..., 0])
-    a_dry = one & ~wet[..., 0]            # replace the dry end by the cut point (z = 0)
-    b_dry = one & ~wet[..., 1]
-    ya = np.where(a_dry, yc, y[..., 0])
-    za = np.where(a_dry, 0.0, z[..., 0])
-    yb = np.where(b_dry, yc, y[..., 1])
-    zb = np.where(b_dry, 0.0, z[..., 1])
-    keep = wet[..., 0] | wet[..., 1]
-    return 0.5 * np.where(keep, ya * zb - yb * za, 0.0).sum(axis=-1)
 
 
 def core_batch(body, points, frames, mom):
@@ -691,6 +627,48 @@ def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, 
                             np.zeros(len(seg), dtype=np.int64), [depth], rho, x_ref, [am])[0]
 
 
+#: Most (triangle, draft) pairs an upright table cuts at once (see :func:`upright_table`).
+PAIRS_PER_CHUNK = 100_000
+
+
+def _cut_pairs(body, mom, d, ds_order, jlo, jhi, zmid):
+    """Add to ``mom`` (D, 31) the tips of the triangles cut at the drafts of sorted
+    positions ``jlo[t]`` to ``jhi[t]`` for each triangle t; return their waterline
+    segments (S, 2, 3), keys (S, 2) and draft rows (S,), grouped by draft."""
+    tri = np.repeat(np.arange(len(jlo)), jhi - jlo)
+    j = ds_order[ranges_to_indices(jlo, jhi)]
+    # Group the pairs by draft (a radix sort on small integers).
+    o = np.argsort(j.astype(np.int16) if len(d) < 32768 else j, kind="stable")
+    tri, j = tri[o], j[o]
+    dj = d[j]
+    # Only the lowest vertex wet (z_mid >= T): the tip at the lowest vertex is the wet
+    # part. Otherwise the highest vertex is the lone dry one.
+    lone_wet = zmid[tri] >= dj
+    # Each cut triangle rolled (cyclically, so its orientation is kept) to start at its
+    # lone vertex: the lowest where it alone is wet, else the highest.
+    # (Flat np.take gathers, row 3·triangle + corner: a third of fancy indexing's time.)
+    zt = np.take(body.tris[:, :, 2], tri, axis=0)                        # (P, 3)
+    start = np.where(lone_wet, np.argmin(zt, axis=1), np.argmax(zt, axis=1))
+    at = (3 * tri)[:, None] + (start[:, None] + np.arange(3)) % 3
+    r = np.ascontiguousarray(np.take(body.tris.reshape(-1, 3), at, axis=0)
+                             .transpose(1, 2, 0))                        # (3, 3, P)
+    ids = np.ascontiguousarray(np.take(body.faces, at).T)                # (3, P)
+    del zt, at
+    (a, b, c), seg, keys = clip_tips(r, r[:, 2] - dj, ids, lone_wet, len(body.vertices))
+    if len(tri):
+        org = body.origin[:, None]
+        part = moments_cm(a - org, b - org, c - org)                       # (31, P)
+        part *= np.where(lone_wet, 1.0, -1.0)            # a dry tip is taken off the whole
+        if getattr(body, "weight", None) is not None:
+            part *= body.weight[tri]
+        if getattr(body, "area_weight", None) is not None:
+            part[0] *= body.area_weight[tri]
+        counts = np.bincount(j, minlength=len(d))
+        has = counts > 0
+        mom[has] += np.add.reduceat(part, (np.cumsum(counts) - counts)[has], axis=1).T
+    return seg, keys, j
+
+
 def upright_table(body, drafts, rho=RHO_SEA, x_ref=None):
     """Upright hydrostatics at many drafts, at little more than the cost of one.
 
@@ -734,42 +712,37 @@ def upright_table(body, drafts, rho=RHO_SEA, x_ref=None):
     ix = body.upright_index()
     zmin, zmid, zmax = ix["zmin"], ix["zmid"], ix["zmax"]
     mom = body.upright_sums(np.searchsorted(zmid[ix["order"]], d, side="left"))  # (D, 31)
-    # Pairs (triangle, draft) with z_min < T <= z_max, all drafts at once, by draft.
+    # Pairs (triangle, draft) with z_min < T <= z_max, by draft, in chunks of drafts of
+    # at most PAIRS_PER_CHUNK pairs (a pair's working arrays take about 600 bytes; what
+    # is kept, its waterline segment, about 70).
     ds_order = np.argsort(d, kind="stable")
     ds = d[ds_order]
     jlo = np.searchsorted(ds, zmin, side="right")
     jhi = np.searchsorted(ds, zmax, side="right")
-    tri = np.repeat(np.arange(len(zmin)), jhi - jlo)
-    j = ds_order[ranges_to_indices(jlo, jhi)]
-    # Group the pairs by draft (a radix sort on small integers).
-    o = np.argsort(j.astype(np.int16) if len(d) < 32768 else j, kind="stable")
-    tri, j = tri[o], j[o]
-    dj = d[j]
-    # Only the lowest vertex wet (z_mid >= T): the tip at the lowest vertex is the wet
-    # part. Otherwise the highest vertex is the lone dry one.
-    lone_wet = zmid[tri] >= dj
-    # Each cut triangle rolled (cyclically, so its orientation is kept) to start at its
-    # lone vertex: the lowest where it alone is wet, else the highest.
-    # (Flat np.take gathers, row 3·triangle + corner: a third of fancy indexing's time.)
-    zt = np.take(body.tris[:, :, 2], tri, axis=0)                        # (P, 3)
-    start = np.where(lone_wet, np.argmin(zt, axis=1), np.argmax(zt, axis=1))
-    at = (3 * tri)[:, None] + (start[:, None] + np.arange(3)) % 3
-    r = np.ascontiguousarray(np.take(body.tris.reshape(-1, 3), at, axis=0)
-                             .transpose(1, 2, 0))                        # (3, 3, P)
-    ids = np.ascontiguousarray(np.take(body.faces, at).T)                # (3, P)
-    del zt, at
-    (a, b, c), seg, keys = clip_tips(r, r[:, 2] - dj, ids, lone_wet, len(body.vertices))
-    if len(tri):
-        org = body.origin[:, None]
-        part = moments_cm(a - org, b - org, c - org)                       # (31, P)
-        part *= np.where(lone_wet, 1.0, -1.0)            # a dry tip is taken off the whole
-        if getattr(body, "weight", None) is not None:
-            part *= body.weight[tri]
-        if getattr(body, "area_weight", None) is not None:
-            part[0] *= body.area_weight[tri]
-        counts = np.bincount(j, minlength=len(d))
-        has = counts > 0
-        mom[has] += np.add.reduceat(part, (np.cumsum(counts) - counts)[has], axis=1).T
+    D = len(d)
+    per = np.cumsum(np.bincount(jlo, minlength=D + 1) - np.bincount(jhi, minlength=D + 1))
+    cum = np.concatenate([[0], np.cumsum(per[:D])])      # pairs before sorted draft k
+    from ..limits import MAX_CUT_PAIRS
+    if cum[-1] > MAX_CUT_PAIRS:
+        raise TrihydroError(
+            "%s: the waterlines of %d drafts cross %d triangles in all (%d a draft on "
+            "average), more than the limit of %d (about 2 GB): give fewer drafts or a "
+            "coarser step" % (src, D, int(cum[-1]), int(cum[-1]) // D, MAX_CUT_PAIRS))
+    segs, keyss, rows = [], [], []
+    k0 = 0
+    while k0 < D:
+        k1 = int(np.searchsorted(cum, cum[k0] + PAIRS_PER_CHUNK, side="right")) - 1
+        k1 = min(max(k1, k0 + 1), D)
+        seg, keys, j = _cut_pairs(body, mom, d, ds_order, np.clip(jlo, k0, k1),
+                                  np.clip(jhi, k0, k1), zmid)
+        segs.append(seg)
+        keyss.append(keys)
+        rows.append(j)
+        k0 = k1
+    seg, keys, j = np.concatenate(segs), np.concatenate(keyss), np.concatenate(rows)
+    if len(rows) > 1 and len(j) and np.any(j[1:] < j[:-1]):
+        o = np.argsort(j, kind="stable")              # drafts not given in increasing order
+        seg, keys, j = seg[o], keys[o], j[o]
     patch = getattr(body, "contact_patch", None)
     if patch is not None:
         # Faces in contact: twice the wet part of their common patch is not wetted.

@@ -197,7 +197,7 @@ def plot_equilibrium(body, result, title=None):
     and G with a margin of 8 % of that range; the figure is as tall as the views need at
     its width, so no band of it is left empty. One legend, right of the profile.
     """
-    from ..hydro.kernel import section_segments
+    from ..hydro.sections import section_segments
     p, k = result.plane.point, result.plane.normal
     B, G = np.asarray(result.cob, float), np.asarray(result.cog, float)
     pts = np.vstack([body.lo, body.hi, B, G])

@@ -1,0 +1,79 @@
+"""Sections of the hulls by a plane, and their areas under a waterplane.
+
+The midship section gives C_M = A_M / (B T): :func:`section_segments` cuts the hulls by
+the plane x = x_ref (any plane: the tree finds the triangles near it) into oriented
+segments, and :func:`submerged_section_area` (one waterplane) or
+:func:`submerged_section_areas` (upright, many drafts at once) close them along the
+waterline chord and sum the shoelace, A = ½ Σ (y_a z_b − y_b z_a), over the wet parts.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..geometry.clip import clip_below
+from ..geometry.plane import Plane
+from .dry import heights
+
+
+def section_segments(body, point, normal):
+    """Oriented section of the hulls by the plane (point, normal).
+
+    Returns the cap segments, shape (S, 2, 3), of the part behind the plane (the side
+    that ``normal`` points away from), counter-clockwise about ``normal``. Only the
+    triangles the tree finds near the plane are looked at.
+    """
+    _, _, cand = body.tree.query(point, normal)
+    tris = np.take(body.tris, cand, axis=0)
+    t = heights(tris, Plane(point, normal))
+    cut = (t.min(axis=1) < 0) & (t.max(axis=1) >= 0)
+    _, seg, _ = clip_below(tris[cut], t[cut])
+    return seg
+
+
+def submerged_section_area(seg, point, frame):
+    """Area of a section below a waterplane, from its oriented segments.
+
+    The segments are clipped to z′ < 0 (z′ = height above the waterplane through
+    ``point``, along ``frame[2]``); the section is closed along the waterline chord,
+    which adds nothing to the shoelace sum about a point on that chord. Coordinates are
+    (y′, z′) along ``frame[1]`` and ``frame[2]``, right-handed about ``frame[0]``.
+    """
+    if len(seg) == 0:
+        return 0.0
+    rel = seg - point
+    return float(_wet_shoelace(rel @ frame[1], rel @ frame[2]))
+
+
+def submerged_section_areas(seg, drafts):
+    """Upright :func:`submerged_section_area` of one section (normal +x) at many drafts.
+
+    Parameters
+    ----------
+    seg : ndarray, shape (S, 2, 3)
+        Oriented section segments (normal +x), see :func:`section_segments`.
+    drafts : ndarray, shape (D,)
+
+    Returns
+    -------
+    ndarray, shape (D,)
+    """
+    if not len(seg):
+        return np.zeros(len(drafts))
+    z = seg[None, :, :, 2] - np.asarray(drafts, float)[:, None, None]      # (D, S, 2)
+    return _wet_shoelace(np.broadcast_to(seg[None, :, :, 1], z.shape), z)
+
+
+def _wet_shoelace(y, z):
+    """½ Σ (y_a z_b − y_b z_a) over segments clipped to z < 0; shapes (..., S, 2) -> (...)."""
+    wet = z < 0
+    one = wet[..., 0] ^ wet[..., 1]
+    t = np.where(one, z[..., 0] / np.where(one, z[..., 0] - z[..., 1], 1.0), 0.0)
+    yc = y[..., 0] + t * (y[..., 1] - y[..., 0])
+    a_dry = one & ~wet[..., 0]            # replace the dry end by the cut point (z = 0)
+    b_dry = one & ~wet[..., 1]
+    ya = np.where(a_dry, yc, y[..., 0])
+    za = np.where(a_dry, 0.0, z[..., 0])
+    yb = np.where(b_dry, yc, y[..., 1])
+    zb = np.where(b_dry, 0.0, z[..., 1])
+    keep = wet[..., 0] | wet[..., 1]
+    return 0.5 * np.where(keep, ya * zb - yb * za, 0.0).sum(axis=-1)
