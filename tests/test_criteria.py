@@ -581,12 +581,31 @@ def test_weather_centroid_height_and_weather_input_object():
     (lambda d: d["ship"].update(draft=0.0), 'key "draft" must be positive'),
     (lambda d: d.update(sea={}), 'unknown table "sea"'),
     (lambda d: d.update(roll=[1]), '"roll" must be a table'),
+    # Values out of their physical range: refused where they are read, naming the key.
+    (lambda d: d["wind"].update(pressure=0), r'\[wind\] key "pressure" must be positive'),
+    (lambda d: d["wind"].update(lever=-6.0), r'\[wind\] key "lever" must be positive'),
+    (lambda d: d["ship"].update(kg=-5), r'\[ship\] key "kg" \(KG above the keel\) must be'),
+    (lambda d: d["ship"].update(block_coefficient=7),
+     r'\[ship\] key "block_coefficient" must lie in \(0, 1\], got 7'),
+    (lambda d: d["ship"].update(bilge_keel_area=-3),
+     r'\[ship\] key "bilge_keel_area" must not be negative'),
+    (lambda d: d["ship"].update(bilge="flat"),
+     r'key "bilge" must be "round", "sharp" or "keels", got \'flat\''),
+    (lambda d: d.update(roll={"k": -1}), r'\[roll\] key "k" must be the bilge factor'),
+    (lambda d: d.update(roll={"angle": -15}), r'\[roll\] key "angle" must be φ1'),
+    (lambda d: d.update(roll={"angle": 400}), r'\[roll\] key "angle" must be φ1'),
 ])
 def test_weather_input_validation(mutate, message):
     data = pl_weather_input()
     mutate(data)
     with pytest.raises(TrihydroError, match=message):
         load_weather(data)
+
+
+def test_heels_short_of_a_criterion_blame_the_heels():
+    with pytest.raises(TrihydroError, match=r'^the GZ curve stops at 20° \(--heel\): '
+                                            r'criterion "area_0_30" of is2008.toml needs 30°'):
+        evaluate(None, GZCurve(PL_HEEL[:3], PL_GZ[:3]), heels_from="--heel")
 
 
 def test_weather_file_validation_names_file(tmp_path):
@@ -796,7 +815,8 @@ def test_missing_file_and_unknown_extension(tmp_path):
 def test_bound_beyond_curve_names_criterion():
     rules = load_criteria({"criterion": [
         {"id": "area_0_60", "type": "area", "from": 0, "to": 60, "required": 0.1}]})
-    with pytest.raises(TrihydroError, match=r'criterion "area_0_60": angle 60° is outside'):
+    with pytest.raises(TrihydroError, match=r'^the GZ curve stops at 40°: criterion '
+                                            r'"area_0_60" of .* needs 60°'):
         evaluate(rules, GZCurve(PL_HEEL, PL_GZ))
 
 

@@ -152,6 +152,14 @@ def test_criteria_weather_from_the_model(tmp_path, capsys):
     assert d2["weather"]["inputs"]["lever"]["source"] == "model"
     assert d2["weather"]["inputs"]["area"]["source"] == "file weather.toml"
     assert "warning" in out.err and "displacement" in out.err
+    # A file's displacement that would sink the model, or a length in mm: refused.
+    for text, msg in (("[ship]\ndisplacement = 1e6\n", "weather.toml: [ship] displacement: "
+                       "the body sinks"),
+                      ("[ship]\nlength_wl = 40000\n", "weather.toml: [ship] length_wl = "
+                       "40000 m is more than twice the model's size")):
+        wf.write_text(text)
+        assert main(base + ["--weather", str(wf)]) == 2
+        assert msg in capsys.readouterr().err
     # Sharp bilges: k = 0.7.
     capsys.readouterr()
     main(argv + ["--bilge", "sharp"])

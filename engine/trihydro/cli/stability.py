@@ -361,7 +361,7 @@ def cmd_criteria(args):
     notes.extend(wnotes)
     wd = cond["defaults"] if cond else weather_defaults(body, res, args.rho)
     results = evaluate(rules, curve, weather=wsrc, weather_defaults=wd,
-                       areas_from=args.areas_from, wind=wind)
+                       areas_from=args.areas_from, wind=wind, heels_from="--heel")
     rows = results_to_rows(results)
     for r, cr in zip(rows, results):
         r["verdict"] = _verdict(r["passed"])

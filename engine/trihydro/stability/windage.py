@@ -423,4 +423,23 @@ def weather_input(body, result, rho, source="model", lever="centroid", bilge=Non
     defaults = dict({"displacement": result.summary["displacement"],
                      "gm": result.summary["gm0"]}, **cond["defaults"])
     src = load_weather(data, defaults, cond["wind"], name=name)
+    _check_against_body(body, src, rho, name)
     return src, cond, list(cond["notes"])
+
+
+def _check_against_body(body, w, rho, name):
+    """Refuse a weather file's Δ that would sink the model and a length, breadth or
+    draught beyond twice the model's size (a file in mm, or for another ship), as the
+    light ship's mass and centre of gravity are checked."""
+    from .equilibrium import check_mass
+    given = "file %s" % name
+    if w.sources.get("displacement") == given:
+        check_mass(body, w.displacement, rho, what="%s: [ship] displacement" % name)
+    v = np.asarray(body.vertices, dtype=float)
+    size = float((v.max(axis=0) - v.min(axis=0)).max())
+    for key in ("length_wl", "breadth", "draft"):
+        val = getattr(w, key)
+        if w.sources.get(key) == given and val > 2.0 * size:
+            raise TrihydroError("%s: [ship] %s = %g m is more than twice the model's size "
+                                "(%.4g m): is it in mm, or for another ship?"
+                                % (name, key, val, size))

@@ -105,13 +105,21 @@ def _segment(heel_deg, gz, a_deg, b_deg):
     return x, np.interp(x, heel_deg, gz)
 
 
+class CurveRangeError(TrihydroError):
+    """An angle outside the GZ curve's heels: ``angle``, ``lo`` and ``hi`` (deg), so that
+    a caller can say which heels (``--heel``) to extend."""
+
+    def __init__(self, angle, lo, hi):
+        super().__init__(f"angle {angle:g}° is outside the GZ curve's range [{lo:g}°, "
+                         f"{hi:g}°]; extend the curve rather than extrapolate it")
+        self.angle, self.lo, self.hi = angle, lo, hi
+
+
 def _check_range(heel_deg, *angles):
     lo, hi = float(heel_deg[0]), float(heel_deg[-1])
     for a in angles:
         if not (lo - 1e-9 <= a <= hi + 1e-9):
-            raise TrihydroError(
-                f"angle {a:g}° is outside the GZ curve's range [{lo:g}°, {hi:g}°]; "
-                f"extend the curve rather than extrapolate it")
+            raise CurveRangeError(a, lo, hi)
 
 
 def area_under(heel_deg, gz, a_deg, b_deg):

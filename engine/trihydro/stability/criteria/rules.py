@@ -16,7 +16,8 @@ import numpy as np
 
 from ...errors import TrihydroError
 from .curve import (DEG, GZCurve, angle_of_vanishing_stability, area_under, equilibrium_heel,
-                    first_peak, gz_max, gz_max_between, _check_range)
+                    first_peak, gz_max, gz_max_between, _check_range,
+                    CurveRangeError)
 from .files import is_number as _is_number, read_file as _read_file, type_name as _type_name
 from .weather import (GUST_FACTOR, PHI2_MAX, WeatherInput, load_weather, weather_criterion)
 
@@ -491,7 +492,7 @@ _EVALUATORS = {"area": _eval_area, "gz_at": _eval_gz_at, "angle_of_max": _eval_a
 
 
 def evaluate(rules, curve, weather=None, weather_defaults=None, areas_from="equilibrium",
-             wind=None):
+             wind=None, heels_from=None):
     """Evaluate every check of a criteria set on a GZ curve.
 
     Parameters
@@ -513,6 +514,9 @@ def evaluate(rules, curve, weather=None, weather_defaults=None, areas_from="equi
     areas_from : {"equilibrium", "zero"}
         Where an area "from 0°" starts on a listed curve (``curve.list_angle`` > 0): at
         the equilibrium heel (as MAXSURF and GHS offer), or at 0°.
+    heels_from : str, optional
+        What gave the curve's heels (``"--heel"``), named when a criterion needs an angle
+        beyond them.
 
     Returns
     -------
@@ -546,6 +550,14 @@ def evaluate(rules, curve, weather=None, weather_defaults=None, areas_from="equi
                 req = None
             res = CriterionResult(crit.id, crit.description, crit.reference, req, None,
                                   crit.unit, None, None, crit.compare, {}, [str(why)])
+        except CurveRangeError as exc:
+            # The heels asked for are at fault, not the criteria file.
+            end = (f"stops at {exc.hi:g}°" if exc.angle > exc.hi else
+                   f"starts at {exc.lo:g}°")
+            by = f" ({heels_from})" if heels_from else ""
+            raise TrihydroError(f'the GZ curve {end}{by}: criterion "{crit.id}" of '
+                                f'{rules.source} needs {exc.angle:g}°; extend the '
+                                f'heels rather than extrapolate the curve') from None
         except TrihydroError as exc:
             raise TrihydroError(f'{rules.source}: criterion "{crit.id}": {exc}') from None
         out.append(res)

@@ -86,7 +86,7 @@ def factor_k(bilge="round", bilge_keel_area=0.0, length_wl=None, breadth=None):
     if bilge == "sharp":
         return 0.7
     if bilge not in ("round", "keels"):
-        raise TrihydroError(f'bilge must be "round" or "sharp", got {bilge!r}')
+        raise TrihydroError(f'bilge must be "round", "sharp" or "keels", got {bilge!r}')
     ak = float(bilge_keel_area or 0.0)
     if ak < 0.0:
         raise TrihydroError(f"bilge_keel_area must not be negative, got {ak:g} m²")
@@ -253,8 +253,8 @@ def load_weather(source, defaults=None, wind=None, name=None):
                 raise bad(f"[{tname}] ", f'unknown key "{key}"')
             if key == "bilge":
                 if v not in ("round", "sharp", "keels"):
-                    raise bad(f"[{tname}] ", f'key "bilge" must be "round" or "sharp", got '
-                                             f'{v!r}')
+                    raise bad(f"[{tname}] ", f'key "bilge" must be "round", "sharp" or '
+                                             f'"keels", got {v!r}')
             elif not _is_number(v):
                 raise bad(f"[{tname}] ", f'key "{key}" must be a number, got {_type_name(v)}')
         tables[tname] = dict(t)
@@ -296,6 +296,22 @@ def load_weather(source, defaults=None, wind=None, name=None):
             raise bad("[ship] ", f'missing key "{key}" (not given by the condition either)')
         if key != "kg" and merged[key] <= 0.0:
             raise bad("[ship] ", f'key "{key}" must be positive, got {merged[key]:g}')
+    # KG of a condition is G's height in body axes (the origin may lie above the keel);
+    # a file's KG is above the keel, and r = 0.73 + 0.6 (KG − d)/d needs it positive.
+    if "kg" in ship and not ship["kg"] > 0.0:
+        raise bad("[ship] ", f'key "kg" (KG above the keel) must be positive, got '
+                             f'{ship["kg"]:g}')
+    if not float(ship.get("bilge_keel_area", 0.0)) >= 0.0:
+        raise bad("[ship] ", f'key "bilge_keel_area" must not be negative, got '
+                             f'{ship["bilge_keel_area"]:g} m²')
+    for key, lo, hi, what in (("angle", 0.0, 90.0, "φ1 (deg), more than 0 and at most 90"),
+                              ("k", 0.0, 1.0, "the bilge factor, more than 0 and at most "
+                                              "1 (the Code's k lies in 0.7..1.0)")):
+        if key in roll and not lo < roll[key] <= hi:
+            raise bad("[roll] ", f'key "{key}" must be {what}, got {roll[key]:g}')
+    for key in ("pressure", "lever", "centroid_height"):
+        if key in wtab and not wtab[key] > 0.0:
+            raise bad("[wind] ", f'key "{key}" must be positive, got {wtab[key]:g}')
     wind = dict(wind or {})
     if "area" in wtab:
         override("wind", "area", wtab["area"], wind.get("area"), "model")
@@ -318,6 +334,9 @@ def load_weather(source, defaults=None, wind=None, name=None):
         sources["lever"] = given + " (centroid_height + d/2)"
     elif wind.get("lever") is not None:
         lever, sources["lever"] = float(wind["lever"]), "model"
+        if not lever > 0.0:
+            raise bad("", f"the model's windage lever Z = {lever:g} m is not positive: give "
+                          f"[wind] lever")
     else:
         raise bad("[wind] ", 'give "lever" (Z) or "centroid_height" (no windage from the '
                              'model)')
@@ -331,6 +350,12 @@ def load_weather(source, defaults=None, wind=None, name=None):
                                        * merged["draft"])
         sources["block_coefficient"] = "estimate"
         notes.append(f"{name}: block_coefficient not given; estimated Δ/(ρ L B d) = {cb:.4f}")
+    if not 0.0 < cb <= 1.0:
+        src = sources.get("block_coefficient")
+        where = ('key "block_coefficient"' if src == given else
+                 "the estimate Δ/(ρ L B d) of block_coefficient" if src == "estimate" else
+                 f"block_coefficient (from the {src})")
+        raise bad("[ship] ", f"{where} must lie in (0, 1], got {cb:g}")
     for key in ("angle", "k"):
         if key in roll:
             sources["roll_" + key] = given
