@@ -776,6 +776,25 @@ def toml_with(third):
     ('id = "x"\ntype = "gm0"\nrequired = 0.15\ndescription = 3\n',
      'key "description" must be a string'),
     ('id = 3\ntype = "gm0"\nrequired = 0.15\n', 'key "id" must be a non-empty string'),
+    # Signs and orders without meaning.
+    ('id = "x"\ntype = "heel_from_arm"\narm = -0.5\nrequired = 10\n',
+     r'#3 \("x"\): key "arm" must be positive, got -0.5$'),
+    ('id = "x"\ntype = "heel_from_arm"\nmoment = 0\nrequired = 10\n',
+     r'key "moment" must be positive, got 0$'),
+    ('id = "x"\ntype = "area"\nfrom = 0\nto = 30\nrequired = -1\n',
+     r'key "required" must not be negative, got -1$'),
+    ('id = "x"\ntype = "heel_from_arm"\narm = 0.1\nrequired = [-5, "theta_d"]\n',
+     r'key "required" must not be negative, got -5$'),
+    ('id = "x"\ntype = "area"\nfrom = 40\nto = 30\nrequired = 0.05\n',
+     r'key "to" = 30° is below "from" = 40°$'),
+    ('id = "x"\ntype = "area"\nfrom = 30\nto = 30\nrequired = 0.05\n',
+     r'key "to" = 30° is not above "from" = 30°$'),
+    ('id = "x"\ntype = "gz_at"\nangle = 30\nupto = 20\nrequired = 0.2\n',
+     r'key "upto" = 20° is below "angle" = 30°$'),
+    ('id = "x"\ntype = "gz_at"\nangle = 400\nrequired = 0.2\n',
+     r'key "angle" = 400° is outside \[-180°, 180°\]$'),
+    ('id = "x"\ntype = "weather"\ncheck = "areas"\nratio = -1\n',
+     r'key "ratio" must be positive'),
 ])
 def test_criteria_validation_errors(tmp_path, entry, message):
     p = write(tmp_path, "rules.toml", toml_with(entry))

@@ -203,6 +203,7 @@ def _validate(data, name):
                 raise TrihydroError(f"{where} must be a number, got {_type_name(v)}")
         if ctype == "heel_from_arm" and ("arm" in params) == ("moment" in params):
             raise TrihydroError(f'{head}: give exactly one of "arm" (m) and "moment" (t·m)')
+        _check_signs(head, ctype, params)
         if ctype == "weather":
             check = params["check"]
             if check == "phi0" and "required" not in params:
@@ -225,6 +226,40 @@ def _validate(data, name):
         name=str(meta.get("name", name)), source=name, criteria=criteria,
         gust_factor=float(wparams.get("gust_factor", GUST_FACTOR)),
         phi2_max=float(wparams.get("phi2_max", PHI2_MAX)))
+
+
+def _check_signs(head, ctype, params):
+    """Refuse values whose sign or order has no meaning: a heeling arm or moment that is
+    not positive (it heels to the side the curve does not describe), a negative
+    requirement, a plain angle outside [−180°, 180°], an area whose plain bounds run
+    backwards, and ``upto`` below ``angle``."""
+    for key in ("arm", "moment", "ratio", "prominence"):
+        if key in params and not params[key] > 0.0:
+            raise TrihydroError(f'{head}: key "{key}" must be positive, got {params[key]:g}')
+    req = params.get("required")
+    plain_req = (req,) if isinstance(req, float) else \
+        tuple(f for f, sym in req or () if sym is None)
+    for v in plain_req:
+        if v < 0.0:
+            raise TrihydroError(f'{head}: key "required" must not be negative, got {v:g}')
+    for key in ("from", "to", "angle", "upto"):
+        for f, sym in params.get(key, ()):
+            if sym is None and not -180.0 <= f <= 180.0:
+                raise TrihydroError(f'{head}: key "{key}" = {f:g}° is outside '
+                                    f'[-180°, 180°]')
+
+    def plain(key):
+        b = params.get(key)
+        vals = [f for f, sym in b] if b and all(sym is None for _, sym in b) else None
+        return min(vals) if vals else None
+
+    for lo_key, hi_key in (("from", "to"), ("angle", "upto")):
+        lo, hi = plain(lo_key), plain(hi_key)
+        if lo is not None and hi is not None and \
+                (hi < lo or (ctype == "area" and hi == lo)):
+            rel = "below" if hi < lo else "not above"
+            raise TrihydroError(f'{head}: key "{hi_key}" = {hi:g}° is {rel} "{lo_key}" = '
+                                f'{lo:g}°')
 
 
 def load_criteria(source=None):
