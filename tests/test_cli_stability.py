@@ -103,6 +103,22 @@ def test_kn(wigley_stl, tmp_path):
     assert r.returncode == 2 and "exactly one of --mass" in r.stderr
 
 
+def test_kn_checks_lcg_and_the_count_of_solves(wigley_stl):
+    # --lcg by the rule of --cog: beyond the model grown by its size is an error.
+    r = run("kn", wigley_stl, "--mass", "1000", "--lcg", "500", "--heel", "10")
+    assert r.returncode == 2 and "--lcg 500 m lies 400 m outside the model's length (x " \
+        "0..100 m)" in r.stderr and "pass --allow-outside-cog" in r.stderr
+    r = run("kn", wigley_stl, "--mass", "1000", "--lcg", "50000", "--heel", "10")
+    assert r.returncode == 2 and "is it in mm? (in metres it would be 50)" in r.stderr
+    r = run("kn", wigley_stl, "--mass", "1000", "--lcg", "500", "--heel", "10",
+            "--allow-outside-cog", "--format", "json")
+    assert "trihydro: note: --lcg 500 m lies" in r.stderr
+    # Masses × heels against the budget, before any work.
+    r = run("kn", wigley_stl, "--masses", "100:10000:1", "--heel", "0:90:1")
+    assert r.returncode == 2 and "kn: 9901 masses × 91 heels (one solve each): 900991 " \
+        "values, more than the limit of 100000" in r.stderr
+
+
 def test_criteria(wigley_stl, tmp_path):
     r = run("criteria", wigley_stl, "--mass", 2500, "--cog", "50,0,4.5", "--format", "json",
             "--plot", tmp_path / "c.png")

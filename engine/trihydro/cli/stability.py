@@ -263,6 +263,28 @@ def _kn_loading(args):
              loading.kg_v), file=sys.stderr)
 
 
+def _check_lcg(body, lcg, allow):
+    """``--lcg`` by the rule of ``--cog`` (:func:`trihydro.stability.loads.check_cog`):
+    beyond the model's x extent grown by its largest dimension is an error (a note with
+    ``--allow-outside-cog``)."""
+    import numpy as np
+    from ..errors import note
+    v = np.asarray(body.vertices, dtype=float)
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    size = float((hi - lo).max())
+    off = max(lo[0] - lcg, lcg - hi[0])
+    if off <= size:
+        return
+    msg = ("--lcg %.6g m lies %.4g m outside the model's length (x %.4g..%.4g m), more "
+           "than the model's size (%.4g m)" % (lcg, off, lo[0], hi[0], size))
+    if off > 100.0 * size and lo[0] - size <= lcg / 1000.0 <= hi[0] + size:
+        msg += ": is it in mm? (in metres it would be %.6g)" % (lcg / 1000.0)
+    if allow:
+        note(None, msg)
+        return
+    raise TrihydroError(msg + "; pass --allow-outside-cog if it is meant")
+
+
 def cmd_kn(args):
     from ..stability.kn import kn_curves
     _kn_loading(args)
@@ -273,7 +295,14 @@ def cmd_kn(args):
     masses = (parse_numbers(args.mass, "--mass") if args.mass is not None
               else parse_numbers(args.masses, "--masses"))
     heels = parse_heels(args.heel)
+    from ..limits import check_count
+    from .common import LIMITS
+    # One solve per mass and heel: the budget is on the product, not on each list.
+    check_count(len(masses) * len(heels), "kn: %d masses × %d heels (one solve each)"
+                % (len(masses), len(heels)), LIMITS.get("points"))
     body = load_model(args)
+    if args.lcg is not None:
+        _check_lcg(body, args.lcg, getattr(args, "allow_outside_cog", False))
     res = kn_curves(body, masses, heels, rho=args.rho, lcg=args.lcg, x_ref=args.x_ref,
                     progress=_progress("masses") if len(masses) > 1 else None)
     units = {"displacement": "t", "lcg": "m"}
