@@ -382,3 +382,50 @@ def test_tank_errors():
     t = Tank(Component("t", "tank", v, f))
     with pytest.raises(TrihydroError, match="no fluid density"):
         t.state(fill=0.5)
+
+
+def _box_mesh(x0, x1, y=4.0, z0=0.5, z1=4.5):
+    v, f = shapes.box(x1 - x0, 2 * y, z1 - z0)
+    return (np.asarray(v, float) + [x0, 0.0, z0]).tolist(), np.asarray(f).tolist()
+
+
+def test_two_tanks_of_one_name_are_refused_when_the_model_is_read(tmp_path):
+    import json
+    from conftest import run_cli as run
+    hv, hf = _box_mesh(0.0, 100.0, 5.0, 0.0, 10.0)
+    comps = [{"name": "h", "role": "hull", "vertices": hv, "faces": hf}]
+    for x0 in (10.0, 30.0):
+        v, f = _box_mesh(x0, x0 + 10.0)
+        comps.append({"name": "WB", "role": "tank", "vertices": v, "faces": f,
+                      "density": 1.025})
+    model = tmp_path / "dup.json"
+    model.write_text(json.dumps({"units": "m", "components": comps}))
+    ld = tmp_path / "t1.toml"
+    ld.write_text("[lightship]\nmass = 2000.0\ncog = [50, 0.0, 3]\n[tanks.WB]\nfill = 0.5\n")
+    msg = ('dup.json: a tank (component 1, x 10..20 m) and a tank (component 2, x 30..40 m) '
+           'are both named "WB": tanks and compartments are referred to by name')
+    r = run("loading", model, "--loading", ld, "--no-cache")
+    assert r.returncode == 2 and msg in r.stderr, r.stderr
+    # A .3dm with the two tanks on different layers: the layers are named.
+    r3 = pytest.importorskip("rhino3dm")
+    m = r3.File3dm()
+    m.Settings.ModelUnitSystem = r3.UnitSystem.Meters
+    for x0, x1, layer, name in ((0, 100, "Hull", "h"), (10, 20, "Tanks", "WB"),
+                                (30, 40, "Tanks2", "WB")):
+        ly = r3.Layer()
+        ly.Name = layer
+        a = r3.ObjectAttributes()
+        a.LayerIndex = m.Layers.Add(ly)
+        a.Name = name
+        if layer != "Hull":
+            a.SetUserString("trihydro.density", "1.025")
+        lo, hi = ((x0, -5, 0), (x1, 5, 10)) if layer == "Hull" else ((x0, -4, 0.5),
+                                                                      (x1, 4, 4.5))
+        m.Objects.AddBrep(r3.Brep.CreateFromBoundingBox(
+            r3.BoundingBox(r3.Point3d(*lo), r3.Point3d(*hi))), a)
+    path = tmp_path / "dup.3dm"
+    m.Write(str(path), 7)
+    r = run("loading", path, "--loading", ld, "--no-cache")
+    assert r.returncode == 2 and 'a tank (component 1, layer "Tanks", x 10..20 m) and a ' \
+        'tank (component 2, layer "Tanks2", x 30..40 m) are both named "WB"' in r.stderr, \
+        r.stderr
