@@ -274,6 +274,24 @@ def test_empty_and_full_tanks_have_no_free_surface():
         assert st.moulded_volume == pytest.approx(fill * t.capacity, rel=1e-12)
 
 
+def test_upside_down_soundings_at_the_pipe_ends_are_full_and_empty():
+    # At heel 180° the surface through the pipe's foot (the tank's lowest vertex) leaves
+    # the tank full, through its head empty: no free surface, and no centre when empty.
+    t = box_tank()
+    H = t.pipe_height
+    for heel, trim in ((180.0, 0.0), (-180.0, 0.0), (0.0, 0.0)):
+        foot, head = calibration_table(t, soundings=[0.0, H], heel=heel, trim=trim)
+        full, empty = (foot, head) if heel else (head, foot)
+        assert full["fill"] == pytest.approx(100.0, rel=1e-12)
+        assert full["free_surface_area"] == full["it"] == full["fsm_t"] == 0.0
+        assert empty["fill"] == empty["volume"] == 0.0
+        assert empty["lcg"] is empty["tcg"] is empty["vcg"] is None
+        assert empty["free_surface_area"] == empty["fsm_t"] == 0.0
+    # At 170° the same surfaces cut the tank: partial, with their free surface.
+    foot, head = calibration_table(t, soundings=[0.0, H], heel=170.0)
+    assert 0.0 < head["fill"] < foot["fill"] < 100.0 and foot["free_surface_area"] > 0.0
+
+
 def test_permeability_scales_volume_mass_and_fsm():
     t = box_tank(permeability=0.95)
     st = t.state(fill=0.4)

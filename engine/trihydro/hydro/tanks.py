@@ -673,14 +673,14 @@ class Tank:
 
     def state_at_plane(self, plane, density=None, permeability=None, segments=True):
         """The fluid under a given surface plane (any offset): a :class:`FluidState`."""
-        rho = self.rho(density)
-        mu = self.permeability if permeability is None else permeability
+        rho, mu = self.rho(density), self.permeability if permeability is None else permeability
         k = plane.normal
         d = np.array([float((plane.point - self.origin) @ k)])
         lo, hi = self._group.extent(k)
-        if d[0] <= lo[0]:
+        slack = 1e-12 * max(1.0, float(hi[0] - lo[0]))  # a plane at an end vertex, rounded
+        if d[0] <= lo[0] + slack:
             return self._empty(k, rho, mu)
-        if d[0] >= hi[0]:
+        if d[0] >= hi[0] - slack:
             return self._full(k, rho, mu)
         ev = self._group.evaluate(k, d, segments)
         return self._from_eval(ev, 0, k, d[0], rho, mu, 1)
