@@ -322,3 +322,20 @@ def test_engine_requests_are_checked():
         _numbers({"command": "gz", "heels": [0.0] * 200000}, "heels")
     with pytest.raises(TrihydroError, match=r"rho = 1000.*\.\.\. is not a number"):
         _number({"command": "gz", "rho": 10 ** 400}, "rho")
+
+
+def test_json_inputs_refuse_a_key_given_twice(tmp_path):
+    from conftest import run_cli as run
+    ld = tmp_path / "ld.json"
+    ld.write_text('{"lightship": {"mass": 1, "cog": [0, 0, 0]},\n'
+                  ' "lightship": {"mass": 2, "cog": [0, 0, 0]}}')
+    r = run("loading", "samples/trimaran.3dm", "--loading", ld)
+    assert r.returncode == 2 and 'ld.json: JSON: duplicate key "lightship" in one object ' \
+        '(keys "lightship"); each key may appear once' in r.stderr, r.stderr
+    # The JSON payload reader too.
+    model = tmp_path / "m.json"
+    model.write_text('{"units": "m", "components": [{"name": "h", "vertices": [[0, 0, 0]], '
+                     '"faces": [[0, 0, 0]], "permeability": 0.1, "permeability": 0.9}]}')
+    r = run("hydrostatics", model, "--draft", "1", "--no-cache")
+    assert r.returncode == 2 and 'm.json: JSON: duplicate key "permeability" in one object ' \
+        '(keys "name", "vertices", "faces", "permeability")' in r.stderr, r.stderr

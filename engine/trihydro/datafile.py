@@ -51,7 +51,40 @@ MESSAGES = {
     "syntax_nowhere": "{name}: {kind} syntax error: {reason}",
     "deep": "{name}: {kind} nested too deeply",
     "top": "{name}: the top level must be a table (a JSON object), not {top}",
+    "duplicate": "{name}: JSON: duplicate key {key} in one object (keys {keys}); each key "
+                 "may appear once (TOML refuses it too)",
 }
+
+
+class DuplicateKeyError(ValueError):
+    """A JSON object holding one key twice: ``key`` and the object's ``keys``."""
+
+    def __init__(self, key, keys):
+        super().__init__("duplicate key %r" % key)
+        self.key, self.keys = key, keys
+
+
+def _unique_pairs(pairs):
+    # json keeps the last of duplicate keys without a word; a file that says a thing
+    # twice is refused, as TOML does.
+    out = {}
+    for k, v in pairs:
+        if k in out:
+            raise DuplicateKeyError(k, [p[0] for p in pairs])
+        out[k] = v
+    return out
+
+
+def json_loads(text):
+    """``json.loads`` that raises :class:`DuplicateKeyError` on a key given twice in one
+    object (every JSON input goes through it)."""
+    return json.loads(text, object_pairs_hook=_unique_pairs)
+
+
+def duplicate_message(name, exc):
+    """The one-line error for a :class:`DuplicateKeyError` in the file ``name``."""
+    keys = ", ".join(json.dumps(k) for k in dict.fromkeys(exc.keys))
+    return MESSAGES["duplicate"].format(name=name, key=json.dumps(exc.key), keys=keys)
 
 #: Older wordings that tests and docs hold for some files (pass them in ``messages``):
 #: tomli's own text after the file's name, and the JSON position before the reason.
@@ -135,9 +168,11 @@ def read_data(path, what="file", messages=None) -> DataFile:
         raise fail("type")
     kind = fmt.upper()
     try:
-        data = toml.loads(text) if fmt == "toml" else json.loads(text)
+        data = toml.loads(text) if fmt == "toml" else json_loads(text)
     except RecursionError:
         raise fail("deep", kind=kind) from None
+    except DuplicateKeyError as exc:
+        raise TrihydroError(duplicate_message(name, exc)) from None
     except json.JSONDecodeError as exc:
         raise fail("syntax_json", kind=kind, line=exc.lineno, column=exc.colno,
                    reason=exc.msg) from None

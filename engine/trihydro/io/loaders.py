@@ -89,9 +89,12 @@ def load_mesh(path, units=None, role="hull", tanks=None):
 
 def load_payload_file(path, tanks=None):
     """Read the JSON payload file (see the module docstring)."""
+    from ..datafile import DuplicateKeyError, duplicate_message, json_loads
     try:
         with open(path, "r", encoding="utf-8") as fh:
-            data = json.load(fh)
+            data = json_loads(fh.read())
+    except DuplicateKeyError as exc:
+        raise TrihydroError(duplicate_message(os.path.basename(path), exc)) from None
     except json.JSONDecodeError as exc:
         raise TrihydroError("%s: not valid JSON (line %d, column %d: %s)"
                             % (path, exc.lineno, exc.colno, exc.msg))
