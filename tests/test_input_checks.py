@@ -339,3 +339,21 @@ def test_json_inputs_refuse_a_key_given_twice(tmp_path):
     r = run("hydrostatics", model, "--draft", "1", "--no-cache")
     assert r.returncode == 2 and 'm.json: JSON: duplicate key "permeability" in one object ' \
         '(keys "name", "vertices", "faces", "permeability")' in r.stderr, r.stderr
+
+
+def test_payload_refuses_strings_where_numbers_are_expected(tmp_path):
+    import json
+    from conftest import run_cli as run
+    v, f = shapes.box(10.0, 4.0, 2.0)
+    v = np.asarray(v, float).tolist()
+    f = np.asarray(f).tolist()
+    for comp, msg in (
+            ({"vertices": [[str(x) for x in row] for row in v]},
+             "components[0] (\"h\"): vertices[0][0] = '0.0': expected a number"),
+            ({"role": "tank", "density": "1.025"},
+             "components[0] (\"h\"): density '1.025': a string; give the number")):
+        model = tmp_path / "s.json"
+        c = dict({"name": "h", "vertices": v, "faces": f}, **comp)
+        model.write_text(json.dumps({"units": "m", "components": [c]}))
+        r = run("hydrostatics", model, "--draft", "1", "--no-cache")
+        assert r.returncode == 2 and msg in r.stderr, r.stderr

@@ -64,6 +64,9 @@ def body_from_payload(data, source="payload", tanks=None):
                 raise TrihydroError('%s: %s null: expected a number%s (leave the key out for '
                                     "none)" % (place, key, " of t/m³ or a fluid name"
                                                if key == "density" else " 0 < mu <= 1"))
+        if isinstance(c.get("density"), str) and _is_numeral(c["density"]):
+            raise TrihydroError('%s: density %r: a string; give the number (t/m³) or a fluid '
+                                "name" % (place, c["density"]))
         density = density_value(c.get("density"), place)
         permeability = (permeability_value(c["permeability"], place)
                         if "permeability" in c else None)
@@ -73,6 +76,14 @@ def body_from_payload(data, source="payload", tanks=None):
             density=density, permeability=permeability, space=c.get("space"), extra=extra))
     meta = data.get("meta") if isinstance(data.get("meta"), dict) else None
     return _finish(out, source, meta, explicit_units="units" in data)
+
+
+def _is_numeral(text):
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def parse_shell_roles(tanks, where="--tank"):

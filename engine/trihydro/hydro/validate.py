@@ -61,7 +61,14 @@ def vertex_array(data, where):
         ``where: vertices[i][j] = value: reason`` for the first bad entry.
     """
     try:
-        v = np.asarray(data, dtype=float)
+        # Strings would be parsed by dtype=float ("0" -> 0.0): numbers only, checked on
+        # the array's dtype (no Python loop over a big mesh).
+        a = np.asarray(data)
+        if a.dtype.kind not in "iuf" and not (
+                a.dtype.kind == "O" and _first_bad_row(data, "vertices", 3,
+                                                       _coordinate_problem) is None):
+            raise TypeError("not numbers")
+        v = a.astype(float)
         ok = v.ndim == 2 and v.shape[1] == 3 and np.all(np.isfinite(v)) and (
             v.size == 0 or float(np.abs(v).max()) <= MAX_COORDINATE)
     except (ValueError, TypeError, OverflowError):
