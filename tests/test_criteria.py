@@ -581,12 +581,31 @@ def test_weather_centroid_height_and_weather_input_object():
     (lambda d: d["ship"].update(draft=0.0), 'key "draft" must be positive'),
     (lambda d: d.update(sea={}), 'unknown table "sea"'),
     (lambda d: d.update(roll=[1]), '"roll" must be a table'),
+    # Values out of their physical range: refused where they are read, naming the key.
+    (lambda d: d["wind"].update(pressure=0), r'\[wind\] key "pressure" must be positive'),
+    (lambda d: d["wind"].update(lever=-6.0), r'\[wind\] key "lever" must be positive'),
+    (lambda d: d["ship"].update(kg=-5), r'\[ship\] key "kg" \(KG above the keel\) must be'),
+    (lambda d: d["ship"].update(block_coefficient=7),
+     r'\[ship\] key "block_coefficient" must lie in \(0, 1\], got 7'),
+    (lambda d: d["ship"].update(bilge_keel_area=-3),
+     r'\[ship\] key "bilge_keel_area" must not be negative'),
+    (lambda d: d["ship"].update(bilge="flat"),
+     r'key "bilge" must be "round", "sharp" or "keels", got \'flat\''),
+    (lambda d: d.update(roll={"k": -1}), r'\[roll\] key "k" must be the bilge factor'),
+    (lambda d: d.update(roll={"angle": -15}), r'\[roll\] key "angle" must be φ1'),
+    (lambda d: d.update(roll={"angle": 400}), r'\[roll\] key "angle" must be φ1'),
 ])
 def test_weather_input_validation(mutate, message):
     data = pl_weather_input()
     mutate(data)
     with pytest.raises(TrihydroError, match=message):
         load_weather(data)
+
+
+def test_heels_short_of_a_criterion_blame_the_heels():
+    with pytest.raises(TrihydroError, match=r'^the GZ curve stops at 20° \(--heel\): '
+                                            r'criterion "area_0_30" of is2008.toml needs 30°'):
+        evaluate(None, GZCurve(PL_HEEL[:3], PL_GZ[:3]), heels_from="--heel")
 
 
 def test_weather_file_validation_names_file(tmp_path):
@@ -757,6 +776,25 @@ def toml_with(third):
     ('id = "x"\ntype = "gm0"\nrequired = 0.15\ndescription = 3\n',
      'key "description" must be a string'),
     ('id = 3\ntype = "gm0"\nrequired = 0.15\n', 'key "id" must be a non-empty string'),
+    # Signs and orders without meaning.
+    ('id = "x"\ntype = "heel_from_arm"\narm = -0.5\nrequired = 10\n',
+     r'#3 \("x"\): key "arm" must be positive, got -0.5$'),
+    ('id = "x"\ntype = "heel_from_arm"\nmoment = 0\nrequired = 10\n',
+     r'key "moment" must be positive, got 0$'),
+    ('id = "x"\ntype = "area"\nfrom = 0\nto = 30\nrequired = -1\n',
+     r'key "required" must not be negative, got -1$'),
+    ('id = "x"\ntype = "heel_from_arm"\narm = 0.1\nrequired = [-5, "theta_d"]\n',
+     r'key "required" must not be negative, got -5$'),
+    ('id = "x"\ntype = "area"\nfrom = 40\nto = 30\nrequired = 0.05\n',
+     r'key "to" = 30° is below "from" = 40°$'),
+    ('id = "x"\ntype = "area"\nfrom = 30\nto = 30\nrequired = 0.05\n',
+     r'key "to" = 30° is not above "from" = 30°$'),
+    ('id = "x"\ntype = "gz_at"\nangle = 30\nupto = 20\nrequired = 0.2\n',
+     r'key "upto" = 20° is below "angle" = 30°$'),
+    ('id = "x"\ntype = "gz_at"\nangle = 400\nrequired = 0.2\n',
+     r'key "angle" = 400° is outside \[-180°, 180°\]$'),
+    ('id = "x"\ntype = "weather"\ncheck = "areas"\nratio = -1\n',
+     r'key "ratio" must be positive'),
 ])
 def test_criteria_validation_errors(tmp_path, entry, message):
     p = write(tmp_path, "rules.toml", toml_with(entry))
@@ -796,7 +834,8 @@ def test_missing_file_and_unknown_extension(tmp_path):
 def test_bound_beyond_curve_names_criterion():
     rules = load_criteria({"criterion": [
         {"id": "area_0_60", "type": "area", "from": 0, "to": 60, "required": 0.1}]})
-    with pytest.raises(TrihydroError, match=r'criterion "area_0_60": angle 60° is outside'):
+    with pytest.raises(TrihydroError, match=r'^the GZ curve stops at 40°: criterion '
+                                            r'"area_0_60" of .* needs 60°'):
         evaluate(rules, GZCurve(PL_HEEL, PL_GZ))
 
 

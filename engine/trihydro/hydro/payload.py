@@ -22,7 +22,8 @@ import numpy as np
 from ..errors import TrihydroError, note
 from ..units import MM_EXTENT, suggest_unit, to_metres
 from .body import ROLES, Body, Component
-from .validate import density_value, face_array, permeability_value, vertex_array
+from .validate import (check_space_names, density_value, face_array, permeability_value,
+                       vertex_array)
 
 
 def body_from_payload(data, source="payload", tanks=None):
@@ -63,6 +64,9 @@ def body_from_payload(data, source="payload", tanks=None):
                 raise TrihydroError('%s: %s null: expected a number%s (leave the key out for '
                                     "none)" % (place, key, " of t/m³ or a fluid name"
                                                if key == "density" else " 0 < mu <= 1"))
+        if isinstance(c.get("density"), str) and _is_numeral(c["density"]):
+            raise TrihydroError('%s: density %r: a string; give the number (t/m³) or a fluid '
+                                "name" % (place, c["density"]))
         density = density_value(c.get("density"), place)
         permeability = (permeability_value(c["permeability"], place)
                         if "permeability" in c else None)
@@ -72,6 +76,14 @@ def body_from_payload(data, source="payload", tanks=None):
             density=density, permeability=permeability, space=c.get("space"), extra=extra))
     meta = data.get("meta") if isinstance(data.get("meta"), dict) else None
     return _finish(out, source, meta, explicit_units="units" in data)
+
+
+def _is_numeral(text):
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def parse_shell_roles(tanks, where="--tank"):
@@ -123,6 +135,7 @@ def _finish(comps, path, meta=None, explicit_units=True):
     millimetres) and :func:`trihydro.units.suggest_unit` may add a note.
     """
     notes = []
+    check_space_names(comps, os.path.basename(path))
     body = Body(comps, source=os.path.basename(path), meta=meta, notes=notes)
     extent = float(np.ptp(body.vertices, axis=0).max())
     if not explicit_units and extent > MM_EXTENT:
