@@ -461,3 +461,71 @@ def test_a_damage_matrix_through_the_batch_runner(capsys):
                      "--criteria", "marpol", "--heel", "0:40:10", "--case", name,
                      "--format", "json"]) == 0
         assert rec["result"] == json.loads(capsys.readouterr().out)   # the same bits
+
+
+BASE = {"name": "a", "compartments": ["WB1P"]}
+
+
+@pytest.mark.parametrize("extra, message", [
+    ({"defaults": 5}, "c.toml: [defaults] must be a table, not a number"),
+    ({"opening": 5}, "c.toml: opening must be [[opening]] tables, not a number"),
+    ({"cross_flooding": 5},
+     "c.toml: cross_flooding must be [[cross_flooding]] tables, not a number"),
+    ({"cross_flooding": [{"compartments": "WB1S"}]},
+     'c.toml: [[cross_flooding]] #1: "compartments" must be a non-empty list of compartment '
+     'names, not a string (write ["WB1S"])'),
+    ({"cross_flooding": [{"compartments": ["WB1S", "WB1P"], "x": 1}]},
+     'c.toml: [[cross_flooding]] #1: unknown key "x" (known: compartments)'),
+    ({"case": [dict(BASE, cross_flooding=7)]},
+     'c.toml: [[case]] #1 ("a"): "cross_flooding" must be a list of groups of compartment '
+     'names, e.g. [["WB1P", "WB1S"]], not a number'),
+    ({"case": [dict(BASE, cross_flooding="WB1S")]}, 'e.g. [["WB1P", "WB1S"]], not a string'),
+    ({"case": [dict(BASE, cross_flooding=["WB1P", "WB1S"])]},
+     '"cross_flooding" must be a list of groups: write one group as [["WB1P", "WB1S"]] '
+     "(a flat list of names is ambiguous)"),
+    ({"case": [dict(BASE, cross_flooding=[["WB1S"]])]},
+     'group 1: the group ["WB1S"] has one compartment'),
+    ({"case": [dict(BASE, cross_flooding=[["WB1P", "WB1S", "WB1S"]])]},
+     '"cross_flooding": group 1: "WB1S" listed twice (a space floods once)'),
+    ({"case": [dict(BASE, compartments="WB1P")]},
+     'c.toml: [[case]] #1 ("a"): "compartments" must be a non-empty list of compartment '
+     'names, not a string (write ["WB1P"])'),
+    ({"case": [dict(BASE, name=5)]}, 'c.toml: [[case]] #1: "name" must be a string'),
+    ({"case": [dict(BASE, cargo=["full"])]}, "cargo = ['full'] (use full, partial, empty)"),
+    ({"defaults": {"permeability": {"WB1P": 0.3}}},
+     'c.toml: [defaults]: unknown key "permeability" (known: cargo'),
+    ({"defaults": {"foo": 1}}, 'c.toml: [defaults]: unknown key "foo"'),
+    ({"opening": [{"name": "o", "point": [1, 2, 3], "progressive": "no"}]},
+     'c.toml: [[opening]] #1 ("o"): "progressive" must be true or false, not \'no\''),
+    ({"opening": [{"name": "o", "point": [1, 2, 3], "progressive": 1}]},
+     '"progressive" must be true or false, not 1'),
+    ({"opening": [{"name": "o", "point": ["1", "2", "3"]}]},
+     "c.toml: [[opening]] #1: point must be three numbers (m)"),
+    ({"opening": [{"name": "o", "point": [1, 2, 3], "height": 1}]},
+     'c.toml: [[opening]] #1: unknown key "height"'),
+    ({"opening": [{"name": "o", "point": [1, 2, 3]}, {"name": "o", "point": [1, 2, 4]}]},
+     'c.toml: two openings are named "o"'),
+])
+def test_cases_file_types_are_checked(extra, message):
+    data = dict({"case": [dict(BASE)]}, **extra)
+    with pytest.raises(TrihydroError) as exc:
+        parse_cases(data, "c.toml")
+    assert message in str(exc.value)
+
+
+def test_a_compartment_twice_in_a_case_is_refused(tmp_path):
+    from conftest import run_cli as run
+    p = tmp_path / "dup.toml"
+    p.write_text('[[case]]\nname = "a"\ncompartments = ["ER", "ER"]\n')
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", str(p))
+    assert r.returncode == 2 and r.stderr.strip() == (
+        'trihydro: error: dup.toml: [[case]] #1 ("a"): "compartments": "ER" listed twice '
+        "(a space floods once)")
+    j = tmp_path / "dup.json"
+    j.write_text(json.dumps({"case": [{"name": "a", "compartments": ["ER", "ER"]}]}))
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", str(j))
+    assert r.returncode == 2 and '"ER" listed twice' in r.stderr
+    # A case made in Python is checked too.
+    body = barge(comp("C", "compartment", 25, 35, -5, 5))
+    with pytest.raises(TrihydroError, match='case "c": compartments: "C" listed twice'):
+        damage.solve(body, (MASS, (30, 0, KG)), damage.DamageCase("c", ["C", "C"]))

@@ -87,6 +87,9 @@ class DamageCase:
     def check(self, body):
         """Raise unless every compartment named exists in ``body`` (listing the known)."""
         known = [c.name for c in spaces_of(body)]
+        _names(list(self.compartments), '%s: case "%s": compartments' % (self.source, self.name))
+        for g in self.cross_flooding:
+            _names(list(g), '%s: case "%s": cross_flooding' % (self.source, self.name))
         names = list(self.compartments) + list(self.permeability)
         names += [n for g in self.cross_flooding for n in g]
         bad = [n for n in names if n not in known]
@@ -108,12 +111,61 @@ class CaseFile:
     heeling: dict = None
 
 
+def _kind(v):
+    """What a value of the wrong type is, for the messages."""
+    return {list: "a list", str: "a string", bool: "a boolean", int: "a number",
+            float: "a number", dict: "a table", type(None): "null"}.get(type(v), "a value")
+
+
 def _names(v, where):
-    if isinstance(v, str):
-        v = [v]
+    """A non-empty list of distinct compartment names (a string is refused: it is not a
+    list, and iterating it would give its letters)."""
     if not (isinstance(v, list) and v and all(isinstance(x, str) and x for x in v)):
-        raise TrihydroError("%s must be a non-empty list of compartment names" % where)
+        raise TrihydroError("%s must be a non-empty list of compartment names%s"
+                            % (where, "" if isinstance(v, list) else ", not %s (write [%s])"
+                               % (_kind(v), json.dumps(v) if isinstance(v, str) else "...")))
+    dup = sorted({x for x in v if v.count(x) > 1}, key=v.index)
+    if dup:
+        raise TrihydroError("%s: %s listed twice (a space floods once)"
+                            % (where, ", ".join('"%s"' % x for x in dup)))
     return list(v)
+
+
+def _group(v, where):
+    """One cross-flooding group: at least two distinct compartments."""
+    g = _names(v, where)
+    if len(g) < 2:
+        raise TrihydroError('%s: the group ["%s"] has one compartment; a cross-flooding group '
+                            "names the spaces that flood together (two or more)" % (where, g[0]))
+    return g
+
+
+def _table(v, where, default):
+    """A table or, when the key is absent (None), ``default``."""
+    if v is None:
+        return default
+    if not isinstance(v, dict):
+        raise TrihydroError("%s must be a table, not %s" % (where, _kind(v)))
+    return v
+
+
+def _array(v, where, what):
+    """A list (an absent key, None, is empty)."""
+    if v is None:
+        return []
+    if not isinstance(v, list):
+        raise TrihydroError("%s must be %s, not %s" % (where, what, _kind(v)))
+    return v
+
+
+def _cross_groups(v, where):
+    """A case's ``cross_flooding``: a list of groups, each a list of names."""
+    v = _array(v, where, 'a list of groups of compartment names, e.g. [["WB1P", "WB1S"]]')
+    if v and all(isinstance(x, str) for x in v):
+        raise TrihydroError('%s must be a list of groups: write one group as [%s] (a flat '
+                            "list of names is ambiguous)"
+                            % (where, json.dumps(v)))
+    return [_group(g, "%s: group %d" % (where, i)) for i, g in enumerate(v, 1)]
 
 
 def _case(d, where, groups, cargo):
@@ -125,14 +177,18 @@ def _case(d, where, groups, cargo):
                                 'permeability, cross_flooding, cargo)' % (where, k))
     if "compartments" not in d:
         raise TrihydroError('%s: missing key "compartments"' % where)
-    comps = _names(d["compartments"], '%s: "compartments"' % where)
-    name = str(d.get("name") or "+".join(comps))
+    name = d.get("name")
+    if name is not None and not isinstance(name, str):
+        raise TrihydroError('%s: "name" must be a string, not %s' % (where, _kind(name)))
+    comps = _names(d["compartments"], '%s: "compartments"'
+                   % ('%s ("%s")' % (where, name) if name else where))
+    name = name or "+".join(comps)
     where = '%s ("%s")' % (where, name)
-    perm = d.get("permeability") or {}
-    if not isinstance(perm, dict):
+    perm = d.get("permeability")
+    if perm is not None and not isinstance(perm, dict):
         raise TrihydroError('%s: "permeability" must be a table {name = value}' % where)
     out = {}
-    for k, v in perm.items():
+    for k, v in (perm or {}).items():
         w = '%s: permeability of "%s"' % (where, k)
         if isinstance(v, str):
             if _key(v) not in spaces():
@@ -143,9 +199,9 @@ def _case(d, where, groups, cargo):
             if isinstance(v, bool):
                 raise TrihydroError("%s: %r is not a number" % (w, v))
             out[k] = check_permeability(v, w)
-    cf = [_names(g, '%s: "cross_flooding"' % where) for g in (d.get("cross_flooding") or [])]
+    cf = _cross_groups(d.get("cross_flooding"), '%s: "cross_flooding"' % where)
     c = d.get("cargo", cargo)
-    if c is not None and c not in CARGO_STATES:
+    if c is not None and (not isinstance(c, str) or c not in CARGO_STATES):
         raise TrihydroError('%s: cargo = %r (use %s)' % (where, c, ", ".join(CARGO_STATES)))
     return DamageCase(name, comps, out, cf + [list(g) for g in groups], c)
 
@@ -158,16 +214,25 @@ def parse_cases(data, source="cases"):
         if k not in ("defaults", "case", "cross_flooding", "opening", "meta", "heeling"):
             raise TrihydroError('%s: unknown top-level key "%s" (known: defaults, case, '
                                 'cross_flooding, opening, heeling, meta)' % (source, k))
-    defaults = data.get("defaults") or {}
+    defaults = _table(data.get("defaults"), "%s: [defaults]" % source, {})
+    for k in defaults:
+        if k != "cargo":
+            raise TrihydroError('%s: [defaults]: unknown key "%s" (known: cargo; a case\'s '
+                                "permeability goes in its [[case]])" % (source, k))
     cargo = defaults.get("cargo")
-    if cargo is not None and cargo not in CARGO_STATES:
+    if cargo is not None and (not isinstance(cargo, str) or cargo not in CARGO_STATES):
         raise TrihydroError("%s: [defaults] cargo = %r (use %s)"
                             % (source, cargo, ", ".join(CARGO_STATES)))
     groups = []
-    for i, g in enumerate(data.get("cross_flooding") or [], 1):
+    for i, g in enumerate(_array(data.get("cross_flooding"), "%s: cross_flooding" % source,
+                                 "[[cross_flooding]] tables"), 1):
+        w = "%s: [[cross_flooding]] #%d" % (source, i)
         if not isinstance(g, dict) or "compartments" not in g:
-            raise TrihydroError('%s: [[cross_flooding]] #%d: needs "compartments"' % (source, i))
-        groups.append(_names(g["compartments"], "%s: [[cross_flooding]] #%d" % (source, i)))
+            raise TrihydroError('%s: needs "compartments"' % w)
+        for k in g:
+            if k != "compartments":
+                raise TrihydroError('%s: unknown key "%s" (known: compartments)' % (w, k))
+        groups.append(_group(g["compartments"], '%s: "compartments"' % w))
     raw = data.get("case")
     if not isinstance(raw, list) or not raw:
         raise TrihydroError("%s: no [[case]] entries" % source)
@@ -180,18 +245,38 @@ def parse_cases(data, source="cases"):
             raise TrihydroError('%s: two cases are named "%s"' % (source, c.name))
         seen.add(c.name)
     openings = []
-    for i, o in enumerate(data.get("opening") or [], 1):
+    names = set()
+    for i, o in enumerate(_array(data.get("opening"), "%s: opening" % source,
+                                 "[[opening]] tables"), 1):
         w = "%s: [[opening]] #%d" % (source, i)
         if not isinstance(o, dict) or "point" not in o:
             raise TrihydroError('%s: needs "point" = [x, y, z] (m)' % w)
-        try:
-            p = np.asarray(o["point"], float).reshape(3)
-        except (TypeError, ValueError):
+        for k in o:
+            if k not in ("name", "point", "progressive"):
+                raise TrihydroError('%s: unknown key "%s" (known: name, point, progressive)'
+                                    % (w, k))
+        pt = o["point"]
+        if not (isinstance(pt, list) and len(pt) == 3 and all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) for x in pt)):
             raise TrihydroError("%s: point must be three numbers (m)" % w)
+        try:
+            p = np.asarray(pt, float)
+        except OverflowError:            # an integer of hundreds of digits
+            p = np.full(3, np.inf)
         if not np.all(np.isfinite(p)):
             raise TrihydroError("%s: point must be finite" % w)
-        openings.append(Opening(str(o.get("name") or "opening %d" % i), p,
-                                bool(o.get("progressive", True))))
+        name = o.get("name")
+        if name is not None and not isinstance(name, str):
+            raise TrihydroError('%s: "name" must be a string, not %s' % (w, _kind(name)))
+        name = name or "opening %d" % i
+        if name in names:
+            raise TrihydroError('%s: two openings are named "%s"' % (source, name))
+        names.add(name)
+        prog = o.get("progressive", True)
+        if not isinstance(prog, bool):
+            raise TrihydroError('%s ("%s"): "progressive" must be true or false, not %r'
+                                % (w, name, prog))
+        openings.append(Opening(name, p, prog))
     from .heeling import parse_heeling
     heeling = parse_heeling(data.get("heeling"), "%s: [heeling]" % source)
     return CaseFile(cases, openings, source, heeling)
