@@ -529,3 +529,51 @@ def test_a_compartment_twice_in_a_case_is_refused(tmp_path):
     body = barge(comp("C", "compartment", 25, 35, -5, 5))
     with pytest.raises(TrihydroError, match='case "c": compartments: "C" listed twice'):
         damage.solve(body, (MASS, (30, 0, KG)), damage.DamageCase("c", ["C", "C"]))
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf", "1e400"])
+def test_damage_criteria_refuse_non_finite_required(tmp_path, value):
+    from conftest import run_cli as run
+    p = tmp_path / "crit.toml"
+    p.write_text('[[criterion]]\ntype = "heel"\nrequired = %s\n' % value)
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", CASES, "--case", "ER",
+            "--criteria", str(p))
+    assert r.returncode == 2 and r.stderr.strip() == (
+        'trihydro: error: crit.toml: [[criterion]] #1: key "required" must be a number '
+        "(finite; got %s)" % ("nan" if value == "nan" else "-inf" if value == "-inf"
+                              else "inf"))
+
+
+@pytest.mark.parametrize("entry, message", [
+    ({"required": 10 ** 400}, '"required" must be a number (finite; got an integer of 401'),
+    ({"required": 25, "required_by_count": [7, math.nan]},
+     "required_by_count must be a list of numbers (finite; got nan)"),
+    ({"required": 25, "required_deck_dry": math.inf},
+     'key "required_deck_dry" must be a number (finite; got inf)'),
+    ({"type": "range", "required": 20, "to": math.inf}, "bound inf: use a number"),
+    ({"type": "range", "required": 20, "to": "theta_e+1..2"},
+     "bound 'theta_e+1..2': the angle after + must be a finite number"),
+    ({"type": "range", "required": 20, "to_by_count": [math.nan]},
+     "to_by_count must be a list of angles (deg) (finite; got nan)"),
+    ({"required": 25, "id": 5}, 'key "id" must be a non-empty string'),
+])
+def test_damage_criteria_entries_checked(entry, message):
+    from trihydro.damage.criteria import load_damage_criteria
+    with pytest.raises(TrihydroError) as exc:
+        load_damage_criteria({"criterion": [dict({"type": "heel"}, **entry)]})
+    assert message in str(exc.value)
+    with pytest.raises(TrihydroError, match=r"\(finite; got nan\)"):
+        load_damage_criteria({"criterion": [{"type": "gm", "required": 0.05}],
+                              "s_factor": {"theta_min": math.nan, "theta_max": 30}})
+
+
+def test_damage_criteria_refuse_duplicate_ids():
+    from trihydro.damage.criteria import load_damage_criteria
+    with pytest.raises(TrihydroError, match=r'<criteria>: \[\[criterion\]\] #2 \("a"\): '
+                                            r'duplicate id "a"'):
+        load_damage_criteria({"criterion": [{"id": "a", "type": "heel", "required": 25},
+                                            {"id": "a", "type": "range", "required": 20}]})
+    with pytest.raises(TrihydroError, match=r'intermediate.criterion\]\] #2 \("gm_1"\): '
+                                            r'duplicate id "gm_1"'):
+        load_damage_criteria({"intermediate": {"criterion": [
+            {"type": "gm", "required": 0.05}, {"id": "gm_1", "type": "gm", "required": 0.1}]}})

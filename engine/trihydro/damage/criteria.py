@@ -50,6 +50,7 @@ import numpy as np
 from ..datafile import check_table, read_data
 from ..errors import TrihydroError
 from ..stability.criteria import CriterionResult, area_under, gz_max_between  # noqa: F401
+from ..stability.criteria.files import is_number
 
 DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
 #: Bundled damage criteria files, by short name.
@@ -162,15 +163,35 @@ def _bound(v, where):
     items = v if isinstance(v, list) else [v]
     out = []
     for it in items:
-        if isinstance(it, (int, float)) and not isinstance(it, bool):
+        if is_number(it):
             out.append(("abs", float(it), None))
             continue
         m = _BOUND.match(str(it)) if isinstance(it, str) else None
         if not m:
             raise TrihydroError('%s: bound %r: use a number (deg) or theta_f, theta_v, '
                                 'theta_d, "theta_e+N"' % (where, it))
-        out.append(("sym", float(m.group(2) or 0.0), m.group(1)))
+        try:
+            off = float(m.group(2) or 0.0)
+        except ValueError:              # "theta_e+1..2"
+            off = math.nan
+        if not math.isfinite(off):
+            raise TrihydroError("%s: bound %r: the angle after + must be a finite number (deg)"
+                                % (where, it))
+        out.append(("sym", off, m.group(1)))
     return out
+
+
+def _finite_hint(v):
+    """What is wrong with a number of ``v`` (a number or a list) that is not finite (nan,
+    inf, 1e400, an integer of hundreds of digits), for the message; "" if none is."""
+    items = v if isinstance(v, list) else [v]
+    bad = [x for x in items if isinstance(x, (int, float)) and not isinstance(x, bool)
+           and not is_number(x)]
+    if not bad:
+        return ""
+    x = bad[0]
+    return " (finite; got %s)" % (repr(x) if isinstance(x, float) else
+                                  "an integer of %d digits" % len(str(abs(x))))
 
 
 def _criteria_list(entries, name, section):
@@ -178,6 +199,7 @@ def _criteria_list(entries, name, section):
     if entries is not None and not isinstance(entries, list):
         raise TrihydroError("%s: [[%s]] must be a list of tables" % (name, section))
     crits = []
+    seen = set()
     for i, e in enumerate(entries or [], 1):
         where = "%s: [[%s]] #%d" % (name, section, i)
         if not isinstance(e, dict):
@@ -190,6 +212,11 @@ def _criteria_list(entries, name, section):
                 raise TrihydroError('%s: unknown key "%s" for type "%s"' % (where, k, t))
         c = dict(e)
         c.setdefault("id", "%s_%d" % (t, i))
+        if not (isinstance(c["id"], str) and c["id"].strip()):
+            raise TrihydroError('%s: key "id" must be a non-empty string' % where)
+        if c["id"] in seen:
+            raise TrihydroError('%s ("%s"): duplicate id "%s"' % (where, c["id"], c["id"]))
+        seen.add(c["id"])
         if "required" not in c and "required_by_count" not in c:
             if t != "openings":
                 raise TrihydroError('%s: missing key "required"' % where)
@@ -197,18 +224,21 @@ def _criteria_list(entries, name, section):
         if "heeling" in c and not isinstance(c["heeling"], bool):
             raise TrihydroError('%s: key "heeling" must be true or false' % where)
         for k in ("required", "required_deck_dry", "moment", "plus"):
-            if k in c and not (isinstance(c[k], (int, float)) and not isinstance(c[k], bool)):
-                raise TrihydroError('%s: key "%s" must be a number' % (where, k))
+            if k in c and not is_number(c[k]):
+                raise TrihydroError('%s: key "%s" must be a number%s'
+                                    % (where, k, _finite_hint(c[k])))
         if "required_by_count" in c:
             r = c["required_by_count"]
-            if not (isinstance(r, list) and r and all(isinstance(x, (int, float)) for x in r)):
-                raise TrihydroError('%s: required_by_count must be a list of numbers' % where)
+            if not (isinstance(r, list) and r and all(is_number(x) for x in r)):
+                raise TrihydroError('%s: required_by_count must be a list of numbers%s'
+                                    % (where, _finite_hint(r)))
         if "to" in c:
             c["to"] = _bound(c["to"], where)
         if "to_by_count" in c:
             r = c["to_by_count"]
-            if not (isinstance(r, list) and r and all(isinstance(x, (int, float)) for x in r)):
-                raise TrihydroError('%s: to_by_count must be a list of angles (deg)' % where)
+            if not (isinstance(r, list) and r and all(is_number(x) for x in r)):
+                raise TrihydroError('%s: to_by_count must be a list of angles (deg)%s'
+                                    % (where, _finite_hint(r)))
         crits.append(c)
     return crits
 
@@ -252,9 +282,11 @@ def load_damage_criteria(source):
     inter = _intermediate(data.get("intermediate"), name)
     sf = data.get("s_factor")
     if sf is not None:
-        if not (isinstance(sf, dict) and all(isinstance(sf.get(k), (int, float))
+        if not (isinstance(sf, dict) and all(is_number(sf.get(k))
                                               for k in ("theta_min", "theta_max"))):
-            raise TrihydroError("%s: [s_factor] needs theta_min and theta_max (deg)" % name)
+            raise TrihydroError("%s: [s_factor] needs theta_min and theta_max (deg)%s"
+                                % (name, _finite_hint(list(sf.values()) if isinstance(
+                                    sf, dict) else sf)))
     if not crits and sf is None and inter is None:
         raise TrihydroError("%s: no [[criterion]] entries" % name)
     meta = data.get("meta") or {}
