@@ -577,3 +577,15 @@ def test_damage_criteria_refuse_duplicate_ids():
                                             r'duplicate id "gm_1"'):
         load_damage_criteria({"intermediate": {"criterion": [
             {"type": "gm", "required": 0.05}, {"id": "gm_1", "type": "gm", "required": 0.1}]}})
+
+
+def test_adjacent_is_capped_and_the_sets_bounded():
+    from trihydro.limits import MAX_POINTS
+    body = grid_barge()
+    # No set is larger than the model's six compartments: a huge N is six, at once.
+    assert ([c.compartments for c in generate(body, adjacent=10 ** 9)]
+            == [c.compartments for c in generate(body, adjacent=6)])
+    with pytest.raises(TrihydroError, match=r"damage-cases: connected sets of compartments: "
+                                            r"\d+ values, more than the limit of 10 \(raise"):
+        generate(body, adjacent=3, limit=10)
+    assert len(connected_sets({0: {1}, 1: {0}}, 10 ** 9, MAX_POINTS)) == 3

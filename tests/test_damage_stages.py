@@ -155,3 +155,27 @@ def test_final_s_factor_stops_at_theta_f():
     curve["theta_f"] = None
     _, sf = evaluate(rules, curve)
     assert sf["s"] == 1.0 and sf["range"] == 30.0
+
+
+def test_stages_are_bounded(tmp_path):
+    import os
+    from conftest import run_cli as run
+    from trihydro.limits import MAX_STAGES
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    args = ("damage", os.path.join(root, "samples", "damage_barge.json"), "--loading",
+            os.path.join(root, "samples", "damage", "barge_loading.toml"), "--cases",
+            os.path.join(root, "samples", "damage", "barge_cases.toml"), "--method",
+            "added-weight", "--stages")
+    r = run(*args, "1000000000")
+    assert r.returncode == 2 and r.stderr.strip() == (
+        "trihydro: error: damage: --stages 1000000000: more than %d stages (the rules ask for "
+        "a few; each stage is an equilibrium)" % MAX_STAGES)
+    r = run(*args, "0")
+    assert r.returncode == 2 and "--stages must be at least 1 (got 0)" in r.stderr
+    from trihydro.damage.stages import check_stages
+    assert check_stages(MAX_STAGES) == MAX_STAGES
+    for bad, msg in ((MAX_STAGES + 1, "more than %d stages" % MAX_STAGES),
+                     (float("nan"), "must be a whole number of stages"),
+                     (2.5, "must be a whole number of stages"), ("5", "whole number")):
+        with pytest.raises(TrihydroError, match=msg):
+            check_stages(bad)

@@ -17,6 +17,9 @@ MAX_TRIANGLES = 5000000
 #: Largest magnitude of a coordinate (m or model units): beyond it, squares and cross
 #: products of coordinates overflow float64 and the moments are not finite.
 MAX_COORDINATE = 1e100
+#: The most added-weight stages of flooding a damage case may be solved in: the rules ask
+#: for a handful (MSC.1/Circ.1461 §9; SOLAS II-1 Reg. 7-2.2), each stage is an equilibrium.
+MAX_STAGES = 200
 
 
 def check_count(count, what, limit=None, option="--max-points"):

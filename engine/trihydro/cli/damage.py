@@ -86,7 +86,9 @@ def cmd_damage(args):
     from ..stability.equilibrium import solve_equilibrium
     from .common import resolve_loading
 
+    from ..damage.stages import check_stages
     check_rho(args.rho)
+    check_stages(args.stages)                      # before any work
     body = load_model(args)
     cf = read_cases(args.cases)
     if args.case:
@@ -169,7 +171,8 @@ def cmd_damage_cases(args):
     body = load_model(args)
     check_compartments(body)
     extent = parse_vector(args.extent, 3, "--extent") if args.extent else None
-    cases = generate(body, adjacent=args.adjacent, side=args.side, extent=extent)
+    cases = generate(body, adjacent=args.adjacent, side=args.side, extent=extent,
+                     limit=getattr(args, "max_points", None))
     if args.format == "table" and args.output and args.output.endswith(".toml"):
         emit(args, cases_to_toml(cases))
         return 0

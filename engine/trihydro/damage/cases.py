@@ -37,6 +37,7 @@ import numpy as np
 from ..datafile import read_data
 from ..errors import TrihydroError
 from ..geometry.clip import clip_below
+from ..limits import check_count
 from .model import CARGO_STATES, adjacency, check_permeability, spaces, _key, spaces_of
 
 
@@ -300,14 +301,17 @@ def _side(comp, tol):
     return "centre"
 
 
-def connected_sets(adj, n):
+def connected_sets(adj, n, limit=None):
     """Every connected set of 1..n nodes of a graph ``{node: set(nodes)}``, as sorted
-    tuples in the graph's order, smallest first."""
+    tuples in the graph's order, smallest first; more than ``limit`` sets (default
+    :data:`trihydro.limits.MAX_POINTS`, ``--max-points``) are an error."""
     order = {k: i for i, k in enumerate(adj)}
     found = set()
     frontier = {(k,) for k in adj}
     found |= frontier
     for _ in range(n - 1):
+        if not frontier:                # no larger connected set
+            break
         nxt = set()
         for s in frontier:
             for a in s:
@@ -317,10 +321,12 @@ def connected_sets(adj, n):
         nxt -= found
         found |= nxt
         frontier = nxt
+        # A dense graph has exponentially many sets: the points budget bounds them.
+        check_count(len(found), "damage-cases: connected sets of compartments", limit)
     return sorted(found, key=lambda s: (len(s), [order[x] for x in s]))
 
 
-def generate(body, adjacent=1, side="both", extent=None, step=None):
+def generate(body, adjacent=1, side="both", extent=None, step=None, limit=None):
     """Damage cases for a model: adjacent sets, or what a swept extent box reaches.
 
     Parameters
@@ -335,6 +341,9 @@ def generate(body, adjacent=1, side="both", extent=None, step=None):
         baseline, swept along the hull: every distinct set of spaces whose closed solids
         the damage box cuts with a positive volume (:func:`reaches`, exact on the meshes)
         is a case (instead of the adjacent sets).
+    limit : int, optional
+        The most adjacent sets (default :data:`trihydro.limits.MAX_POINTS`): a dense
+        adjacency graph has exponentially many.
 
     Returns
     -------
@@ -353,8 +362,10 @@ def generate(body, adjacent=1, side="both", extent=None, step=None):
         n = int(adjacent)
         if n < 1:
             raise TrihydroError("damage-cases: --adjacent must be at least 1 (got %r)" % adjacent)
+        # No set holds more compartments than the model has: the loop stops there.
+        n = min(n, len(comps))
         adj = adjacency(body)
-        sets = [s for s in connected_sets(adj, n) if all(sides[x] in ok for x in s)]
+        sets = [s for s in connected_sets(adj, n, limit) if all(sides[x] in ok for x in s)]
     else:
         L, B, H = (float(v) for v in extent)
         if not (L > 0 and B > 0 and H > 0 and all(math.isfinite(v) for v in (L, B, H))):

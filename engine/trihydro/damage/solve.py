@@ -47,7 +47,7 @@ from .cases import DamageCase, Opening
 from .model import DamagedBody, check_compartments, permeabilities, space_solid, spaces_of
 from .records import (_KINK, TOL_LEVER, _equilibrium_dict, _gm_note, _intact_dict,  # noqa: F401
                       _quiet_kinks)
-from .stages import StageLoad, _judge_stages, _stages  # noqa: F401 (StageLoad: the API)
+from .stages import StageLoad, _judge_stages, _stages, check_stages  # noqa: F401 (the API)
 
 
 #: Default heels of the final-stage GZ curve (deg, on the side the ship heels to).
@@ -215,9 +215,7 @@ def solve(body, loading, case, criteria=None, method="lost-buoyancy", stages=5, 
         case = DamageCase.from_dict(case)
     if method not in METHODS:
         raise TrihydroError("damage: unknown method %r (use %s)" % (method, ", ".join(METHODS)))
-    stages = int(stages)
-    if stages < 1:
-        raise TrihydroError("damage: --stages must be at least 1 (got %r)" % stages)
+    stages = check_stages(stages)
     case.check(body)
     notes = list(check_compartments(body))
     x_ref = body.x_mid if x_ref is None else float(x_ref)

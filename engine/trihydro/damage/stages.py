@@ -23,6 +23,30 @@ from . import criteria as dcrit
 from .records import _KINK, TOL_LEVER, _equilibrium_dict, _quiet_kinks
 
 
+def check_stages(stages, option="--stages"):
+    """The number of added-weight stages as an int: a whole number in 1..MAX_STAGES.
+
+    Raises
+    ------
+    TrihydroError
+        Naming ``option`` and the count (a count above
+        :data:`trihydro.limits.MAX_STAGES` would only spend time: the rules ask for a few).
+    """
+    from ..limits import MAX_STAGES
+    ok = isinstance(stages, (int, float, np.integer, np.floating)) and not isinstance(
+        stages, bool)
+    n = float(stages) if ok else float("nan")
+    if not (np.isfinite(n) and n == int(n)):
+        raise TrihydroError("damage: %s must be a whole number of stages (got %r)"
+                            % (option, stages))
+    if n < 1:
+        raise TrihydroError("damage: %s must be at least 1 (got %r)" % (option, stages))
+    if n > MAX_STAGES:
+        raise TrihydroError("damage: %s %d: more than %d stages (the rules ask for a few; "
+                            "each stage is an equilibrium)" % (option, n, MAX_STAGES))
+    return int(n)
+
+
 class StageLoad:
     """A load plus floodwater (free surfaces) and remaining cargo: the added-weight load.
 
