@@ -589,3 +589,18 @@ def test_adjacent_is_capped_and_the_sets_bounded():
                                             r"\d+ values, more than the limit of 10 \(raise"):
         generate(body, adjacent=3, limit=10)
     assert len(connected_sets({0: {1}, 1: {0}}, 10 ** 9, MAX_POINTS)) == 3
+
+
+def test_cog_in_mm_is_refused_as_with_a_loading_file():
+    from conftest import run_cli as run
+    args = ("damage", SAMPLE, "--cases", CASES, "--case", "ER", "--mass", "5215", "--cog",
+            "36000,0,5000")
+    r = run(*args)
+    assert r.returncode == 2 and r.stderr.startswith("trihydro: error: --cog (36000, 0, 5000) "
+                                                     "m lies 3.592e+04 m outside the model")
+    assert "is it in mm? (in metres it would be (36, 0, 5)); pass --allow-outside-cog" \
+        in r.stderr
+    r = run(*args, "--allow-outside-cog")
+    assert r.returncode == 0 and "trihydro: note: --cog (36000, 0, 5000) m lies" in r.stderr
+    r = run("damage", SAMPLE, "--cases", CASES, "--loading", LOADING, "--rho", "1025")
+    assert r.returncode == 2 and "not kg/m³ (give --rho 1.025)" in r.stderr

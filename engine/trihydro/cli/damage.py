@@ -108,7 +108,11 @@ def cmd_damage(args):
     elif args.mass is not None or args.cog is not None:
         if args.mass is None or args.cog is None:
             raise TrihydroError("damage: give both --mass and --cog (or --loading FILE)")
-        loading = (args.mass, parse_vector(args.cog, 3, "--cog"))
+        from ..stability.loads import check_cog
+        g = parse_vector(args.cog, 3, "--cog")
+        # As --loading's and the intact commands' --cog: a COG in mm is refused.
+        check_cog(body, g, "--cog", allow=getattr(args, "allow_outside_cog", False))
+        loading = (args.mass, g)
     else:
         loading = None
     heels = None
