@@ -604,3 +604,41 @@ def test_cog_in_mm_is_refused_as_with_a_loading_file():
     assert r.returncode == 0 and "trihydro: note: --cog (36000, 0, 5000) m lies" in r.stderr
     r = run("damage", SAMPLE, "--cases", CASES, "--loading", LOADING, "--rho", "1025")
     assert r.returncode == 2 and "not kg/m³ (give --rho 1.025)" in r.stderr
+
+
+def test_a_capsized_case_prints_no_drafts(tmp_path):
+    from conftest import run_cli as run
+    p = tmp_path / "c.toml"
+    p.write_text('[[case]]\nname = "HOLD2+FPK"\ncompartments = ["HOLD2", "FPK"]\n')
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", str(p), "--format", "json")
+    assert r.returncode == 0
+    c = json.loads(r.stdout)["cases"][0]
+    assert c["status"] == "capsizes" and c["passed"] is False
+    # No drafts, GM or floodwater of a state on its end (the old row: draft -1915 m).
+    assert c["equilibrium"] is None and c["gm"] is None and c["gz"] is None
+    assert c["flooded_volume"] is None and c["floodwater_mass"] is None
+    assert c["flooded_spaces"] == ["HOLD2", "FPK"]
+    assert any(n.startswith("the damaged ship capsizes (heel 180.0 deg, trim ") and
+               n.endswith("no draft, GM or floodwater is reported for that state")
+               for n in c["notes"])
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", str(p))
+    row = [ln for ln in r.stdout.splitlines() if ln.strip().startswith("HOLD2+FPK")][0]
+    assert row.split() == ["HOLD2+FPK", "capsizes", "HOLD2", "FPK"] + ["-"] * 11 + ["FAIL"]
+
+
+def test_no_equilibrium_reports_no_floodwater(monkeypatch):
+    import sys
+    from trihydro.errors import ConvergenceError
+    ds = sys.modules["trihydro.damage.solve"]           # the package's name is the function
+    real, calls = ds.solve_equilibrium, []
+
+    def fake(*a, **kw):
+        calls.append(1)
+        if len(calls) == 2:                 # the damaged equilibrium
+            raise ConvergenceError("no root")
+        return real(*a, **kw)
+    monkeypatch.setattr(ds, "solve_equilibrium", fake)
+    body = barge(comp("C", "compartment", 25, 35, -5, 5))
+    r = damage.solve(body, (MASS, (30, 0, KG)), {"name": "c", "compartments": ["C"]})
+    assert r["status"] == "no equilibrium" and r["equilibrium"] is None
+    assert r["flooded_volume"] is None and r["floodwater_mass"] is None   # not 0.0

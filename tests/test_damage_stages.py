@@ -179,3 +179,25 @@ def test_stages_are_bounded(tmp_path):
                      (2.5, "must be a whole number of stages"), ("5", "whole number")):
         with pytest.raises(TrihydroError, match=msg):
             check_stages(bad)
+
+
+def test_a_stage_that_capsizes_reports_no_drafts(monkeypatch):
+    import trihydro.damage.stages as st
+    real = st.solve_equilibrium
+    calls = []
+
+    class Capsized:
+        heel, trim = 180.0, 12.0
+
+    def fake(*a, **kw):
+        calls.append(1)
+        return Capsized() if len(calls) == 2 else real(*a, **kw)
+    monkeypatch.setattr(st, "solve_equilibrium", fake)
+    r = damage.solve(BODY, (MASS, G), CASE, criteria=rules(), method="added-weight",
+                     stages=3, heels=HEELS)
+    s = r["stages"]
+    assert [x["status"] for x in s] == ["floats", "capsizes"]
+    assert "equilibrium" not in s[1] and "gm" not in s[1] and s[1]["passed"] is False
+    assert r["stages_passed"] is False
+    assert ("added weight, stage 2 of 3: the ship capsizes (heel 180.0 deg, trim 12.0 deg): "
+            "no draft or GM is reported for that stage") in r["notes"]

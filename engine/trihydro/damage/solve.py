@@ -316,21 +316,27 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
         eq = solve_equilibrium(dbody, load, rho=rho, x_ref=x_ref, normal0=intact.plane.normal,
                                tol_lever=TOL_LEVER, ap=x_ap, fp=x_fp)
     except ConvergenceError as exc:
+        # No floating state: no drafts, and no floodwater figures to report (null).
         res["status"] = "no equilibrium"
         res["passed"] = False
+        res["flooded_volume"] = res["floodwater_mass"] = None
         note(notes, "no damaged equilibrium found (capsize?): %s" % exc)
         return res
     notes.extend(eq.notes)
+    if abs(eq.heel) > 90 or abs(eq.trim) > 60:
+        # The state found lies on its side or end: its drafts (thousands of metres off the
+        # marks) and GM describe no ship afloat, so none is reported (null, "-" in the
+        # table), nor floodwater; the note keeps the attitude found.
+        res["status"] = "capsizes"
+        res["passed"] = False
+        res["flooded_volume"] = res["floodwater_mass"] = None
+        note(notes, "the damaged ship capsizes (heel %.1f deg, trim %.1f deg): no draft, GM "
+             "or floodwater is reported for that state" % (eq.heel, eq.trim))
+        return res
     res.equilibrium = eq
     plane = eq.plane
     res["equilibrium"] = _equilibrium_dict(eq, x_ap, x_fp)
     res["gm"] = eq.gmt
-    if abs(eq.heel) > 90 or abs(eq.trim) > 60:
-        res["status"] = "capsizes"
-        res["passed"] = False
-        note(notes, "the damaged ship capsizes (heel %.1f deg, trim %.1f deg)"
-             % (eq.heel, eq.trim))
-        return res
     # Floodwater at the final waterplane.
     solids = {c.name: space_solid(body, c) for c, _ in flooded}
     fv = fm = 0.0

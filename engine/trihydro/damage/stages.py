@@ -185,6 +185,16 @@ def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap,
             note(notes, "added weight, stage %d of %d: %s" % (i, n, exc))
             out.append(row)
             break
+        if abs(eq.heel) > 90 or abs(eq.trim) > 60:
+            # As the final stage: no drafts or GM of a state on its side or end.
+            row["status"] = "capsizes"
+            if judge is not None:
+                row["passed"] = False
+            note(notes, "added weight, stage %d of %d: the ship capsizes (heel %.1f deg, "
+                 "trim %.1f deg): no draft or GM is reported for that stage"
+                 % (i, n, eq.heel, eq.trim))
+            out.append(row)
+            break
         prev = eq.plane.normal
         row["status"] = "floats"
         row["equilibrium"] = _equilibrium_dict(eq, x_ap, x_fp)
