@@ -642,3 +642,28 @@ def test_no_equilibrium_reports_no_floodwater(monkeypatch):
     r = damage.solve(body, (MASS, (30, 0, KG)), {"name": "c", "compartments": ["C"]})
     assert r["status"] == "no equilibrium" and r["equilibrium"] is None
     assert r["flooded_volume"] is None and r["floodwater_mass"] is None   # not 0.0
+
+
+def test_damage_options_that_would_be_ignored(tmp_path):
+    from conftest import run_cli as run
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", CASES, "--case", "WB1P",
+            "--stages", "7")
+    assert r.returncode == 0 and ("trihydro: note: --stages 7 is for --method added-weight: "
+                                  "ignored (the lost-buoyancy method solves the final stage "
+                                  "only)") in r.stderr
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", CASES, "--case", "WB1P")
+    assert r.returncode == 0 and "--stages" not in r.stderr
+    r = run("damage-cases", SAMPLE, "--adjacent", "2", "--extent", "10,2,4")
+    assert r.returncode == 2 and r.stderr.strip() == (
+        "trihydro: error: damage-cases: give one of --adjacent N and --extent L,B,H (the "
+        "extent box lists its own sets)")
+    # -o says the format by its extension; a --format that says another is refused.
+    j, c, t = tmp_path / "x.json", tmp_path / "x.csv", tmp_path / "x.toml"
+    assert run("damage-cases", SAMPLE, "-o", str(j)).returncode == 0
+    assert [x["name"] for x in json.loads(j.read_text())["cases"]][:2] == ["ER", "HOLD1"]
+    assert run("damage-cases", SAMPLE, "-o", str(c)).returncode == 0
+    assert c.read_text().splitlines()[:2] == ["case,n,compartments", "ER,1,ER"]
+    r = run("damage-cases", SAMPLE, "-o", str(t), "--format", "json")
+    assert r.returncode == 2 and ("x.toml is a TOML file but --format is json: give one"
+                                  in r.stderr)
+    assert not t.exists()

@@ -87,7 +87,13 @@ def cmd_damage(args):
     from .common import resolve_loading
 
     from ..damage.stages import check_stages
+    from ..errors import note
     check_rho(args.rho)
+    if args.stages is None:
+        args.stages = 5
+    elif args.method != "added-weight":
+        note(None, "--stages %s is for --method added-weight: ignored (the lost-buoyancy "
+             "method solves the final stage only)" % args.stages)
     check_stages(args.stages)                      # before any work
     body = load_model(args)
     cf = read_cases(args.cases)
@@ -171,19 +177,31 @@ def cmd_damage(args):
 
 def cmd_damage_cases(args):
     from ..damage.cases import cases_to_toml, generate
+    import os
+
     from ..damage.model import check_compartments
+    if args.extent is not None and args.adjacent is not None:
+        raise TrihydroError("damage-cases: give one of --adjacent N and --extent L,B,H "
+                            "(the extent box lists its own sets)")
+    # -o FILE.toml / .json / .csv: the extension says the format (a --format that says
+    # another is refused; the default, table, gives way).
+    ext = os.path.splitext(args.output or "")[1].lower() if args.output != "-" else ""
+    want = {".toml": "toml", ".json": "json", ".csv": "csv"}.get(ext)
+    if want is not None and args.format not in ("table", want):
+        raise TrihydroError("damage-cases: -o %s is a %s file but --format is %s: give one"
+                            % (args.output, want.upper(), args.format))
+    if want in ("json", "csv"):
+        args.format = want
     body = load_model(args)
     check_compartments(body)
     extent = parse_vector(args.extent, 3, "--extent") if args.extent else None
-    cases = generate(body, adjacent=args.adjacent, side=args.side, extent=extent,
-                     limit=getattr(args, "max_points", None))
-    if args.format == "table" and args.output and args.output.endswith(".toml"):
+    cases = generate(body, adjacent=1 if args.adjacent is None else args.adjacent,
+                     side=args.side, extent=extent, limit=getattr(args, "max_points", None))
+    if want == "toml":
         emit(args, cases_to_toml(cases))
         return 0
     rows = [{"case": c.name, "n": len(c.compartments), "compartments": " ".join(c.compartments)}
             for c in cases]
-    if args.format == "table" and not args.output:
-        pass
     render(args, rows, ("case", "n", "compartments"), {"case": "", "n": "", "compartments": ""},
            json_obj={"model": body.source, "cases": [c.as_dict() for c in cases]},
            title="%s: %d damage cases" % (body.source, len(cases)))
@@ -209,8 +227,9 @@ def register(sub):
                    default="lost-buoyancy",
                    help="method of the headline equilibrium and GM (default lost-buoyancy; "
                         "added-weight adds the intermediate stages)")
-    p.add_argument("--stages", type=int, default=5,
-                   help="added weight: stages of equal floodwater increments (default 5)")
+    p.add_argument("--stages", type=int, default=None,
+                   help="added weight: stages of equal floodwater increments (default 5, "
+                        "at most 200)")
     p.add_argument("--stage-gz", action="store_true",
                    help="added weight: also each stage's GZ curve (fixed floodwater with its "
                         "free surface), on the final curve's heels")
@@ -239,8 +258,9 @@ def register(sub):
                     "the compartments an extent box (length, penetration, height) reaches "
                     "as it sweeps along the hull. -o FILE.toml writes a cases file.")
     add_model_arguments(q)
-    q.add_argument("--adjacent", type=int, default=1, metavar="N",
-                   help="largest number of adjacent compartments in a case (default 1)")
+    q.add_argument("--adjacent", type=int, default=None, metavar="N",
+                   help="largest number of adjacent compartments in a case (default 1; not "
+                        "with --extent)")
     q.add_argument("--side", choices=("both", "port", "starboard"), default="both",
                    help="damage from this side (default both)")
     q.add_argument("--extent", default=None, metavar="L,B,H",
