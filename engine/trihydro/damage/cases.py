@@ -88,7 +88,8 @@ class DamageCase:
     def check(self, body):
         """Raise unless every compartment named exists in ``body`` (listing the known)."""
         known = [c.name for c in spaces_of(body)]
-        _names(list(self.compartments), '%s: case "%s": compartments' % (self.source, self.name))
+        _names(list(self.compartments),
+               '%s: case "%s": compartments' % (self.source, self.name))
         for g in self.cross_flooding:
             _names(list(g), '%s: case "%s": cross_flooding' % (self.source, self.name))
         names = list(self.compartments) + list(self.permeability)
@@ -137,7 +138,8 @@ def _group(v, where):
     g = _names(v, where)
     if len(g) < 2:
         raise TrihydroError('%s: the group ["%s"] has one compartment; a cross-flooding group '
-                            "names the spaces that flood together (two or more)" % (where, g[0]))
+                            "names the spaces that flood together (two or more)"
+                            % (where, g[0]))
     return g
 
 
