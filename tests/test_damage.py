@@ -461,3 +461,209 @@ def test_a_damage_matrix_through_the_batch_runner(capsys):
                      "--criteria", "marpol", "--heel", "0:40:10", "--case", name,
                      "--format", "json"]) == 0
         assert rec["result"] == json.loads(capsys.readouterr().out)   # the same bits
+
+
+BASE = {"name": "a", "compartments": ["WB1P"]}
+
+
+@pytest.mark.parametrize("extra, message", [
+    ({"defaults": 5}, "c.toml: [defaults] must be a table, not a number"),
+    ({"opening": 5}, "c.toml: opening must be [[opening]] tables, not a number"),
+    ({"cross_flooding": 5},
+     "c.toml: cross_flooding must be [[cross_flooding]] tables, not a number"),
+    ({"cross_flooding": [{"compartments": "WB1S"}]},
+     'c.toml: [[cross_flooding]] #1: "compartments" must be a non-empty list of compartment '
+     'names, not a string (write ["WB1S"])'),
+    ({"cross_flooding": [{"compartments": ["WB1S", "WB1P"], "x": 1}]},
+     'c.toml: [[cross_flooding]] #1: unknown key "x" (known: compartments)'),
+    ({"case": [dict(BASE, cross_flooding=7)]},
+     'c.toml: [[case]] #1 ("a"): "cross_flooding" must be a list of groups of compartment '
+     'names, e.g. [["WB1P", "WB1S"]], not a number'),
+    ({"case": [dict(BASE, cross_flooding="WB1S")]}, 'e.g. [["WB1P", "WB1S"]], not a string'),
+    ({"case": [dict(BASE, cross_flooding=["WB1P", "WB1S"])]},
+     '"cross_flooding" must be a list of groups: write one group as [["WB1P", "WB1S"]] '
+     "(a flat list of names is ambiguous)"),
+    ({"case": [dict(BASE, cross_flooding=[["WB1S"]])]},
+     'group 1: the group ["WB1S"] has one compartment'),
+    ({"case": [dict(BASE, cross_flooding=[["WB1P", "WB1S", "WB1S"]])]},
+     '"cross_flooding": group 1: "WB1S" listed twice (a space floods once)'),
+    ({"case": [dict(BASE, compartments="WB1P")]},
+     'c.toml: [[case]] #1 ("a"): "compartments" must be a non-empty list of compartment '
+     'names, not a string (write ["WB1P"])'),
+    ({"case": [dict(BASE, name=5)]}, 'c.toml: [[case]] #1: "name" must be a string'),
+    ({"case": [dict(BASE, cargo=["full"])]}, "cargo = ['full'] (use full, partial, empty)"),
+    ({"defaults": {"permeability": {"WB1P": 0.3}}},
+     'c.toml: [defaults]: unknown key "permeability" (known: cargo'),
+    ({"defaults": {"foo": 1}}, 'c.toml: [defaults]: unknown key "foo"'),
+    ({"opening": [{"name": "o", "point": [1, 2, 3], "progressive": "no"}]},
+     'c.toml: [[opening]] #1 ("o"): "progressive" must be true or false, not \'no\''),
+    ({"opening": [{"name": "o", "point": [1, 2, 3], "progressive": 1}]},
+     '"progressive" must be true or false, not 1'),
+    ({"opening": [{"name": "o", "point": ["1", "2", "3"]}]},
+     "c.toml: [[opening]] #1: point must be three numbers (m)"),
+    ({"opening": [{"name": "o", "point": [1, 2, 3], "height": 1}]},
+     'c.toml: [[opening]] #1: unknown key "height"'),
+    ({"opening": [{"name": "o", "point": [1, 2, 3]}, {"name": "o", "point": [1, 2, 4]}]},
+     'c.toml: two openings are named "o"'),
+])
+def test_cases_file_types_are_checked(extra, message):
+    data = dict({"case": [dict(BASE)]}, **extra)
+    with pytest.raises(TrihydroError) as exc:
+        parse_cases(data, "c.toml")
+    assert message in str(exc.value)
+
+
+def test_a_compartment_twice_in_a_case_is_refused(tmp_path):
+    from conftest import run_cli as run
+    p = tmp_path / "dup.toml"
+    p.write_text('[[case]]\nname = "a"\ncompartments = ["ER", "ER"]\n')
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", str(p))
+    assert r.returncode == 2 and r.stderr.strip() == (
+        'trihydro: error: dup.toml: [[case]] #1 ("a"): "compartments": "ER" listed twice '
+        "(a space floods once)")
+    j = tmp_path / "dup.json"
+    j.write_text(json.dumps({"case": [{"name": "a", "compartments": ["ER", "ER"]}]}))
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", str(j))
+    assert r.returncode == 2 and '"ER" listed twice' in r.stderr
+    # A case made in Python is checked too.
+    body = barge(comp("C", "compartment", 25, 35, -5, 5))
+    with pytest.raises(TrihydroError, match='case "c": compartments: "C" listed twice'):
+        damage.solve(body, (MASS, (30, 0, KG)), damage.DamageCase("c", ["C", "C"]))
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf", "1e400"])
+def test_damage_criteria_refuse_non_finite_required(tmp_path, value):
+    from conftest import run_cli as run
+    p = tmp_path / "crit.toml"
+    p.write_text('[[criterion]]\ntype = "heel"\nrequired = %s\n' % value)
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", CASES, "--case", "ER",
+            "--criteria", str(p))
+    assert r.returncode == 2 and r.stderr.strip() == (
+        'trihydro: error: crit.toml: [[criterion]] #1: key "required" must be a number '
+        "(finite; got %s)" % ("nan" if value == "nan" else "-inf" if value == "-inf"
+                              else "inf"))
+
+
+@pytest.mark.parametrize("entry, message", [
+    ({"required": 10 ** 400}, '"required" must be a number (finite; got an integer of 401'),
+    ({"required": 25, "required_by_count": [7, math.nan]},
+     "required_by_count must be a list of numbers (finite; got nan)"),
+    ({"required": 25, "required_deck_dry": math.inf},
+     'key "required_deck_dry" must be a number (finite; got inf)'),
+    ({"type": "range", "required": 20, "to": math.inf}, "bound inf: use a number"),
+    ({"type": "range", "required": 20, "to": "theta_e+1..2"},
+     "bound 'theta_e+1..2': the angle after + must be a finite number"),
+    ({"type": "range", "required": 20, "to_by_count": [math.nan]},
+     "to_by_count must be a list of angles (deg) (finite; got nan)"),
+    ({"required": 25, "id": 5}, 'key "id" must be a non-empty string'),
+])
+def test_damage_criteria_entries_checked(entry, message):
+    from trihydro.damage.criteria import load_damage_criteria
+    with pytest.raises(TrihydroError) as exc:
+        load_damage_criteria({"criterion": [dict({"type": "heel"}, **entry)]})
+    assert message in str(exc.value)
+    with pytest.raises(TrihydroError, match=r"\(finite; got nan\)"):
+        load_damage_criteria({"criterion": [{"type": "gm", "required": 0.05}],
+                              "s_factor": {"theta_min": math.nan, "theta_max": 30}})
+
+
+def test_damage_criteria_refuse_duplicate_ids():
+    from trihydro.damage.criteria import load_damage_criteria
+    with pytest.raises(TrihydroError, match=r'<criteria>: \[\[criterion\]\] #2 \("a"\): '
+                                            r'duplicate id "a"'):
+        load_damage_criteria({"criterion": [{"id": "a", "type": "heel", "required": 25},
+                                            {"id": "a", "type": "range", "required": 20}]})
+    with pytest.raises(TrihydroError, match=r'intermediate.criterion\]\] #2 \("gm_1"\): '
+                                            r'duplicate id "gm_1"'):
+        load_damage_criteria({"intermediate": {"criterion": [
+            {"type": "gm", "required": 0.05}, {"id": "gm_1", "type": "gm", "required": 0.1}]}})
+
+
+def test_adjacent_is_capped_and_the_sets_bounded():
+    from trihydro.limits import MAX_POINTS
+    body = grid_barge()
+    # No set is larger than the model's six compartments: a huge N is six, at once.
+    assert ([c.compartments for c in generate(body, adjacent=10 ** 9)]
+            == [c.compartments for c in generate(body, adjacent=6)])
+    with pytest.raises(TrihydroError, match=r"damage-cases: connected sets of compartments: "
+                                            r"\d+ values, more than the limit of 10 \(raise"):
+        generate(body, adjacent=3, limit=10)
+    assert len(connected_sets({0: {1}, 1: {0}}, 10 ** 9, MAX_POINTS)) == 3
+
+
+def test_cog_in_mm_is_refused_as_with_a_loading_file():
+    from conftest import run_cli as run
+    args = ("damage", SAMPLE, "--cases", CASES, "--case", "ER", "--mass", "5215", "--cog",
+            "36000,0,5000")
+    r = run(*args)
+    assert r.returncode == 2 and r.stderr.startswith("trihydro: error: --cog (36000, 0, 5000) "
+                                                     "m lies 3.592e+04 m outside the model")
+    assert "is it in mm? (in metres it would be (36, 0, 5)); pass --allow-outside-cog" \
+        in r.stderr
+    r = run(*args, "--allow-outside-cog")
+    assert r.returncode == 0 and "trihydro: note: --cog (36000, 0, 5000) m lies" in r.stderr
+    r = run("damage", SAMPLE, "--cases", CASES, "--loading", LOADING, "--rho", "1025")
+    assert r.returncode == 2 and "not kg/m³ (give --rho 1.025)" in r.stderr
+
+
+def test_a_capsized_case_prints_no_drafts(tmp_path):
+    from conftest import run_cli as run
+    p = tmp_path / "c.toml"
+    p.write_text('[[case]]\nname = "HOLD2+FPK"\ncompartments = ["HOLD2", "FPK"]\n')
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", str(p), "--format", "json")
+    assert r.returncode == 0
+    c = json.loads(r.stdout)["cases"][0]
+    assert c["status"] == "capsizes" and c["passed"] is False
+    # No drafts, GM or floodwater of a state on its end (the old row: draft -1915 m).
+    assert c["equilibrium"] is None and c["gm"] is None and c["gz"] is None
+    assert c["flooded_volume"] is None and c["floodwater_mass"] is None
+    assert c["flooded_spaces"] == ["HOLD2", "FPK"]
+    assert any(n.startswith("the damaged ship capsizes (heel 180.0 deg, trim ") and
+               n.endswith("no draft, GM or floodwater is reported for that state")
+               for n in c["notes"])
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", str(p))
+    row = [ln for ln in r.stdout.splitlines() if ln.strip().startswith("HOLD2+FPK")][0]
+    assert row.split() == ["HOLD2+FPK", "capsizes", "HOLD2", "FPK"] + ["-"] * 11 + ["FAIL"]
+
+
+def test_no_equilibrium_reports_no_floodwater(monkeypatch):
+    import sys
+    from trihydro.errors import ConvergenceError
+    ds = sys.modules["trihydro.damage.solve"]           # the package's name is the function
+    real, calls = ds.solve_equilibrium, []
+
+    def fake(*a, **kw):
+        calls.append(1)
+        if len(calls) == 2:                 # the damaged equilibrium
+            raise ConvergenceError("no root")
+        return real(*a, **kw)
+    monkeypatch.setattr(ds, "solve_equilibrium", fake)
+    body = barge(comp("C", "compartment", 25, 35, -5, 5))
+    r = damage.solve(body, (MASS, (30, 0, KG)), {"name": "c", "compartments": ["C"]})
+    assert r["status"] == "no equilibrium" and r["equilibrium"] is None
+    assert r["flooded_volume"] is None and r["floodwater_mass"] is None   # not 0.0
+
+
+def test_damage_options_that_would_be_ignored(tmp_path):
+    from conftest import run_cli as run
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", CASES, "--case", "WB1P",
+            "--stages", "7")
+    assert r.returncode == 0 and ("trihydro: note: --stages 7 is for --method added-weight: "
+                                  "ignored (the lost-buoyancy method solves the final stage "
+                                  "only)") in r.stderr
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", CASES, "--case", "WB1P")
+    assert r.returncode == 0 and "--stages" not in r.stderr
+    r = run("damage-cases", SAMPLE, "--adjacent", "2", "--extent", "10,2,4")
+    assert r.returncode == 2 and r.stderr.strip() == (
+        "trihydro: error: damage-cases: give one of --adjacent N and --extent L,B,H (the "
+        "extent box lists its own sets)")
+    # -o says the format by its extension; a --format that says another is refused.
+    j, c, t = tmp_path / "x.json", tmp_path / "x.csv", tmp_path / "x.toml"
+    assert run("damage-cases", SAMPLE, "-o", str(j)).returncode == 0
+    assert [x["name"] for x in json.loads(j.read_text())["cases"]][:2] == ["ER", "HOLD1"]
+    assert run("damage-cases", SAMPLE, "-o", str(c)).returncode == 0
+    assert c.read_text().splitlines()[:2] == ["case,n,compartments", "ER,1,ER"]
+    r = run("damage-cases", SAMPLE, "-o", str(t), "--format", "json")
+    assert r.returncode == 2 and ("x.toml is a TOML file but --format is json: give one"
+                                  in r.stderr)
+    assert not t.exists()

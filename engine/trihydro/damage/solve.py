@@ -47,7 +47,7 @@ from .cases import DamageCase, Opening
 from .model import DamagedBody, check_compartments, permeabilities, space_solid, spaces_of
 from .records import (_KINK, TOL_LEVER, _equilibrium_dict, _gm_note, _intact_dict,  # noqa: F401
                       _quiet_kinks)
-from .stages import StageLoad, _judge_stages, _stages  # noqa: F401 (StageLoad: the API)
+from .stages import StageLoad, _judge_stages, _stages, check_stages  # noqa: F401 (the API)
 
 
 #: Default heels of the final-stage GZ curve (deg, on the side the ship heels to).
@@ -215,9 +215,7 @@ def solve(body, loading, case, criteria=None, method="lost-buoyancy", stages=5, 
         case = DamageCase.from_dict(case)
     if method not in METHODS:
         raise TrihydroError("damage: unknown method %r (use %s)" % (method, ", ".join(METHODS)))
-    stages = int(stages)
-    if stages < 1:
-        raise TrihydroError("damage: --stages must be at least 1 (got %r)" % stages)
+    stages = check_stages(stages)
     case.check(body)
     notes = list(check_compartments(body))
     x_ref = body.x_mid if x_ref is None else float(x_ref)
@@ -318,21 +316,27 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
         eq = solve_equilibrium(dbody, load, rho=rho, x_ref=x_ref, normal0=intact.plane.normal,
                                tol_lever=TOL_LEVER, ap=x_ap, fp=x_fp)
     except ConvergenceError as exc:
+        # No floating state: no drafts, and no floodwater figures to report (null).
         res["status"] = "no equilibrium"
         res["passed"] = False
+        res["flooded_volume"] = res["floodwater_mass"] = None
         note(notes, "no damaged equilibrium found (capsize?): %s" % exc)
         return res
     notes.extend(eq.notes)
+    if abs(eq.heel) > 90 or abs(eq.trim) > 60:
+        # The state found lies on its side or end: its drafts (thousands of metres off the
+        # marks) and GM describe no ship afloat, so none is reported (null, "-" in the
+        # table), nor floodwater; the note keeps the attitude found.
+        res["status"] = "capsizes"
+        res["passed"] = False
+        res["flooded_volume"] = res["floodwater_mass"] = None
+        note(notes, "the damaged ship capsizes (heel %.1f deg, trim %.1f deg): no draft, GM "
+             "or floodwater is reported for that state" % (eq.heel, eq.trim))
+        return res
     res.equilibrium = eq
     plane = eq.plane
     res["equilibrium"] = _equilibrium_dict(eq, x_ap, x_fp)
     res["gm"] = eq.gmt
-    if abs(eq.heel) > 90 or abs(eq.trim) > 60:
-        res["status"] = "capsizes"
-        res["passed"] = False
-        note(notes, "the damaged ship capsizes (heel %.1f deg, trim %.1f deg)"
-             % (eq.heel, eq.trim))
-        return res
     # Floodwater at the final waterplane.
     solids = {c.name: space_solid(body, c) for c, _ in flooded}
     fv = fm = 0.0
