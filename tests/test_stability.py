@@ -188,6 +188,30 @@ def test_fixed_trim():
             gz_curve_mass(b, m, G, [10], fixed_trim=bad)
 
 
+
+def test_a_trim_held_off_equilibrium_takes_its_gm_from_the_curve():
+    """A box (G over its LCB: level when free) held at 1° by the stern: the trimming lever
+    (B − G)·e1 = −3.62 m tilts into the heeling plane, the curve rises about 6 % faster
+    than GM_T = 1.052 m says. GM0 is the curve's own slope (a note says why), which a
+    finite difference of the exact curve confirms; at the equilibrium trim nothing
+    changes."""
+    b = make_body(shapes.box(100, 10, 10))
+    m, G = 4100.0, (50.0, 0.0, 3.0)
+    held = gz_curve_mass(b, m, G, [0, 10], fixed_trim=-1.0)
+    s = held.summary
+    assert s["gm_upright"] == pytest.approx(1.0521, abs=1e-4)
+    h = 1e-3
+    fd = gz_curve_mass(b, m, G, [-h, h], fixed_trim=-1.0)
+    slope = (fd.points[1].gz - fd.points[0].gz) / math.radians(2 * h)
+    assert s["gm0"] == s["gm0_slope"] == pytest.approx(slope, rel=1e-6)
+    assert s["gm0"] == pytest.approx(1.1151, abs=1e-4)
+    said = [n for n in held.notes if n.startswith("trim held at -1 deg")]
+    assert said and "turn bow down" in said[0] and "not the hydrostatic GM_T 1.0521" in said[0]
+    assert not any("kink" in n for n in held.notes)
+    level = gz_curve_mass(b, m, G, [0, 10], fixed_trim="equilibrium")
+    assert level.summary["gm0"] == level.summary["gm_upright"]
+    assert not any(n.startswith("trim held at") for n in level.notes)
+
 # ---- deck edge, downflooding, summary -------------------------------------------------
 
 def test_deck_edge_and_downflooding_angles():

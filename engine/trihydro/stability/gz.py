@@ -664,6 +664,18 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
         near = (float(h_all[jn]), sols[float(h_all[jn])])
     slope, slope_l, slope_r = (slope_at(sw, float(h_all[ie]), re_, theta, near)
                                if gm_slope else (None, None, None))
+    # A trim held away from the free equilibrium leaves a trimming lever R1 = (B − G)·e1;
+    # heeling then tilts it into the heeling plane (about R1 sin θ more slope), so the GM
+    # of the hydrostatics is not the slope of this curve: the curve's own slope is its GM.
+    r1 = float((re_.state.cob - re_.cog) @ re_.state.frame[0])
+    if theta is not None and slope is not None and abs(r1) > tol_lever * L \
+            and not listed:
+        note(notes, "trim held at %.4g deg, where the trimming moment is not balanced "
+             "(lever (B - G)·e1 = %.4g m: free, it would turn %s): GM0 is the slope of this "
+             "curve at 0 deg, %.4f m, not the hydrostatic GM_T %.4f m"
+             % (math.degrees(theta), r1, "stern down" if r1 > 0 else "bow down",
+                slope, gm0))
+        gm0 = expect = slope
     if slope is not None and abs(expect) > 1e-12 * L:
         # Only a kink at the equilibrium itself (a waterplane that jumps there) makes GM
         # disagree with the slope of the exact curve just beside it; the sampling grid
