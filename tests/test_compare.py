@@ -264,3 +264,53 @@ def test_kn_table_and_loading_condition(body, tmp_path):
     t.write_text("Displacement (t),Heel (deg),KN (m)\n1400,200,1.0\n")
     with pytest.raises(TrihydroError, match="no common heels"):
         compare(body, [read_theirs(str(t))])
+
+
+def test_no_output_over_an_input(payload, tmp_path, capsys):
+    """-o and --plot DIR are refused, before any work, on any input: a results file, the
+    mapping, the tolerances, the loading; the folder must be one; a file given twice."""
+    theirs = tmp_path / "theirs.csv"
+    theirs.write_text(open(data("generic_hydrostatics.csv")).read())
+    other = tmp_path / "other.csv"
+    other.write_text(theirs.read_text())
+    mapping, tol, cond = (tmp_path / n for n in ("map.toml", "tol.toml", "ls.toml"))
+    mapping.write_text("[columns]\n")
+    tol.write_text("[tolerance.kmt]\nabsolute = 0.25\n")
+    cond.write_text("[lightship]\nmass = 1400.0\ncog = [35.78, 0.0, 7.5]\n")
+    before = {p: p.read_bytes() for p in (theirs, other, mapping, tol, cond)}
+    for extra, out, desc in (([], theirs, "results file"),
+                             ([str(other)], other, "results file"),
+                             (["--mapping", str(mapping)], mapping, "mapping file"),
+                             (["--tolerances", str(tol)], tol, "tolerance file"),
+                             (["--loading", str(cond)], cond, "loading condition file")):
+        assert main(["compare", payload, str(theirs)] + extra + ["-o", str(out)]) == 2
+        assert ("-o %s is the %s: refusing to write over an input" % (out, desc)
+                in capsys.readouterr().err)
+    plots = tmp_path / "plots"
+    plots.mkdir()
+    inside = plots / "compare_draft.png"
+    inside.write_text(theirs.read_text())
+    before[inside] = inside.read_bytes()
+    assert main(["compare", payload, str(inside), "--plot", str(plots)]) == 2
+    assert "is the results file: refusing" in capsys.readouterr().err
+    assert main(["compare", payload, str(theirs), "--plot", str(theirs)]) == 2
+    err = capsys.readouterr().err
+    assert err == "trihydro: error: --plot %s: is not a folder\n" % theirs
+    assert main(["compare", payload, str(theirs), "--plot", "/proc/x"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("trihydro: error: --plot /proc/x: cannot write in the folder /proc")
+    assert main(["compare", payload, str(theirs), str(tmp_path / ".." / tmp_path.name
+                                                      / "theirs.csv")]) == 2
+    assert "is given twice" in capsys.readouterr().err
+    assert all(p.read_bytes() == b for p, b in before.items())
+    # A folder that does not exist yet is made.
+    assert main(["-q", "compare", payload, str(theirs), "--plot",
+                 str(tmp_path / "new" / "dir")]) == 0
+    assert (tmp_path / "new" / "dir" / "compare_displacement.png").exists()
+
+
+def test_rho_in_kg_per_m3_is_refused(payload, tmp_path, capsys):
+    for argv in (["compare", payload, data("generic_hydrostatics.csv")],
+                 ["export", payload, "--as", "csv", "--drafts", "3"]):
+        assert main(argv + ["--rho", "1025"]) == 2
+        assert "not kg/m³ (give --rho 1.025)" in capsys.readouterr().err

@@ -112,6 +112,8 @@ def test_cli_json(barge, tmp_path, capsys):
     assert main(["limiting-kg", str(model), "--displacements", "820", "--kg-range",
                  "5,1"]) == 2
     assert "--kg-range" in capsys.readouterr().err
+    assert main(["limiting-kg", str(model), "--displacements", "820", "--rho", "1025"]) == 2
+    assert "not kg/m³ (give --rho 1.025)" in capsys.readouterr().err
 
 
 def test_the_criteria_notes_are_logged_once_not_per_trial_kg(barge, caplog):

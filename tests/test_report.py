@@ -192,3 +192,17 @@ def test_an_xlsx_booklet_draws_no_figures(tmp_path, capsys):
         with pytest.raises(TrihydroError, match="built without its figures"):
             write_booklet(types.SimpleNamespace(figures=None), str(tmp_path / ("b." + ext)))
     assert not list(tmp_path.glob("b.*"))
+
+
+def test_report_refuses_kg_per_m3_and_writing_over_an_input(tmp_path, capsys):
+    cond = tmp_path / "cond.html"
+    cond.write_text(open(CONDITIONS[0]).read())
+    before = cond.read_text()
+    assert main(["report", MODEL, "--loading", CONDITIONS[1], "--loading", str(cond),
+                 "-o", str(cond)]) == 2
+    assert ("-o %s is the loading condition file: refusing to write over an input" % cond
+            in capsys.readouterr().err)
+    assert cond.read_text() == before
+    assert main(["report", MODEL, "--loading", CONDITIONS[0], "--rho", "1025",
+                 "-o", str(tmp_path / "b.html")]) == 2
+    assert "not kg/m³ (give --rho 1.025)" in capsys.readouterr().err

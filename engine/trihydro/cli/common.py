@@ -396,3 +396,60 @@ def sweep_map(args, fn, body, items, desc="items"):
                             progress=update)
     finally:
         close()
+
+
+def check_outputs_against(args, inputs, folders=()):
+    """Refuse, before any work, an output of the command that is one of ``inputs``.
+
+    :func:`check_outputs` knows the inputs of :data:`INPUT_ARGUMENTS`; a command with
+    more (a list of files, a mapping file, a tolerance file...) names them here.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The command's arguments; its outputs are those of :data:`OUTPUT_ARGUMENTS`.
+    inputs : iterable of (str, str)
+        ``(description, path)`` of the further input files.
+    folders : iterable of (str, str, list of str)
+        ``(option, folder, file names)``: an output folder (``--plot DIR``) and the names
+        the command may write in it. The folder must be one or be creatable.
+    """
+    import os
+
+    from ..io.files import check_output
+    inputs = [(d, p) for d, p in inputs if isinstance(p, str)] + [
+        (desc, getattr(args, name)) for name, desc in INPUT_ARGUMENTS
+        if isinstance(getattr(args, name, None), str)]
+    for name, opt in OUTPUT_ARGUMENTS:
+        path = getattr(args, name, None)
+        if isinstance(path, str):
+            check_output(path, opt, inputs, allow_stdout=opt != "--plot")
+    for opt, folder, names in folders:
+        if folder == "":
+            raise TrihydroError("%s: the folder name is empty" % opt)
+        if os.path.exists(folder) and not os.path.isdir(folder):
+            raise TrihydroError("%s %s: is not a folder" % (opt, folder))
+        parent = folder
+        while not os.path.isdir(parent):        # the first folder that exists
+            up = os.path.dirname(os.path.abspath(parent))
+            if up == os.path.abspath(parent):
+                break
+            parent = up
+        _probe_folder(opt, folder, parent)
+        if os.path.isdir(folder):
+            for n in names:
+                check_output(os.path.join(folder, n), opt, inputs, allow_stdout=False)
+
+
+def _probe_folder(opt, folder, parent):
+    """Refuse an output folder that cannot be made or written in (a real probe, as
+    :func:`trihydro.fileio.check_output` does: /proc passes the access test)."""
+    import os
+    import tempfile
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".trihydro.", suffix=".tmp", dir=parent)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise TrihydroError("%s %s: cannot write in the folder %s (%s)"
+                            % (opt, folder, parent, (exc.strerror or str(exc)).lower()))

@@ -7,8 +7,8 @@ import sys
 
 from .args import (add_loading_arguments, add_mass_arguments, add_model_arguments,
                    add_output_arguments, add_rho_argument)
-from .common import (check_load_args, check_positive, emit, load_from_args, load_model,
-                     parse_numbers, render)
+from .common import (check_load_args, check_outputs_against, check_rho, emit,
+                     load_from_args, load_model, parse_numbers, render)
 from ..errors import TrihydroError
 from ..io.output import format_table
 
@@ -59,7 +59,14 @@ def comparison_text(cmp):
 def cmd_compare(args):
     from ..io.compare import compare, load_tolerances
     from ..io.theirs import read_theirs
-    check_positive(args.rho, "--rho")
+    from ..io.theirs.common import QUANTITIES
+    check_rho(args.rho)
+    _check_theirs_once(args.theirs)
+    check_outputs_against(
+        args, [("results file", p) for p in args.theirs]
+        + [("mapping file", args.mapping), ("tolerance file", args.tolerances)],
+        folders=[("--plot", args.plot_dir, ["compare_%s.png" % q for q in QUANTITIES])]
+        if args.plot_dir is not None else ())
     tol = load_tolerances(args.tolerances)
     files = [read_theirs(p, fmt=args.their_format, their_units=args.their_units,
                          mapping=args.mapping, decimal=args.decimal) for p in args.theirs]
@@ -80,11 +87,21 @@ def cmd_compare(args):
     return 0 if cmp.passed else 1
 
 
+def _check_theirs_once(paths):
+    """The same results file given twice would count its rows twice."""
+    from ..io.files import same_file
+    for i, p in enumerate(paths):
+        for q in paths[:i]:
+            if p == q or (os.path.exists(p) and os.path.exists(q) and same_file(p, q)):
+                raise TrihydroError("compare: %s is given twice (as %s and %s): give each "
+                                    "results file once" % (p, q, p))
+
+
 def cmd_export(args):
     from ..hydro.kernel import hydrostatics, upright_table
     from ..io.export import WRITERS, hydro_rows
     from ..stability.gz import gz_curve
-    check_positive(args.rho, "--rho")
+    check_rho(args.rho)
     drafts = parse_numbers(args.drafts, "--drafts") if args.drafts else None
     if args.loading or args.mass is not None:
         check_load_args(args)

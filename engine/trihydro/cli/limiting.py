@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from .args import (add_model_arguments, add_output_arguments, add_parallel_arguments,
                    add_perpendicular_arguments, add_rho_argument, add_x_origin_argument)
-from .common import check_positive, load_model, parse_numbers, render, sweep_map, write_plot
+from .common import check_positive, check_rho, load_model, parse_numbers, render, sweep_map, write_plot
 from ..errors import TrihydroError
 from ..io.output import format_table
 
@@ -16,7 +16,7 @@ def options_from_args(args, body):
     """LimitingKGOptions from the command's arguments (and the model's openings)."""
     from ..stability.limiting_kg import LimitingKGOptions
     from .stability import _downflooding
-    check_positive(args.rho, "--rho")
+    check_rho(args.rho)
     check_positive(args.tol, "--tol")
     kg_min = kg_max = None
     if args.kg_range:

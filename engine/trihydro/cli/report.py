@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 
 from .args import add_model_arguments, add_rho_argument
-from .common import check_positive, load_model, parse_numbers, progress
+from .common import check_outputs_against, check_rho, load_model, parse_numbers, progress
 from ..errors import TrihydroError
 
 
@@ -12,7 +12,7 @@ def options_from_args(args, body):
     from ..report.booklet import BookletOptions
     from ..report.render import needs_figures
     from .stability import _downflooding
-    check_positive(args.rho, "--rho")
+    check_rho(args.rho)
     heels = parse_numbers(args.heel, "--heel")
     if min(heels) < 0 or max(heels) > 180:
         raise TrihydroError("--heel: the booklet's GZ curves use heels within [0, 180] deg")
@@ -49,6 +49,10 @@ def cmd_report(args):
     if not args.output.lower().endswith((".html", ".htm", ".pdf", ".xlsx")):
         raise TrihydroError("report: -o %s: the booklet is written as .html, .pdf or .xlsx"
                             % args.output)
+    check_outputs_against(args, [("loading condition file", p) for p in args.loading]
+                          + [("damage cases file", args.damage_cases),
+                             ("damage criteria file", args.damage_criteria)])
+    check_rho(args.rho)
     body = load_model(args)
     opt = options_from_args(args, body)
     booklet = build_booklet(body, args.loading, opt, title=args.title,
