@@ -421,3 +421,37 @@ def test_limiting_kg_through_the_runner_equals_the_serial_run(capsys):
     assert json.loads(capsys.readouterr().out) == serial
     assert [(r["displacement"], r["trim"]) for r in serial["rows"]] == [
         (1500.0, 0.0), (1500.0, 0.5), (2500.0, 0.0), (2500.0, 0.5)]
+
+
+def test_resume_refuses_a_file_that_is_not_these_results(tmp_path, capsys):
+    """--resume rewrites -o: a file that is not the results of this jobs file is an
+    error that says what it is, and the file is left untouched."""
+    jobs = write_jobs(tmp_path, '[[case]]\nname = "a"\ncommand = "gz"\nmodel = "%s"\n'
+                                'mass = 2700\ncog = "50,0,4"\nheel = "0:60:30"\n' % WIGLEY)
+    loading = tmp_path / "ls.json"
+    loading.write_text('{\n  "lightship": {"mass": 2700, "cog": [50, 0, 4]}\n}\n')
+    for content, what in ((b"garbage\n", "line 1 is not JSON"),
+                          (b"\xff\xfe\x00binary", "bytes that are not UTF-8 text"),
+                          (loading.read_bytes(), "one JSON document, perhaps an input file"),
+                          (b'{"case": "zz", "ok": true, "command": "gz"}\n',
+                           'line 1 is the record of case "zz", which the jobs file does not'),
+                          (b'{"case": "a", "ok": true, "command": "kn"}\n',
+                           'line 1 is a record of case "a" by command kn, not gz'),
+                          (b'{"case": "a", "ok": true, "command": "gz"}\n[1]\n',
+                           "line 2 is not a record of a case"),
+                          (b'{"case": "a", "ok": true, "command": "gz"}\nnope',
+                           "its last line is not a record")):
+        out = tmp_path / "r.jsonl"
+        out.write_bytes(content)
+        assert main(["batch", jobs, "-o", str(out), "--resume", "--workers", "1"]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("trihydro: error: --resume: -o %s is not the results file of "
+                              "these cases (" % out), err
+        assert what in err and err.endswith("; it was left untouched\n"), err
+        assert out.read_bytes() == content
+    # A record torn by a kill is recomputed, as is an empty file.
+    for content in (b'{"case": "a", "ok": true, "comm', b""):
+        out.write_bytes(content)
+        assert main(["-q", "batch", jobs, "-o", str(out), "--resume", "--workers", "1"]) == 0
+        rec, = [json.loads(x) for x in out.read_text().splitlines()]
+        assert rec["case"] == "a" and rec["ok"]

@@ -56,14 +56,14 @@ class Results:
         Keep the records already in the file, and report their cases as done.
     """
 
-    def __init__(self, path, resume=False):
+    def __init__(self, path, resume=False, cases=None):
         self.path = path
         self.records = {}
         self._fh = None
         if path is None:
             return
-        if resume and os.path.exists(path):
-            self._read_existing()
+        if resume and os.path.isfile(path):
+            self._read_existing(cases)
         elif os.path.exists(path) and not os.path.isfile(path):
             raise TrihydroError("%s: not a regular file" % path)
         mode = "a" if resume else "w"
@@ -78,17 +78,46 @@ class Results:
             self._rewrite(list(self.records.values()))
             self._fh = open(path, "a", encoding="utf-8")
 
-    def _read_existing(self):
-        with open(self.path, "r", encoding="utf-8", errors="replace") as fh:
-            for line in fh:
-                if not line.endswith("\n"):
-                    break                     # torn by a kill: recompute that case
+    def _read_existing(self, cases=None):
+        """The records of an earlier run. Anything else in the file (text, binary, a
+        loading file, records of other cases) is an error: resuming rewrites the file,
+        so it is left untouched."""
+        commands = None if cases is None else {c.name: c.command for c in cases}
+
+        def refuse(where, what):
+            raise TrihydroError("--resume: -o %s is not the results file of these cases "
+                                "(%s %s); it was left untouched" % (self.path, where, what))
+        try:
+            with open(self.path, "r", encoding="utf-8") as fh:
+                lines = fh.read().split("\n")
+        except UnicodeDecodeError:
+            refuse("it holds", "bytes that are not UTF-8 text")
+        except OSError as exc:
+            raise TrihydroError("%s: cannot read the results (%s)" % (self.path, exc.strerror))
+        # The last piece has no newline: empty, or torn by a kill mid-write (recomputed).
+        torn = lines.pop()
+        if torn and not torn.startswith('{"case": '):
+            refuse("its last line is", "not a record")
+        for i, line in enumerate(lines, 1):
+            try:
+                rec = json.loads(line)
+            except ValueError:
                 try:
-                    rec = json.loads(line)
+                    json.loads("\n".join(lines + [torn]))
                 except ValueError:
-                    continue
-                if isinstance(rec, dict) and "case" in rec:
-                    self.records[rec["case"]] = rec
+                    refuse("line %d is" % i, "not JSON")
+                refuse("it is", "one JSON document, perhaps an input file, not one record a line")
+            if not (isinstance(rec, dict) and isinstance(rec.get("case"), str)
+                    and isinstance(rec.get("ok"), bool)):
+                refuse("line %d is" % i, "not a record of a case")
+            name = rec["case"]
+            if commands is not None and name not in commands:
+                refuse("line %d is" % i, 'the record of case "%s", which the jobs file '
+                       "does not have" % name)
+            if commands is not None and rec.get("command") != commands[name]:
+                refuse("line %d is" % i, 'a record of case "%s" by command %s, not %s'
+                       % (name, rec.get("command"), commands[name]))
+            self.records[name] = rec
 
     def _rewrite(self, records):
         from ..fileio import write_output
@@ -177,7 +206,7 @@ def run(cases, executor=None, output=None, resume=False, workers=None, runner=No
             if target in (os.path.realpath(p) for p in mod.inputs(c)):
                 raise TrihydroError("%s: that is an input of case \"%s\"; the results need a "
                                     "file of their own" % (output, c.name))
-    results = Results(output, resume=resume)
+    results = Results(output, resume=resume, cases=cases)
     todo = [c for c in cases if not results.done(c.name)]
     total = len(cases)
     done = [total - len(todo)]
