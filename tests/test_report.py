@@ -206,3 +206,35 @@ def test_report_refuses_kg_per_m3_and_writing_over_an_input(tmp_path, capsys):
     assert main(["report", MODEL, "--loading", CONDITIONS[0], "--rho", "1025",
                  "-o", str(tmp_path / "b.html")]) == 2
     assert "not kg/m³ (give --rho 1.025)" in capsys.readouterr().err
+
+
+def test_report_checks_each_condition_and_honours_heel(tmp_path, capsys):
+    """A condition's CoG in mm and a 1 t light ship are errors that name the condition;
+    --heel is the range the criteria are judged on (a curve to 10 deg is refused, as by
+    limiting-kg)."""
+    out = str(tmp_path / "b.xlsx")
+    mm = tmp_path / "mm.toml"
+    mm.write_text("[lightship]\nmass = 1400\ncog = [36000, 0, 5000]\n")
+    assert main(["report", MODEL, "--loading", str(mm), "-o", out]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("trihydro: error: mm.toml: the centre of gravity of the condition "
+                          "(36000, 0, 5000) m lies ")
+    assert "is it in mm? (in metres it would be (36, 0, 5))" in err
+    one = tmp_path / "one.toml"
+    one.write_text("[lightship]\nmass = 1\ncog = [36, 0, 5]\n")
+    assert main(["report", MODEL, "--loading", CONDITIONS[0], "--loading", str(one),
+                 "-o", out]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith('trihydro: error: one.toml: condition "one": its mass 1 t is ')
+    assert "too small to float meaningfully" in err and "draft" not in err
+    assert main(["report", MODEL, "--loading", CONDITIONS[0], "--heel", "0:10:1",
+                 "-o", out]) == 2
+    assert ("angle 30° is outside the GZ curve's range [0°, 10°]"
+            in capsys.readouterr().err)
+    assert not os.path.exists(out)
+
+
+def test_default_table_masses_of_a_small_craft_are_not_rounded_to_zero():
+    from trihydro.report.booklet import _round_mass
+    assert _round_mass(4.2371) == 4.24 and _round_mass(0.8123) == 0.812
+    assert _round_mass(1512.3) == 1510.0 and _round_mass(123.4) == 120.0

@@ -40,7 +40,8 @@ def options_from_args(args, body):
                           kn_masses=opt_list(args.kn_masses, "--kn-masses"),
                           lkg_displacements=opt_list(args.lkg_displacements,
                                                      "--lkg-displacements"),
-                          lkg_tol=args.lkg_tol, x_ref=args.x_ref)
+                          lkg_tol=args.lkg_tol, x_ref=args.x_ref,
+                          allow_outside_cog=args.allow_outside_cog)
 
 
 def cmd_report(args):

@@ -56,7 +56,8 @@ class BookletOptions:
     file or a bundled name); ``damage_method``, ``damage_stages``, ``damage_heels``: as
     :func:`trihydro.damage.solve`'s ``method``, ``stages``, ``heels``. ``figures``: draw
     the figures (matplotlib; an XLSX booklet has none: see
-    :func:`trihydro.report.render.needs_figures`).
+    :func:`trihydro.report.render.needs_figures`). ``allow_outside_cog``: a condition's
+    centre of gravity far outside the model is a note, not an error.
     """
 
     rho: float = RHO_SEA
@@ -77,6 +78,7 @@ class BookletOptions:
     damage_stages: int = 5
     damage_heels: Optional[tuple] = None
     figures: bool = True
+    allow_outside_cog: bool = False
 
 
 def table(tid, title, columns, rows, note=""):
@@ -149,9 +151,13 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     from ..stability.gz import gz_curve
     from ..stability.openings import immersion_angle
     from ..stability.limiting_kg import weather_ship_data
+    from ..stability.loads import check_cog
     cond = read_loading(path).resolve(body)
-    load = cond.load(rho=opt.rho)
     name = cond.condition.name or os.path.splitext(os.path.basename(str(path)))[0]
+    check_cog(body, cond.cog, "%s: the centre of gravity of the condition"
+              % cond.condition.source, allow=opt.allow_outside_cog, notes=cond.notes)
+    _check_floats(body, cond, name, opt.rho)
+    load = cond.load(rho=opt.rho)
     eq = getattr(load, "equilibrium", None) or solve_equilibrium(body, load, rho=opt.rho,
                                                                  x_ref=x_ref)
     res = gz_curve(body, load, heels, rho=opt.rho, downflooding=list(opt.downflooding),
@@ -253,6 +259,28 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     return c
 
 
+#: A condition displacing less than this fraction of the hulls' closed volume floats on
+#: the keel's first millimetres: no hydrostatic table or KN curve around it means much.
+MIN_FLOAT_FRACTION = 1e-3
+
+
+def _check_floats(body, cond, name, rho):
+    """Refuse a condition too light to float meaningfully (a light ship of 1 t under a
+    1400 t hull: the defaults around it would ask for a draft of 0 m)."""
+    full = rho * float(body.volume())
+    if full > 0 and cond.mass < MIN_FLOAT_FRACTION * full:
+        raise TrihydroError(
+            "%s: condition \"%s\": its mass %.6g t is %.3g %% of the displacement of the "
+            "hulls wholly immersed (%.6g t): too small to float meaningfully"
+            % (cond.condition.source, name, cond.mass, 100.0 * cond.mass / full, full))
+
+
+def _round_mass(v):
+    """A default displacement of the tables: to 10 t, or 3 significant figures below
+    100 t (to 10 t a small craft's would be 0)."""
+    return float(round(v, -1)) if v >= 100.0 else float("%.3g" % v)
+
+
 def _joined(*values):
     """Numbers of one table cell, "a / b / c", in the booklet's number format (no negative
     zeros: a TCG of -1e-17 m is 0.0000)."""
@@ -308,7 +336,10 @@ def _build_booklet(body, loadings, opt, title, tick):
         from dataclasses import replace
         from ..stability.limiting_kg import weather_without_load
         opt = replace(opt, weather=weather_without_load(opt.weather))
-    heels = sorted(set(opt.heels) | set(STANDARD_HEELS))
+    # The standard heels within the curves' range only: the criteria are judged on the
+    # heels asked for (a curve to 10 deg is refused as by limiting-kg, not widened).
+    heels = sorted(set(opt.heels) | {h for h in STANDARD_HEELS
+                                     if min(opt.heels) <= h <= max(opt.heels)})
     from ..hydro.references import perpendiculars
     x_ap, x_fp, perp_source = perpendiculars(body, say=False)
     x_ref = body.x_mid if opt.x_ref is None else float(opt.x_ref)
@@ -378,7 +409,7 @@ def _build_booklet(body, loadings, opt, title, tick):
     # KN.
     disps = [c.equilibrium.displacement for c in conds]
     masses = list(opt.kn_masses) if opt.kn_masses else [
-        float(round(v, -1)) for v in np.linspace(0.8 * min(disps), 1.2 * max(disps), 5)]
+        _round_mass(v) for v in np.linspace(0.8 * min(disps), 1.2 * max(disps), 5)]
     kn = kn_curves(body, masses, list(opt.kn_heels), rho=opt.rho, x_ref=x_ref)
     tick()
     kn_rows = []
@@ -428,7 +459,7 @@ def _build_booklet(body, loadings, opt, title, tick):
                     ("verdict", "criteria", "")], [c.summary for c in conds])
     # Limiting KG.
     lkg_d = list(opt.lkg_displacements) if opt.lkg_displacements else [
-        float(round(v, -1)) for v in np.linspace(0.9 * min(disps), 1.1 * max(disps), 3)]
+        _round_mass(v) for v in np.linspace(0.9 * min(disps), 1.1 * max(disps), 3)]
     lopt = LimitingKGOptions(rho=opt.rho, heels=tuple(heels), weather=opt.weather,
                              downflooding=tuple(opt.downflooding), tol=opt.lkg_tol,
                              x_ref=x_ref)
