@@ -314,3 +314,67 @@ def test_rho_in_kg_per_m3_is_refused(payload, tmp_path, capsys):
                  ["export", payload, "--as", "csv", "--drafts", "3"]):
         assert main(argv + ["--rho", "1025"]) == 2
         assert "not kg/m³ (give --rho 1.025)" in capsys.readouterr().err
+
+
+def test_contradictions_are_refused_not_resolved(payload, tmp_path, capsys):
+    """Two units of one dimension, a quantity in two columns (or mapped twice), rows of
+    another width than the header, a MAXSURF row of non-finite or too few values and
+    their G in mm: each one error line that names the place."""
+    t = tmp_path / "t.csv"
+    t.write_text("Draft,Displacement\n3.3,1400.449\n")
+    for units, msg in ((["m,t,kg"], "t and kg are both mass units"),
+                       (["m,t,deg,rad"], "deg and rad are both angle units"),
+                       (["m,t", "ft"], "m and ft are both length units")):
+        with pytest.raises(TrihydroError, match="--their-units: " + msg):
+            read_theirs(str(t), their_units=units)
+    assert read_theirs(str(t), their_units=["m,t,t"]).records    # the same unit twice
+    t.write_text("Draft (m),Displacement (t),Displacement [t]\n3.3,1400.449,1400\n")
+    with pytest.raises(TrihydroError) as e:
+        read_theirs(str(t))
+    assert str(e.value) == ("t.csv, header of line 1: columns 'Displacement (t)' and "
+                            "'Displacement [t]' are both displacement: keep one (or map "
+                            "one to another quantity)")
+    t.write_text("Tiefgang;Verdr.;Disp (t)\n3,3;1400,449;1400\n")
+    m = tmp_path / "map.toml"
+    m.write_text('[columns]\n"Tiefgang" = "draft"\n"Verdr." = "displacement"\n')
+    with pytest.raises(TrihydroError, match="columns 'Verdr.' and 'Disp \\(t\\)' are both"):
+        read_theirs(str(t), mapping=str(m))
+    for text, msg in (("Draft (m),Displacement (t),KMt (m)\n3.3,1400.449,14.2\n3.4,1450\n",
+                       "t.csv, line 3: 2 cells where the header on line 1 has 3"),
+                      ("Draft (m),Displacement (t)\n3.3,1400.449,5\n",
+                       "t.csv, line 2: 3 cells where the header on line 1 has 2")):
+        t.write_text(text)
+        with pytest.raises(TrihydroError) as e:
+            read_theirs(str(t))
+        assert str(e.value) == msg
+    t.write_text("Draft (m),Displacement (t),\n3.3,1400.449,\n")     # a trailing delimiter
+    assert read_theirs(str(t)).records
+    text = open(data("maxsurf_condition.txt")).read()
+    ms = tmp_path / "ms.txt"
+    for old, new, msg in (
+            ("KG m                          7.500", "KG m                          nan",
+             "ms.txt, line 24: 'nan' is not a finite number"),
+            ("GZ m                   -0.000  0.431  0.724  1.065  1.444  1.862  2.081  "
+             "1.476  0.828  0.298", "GZ m    -0.000  0.431  0.724",
+             "ms.txt, line 43: GZ m has 3 value(s) where Heel to Starboard deg (line 42) "
+             "has 10")):
+        assert old in text
+        ms.write_text(text.replace(old, new))
+        with pytest.raises(TrihydroError) as e:
+            read_theirs(str(ms))
+        assert str(e.value) == msg
+    old = "Total Loadcase             1400.000      35.780      7.500"
+    assert old in text
+    ms.write_text(text.replace(old, "Total Loadcase             1400.000      35780      7500"))
+    assert main(["compare", payload, str(ms)]) == 2
+    err = capsys.readouterr().err
+    assert "line 43: their condition's centre of gravity (35780, 0, 7500) m lies" in err
+    assert "is it in mm? (in metres it would be (35.78, 0, 7.5))" in err
+    # An empty or unknown file: one line.
+    for content, msg in (("", "e.csv: the file is empty"),
+                         ("hello\n", "e.csv: no header row maps to the quantities")):
+        e_csv = tmp_path / "e.csv"
+        e_csv.write_text(content)
+        assert main(["compare", payload, str(e_csv)]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("trihydro: error: " + msg) and err.count("\n") == 1, err

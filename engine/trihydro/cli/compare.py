@@ -75,7 +75,8 @@ def cmd_compare(args):
         check_load_args(args)
     body = load_model(args)
     load = load_from_args(args, body) if given else None
-    cmp = compare(body, files, tol, rho=args.rho, x_ref=args.x_ref, loading=load)
+    cmp = compare(body, files, tol, rho=args.rho, x_ref=args.x_ref, loading=load,
+                  allow_outside_cog=args.allow_outside_cog)
     if args.plot_dir:
         from ..plots.compare import plot_comparison
         for path in plot_comparison(cmp, args.plot_dir, title=body.source):

@@ -369,6 +369,9 @@ def _gz_load(ctx, their, rec):
         ctx.note("%s: no LCG in their file: G put on the vertical through B at their trim "
                  "%.4g deg at 0 heel (LCG %.4f m)" % (rec.where, trim0, lcg))
     cog = [lcg, c.get("tcg", 0.0), c["kg"]]
+    from ..stability.loads import check_cog
+    check_cog(ctx.body, cog, "%s: their condition's centre of gravity" % rec.where,
+              allow=getattr(ctx, "allow_outside_cog", False), notes=ctx.notes)
     return FixedWeight(d, cog), "Δ %.6g t, G (%.4f, %.4f, %.4f)" % (d, *cog)
 
 
@@ -409,7 +412,8 @@ def _curve(ctx, their, rec):
             ctx.add("area", w, att, p["area"], ours.dynamic, p["heel"], "heel [deg]", series)
 
 
-def compare(body, files, tolerances=None, rho=RHO_SEA, x_ref=None, loading=None):
+def compare(body, files, tolerances=None, rho=RHO_SEA, x_ref=None, loading=None,
+            allow_outside_cog=False):
     """Compare read files (:class:`~.theirs.common.TheirFile`) with the model.
 
     Parameters
@@ -422,6 +426,9 @@ def compare(body, files, tolerances=None, rho=RHO_SEA, x_ref=None, loading=None)
         trihydro's reference station for drafts "amidships" or "at the reference".
     loading : load, optional
         The load of their GZ tables (``gravity(plane)``), instead of their condition.
+    allow_outside_cog : bool
+        Their condition's centre of gravity far outside the model (in mm?) is a note,
+        not an error (``--allow-outside-cog``).
 
     Returns
     -------
@@ -429,6 +436,7 @@ def compare(body, files, tolerances=None, rho=RHO_SEA, x_ref=None, loading=None)
     """
     tol = load_tolerances(None) if tolerances is None else tolerances
     ctx = _Ctx(body, tol, rho, x_ref, loading)
+    ctx.allow_outside_cog = allow_outside_cog
     for f in files:
         for rec in f.records:
             if rec.kind == "hydrostatics":

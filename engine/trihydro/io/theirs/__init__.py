@@ -47,11 +47,14 @@ def read_theirs(path, fmt=None, their_units=None, mapping=None, decimal=None):
     p = Path(path)
     if not p.exists():
         raise TrihydroError("%s: no such file" % path)
+    known = "known formats: %s (--their-format; docs/compare.md)" % ", ".join(
+        READERS)
     if fmt is not None:
         if fmt not in READERS:
-            raise TrihydroError("unknown format %r; known formats:\n  %s"
-                                % (fmt, "\n  ".join(formats())))
+            raise TrihydroError("unknown format %r; %s" % (fmt, known))
         return reader(fmt).read(p, their_units=their_units, mapping=mapping, decimal=decimal)
+    if p.is_file() and p.stat().st_size == 0:
+        raise TrihydroError("%s: the file is empty" % p.name)
     head = _head(p)
     for name in READERS:
         mod = reader(name)
@@ -61,10 +64,8 @@ def read_theirs(path, fmt=None, their_units=None, mapping=None, decimal=None):
             except TrihydroError as exc:
                 if name != "generic" or "no header row" not in str(exc):
                     raise
-                raise TrihydroError("%s\nthe formats trihydro knows:\n  %s"
-                                    % (exc, "\n  ".join(formats())))
-    raise TrihydroError("%s: not a results file trihydro knows; the formats are:\n  %s"
-                        % (p.name, "\n  ".join(formats())))
+                raise TrihydroError("%s; %s" % (exc, known))
+    raise TrihydroError("%s: not a results file trihydro knows; %s" % (p.name, known))
 
 
 def _head(p):

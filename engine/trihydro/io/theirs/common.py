@@ -255,6 +255,11 @@ class Units:
                 if dim is None:
                     raise TrihydroError("--their-units: unknown unit %r (known: %s)"
                                         % (u, ", ".join(sorted(ALL_UNITS))))
+                old = self.default.get(dim)
+                if old is not None and normalise_unit(old) != normalise_unit(u):
+                    # Which one is meant is not ours to guess (the last is not).
+                    raise TrihydroError("--their-units: %s and %s are both %s units: give "
+                                        "one unit per dimension" % (old, u, dim))
                 self.default[dim] = u
         # A length unit implies the area and volume units (ft -> ft², ft³).
         lu = self.default.get("length")
@@ -302,16 +307,22 @@ def read_text(path):
     raise TrihydroError("%s: not a text file" % p.name)
 
 
+class TextRows(list):
+    """Rows of a text table (CSV): every row has all its cells, so a row shorter or longer
+    than its header is an error (an XLSX row ends at its last filled cell)."""
+
+
 def csv_rows(text):
-    """Rows of cells from CSV text with ',', ';' or tab as the delimiter."""
+    """Rows of cells from CSV text with ',', ';' or tab as the delimiter (a
+    :class:`TextRows`)."""
     lines = [ln for ln in text.splitlines() if ln.strip()]
     sample = "\n".join(lines[:50])
     counts = {d: sample.count(d) for d in (";", "\t", ",")}
     delim = max(counts, key=lambda d: (counts[d], d != ","))
     if counts[delim] == 0:
         delim = ","
-    return [[c.strip() for c in row] for row in csv.reader(io.StringIO("\n".join(lines)),
-                                                           delimiter=delim)]
+    return TextRows([c.strip() for c in row]
+                    for row in csv.reader(io.StringIO("\n".join(lines)), delimiter=delim))
 
 
 def xlsx_rows(path):
@@ -394,7 +405,14 @@ def column_records(their, rows, header_index, synonyms, units, decimal, ignore=(
             if norm_label(split_unit(label)[0]) not in ignore:
                 their.add_unmapped(label, "header of line %d" % (header_index + start_line))
             continue
+        same = [c for c in cols if c[1] == key]
+        if same:
+            raise TrihydroError("%s, header of line %d: columns %r and %r are both %s: "
+                                "keep one (or map one to another quantity)"
+                                % (their.source, header_index + start_line, same[0][3],
+                                   label, QUANTITIES[key][1]))
         cols.append((j, key, unit or units_of.get(j), label))
+    width = max([j + 1 for j, c in enumerate(header) if str(c).strip()] or [0])
     data = []
     for i in range(first, len(rows)):
         r = rows[i]
@@ -420,6 +438,12 @@ def column_records(their, rows, header_index, synonyms, units, decimal, ignore=(
             vals[key] = v * f
         if numeric == 0:
             break
+        if isinstance(rows, TextRows) and (len(r) < width or any(
+                str(c).strip() for c in r[len(header):])):
+            # A CSV row of another width than its header: its cells are not under the
+            # headers they seem to be under (trailing empty cells aside).
+            raise TrihydroError("%s: %d cells where the header on line %d has %d"
+                                % (where, len(r), header_index + start_line, len(header)))
         data.append((where, vals))
     return cols, data
 

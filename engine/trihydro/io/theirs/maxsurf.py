@@ -79,7 +79,10 @@ KNOWN = {norm_label(s) for s in (
     "Equil", "Trim angle (+ve by stern)")}
 TITLES = re.compile(r"^\s*(loadcase|specified condition|large angle stability|upright "
                     r"hydrostatics|hydrostatics)\b", re.I)
-_TAIL = re.compile(r"(?:\s+|^)([+\-\u2212]?\d[\d.,]*(?:[eE][+-]?\d+)?)\s*$")
+# A value at the end of a line; nan and inf too, so that they are refused as values
+# (not read as part of the label).
+_TAIL = re.compile(r"(?:\s+|^)([+\-\u2212]?(?:\d[\d.,]*(?:[eE][+-]?\d+)?|"
+                   r"(?i:nan|inf(?:inity)?)))\s*$")
 
 
 def sniff(path, head):
@@ -178,7 +181,19 @@ def _block_records(their, b):
         return
     n = max(len(v) for v, _ in rows.values())
     title = b.get("title", "")
-    if "gz" in rows and "heel" in rows and len(rows["heel"][0]) > 1:
+    curve = "gz" in rows and "heel" in rows and len(rows["heel"][0]) > 1
+    ref = "heel" if curve else max(rows, key=lambda k: len(rows[k][0]))
+    for k, (vs, w) in rows.items():
+        # A row of fewer (or more) values than the heels (drafts) it runs under: which
+        # value is under which heel is not known; nothing is truncated.
+        if len(vs) != len(rows[ref][0]) and not (curve and k in ("displacement", "kg", "lcg",
+                                                                 "tcg") and len(vs) == 1):
+            label = next(lb for kk, _, ww, lb in b["rows"] if kk == k and ww == w)
+            ref_label = next(lb for kk, _, _, lb in b["rows"] if kk == ref)
+            raise TrihydroError("%s: %s has %d value(s) where %s (%s) has %d"
+                                % (w, label, len(vs), ref_label,
+                                   rows[ref][1].rsplit(", ", 1)[-1], len(rows[ref][0])))
+    if curve:
         cond = {}
         for k in ("displacement", "kg", "lcg", "tcg"):
             if k in rows and len(rows[k][0]) >= 1 and rows[k][0][0] is not None:
