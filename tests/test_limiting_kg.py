@@ -12,6 +12,7 @@ import pytest
 from conftest import ROOT, make_body
 from trihydro import FixedWeight, solve_equilibrium
 from trihydro.cli.main import main
+from trihydro.errors import TrihydroError
 from trihydro.geometry.shapes import box
 from trihydro.stability.criteria import evaluate, load_criteria
 from trihydro.stability.gz import gz_curve
@@ -128,3 +129,40 @@ def test_the_criteria_notes_are_logged_once_not_per_trial_kg(barge, caplog):
     ranges = [r.getMessage() for r in caplog.records if "data range" in r.getMessage()]
     assert row.kg is not None and row.curves >= 4
     assert len(ranges) == 1 and "B/d = " in ranges[0], ranges
+
+
+def test_tolerance_has_a_floor_and_the_bisection_ends(barge, tmp_path, capsys):
+    """A tolerance below float spacing ran forever: it is refused below 1 µm, and the
+    bisection stops when its bracket no longer shrinks."""
+    from trihydro.stability.limiting_kg import _bisect
+    calls = []
+    lo, hi = _bisect(lambda x: calls.append(x) or x < 1.0, 0.0, 2.0, 1e-300)
+    assert lo < 1.0 <= hi and len(calls) < 100
+    with pytest.raises(TrihydroError, match="the tolerance 1e-15 m is below 1e-06 m"):
+        limiting_kg_point(barge, 1230.0, 0.0, GM_ONLY,
+                          LimitingKGOptions(heels=FAST.heels, tol=1e-15, deck_edge=None))
+    model = tmp_path / "box.json"
+    model.write_text(json.dumps(barge.to_payload()))
+    for tol in ("1e-15", "1e-300"):
+        assert main(["limiting-kg", str(model), "--displacements", "820", "--tol", tol]) == 2
+        assert ("trihydro: error: --tol %g: below 1e-06 m, finer than any KG means\n"
+                % float(tol)) == capsys.readouterr().err
+
+
+def test_table_prints_the_notes_of_the_search_range(barge, tmp_path, capsys):
+    model = tmp_path / "box.json"
+    model.write_text(json.dumps(barge.to_payload()))
+    crit = tmp_path / "gm.json"
+    crit.write_text(json.dumps(GM_ONLY))
+    out = tmp_path / "lkg.txt"
+    assert main(["-q", "limiting-kg", str(model), "--displacements", "100,1230",
+                 "--criteria", str(crit), "--heel", "0:30:5", "--kg-range", "0,0.5",
+                 "--no-deck-edge", "-o", str(out)]) == 0
+    text = out.read_text()
+    assert ("note: limiting KG at 1230 t, trim 0 deg: every criterion passes up to KG = "
+            "0.5 m (the top of the search range)\n") in text
+    assert main(["-q", "limiting-kg", str(model), "--displacements", "1230", "--criteria",
+                 str(crit), "--heel", "0:30:5", "--kg-range", "20,30", "--no-deck-edge",
+                 "-o", str(out)]) == 0
+    assert ("note: limiting KG at 1230 t, trim 0 deg: the criteria fail even with G at "
+            "KG = 20 m (gm0)\n") in out.read_text()

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 from .args import (add_model_arguments, add_output_arguments, add_parallel_arguments,
                    add_perpendicular_arguments, add_rho_argument, add_x_origin_argument)
-from .common import check_positive, check_rho, load_model, parse_numbers, render, sweep_map, write_plot
+from .common import (check_positive, check_rho, load_model, notes_text, parse_numbers,
+                     render, sweep_map, write_plot)
 from ..errors import TrihydroError
 from ..io.output import format_table
 
@@ -17,7 +18,7 @@ def options_from_args(args, body):
     from ..stability.limiting_kg import LimitingKGOptions
     from .stability import _downflooding
     check_rho(args.rho)
-    check_positive(args.tol, "--tol")
+    check_tol(args.tol, "--tol")
     kg_min = kg_max = None
     if args.kg_range:
         v = parse_numbers(args.kg_range, "--kg-range")
@@ -32,6 +33,22 @@ def options_from_args(args, body):
                              downflooding=tuple(_downflooding(args, body)),
                              deck_edge=None if args.no_deck_edge else "auto", tol=args.tol,
                              kg_min=kg_min, kg_max=kg_max)
+
+
+def check_tol(tol, what):
+    """A KG resolution: positive, and not below :data:`~.limiting_kg.MIN_TOL` (finer
+    would never end: the bisection would chase round-off)."""
+    from ..stability.limiting_kg import MIN_TOL
+    check_positive(tol, what)
+    if tol < MIN_TOL:
+        raise TrihydroError("%s %g: below %g m, finer than any KG means" % (what, tol, MIN_TOL))
+
+
+def row_notes(rows):
+    """The notes of each row (the ends of the search range among them), as the log says
+    them: a table on a terminal repeats none the run printed."""
+    return ["limiting KG at %.6g t, trim %g deg: %s" % (r.displacement, r.trim, n)
+            for r in rows for n in r.notes]
 
 
 def _point(body, item):
@@ -69,6 +86,7 @@ def cmd_limiting_kg(args):
     skipped = sorted({i for r in rows for i in r.not_evaluated})
     if skipped:
         text += ("not evaluated (not in the verdict): %s\n" % ", ".join(skipped))
+    text += notes_text(row_notes(rows))
     obj = dict(result.as_dict(), model=body.source, x_origin=origin,
                units={k: v for k, v in LKG_UNITS.items() if v})
     if args.plot:

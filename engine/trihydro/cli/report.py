@@ -12,7 +12,9 @@ def options_from_args(args, body):
     from ..report.booklet import BookletOptions
     from ..report.render import needs_figures
     from .stability import _downflooding
+    from .limiting import check_tol
     check_rho(args.rho)
+    check_tol(args.lkg_tol, "--lkg-tol")
     heels = parse_numbers(args.heel, "--heel")
     if min(heels) < 0 or max(heels) > 180:
         raise TrihydroError("--heel: the booklet's GZ curves use heels within [0, 180] deg")

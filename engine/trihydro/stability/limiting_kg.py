@@ -212,10 +212,18 @@ class _Trial:
         return self._judge(shifted, kg)[0]
 
 
+#: The finest KG resolution (m): below it the bisection would only chase round-off.
+MIN_TOL = 1e-6
+
+
 def _bisect(pred, lo, hi, tol):
-    """Largest x in [lo, hi] with pred(x) true, to tol, given pred(lo) and not pred(hi)."""
+    """Largest x in [lo, hi] with pred(x) true, to tol, given pred(lo) and not pred(hi).
+
+    It stops too when the bracket no longer shrinks (adjacent floats)."""
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
+        if not lo < mid < hi:
+            break
         if pred(mid):
             lo = mid
         else:
@@ -245,6 +253,9 @@ def limiting_kg_point(body, displacement, trim=0.0, criteria=None, options=None)
     if not (opt.tol > 0 and math.isfinite(opt.tol)):
         raise TrihydroError("limiting KG: the tolerance must be a positive length (got %r)"
                             % opt.tol)
+    if opt.tol < MIN_TOL:
+        raise TrihydroError("limiting KG: the tolerance %g m is below %g m, finer than "
+                            "any KG means" % (opt.tol, MIN_TOL))
     if not (math.isfinite(trim) and abs(trim) < 45.0):
         raise TrihydroError("limiting KG: the trim must be within (-45, 45) deg (got %r)"
                             % trim)
@@ -291,8 +302,9 @@ def limiting_kg_point(body, displacement, trim=0.0, criteria=None, options=None)
             row.not_evaluated = [r.id for r in res if r.passed is None]
             row.curves = t.curves
             t.say(full(kg_min)[2], kg_min)
-            row.notes = t.notes + list(full(kg_min)[2].notes) + ["the criteria fail even with G at KG = %.4g m (%s)"
-                                   % (kg_min, ", ".join(row.failing))]
+            row.notes = t.notes + list(full(kg_min)[2].notes) + [
+                "the criteria fail even with G at KG = %.4g m (%s)"
+                % (kg_min, ", ".join(row.failing))]
             return row
         else:
             hi = a
