@@ -365,7 +365,8 @@ def test_contradictions_are_refused_not_resolved(payload, tmp_path, capsys):
         assert str(e.value) == msg
     old = "Total Loadcase             1400.000      35.780      7.500"
     assert old in text
-    ms.write_text(text.replace(old, "Total Loadcase             1400.000      35780      7500"))
+    ms.write_text(text.replace(old, "Total Loadcase             1400.000      35780"
+                                    "      7500"))
     assert main(["compare", payload, str(ms)]) == 2
     err = capsys.readouterr().err
     assert "line 43: their condition's centre of gravity (35780, 0, 7500) m lies" in err
@@ -378,3 +379,31 @@ def test_contradictions_are_refused_not_resolved(payload, tmp_path, capsys):
         assert main(["compare", payload, str(e_csv)]) == 2
         err = capsys.readouterr().err
         assert err.startswith("trihydro: error: " + msg) and err.count("\n") == 1, err
+
+
+def test_export_refuses_what_it_cannot_write_truly(payload, tmp_path, capsys):
+    """No NaN written, no station off the hulls, angles checked by argparse with the
+    option's name, a layout in a file of another format, --cog without --mass."""
+    base = ["export", payload, "--as", "csv", "--drafts", "3.3"]
+    for extra, msg in (
+            (["--trim", "90"], "export: at draft 3.3 m, heel 0 deg, trim 90 deg (--drafts, "
+                               "--heel-h, --trim) draft, draft_ap, draft_fp, draft_lcf have "
+                               "no value; refusing to write NaN"),
+            (["--x-ref", "-50"], "--x-ref -50: outside the hulls' length (x 0..102 m)"),
+            (["--x-ref", "1e9"], "--x-ref 1e+09: outside the hulls' length"),
+            (["--heel-h", "200"], "export: argument --heel-h: heel angles must lie within "
+                                  "[-180, 180] deg (got 200)"),
+            (["--heel-h", "nan"], "export: argument --heel-h: expected a finite number, "
+                                  "got 'nan'"),
+            (["--trim", "91"], "export: argument --trim: trim angles must lie within "
+                               "[-90, 90]"),
+            (["--cog", "35,0,7"], "export: --cog goes with --mass"),
+            (["-o", str(tmp_path / "e.xlsx")], "export --as csv: -o %s: the layout is "
+                                               "written as text (.csv or .txt), not .xlsx"
+             % (tmp_path / "e.xlsx"))):
+        assert main(base + extra) == 2, extra
+        err = capsys.readouterr().err
+        assert "trihydro: error: " + msg in err, err
+    assert not (tmp_path / "e.xlsx").exists()
+    assert main(["compare", payload, data("generic_hydrostatics.csv"), "--x-ref", "200"]) == 2
+    assert "--x-ref 200: outside the hulls' length" in capsys.readouterr().err

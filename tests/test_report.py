@@ -208,7 +208,8 @@ def test_report_refuses_kg_per_m3_and_writing_over_an_input(tmp_path, capsys):
     assert "not kg/m³ (give --rho 1.025)" in capsys.readouterr().err
     assert main(["report", MODEL, "--loading", CONDITIONS[0], "--lkg-tol", "1e-300",
                  "-o", str(tmp_path / "b.html")]) == 2
-    assert "--lkg-tol 1e-300: below 1e-06 m, finer than any KG means" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--lkg-tol 1e-300: below 1e-06 m, finer than any KG means" in err
 
 
 def test_report_checks_each_condition_and_honours_heel(tmp_path, capsys):

@@ -106,7 +106,8 @@ class Results:
                     json.loads("\n".join(lines + [torn]))
                 except ValueError:
                     refuse("line %d is" % i, "not JSON")
-                refuse("it is", "one JSON document, perhaps an input file, not one record a line")
+                refuse("it is", "one JSON document, perhaps an input file, not one record "
+                       "a line")
             if not (isinstance(rec, dict) and isinstance(rec.get("case"), str)
                     and isinstance(rec.get("ok"), bool)):
                 refuse("line %d is" % i, "not a record of a case")

@@ -6,7 +6,7 @@ import os
 import sys
 
 from .args import (add_loading_arguments, add_mass_arguments, add_model_arguments,
-                   add_output_arguments, add_rho_argument)
+                   add_output_arguments, add_rho_argument, heel_angle, number, trim_angle)
 from .common import (check_load_args, check_outputs_against, check_rho, emit,
                      load_from_args, load_model, parse_numbers, render)
 from ..errors import TrihydroError
@@ -74,6 +74,7 @@ def cmd_compare(args):
     if given:
         check_load_args(args)
     body = load_model(args)
+    check_x_ref(body, args.x_ref)
     load = load_from_args(args, body) if given else None
     cmp = compare(body, files, tol, rho=args.rho, x_ref=args.x_ref, loading=load,
                   allow_outside_cog=args.allow_outside_cog)
@@ -86,6 +87,32 @@ def cmd_compare(args):
     render(args, rows, ("quantity", "where", "attitude", "theirs", "ours", "diff", "band",
                         "ratio", "verdict"), {}, json_obj=obj, table_text=comparison_text(cmp))
     return 0 if cmp.passed else 1
+
+
+def check_x_ref(body, x, what="--x-ref"):
+    """The station of the drafts (and of the midship section of C_M) must lie on the
+    hulls' length: outside it C_M is 0 and C_P undefined, and far outside BML and MCT
+    lose their digits to cancellation."""
+    if x is None:
+        return
+    from ..io.compare import _x_extent
+    lo, hi = _x_extent(body)
+    if not lo <= x <= hi:
+        raise TrihydroError("%s %g: outside the hulls' length (x %.6g..%.6g m); it is the "
+                            "station of the drafts 'amidships' and of the midship section"
+                            % (what, x, lo, hi))
+
+
+def check_finite_rows(rows, drafts, heel, trim):
+    """No NaN is written silently: a quantity undefined at an attitude is an error."""
+    import math
+    for r, d in zip(rows, drafts):
+        bad = [k for k, v in r.items() if k != "origin_depth" and not math.isfinite(v)]
+        if bad:
+            raise TrihydroError("export: at draft %g m, heel %g deg, trim %g deg (--drafts, "
+                                "--heel-h, --trim) %s %s no value; refusing to write NaN"
+                                % (d, heel, trim, ", ".join(bad),
+                                   "has" if len(bad) == 1 else "have"))
 
 
 def _check_theirs_once(paths):
@@ -106,7 +133,14 @@ def cmd_export(args):
     drafts = parse_numbers(args.drafts, "--drafts") if args.drafts else None
     if args.loading or args.mass is not None:
         check_load_args(args)
+    ext = os.path.splitext(args.output or "")[1].lower()
+    if ext in (".xlsx", ".xlsm", ".xls", ".json", ".html", ".htm", ".pdf"):
+        raise TrihydroError("export --as %s: -o %s: the layout is written as text (.csv or "
+                            ".txt), not %s" % (args.as_, args.output, ext))
+    if args.cog is not None and args.mass is None:
+        raise TrihydroError("export: --cog goes with --mass (the load of the GZ table)")
     body = load_model(args)
+    check_x_ref(body, args.x_ref)
     gz = None
     if args.loading or args.mass is not None:
         load = load_from_args(args, body)
@@ -127,6 +161,7 @@ def cmd_export(args):
             hs = [hydrostatics(body, draft=d, heel=args.heel_h, trim=args.trim, rho=args.rho,
                                x_ref=args.x_ref) for d in drafts]
         rows = hydro_rows(body, hs, args.x_ref)
+        check_finite_rows(rows, drafts, args.heel_h, args.trim)
     write = WRITERS[args.as_]
     title = os.path.basename(body.source or "model")
     if args.as_ == "maxsurf":
@@ -164,7 +199,7 @@ def register(sub):
                    help="their decimal mark (default: detected)")
     p.add_argument("--tolerances", default=None, metavar="ur-l5|FILE",
                    help="tolerance bands: ur-l5 (default, IACS UR L5 Table 1) or a TOML file")
-    p.add_argument("--x-ref", type=float, default=None, metavar="X",
+    p.add_argument("--x-ref", type=number, default=None, metavar="X",
                    help="trihydro's station for drafts 'amidships' (m; default the middle "
                         "of the hulls' length)")
     add_mass_arguments(p)
@@ -186,13 +221,13 @@ def register(sub):
                    help="the layout to write")
     p.add_argument("--drafts", default=None, metavar="T1,T2,...|START:STOP:STEP",
                    help="drafts of the hydrostatics (m)")
-    p.add_argument("--heel-h", dest="heel_h", type=float, default=0.0, metavar="DEG",
+    p.add_argument("--heel-h", dest="heel_h", type=heel_angle, default=0.0, metavar="DEG",
                    help="heel of the hydrostatics (deg; default 0)")
-    p.add_argument("--trim", type=float, default=0.0, metavar="DEG",
+    p.add_argument("--trim", type=trim_angle, default=0.0, metavar="DEG",
                    help="trim of the hydrostatics (deg, > 0 bow down; default 0)")
     p.add_argument("--heel", default=None, metavar="START:STOP:STEP",
                    help="heels of the GZ curve (deg; default 0:90:5), with a load")
-    p.add_argument("--x-ref", type=float, default=None, metavar="X",
+    p.add_argument("--x-ref", type=number, default=None, metavar="X",
                    help="station of the drafts (m; default the middle of the hulls' length)")
     add_mass_arguments(p)
     add_loading_arguments(p)

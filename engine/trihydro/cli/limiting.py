@@ -2,7 +2,8 @@
 from __future__ import annotations
 
 from .args import (add_model_arguments, add_output_arguments, add_parallel_arguments,
-                   add_perpendicular_arguments, add_rho_argument, add_x_origin_argument)
+                   add_perpendicular_arguments, add_rho_argument, add_x_origin_argument,
+                   number)
 from .common import (check_positive, check_rho, load_model, notes_text, parse_numbers,
                      render, sweep_map, write_plot)
 from ..errors import TrihydroError
@@ -41,7 +42,8 @@ def check_tol(tol, what):
     from ..stability.limiting_kg import MIN_TOL
     check_positive(tol, what)
     if tol < MIN_TOL:
-        raise TrihydroError("%s %g: below %g m, finer than any KG means" % (what, tol, MIN_TOL))
+        raise TrihydroError("%s %g: below %g m, finer than any KG means"
+                            % (what, tol, MIN_TOL))
 
 
 def row_notes(rows):
@@ -117,7 +119,7 @@ def register(sub):
                         "out of the verdict)")
     p.add_argument("--heel", default="0:90:1", metavar="START:STOP:STEP",
                    help="heels of each GZ curve (deg; default 0:90:1)")
-    p.add_argument("--tol", type=float, default=1e-3, metavar="M",
+    p.add_argument("--tol", type=number, default=1e-3, metavar="M",
                    help="KG resolution (m; default 0.001)")
     p.add_argument("--kg-range", default=None, metavar="MIN,MAX",
                    help="search range of KG (m; default the baseline to the top of the hulls)")

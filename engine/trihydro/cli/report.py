@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import sys
 
-from .args import add_model_arguments, add_rho_argument
+from .args import add_model_arguments, add_rho_argument, number
 from .common import check_outputs_against, check_rho, load_model, parse_numbers, progress
 from ..errors import TrihydroError
 
@@ -57,6 +57,8 @@ def cmd_report(args):
                              ("damage criteria file", args.damage_criteria)])
     check_rho(args.rho)
     body = load_model(args)
+    from .compare import check_x_ref
+    check_x_ref(body, args.x_ref)
     opt = options_from_args(args, body)
     booklet = build_booklet(body, args.loading, opt, title=args.title,
                             progress=lambda total: progress(None, total=total, desc="booklet"))
@@ -105,9 +107,9 @@ def register(sub):
     p.add_argument("--lkg-displacements", default=None, metavar="LIST",
                    help="displacements of the limiting KG curve (t; default 3 around the "
                         "conditions')")
-    p.add_argument("--lkg-tol", type=float, default=0.005, metavar="M",
+    p.add_argument("--lkg-tol", type=number, default=0.005, metavar="M",
                    help="KG resolution of the limiting KG curve (m; default 0.005)")
-    p.add_argument("--x-ref", type=float, default=None, metavar="X",
+    p.add_argument("--x-ref", type=number, default=None, metavar="X",
                    help="the amidships station (m; default the middle of the hulls' length)")
     p.add_argument("--title", default=None, help="the booklet's title")
     p.add_argument("--damage-cases", default=None, metavar="FILE",
