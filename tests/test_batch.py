@@ -455,3 +455,23 @@ def test_resume_refuses_a_file_that_is_not_these_results(tmp_path, capsys):
         assert main(["-q", "batch", jobs, "-o", str(out), "--resume", "--workers", "1"]) == 0
         rec, = [json.loads(x) for x in out.read_text().splitlines()]
         assert rec["case"] == "a" and rec["ok"]
+
+
+def test_nested_batch_bad_plots_and_too_many_workers_are_refused(tmp_path, capsys):
+    jobs = write_jobs(tmp_path, '[[case]]\nname = "a"\ncommand = "batch"\nmodel = "%s"\n'
+                                '[[case]]\nname = "b"\ncommand = "gz"\nmodel = "%s"\n'
+                                'mass = 2700\ncog = "50,0,4"\nplot = "b.bmp"\n'
+                      % (WIGLEY, WIGLEY))
+    for extra in (["--list"], []):
+        assert main(["batch", jobs] + extra) == 2
+        err = capsys.readouterr().err
+        assert 'case "a": a case cannot be a batch (give its cases in this jobs file)' in err
+        assert 'case "b": --plot b.bmp: unknown format \'bmp\'' in err
+        assert "Traceback" not in err
+    one = write_jobs(tmp_path, '[[case]]\nname = "a"\ncommand = "gz"\nmodel = "%s"\n'
+                               'mass = 2700\ncog = "50,0,4"\n' % WIGLEY, name="one.toml")
+    assert main(["batch", one, "--workers", "100000"]) == 2
+    assert ("trihydro: error: --workers 100000: more than 256 worker processes (each loads "
+            "the model); give at most 256\n") == capsys.readouterr().err
+    assert main(["limiting-kg", WIGLEY, "--displacements", "2700", "--workers", "1000"]) == 2
+    assert "--workers 1000: more than 256 worker processes" in capsys.readouterr().err

@@ -17,6 +17,9 @@ MAX_TRIANGLES = 5000000
 #: Largest magnitude of a coordinate (m or model units): beyond it, squares and cross
 #: products of coordinates overflow float64 and the moments are not finite.
 MAX_COORDINATE = 1e100
+#: The most worker processes of a batch or a sweep (``--workers``): more would only
+#: exhaust the machine's processes and memory (each loads the model).
+MAX_WORKERS = 256
 
 
 def check_count(count, what, limit=None, option="--max-points"):

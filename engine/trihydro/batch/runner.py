@@ -485,7 +485,7 @@ def _run_local(todo, mod, runner_name, workers, finished, timings=None):
         os.makedirs(markers)
         while jobs:
             broken = []
-            with cf.ProcessPoolExecutor(max_workers=workers) as pool:
+            with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
                 futures = {}
                 for i, (c, m, files) in enumerate(jobs):
                     marker = os.path.join(markers, "%d" % i)

@@ -11,6 +11,14 @@ import sys
 from ..errors import TrihydroError
 from .args import count, number
 
+
+def check_workers(workers):
+    """At most :data:`trihydro.limits.MAX_WORKERS` worker processes."""
+    from ..limits import MAX_WORKERS
+    if workers is not None and workers > MAX_WORKERS:
+        raise TrihydroError("--workers %d: more than %d worker processes (each loads the "
+                            "model); give at most %d" % (workers, MAX_WORKERS, MAX_WORKERS))
+
 def cmd_batch(args):
     from ..batch import command_lines, executors, read_jobs, run, summary, validate
     from ..batch.runner import print_progress_bar
@@ -18,6 +26,7 @@ def cmd_batch(args):
     cases = read_jobs(args.jobs)
     if args.workers is not None and args.workers < 1:
         raise TrihydroError("--workers must be at least 1 (got %d)" % args.workers)
+    check_workers(args.workers)
     from ..fileio import check_output
     out = None if args.output in (None, "-") else args.output
     if args.resume and out is None:

@@ -54,6 +54,9 @@ def _subparser(command):
     p = _parser()
     for action in p._actions:
         if isinstance(action, argparse._SubParsersAction):
+            if command == "batch":
+                raise _ArgError("a case cannot be a batch (give its cases in this jobs "
+                                "file)")
             if command in action.choices:
                 return action.choices[command]
             known = sorted(c for c in action.choices if c not in ("run", "batch"))
@@ -159,6 +162,11 @@ def validate(cases):
             continue
         if not os.path.isfile(args.model):
             missing.setdefault(args.model, []).append(c.name)
+        try:
+            from .common import check_outputs
+            check_outputs(args)        # a --plot of an unknown format, an unwritable folder
+        except TrihydroError as exc:
+            errors.append('case "%s": %s' % (c.name, exc))
         try:
             input_files(c)
         except TrihydroError as exc:

@@ -70,6 +70,8 @@ def cmd_limiting_kg(args):
     body = load_model(args)
     opt = options_from_args(args, body)
     grid = [(d, t, rules, opt) for d in displacements for t in trims]
+    from .batch import check_workers
+    check_workers(args.workers)
     rows = sweep_map(args, _point, body, grid, desc="limiting KG")
     result = LimitingKGResult(rows=rows, criteria=rules.source, options=opt)
     table = [r.as_dict() for r in rows]
