@@ -264,3 +264,146 @@ def test_kn_table_and_loading_condition(body, tmp_path):
     t.write_text("Displacement (t),Heel (deg),KN (m)\n1400,200,1.0\n")
     with pytest.raises(TrihydroError, match="no common heels"):
         compare(body, [read_theirs(str(t))])
+
+
+def test_no_output_over_an_input(payload, tmp_path, capsys):
+    """-o and --plot DIR are refused, before any work, on any input: a results file, the
+    mapping, the tolerances, the loading; the folder must be one; a file given twice."""
+    theirs = tmp_path / "theirs.csv"
+    theirs.write_text(open(data("generic_hydrostatics.csv")).read())
+    other = tmp_path / "other.csv"
+    other.write_text(theirs.read_text())
+    mapping, tol, cond = (tmp_path / n for n in ("map.toml", "tol.toml", "ls.toml"))
+    mapping.write_text("[columns]\n")
+    tol.write_text("[tolerance.kmt]\nabsolute = 0.25\n")
+    cond.write_text("[lightship]\nmass = 1400.0\ncog = [35.78, 0.0, 7.5]\n")
+    before = {p: p.read_bytes() for p in (theirs, other, mapping, tol, cond)}
+    for extra, out, desc in (([], theirs, "results file"),
+                             ([str(other)], other, "results file"),
+                             (["--mapping", str(mapping)], mapping, "mapping file"),
+                             (["--tolerances", str(tol)], tol, "tolerance file"),
+                             (["--loading", str(cond)], cond, "loading condition file")):
+        assert main(["compare", payload, str(theirs)] + extra + ["-o", str(out)]) == 2
+        assert ("-o %s is the %s: refusing to write over an input" % (out, desc)
+                in capsys.readouterr().err)
+    plots = tmp_path / "plots"
+    plots.mkdir()
+    inside = plots / "compare_draft.png"
+    inside.write_text(theirs.read_text())
+    before[inside] = inside.read_bytes()
+    assert main(["compare", payload, str(inside), "--plot", str(plots)]) == 2
+    assert "is the results file: refusing" in capsys.readouterr().err
+    assert main(["compare", payload, str(theirs), "--plot", str(theirs)]) == 2
+    err = capsys.readouterr().err
+    assert err == "trihydro: error: --plot %s: is not a folder\n" % theirs
+    assert main(["compare", payload, str(theirs), "--plot", "/proc/x"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("trihydro: error: --plot /proc/x: cannot write in the folder /proc")
+    assert main(["compare", payload, str(theirs), str(tmp_path / ".." / tmp_path.name
+                                                      / "theirs.csv")]) == 2
+    assert "is given twice" in capsys.readouterr().err
+    assert all(p.read_bytes() == b for p, b in before.items())
+    # A folder that does not exist yet is made.
+    assert main(["-q", "compare", payload, str(theirs), "--plot",
+                 str(tmp_path / "new" / "dir")]) == 0
+    assert (tmp_path / "new" / "dir" / "compare_displacement.png").exists()
+
+
+def test_rho_in_kg_per_m3_is_refused(payload, tmp_path, capsys):
+    for argv in (["compare", payload, data("generic_hydrostatics.csv")],
+                 ["export", payload, "--as", "csv", "--drafts", "3"]):
+        assert main(argv + ["--rho", "1025"]) == 2
+        assert "not kg/m³ (give --rho 1.025)" in capsys.readouterr().err
+
+
+def test_contradictions_are_refused_not_resolved(payload, tmp_path, capsys):
+    """Two units of one dimension, a quantity in two columns (or mapped twice), rows of
+    another width than the header, a MAXSURF row of non-finite or too few values and
+    their G in mm: each one error line that names the place."""
+    t = tmp_path / "t.csv"
+    t.write_text("Draft,Displacement\n3.3,1400.449\n")
+    for units, msg in ((["m,t,kg"], "t and kg are both mass units"),
+                       (["m,t,deg,rad"], "deg and rad are both angle units"),
+                       (["m,t", "ft"], "m and ft are both length units")):
+        with pytest.raises(TrihydroError, match="--their-units: " + msg):
+            read_theirs(str(t), their_units=units)
+    assert read_theirs(str(t), their_units=["m,t,t"]).records    # the same unit twice
+    t.write_text("Draft (m),Displacement (t),Displacement [t]\n3.3,1400.449,1400\n")
+    with pytest.raises(TrihydroError) as e:
+        read_theirs(str(t))
+    assert str(e.value) == ("t.csv, header of line 1: columns 'Displacement (t)' and "
+                            "'Displacement [t]' are both displacement: keep one (or map "
+                            "one to another quantity)")
+    t.write_text("Tiefgang;Verdr.;Disp (t)\n3,3;1400,449;1400\n")
+    m = tmp_path / "map.toml"
+    m.write_text('[columns]\n"Tiefgang" = "draft"\n"Verdr." = "displacement"\n')
+    with pytest.raises(TrihydroError, match="columns 'Verdr.' and 'Disp \\(t\\)' are both"):
+        read_theirs(str(t), mapping=str(m))
+    for text, msg in (("Draft (m),Displacement (t),KMt (m)\n3.3,1400.449,14.2\n3.4,1450\n",
+                       "t.csv, line 3: 2 cells where the header on line 1 has 3"),
+                      ("Draft (m),Displacement (t)\n3.3,1400.449,5\n",
+                       "t.csv, line 2: 3 cells where the header on line 1 has 2")):
+        t.write_text(text)
+        with pytest.raises(TrihydroError) as e:
+            read_theirs(str(t))
+        assert str(e.value) == msg
+    t.write_text("Draft (m),Displacement (t),\n3.3,1400.449,\n")     # a trailing delimiter
+    assert read_theirs(str(t)).records
+    text = open(data("maxsurf_condition.txt")).read()
+    ms = tmp_path / "ms.txt"
+    for old, new, msg in (
+            ("KG m                          7.500", "KG m                          nan",
+             "ms.txt, line 24: 'nan' is not a finite number"),
+            ("GZ m                   -0.000  0.431  0.724  1.065  1.444  1.862  2.081  "
+             "1.476  0.828  0.298", "GZ m    -0.000  0.431  0.724",
+             "ms.txt, line 43: GZ m has 3 value(s) where Heel to Starboard deg (line 42) "
+             "has 10")):
+        assert old in text
+        ms.write_text(text.replace(old, new))
+        with pytest.raises(TrihydroError) as e:
+            read_theirs(str(ms))
+        assert str(e.value) == msg
+    old = "Total Loadcase             1400.000      35.780      7.500"
+    assert old in text
+    ms.write_text(text.replace(old, "Total Loadcase             1400.000      35780"
+                                    "      7500"))
+    assert main(["compare", payload, str(ms)]) == 2
+    err = capsys.readouterr().err
+    assert "line 43: their condition's centre of gravity (35780, 0, 7500) m lies" in err
+    assert "is it in mm? (in metres it would be (35.78, 0, 7.5))" in err
+    # An empty or unknown file: one line.
+    for content, msg in (("", "e.csv: the file is empty"),
+                         ("hello\n", "e.csv: no header row maps to the quantities")):
+        e_csv = tmp_path / "e.csv"
+        e_csv.write_text(content)
+        assert main(["compare", payload, str(e_csv)]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("trihydro: error: " + msg) and err.count("\n") == 1, err
+
+
+def test_export_refuses_what_it_cannot_write_truly(payload, tmp_path, capsys):
+    """No NaN written, no station off the hulls, angles checked by argparse with the
+    option's name, a layout in a file of another format, --cog without --mass."""
+    base = ["export", payload, "--as", "csv", "--drafts", "3.3"]
+    for extra, msg in (
+            (["--trim", "90"], "export: at draft 3.3 m, heel 0 deg, trim 90 deg (--drafts, "
+                               "--heel-h, --trim) draft, draft_ap, draft_fp, draft_lcf have "
+                               "no value; refusing to write NaN"),
+            (["--x-ref", "-50"], "--x-ref -50: outside the hulls' length (x 0..102 m)"),
+            (["--x-ref", "1e9"], "--x-ref 1e+09: outside the hulls' length"),
+            (["--heel-h", "200"], "export: argument --heel-h: heel angles must lie within "
+                                  "[-180, 180] deg (got 200)"),
+            (["--heel-h", "nan"], "export: argument --heel-h: expected a finite number, "
+                                  "got 'nan'"),
+            (["--trim", "91"], "export: argument --trim: trim angles must lie within "
+                               "[-90, 90]"),
+            (["--cog", "35,0,7"], "export: --cog goes with --mass"),
+            (["-o", str(tmp_path / "e.xlsx")], "export --as csv: -o %s: the layout is "
+                                               "written as text (.csv or .txt), not .xlsx"
+             % (tmp_path / "e.xlsx"))):
+        assert main(base + extra) == 2, extra
+        err = capsys.readouterr().err
+        assert "trihydro: error: " + msg in err, err
+    assert not (tmp_path / "e.xlsx").exists()
+    assert main(["compare", payload, data("generic_hydrostatics.csv"), "--x-ref", "200"]) == 2
+    assert "--x-ref 200: outside the hulls' length" in capsys.readouterr().err

@@ -23,6 +23,9 @@ MAX_COORDINATE = 1e100
 #: The most added-weight stages of flooding a damage case may be solved in: the rules ask
 #: for a handful (MSC.1/Circ.1461 §9; SOLAS II-1 Reg. 7-2.2), each stage is an equilibrium.
 MAX_STAGES = 200
+#: The most worker processes of a batch or a sweep (``--workers``): more would only
+#: exhaust the machine's processes and memory (each loads the model).
+MAX_WORKERS = 256
 
 
 def check_count(count, what, limit=None, option="--max-points"):

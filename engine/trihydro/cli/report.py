@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import sys
 
-from .args import add_model_arguments, add_rho_argument
-from .common import check_positive, load_model, parse_numbers, progress
+from .args import add_model_arguments, add_rho_argument, number
+from .common import check_outputs_against, check_rho, load_model, parse_numbers, progress
 from ..errors import TrihydroError
 
 
@@ -12,7 +12,9 @@ def options_from_args(args, body):
     from ..report.booklet import BookletOptions
     from ..report.render import needs_figures
     from .stability import _downflooding
-    check_positive(args.rho, "--rho")
+    from .limiting import check_tol
+    check_rho(args.rho)
+    check_tol(args.lkg_tol, "--lkg-tol")
     heels = parse_numbers(args.heel, "--heel")
     if min(heels) < 0 or max(heels) > 180:
         raise TrihydroError("--heel: the booklet's GZ curves use heels within [0, 180] deg")
@@ -40,7 +42,8 @@ def options_from_args(args, body):
                           kn_masses=opt_list(args.kn_masses, "--kn-masses"),
                           lkg_displacements=opt_list(args.lkg_displacements,
                                                      "--lkg-displacements"),
-                          lkg_tol=args.lkg_tol, x_ref=args.x_ref)
+                          lkg_tol=args.lkg_tol, x_ref=args.x_ref,
+                          allow_outside_cog=args.allow_outside_cog)
 
 
 def cmd_report(args):
@@ -49,7 +52,13 @@ def cmd_report(args):
     if not args.output.lower().endswith((".html", ".htm", ".pdf", ".xlsx")):
         raise TrihydroError("report: -o %s: the booklet is written as .html, .pdf or .xlsx"
                             % args.output)
+    check_outputs_against(args, [("loading condition file", p) for p in args.loading]
+                          + [("damage cases file", args.damage_cases),
+                             ("damage criteria file", args.damage_criteria)])
+    check_rho(args.rho)
     body = load_model(args)
+    from .compare import check_x_ref
+    check_x_ref(body, args.x_ref)
     opt = options_from_args(args, body)
     booklet = build_booklet(body, args.loading, opt, title=args.title,
                             progress=lambda total: progress(None, total=total, desc="booklet"))
@@ -98,9 +107,9 @@ def register(sub):
     p.add_argument("--lkg-displacements", default=None, metavar="LIST",
                    help="displacements of the limiting KG curve (t; default 3 around the "
                         "conditions')")
-    p.add_argument("--lkg-tol", type=float, default=0.005, metavar="M",
+    p.add_argument("--lkg-tol", type=number, default=0.005, metavar="M",
                    help="KG resolution of the limiting KG curve (m; default 0.005)")
-    p.add_argument("--x-ref", type=float, default=None, metavar="X",
+    p.add_argument("--x-ref", type=number, default=None, metavar="X",
                    help="the amidships station (m; default the middle of the hulls' length)")
     p.add_argument("--title", default=None, help="the booklet's title")
     p.add_argument("--damage-cases", default=None, metavar="FILE",
