@@ -233,8 +233,8 @@ def test_report_checks_each_condition_and_honours_heel(tmp_path, capsys):
     assert "too small to float meaningfully" in err and "draft" not in err
     assert main(["report", MODEL, "--loading", CONDITIONS[0], "--heel", "0:10:1",
                  "-o", out]) == 2
-    assert ("angle 30° is outside the GZ curve's range [0°, 10°]"
-            in capsys.readouterr().err)
+    assert ('the GZ curve stops at 10° (--heel): criterion "area_0_30" of is2008.toml '
+            "needs 30°" in capsys.readouterr().err)
     assert not os.path.exists(out)
 
 

@@ -57,7 +57,8 @@ class BookletOptions:
     :func:`trihydro.damage.solve`'s ``method``, ``stages``, ``heels``. ``figures``: draw
     the figures (matplotlib; an XLSX booklet has none: see
     :func:`trihydro.report.render.needs_figures`). ``allow_outside_cog``: a condition's
-    centre of gravity far outside the model is a note, not an error.
+    centre of gravity far outside the model is a note, not an error. ``heels_from``: what
+    set the heels, named when a criterion needs more of the curve (the CLI's ``--heel``).
     """
 
     rho: float = RHO_SEA
@@ -79,6 +80,7 @@ class BookletOptions:
     damage_heels: Optional[tuple] = None
     figures: bool = True
     allow_outside_cog: bool = False
+    heels_from: Optional[str] = None
 
 
 def table(tid, title, columns, rows, note=""):
@@ -163,7 +165,8 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     res = gz_curve(body, load, heels, rho=opt.rho, downflooding=list(opt.downflooding),
                    x_ref=x_ref)
     wd = weather_ship_data(body, res, opt.rho) if opt.weather is not None else None
-    results = evaluate(rules, res.curve(), weather=opt.weather, weather_defaults=wd)
+    results = evaluate(rules, res.curve(), weather=opt.weather, weather_defaults=wd,
+                       heels_from=opt.heels_from)
     c = Condition(name=name, source=os.path.basename(str(path)), loading=cond,
                   equilibrium=eq, gz=res, results=results,
                   notes=list(cond.notes) + list(eq.notes) + list(res.notes)
