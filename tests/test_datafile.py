@@ -52,6 +52,16 @@ def test_not_utf8(tmp_path):
     assert error(p) == "latin.toml: not UTF-8 text (invalid start byte)"
 
 
+def test_a_byte_order_mark_is_not_text(tmp_path):
+    """Windows editors (Notepad) start UTF-8 files with a BOM: TOML and JSON alike read
+    as without it, and the lines are counted the same."""
+    t = write(tmp_path, "bom.toml", b'\xef\xbb\xbf[meta]\nname = "x"\n', "wb")
+    j = write(tmp_path, "bom.json", b'\xef\xbb\xbf{"meta": {"name": "x"}}', "wb")
+    assert read_data(t).data == read_data(j).data == {"meta": {"name": "x"}}
+    bad = write(tmp_path, "bad.toml", b'\xef\xbb\xbf[meta]\nname = \n', "wb")
+    assert "line 2" in error(bad)
+
+
 def test_unknown_extension(tmp_path):
     assert error(write(tmp_path, "a.yaml", "x: 1"), "jobs file") == (
         "a.yaml: unknown jobs file type '.yaml' (use .toml or .json)")

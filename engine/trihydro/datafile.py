@@ -160,7 +160,7 @@ def read_data(path, what="file", messages=None) -> DataFile:
     except OSError as exc:
         raise fail("unreadable", reason=exc.strerror or str(exc)) from None
     try:
-        text = raw.decode("utf-8")
+        text = raw.decode("utf-8-sig")     # a byte-order mark (Windows editors) is no text
     except UnicodeDecodeError as exc:
         raise fail("utf8", reason=exc.reason) from None
     fmt = FORMATS.get(ext)
