@@ -357,3 +357,37 @@ def test_payload_refuses_strings_where_numbers_are_expected(tmp_path):
         model.write_text(json.dumps({"units": "m", "components": [c]}))
         r = run("hydrostatics", model, "--draft", "1", "--no-cache")
         assert r.returncode == 2 and msg in r.stderr, r.stderr
+
+
+def test_units_option_with_a_payload_and_a_3dm(tmp_path, box_stl):
+    """--units: the unit of a payload without a "units" key; one that says another, or a
+    .3dm whose document units differ, is an error naming both; an unknown unit names the
+    option and lists the units."""
+    import json
+    from conftest import run_cli as run
+    v, f = shapes.box(100000.0, 10000.0, 10000.0)          # a 100 x 10 x 10 m box in mm
+    comps = [{"name": "hull", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]
+    nokey = tmp_path / "mm_nokey.json"
+    nokey.write_text(json.dumps({"components": comps}))
+    r = run("hydrostatics", str(nokey), "--units", "mm", "--draft", "4", "--format", "json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["rows"][0]["volume"] == pytest.approx(4000.0, rel=1e-12)
+    r = run("hydrostatics", str(nokey), "--draft", "4")
+    assert r.returncode == 2 and "is it in millimetres? Pass --units mm" in r.stderr
+    keyed = tmp_path / "m.json"
+    keyed.write_text(json.dumps({"units": "mm", "components": comps}))
+    r = run("hydrostatics", str(keyed), "--units", "m", "--draft", "4")
+    assert r.returncode == 2 and r.stderr.count("trihydro: error:") == 1
+    assert ('m.json: --units m, but the payload says "units": "mm"; drop --units' in r.stderr)
+    r = run("hydrostatics", str(keyed), "--units", "millimetres", "--draft", "4")
+    assert r.returncode == 0, r.stderr
+    barge = os.path.join(ROOT, "samples", "barge.3dm")
+    r = run("hydrostatics", barge, "--units", "ft", "--draft", "2")
+    assert r.returncode == 2
+    assert ("barge.3dm: --units ft, but the document's units are Meters (a .3dm's document "
+            "units are the model's" in r.stderr)
+    assert run("hydrostatics", barge, "--units", "m", "--draft", "2").returncode == 0
+    r = run("hydrostatics", box_stl, "--units", "furlong", "--draft", "1")
+    assert r.returncode == 2
+    assert ("--units 'furlong': unknown length unit (use m, mm, cm, dm, km, in, ft, yd"
+            in r.stderr)

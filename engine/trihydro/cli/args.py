@@ -67,8 +67,9 @@ def add_model_arguments(p):
     p.add_argument("model", metavar="MODEL",
                    help="model file: .3dm, .stl, .obj, .ply, .off or a .json payload")
     p.add_argument("--units", default=None,
-                   help="length unit of a mesh file (m, mm, cm, ft, in; default m; a model "
-                        "more than 5 km across needs it said)")
+                   help="length unit of a mesh file or of a .json payload without "
+                        "\"units\" (m, mm, cm, ft, in; default m; a model more than 5 km "
+                        "across needs it said); a .3dm's document units are its own")
     p.add_argument("--tank-shell", action="append", default=None, metavar="NAME=SHELL",
                    dest="tank_shell",
                    help="an inner shell of a mesh file is a tank named NAME (SHELL: its "

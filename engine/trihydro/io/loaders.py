@@ -20,7 +20,7 @@ import os
 from ..errors import TrihydroError
 from ..hydro.payload import (_finish, make_components, roles_for,  # noqa: F401 -- shared
                              body_from_payload, parse_shell_roles)
-from ..units import to_metres  # noqa: F401
+from ..units import to_metres
 
 MESH_EXTENSIONS = (".stl", ".obj", ".ply", ".off")
 
@@ -32,8 +32,10 @@ def load(path, units=None, role="hull", resolution=None, mirror=None, tanks=None
     ----------
     path : str
     units : str, optional
-        Length unit of a mesh file (default m). The JSON payload and .3dm carry their own.
-        Without it, a mesh file whose size says millimetres is an error.
+        Length unit of a mesh file (default m), or of a JSON payload without a ``"units"``
+        key. A payload that says its unit keeps it: another ``units`` is an error naming
+        both, as is one other than a .3dm's document units (they are the model's).
+        Without it, a mesh file or payload whose size says millimetres is an error.
     role : str
         Role given to the objects of a mesh file.
     resolution : trihydro.nurbs.sampler.Resolution, optional
@@ -49,16 +51,21 @@ def load(path, units=None, role="hull", resolution=None, mirror=None, tanks=None
         raise TrihydroError("%s: no such file" % path)
     if os.path.isdir(path):
         raise TrihydroError("%s: is a folder, not a model file" % path)
+    if units is not None:
+        check_units_option(units)
     ext = os.path.splitext(path)[1].lower()
     if ext == ".json":
-        return load_payload_file(path, tanks=tanks)
+        return load_payload_file(path, tanks=tanks, units=units)
     if ext == ".3dm":
         from ..rhino.file3dm import load_3dm
-        return load_3dm(path, resolution=resolution, mirror=mirror, tanks=tanks)
+        body = load_3dm(path, resolution=resolution, mirror=mirror, tanks=tanks)
+        if units is not None:
+            _check_document_units(body, units, path)
+        return body
     if ext in MESH_EXTENSIONS:
         return load_mesh(path, units=units, role=role, tanks=tanks)
-    raise TrihydroError("%s: unknown model format %r (use .stl, .obj, .ply, .off, .json or .3dm)"
-                        % (path, ext or "(no extension)"))
+    raise TrihydroError("%s: unknown model format %r (use .stl, .obj, .ply, .off, .json or "
+                        ".3dm)" % (path, ext or "(no extension)"))
 
 
 def load_mesh(path, units=None, role="hull", tanks=None):
@@ -87,8 +94,37 @@ def load_mesh(path, units=None, role="hull", tanks=None):
     return _finish(comps, path, explicit_units=units is not None)
 
 
-def load_payload_file(path, tanks=None):
-    """Read the JSON payload file (see the module docstring)."""
+def check_units_option(units):
+    """``--units``: a unit it knows (the error names the option and lists them)."""
+    from ..units import TO_METRES, TYPED
+    if str(units).strip().lower() not in TO_METRES:
+        raise TrihydroError("--units %r: unknown length unit (use %s, or their names: "
+                            "metres, millimetres, feet, inches...)"
+                            % (units, ", ".join(TYPED)))
+
+
+def _same_unit(a, b):
+    """Whether two unit names mean the same length (``"mm"`` and ``"millimetres"`` do)."""
+    return abs(to_metres(a, "--units") / to_metres(b, "--units") - 1.0) < 1e-12
+
+
+def _check_document_units(body, units, path):
+    """``--units`` with a .3dm: the document units are the model's, another is an error."""
+    meta = body.meta or {}
+    mpu = meta.get("metres_per_unit")
+    if mpu is not None and abs(to_metres(units, "--units") / mpu - 1.0) > 1e-12:
+        raise TrihydroError("%s: --units %s, but the document's units are %s (a .3dm's "
+                            "document units are the model's; drop --units, or set the "
+                            "document units in Rhino)"
+                            % (os.path.basename(path), units, meta.get("units")))
+
+
+def load_payload_file(path, tanks=None, units=None):
+    """Read the JSON payload file (see the module docstring).
+
+    ``units`` (``--units``) is the length unit of a payload without a ``"units"`` key; a
+    payload that says another is an error naming both.
+    """
     from ..datafile import DuplicateKeyError, duplicate_message, json_loads
     try:
         with open(path, "r", encoding="utf-8") as fh:
@@ -102,4 +138,13 @@ def load_payload_file(path, tanks=None):
         raise TrihydroError("%s: not a JSON text file" % path)
     except RecursionError:
         raise TrihydroError("%s: nested too deeply to be a model payload" % path)
-    return body_from_payload(data, source=os.path.basename(path), tanks=tanks)
+    src = os.path.basename(path)
+    if units is not None and isinstance(data, dict):
+        if "units" not in data:
+            data = dict(data, units=units)
+        elif not isinstance(data["units"], str) or not _same_unit(data["units"], units):
+            to_metres(data["units"], src)       # an unknown unit in the file: that error
+            raise TrihydroError("%s: --units %s, but the payload says \"units\": %s; "
+                                "drop --units (the payload's own unit is used) or correct "
+                                "the payload" % (src, units, json.dumps(data["units"])))
+    return body_from_payload(data, source=src, tanks=tanks)
