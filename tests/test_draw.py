@@ -309,6 +309,24 @@ def test_a_model_that_is_not_3dm_is_a_clear_error(tmp_path, capsys):
     assert "must be a .3dm file" in capsys.readouterr().err
 
 
+def test_an_output_that_is_not_3dm_and_two_loads_are_errors(box_files, tmp_path, capsys):
+    """-o out.stl would hold a .3dm under another name; --equilibrium MASS,... with
+    --loading would drop one of the two loads: both are refused before any work."""
+    out = tmp_path / "o.stl"
+    assert main(["draw", box_files["m"], "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "draw: -o must name a .3dm file" in err and not out.exists()
+    loading = tmp_path / "loading.json"
+    loading.write_text(json.dumps({"lightship": {"mass": 1000.0, "cog": [20.0, 0.5, 3.0]}}))
+    out = tmp_path / "o.3dm"
+    assert main(["draw", box_files["m"], "--equilibrium", "1000,20,0,3", "--loading",
+                 str(loading), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("trihydro: error:") == 1 and not out.exists()
+    assert ("--loading gives the mass and centre of gravity: leave out --equilibrium's "
+            "MASS,LCG,TCG,VCG" in err)
+
+
 def test_millimetre_document_scales_drawing_and_values(box_files, tmp_path):
     """Geometry in mm, values in document units: lengths ×1000, areas ×1e6, tonnes as t."""
     out_m, out_mm = tmp_path / "m.3dm", tmp_path / "mm.3dm"

@@ -67,6 +67,14 @@ def cmd_draw(args):
     if not args.model.lower().endswith(".3dm"):
         raise TrihydroError("draw: MODEL must be a .3dm file (the drawing goes into a copy "
                             "of it); got %s" % args.model)
+    if not str(args.output).lower().endswith(".3dm"):
+        raise TrihydroError("draw: -o must name a .3dm file (the drawing is a copy of MODEL "
+                            "with the drawings added); got %s" % args.output)
+    if args.loading is not None and args.equilibrium not in (None, "model"):
+        # As equilibrium refuses --loading with --mass: two loads, one would be ignored.
+        raise TrihydroError("--loading gives the mass and centre of gravity: leave out "
+                            "--equilibrium's MASS,LCG,TCG,VCG (--equilibrium alone draws "
+                            "the condition's)")
     body = load_model(args)
     if args.rho is None:
         # As the plugin does: the document's density, else sea water. A bad value is
