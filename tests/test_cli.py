@@ -169,6 +169,38 @@ def test_negative_ranges_need_no_equals_sign():
         ["gz", "m.stl", "--heel=-30:90:5", "--mass", "3"]
     assert _join_negative_ranges(["--heel", "-10,0,10"]) == ["--heel=-10,0,10"]
     assert _join_negative_ranges(["--heel", "-5"]) == ["--heel", "-5"]     # argparse copes
+    assert _join_negative_ranges(["--heel", "-.5,1"]) == ["--heel=-.5,1"]
+
+
+@pytest.mark.parametrize("text,value", [("-1e5", -1e5), ("-1.5E-3", -1.5e-3), ("-.5", -0.5),
+                                        ("-2", -2.0), ("-1.e2", -100.0), ("-3e+1", -30.0)])
+def test_negative_numbers_in_any_notation_are_option_values(text, value):
+    """argparse took '-1e5' for an option ("expected one argument"): every option that
+    takes a number reads a negative one in any notation."""
+    from trihydro.cli.main import build_parser
+    p = build_parser("hydrostatics")
+    a = p.parse_args(["hydrostatics", "m.json", "--ap", text, "--fp", text, "--x-ref", text,
+                      "--draft", text])
+    assert (a.ap, a.fp, a.x_ref, a.draft) == (value,) * 3 + (text,)
+    a = build_parser("kn").parse_args(["kn", "m.json", "--mass", "1", "--lcg", text,
+                                       "--heel", text])
+    assert (a.lcg, a.heel) == (value, text)
+    assert parse_numbers(text) == [value]
+
+
+def test_negative_numbers_reach_the_command(wigley_stl):
+    r = run("hydrostatics", wigley_stl, "--draft", "0.3", "--ap", "-1e-1", "--fp", "1.5E0",
+            "--format", "json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["perpendiculars"]["ap"] == -0.1
+
+
+@pytest.mark.parametrize("text", ["0,,10", ",10", "10,", "1, ,2"])
+def test_an_empty_list_item_is_an_error_naming_the_option(wigley_stl, text):
+    r = run("gz", wigley_stl, "--mass", "0.05", "--cog", "0.5,0,0.1", "--heel", text)
+    assert r.returncode == 2 and r.stderr.count("trihydro: error:") == 1
+    assert ("--heel %r: an empty item in the comma list (expected numbers separated by "
+            "single commas)" % text) in r.stderr
 
 
 def _boxes_payload(tmp_path, boxes):

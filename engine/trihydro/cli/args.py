@@ -8,8 +8,26 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 
 from ..constants import RHO_SEA
+
+#: A negative number in any notation (``-3``, ``-.5``, ``-1e5``, ``-1.5E-3``): a value, not
+#: an option. argparse's own pattern (``^-\d+$|^-\d*\.\d+$`` up to Python 3.12) misses
+#: the exponent, so ``--lcg -1e5`` was "expected one argument".
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+#: A range or list that starts negative (``-30:90:5``, ``-.5,1``), joined to its option by
+#: :func:`trihydro.cli.main._join_negative_ranges`.
+NEGATIVE_LIST = re.compile(r"^-\.?\d[\d.eE+-]*[:,]")
+
+
+def allow_negative_numbers(parser):
+    """Make ``parser`` (and the subparsers it makes, of its class) read every token of
+    :data:`NEGATIVE_NUMBER` as a value. argparse decides with the private
+    ``_negative_number_matcher`` (present since Python 3.2); no option of trihydro looks
+    like a negative number, so ``_has_negative_number_optionals`` stays empty."""
+    parser._negative_number_matcher = NEGATIVE_NUMBER
 
 
 def number(text):

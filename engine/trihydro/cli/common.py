@@ -55,7 +55,12 @@ def parse_numbers(text, what="value", limit=None, lo=None, hi=None, kind="values
             else:
                 vals[-1] = stop
             return [float(round(v, 12)) for v in vals]
-        vals = [float(x) for x in text.split(",") if x.strip() != ""]
+        items = text.split(",")
+        if len(items) > 1 and any(x.strip() == "" for x in items):
+            # '0,,10' or ',10' is a slip of the keyboard, not a shorter list.
+            raise TrihydroError("%s %r: an empty item in the comma list (expected numbers "
+                                "separated by single commas)" % (what, text))
+        vals = [float(x) for x in items if x.strip() != ""]
         if not vals:
             raise ValueError
     except ValueError:

@@ -9,13 +9,13 @@ from __future__ import annotations
 import argparse
 import logging
 import os
-import re
 import sys
 
 from .. import __version__
 from ..errors import TrihydroError
 from ..fileio import Terminated
 from . import batch, compare, damage, draw, hydrostatics, limiting, report, stability, tanks
+from .args import NEGATIVE_LIST, allow_negative_numbers
 from .common import LIMITS, check_outputs
 
 # The command families, in the order of the listing: each has register(subparsers).
@@ -39,7 +39,12 @@ COMMANDS = {
 
 class _Parser(argparse.ArgumentParser):
     """argparse with the one-line error of the other user mistakes: the usage, then
-    ``trihydro: error: COMMAND: message``, exit status 2."""
+    ``trihydro: error: COMMAND: message``, exit status 2. A negative number in any
+    notation is a value (:func:`trihydro.cli.args.allow_negative_numbers`)."""
+
+    def __init__(self, *a, **kw):
+        argparse.ArgumentParser.__init__(self, *a, **kw)
+        allow_negative_numbers(self)
 
     def error(self, message):
         self.print_usage(sys.stderr)
@@ -89,7 +94,7 @@ def _join_negative_ranges(argv):
     out = []
     for tok in argv:
         if (out and out[-1].startswith("--") and "=" not in out[-1]
-                and re.match(r"^-\d[\d.eE+-]*[:,]", tok)):
+                and NEGATIVE_LIST.match(tok)):
             out[-1] = out[-1] + "=" + tok
         else:
             out.append(tok)
