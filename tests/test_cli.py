@@ -322,3 +322,20 @@ def test_a_command_starts_numpy_without_its_hugepage_advice():
     env = {}
     no_hugepage_advice({"numpy": object()}, env)
     assert env == {}
+
+
+def test_plane_and_coefficient_messages_print_plain_numbers(tmp_path):
+    """A zero normal says so in plain numbers (not np.float64(...)); a coefficient just
+    above 1 shows the digits that put it above 1, and a trimmed row's draft says where
+    along the body it is read."""
+    path = _boxes_payload(tmp_path, [("hull", (0, -5, 0), (100, 5, 10))])
+    r = run("hydrostatics", path, "--waterplane", "50,0,4,0,0,0")
+    assert r.returncode == 2 and "np.float64" not in r.stderr
+    assert "trihydro: error: waterplane: the normal (0, 0, 0) has no direction" in r.stderr
+    r = run("hydrostatics", path, "--draft", "4", "--x-ref", "-50", "--trim", "1")
+    assert r.returncode == 0, r.stderr
+    assert "boxes.json: cb = 1.436 > 1 at draft 4 m at x = -50 m: " in r.stderr
+    assert "boxes.json: cm = 1.0002 > 1 at draft 5.746 m at x = 50 m: " in r.stderr
+    assert "= 1 > 1" not in r.stderr
+    r = run("hydrostatics", path, "--draft", "4", "--x-ref", "50", "--trim", "1")
+    assert "cm = 1.0002 > 1 at draft 4 m at x = 50 m: " in r.stderr

@@ -53,6 +53,13 @@ def test_tank_errors(model):
     assert "Traceback" not in r.stderr
     r = run("tank", model, "--pipe", "0,40")
     assert r.returncode == 2 and "misses the tank" in r.stderr
+    # The option at fault, not the component it would have overridden.
+    r = run("tank", model, "--permeability", "1.5")
+    assert r.returncode == 2
+    assert "trihydro: error: --permeability 1.5 must be in (0, 1]\n" in r.stderr
+    r = run("tank", model, "--permeability", "95")
+    assert r.returncode == 2
+    assert "--permeability 95 must be in (0, 1] (a percentage? 95% is 0.95)" in r.stderr
 
 
 def test_loading_listing(model):

@@ -49,8 +49,18 @@ def _tank_objects(args, body):
     return out
 
 
+def _check_permeability(mu):
+    """``--permeability``: in (0, 1], said with the option's name before any work (the
+    model's own values are checked by :class:`trihydro.hydro.tanks.Tank`, naming the
+    component)."""
+    if mu is not None and not (0.0 < mu <= 1.0):
+        hint = " (a percentage? %g%% is %g)" % (mu, mu / 100.0) if 2.0 < mu <= 100.0 else ""
+        raise TrihydroError("--permeability %g must be in (0, 1]%s" % (mu, hint))
+
+
 def cmd_tank(args):
     from ..hydro.calibration import CALIBRATION_KEYS, CALIBRATION_UNITS, calibration_table
+    _check_permeability(args.permeability)
     body = load_model(args)
     tanks = _tank_objects(args, body)
     soundings = parse_numbers(args.soundings, "--soundings") if args.soundings else None

@@ -64,6 +64,11 @@ def plane_frame(k):
                      [kx, ky, kz]])
 
 
+def _triple(v):
+    """(x, y, z) in plain numbers, for messages."""
+    return "(%s)" % ", ".join("%.6g" % (float(x) + 0.0) for x in v)
+
+
 class Plane:
     """A plane through ``point`` with unit ``normal`` (pointing out of the water), body axes.
 
@@ -80,10 +85,11 @@ class Plane:
         p = np.asarray(point, float).reshape(3)
         k = np.asarray(normal, float).reshape(3)
         n = float(np.linalg.norm(k))
-        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(k))) or n == 0.0:
-            raise TrihydroError("waterplane: the point and normal must be finite, "
-                                "and the normal non-zero (got point=%s, normal=%s)"
-                                % (list(p), list(k)))
+        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(k))):
+            raise TrihydroError("waterplane: the point and normal must be finite (got "
+                                "point %s, normal %s)" % (_triple(p), _triple(k)))
+        if n == 0.0:
+            raise TrihydroError("waterplane: the normal %s has no direction" % _triple(k))
         self.point = p
         self.normal = k / n
 

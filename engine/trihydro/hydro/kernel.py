@@ -353,7 +353,7 @@ def properties_batch(body, planes, mom, seg, keys, row, depth, rho, x_ref, secti
 
 def _note_coefficients(body, h, cb, cm):
     """Say why a form coefficient is above 1 (T is taken from z = 0, the baseline)."""
-    what = ("cb = %.4g" % cb) if cb > 1 else ("cm = %.4g" % cm)
+    what = ("cb = %s" % _above_one(cb)) if cb > 1 else ("cm = %s" % _above_one(cm))
     if body.lo[2] < -1e-9 * max(1.0, float(np.ptp(body.vertices[:, 2]))):
         why = ("the coefficients take T from z = 0 (the baseline), and this model reaches "
                "z = %.4g m, below it: is z = 0 its keel? (move the model so that it is)"
@@ -365,8 +365,20 @@ def _note_coefficients(body, h, cb, cm):
     else:
         why = ("the hull under water reaches beyond the waterline's length or breadth "
                "(L·B·T is the waterline's box down to z = 0)")
-    note(h.notes, "%s: %s > 1 at draft %.4g m: %s"
-         % (body.source or "model", what, h.draft, why))
+    # A trimmed plane's draft depends on where it is read: say where (x_ref).
+    level = abs(float(h.plane.normal[0])) < 1e-12
+    where = "" if level else " at x = %.4g m" % h.x_ref
+    note(h.notes, "%s: %s > 1 at draft %.4g m%s: %s"
+         % (body.source or "model", what, h.draft, where, why))
+
+
+def _above_one(v):
+    """``v`` (> 1) with the digits that show it above 1: 1.000152 is not "1"."""
+    for digits in range(4, 13):
+        text = "%.*g" % (digits, v)
+        if float(text) > 1.0:
+            return text
+    return repr(float(v))
 
 
 # ---------------------------------------------------------------------------------------
