@@ -170,6 +170,24 @@ def test_loll_found_from_an_unstable_upright_without_a_starting_heel():
     assert (0.0, False) in found and (180.0, True) in found
 
 
+def test_a_loll_is_said_once():
+    """A 9 x 10 x 10 m box with G high: the heel search finds the loll at +-16.4 deg at
+    level trim, and both refine, free in trim, to one trim loll of 37.37 deg. Each
+    refinement said its own "starting attitude ... unstable" note (three loll notes, at
+    slightly different angles, with the search's); the search's note alone is said, and
+    names the trim it found."""
+    from trihydro.errors import captured
+    body = make_body(shapes.box(9.0, 10.0, 10.0))
+    with captured() as records:
+        e = equilibrium(body, 300.0, (4.5, 0.0, 4.3))
+    said = [m for _, _, m in records if "unstable" in m or "loll" in m]
+    assert len(said) == 1 and [n for n in e.notes if "loll" in n] == said
+    assert said[0].endswith("this is the stable one nearest the start, an angle of loll "
+                            "at heel 0.0000 deg, trim 37.3747 deg")
+    assert said[0].count("trim 37.3747 deg (stable)") == 1 and "-0.0000" not in said[0]
+    assert e.stable and e.trim == pytest.approx(37.3747, abs=1e-4)
+
+
 def test_capsizes_to_upside_down():
     # G near the deck of a shallow-draft box: it is stable only floating upside down.
     L, B, D, T = 10.0, 4.0, 3.0, 0.9

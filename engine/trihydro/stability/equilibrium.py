@@ -430,7 +430,8 @@ def _attitude(plane):
 
 def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=None,
                       x_ref=None, tol_force=TOL_FORCE, tol_lever=TOL_LEVER, max_iter=100,
-                      max_step=20.0, starts=None, search=True, ap=None, fp=None):
+                      max_step=20.0, starts=None, search=True, ap=None, fp=None,
+                      _refining=False):
     """Free-floating equilibrium of ``body`` under ``load``: sinkage, heel and trim.
 
     Parameters
@@ -467,6 +468,9 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
     ap, fp : float, optional
         The perpendiculars (x, m) of the draft marks; default the model's
         (:func:`trihydro.hydro.references.perpendiculars`).
+    _refining : bool
+        Internal: a refinement of the heel search, whose start is no attitude the user
+        gave; the search's own note says where it went.
 
     Returns
     -------
@@ -578,7 +582,7 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
     lam = np.linalg.eigvalsh(H)
     stable = bool(lam[0] > 0)
     heel, trim = plane.angles()
-    if start_unstable or kicked:
+    if (start_unstable or kicked) and not _refining:
         sh, stt = start.st.plane.angles()
         moved = math.degrees(math.acos(max(-1.0, min(1.0, float(start.k @ cur.k)))))
         if moved > 1e-3:
@@ -687,17 +691,23 @@ def _from_unstable_start(body, load, rho, start, x_ref, tol_force, tol_lever, ma
     """The stable equilibrium nearest an unstable start, with every equilibrium found."""
     sh, st0 = start.st.plane.angles()
     found = heel_equilibria(body, load, rho, trim=st0, tol_force=tol_force, counter=ev)
-    eqs, solved = [], []
+    from ..errors import captured, replay
+    eqs, solved, said = [], [], {}
     for h, stable in found:
         entry = {"heel": h, "trim": st0, "stable": bool(stable), "refined": False}
         if stable:
-            try:
-                e = solve_equilibrium(body, load, rho, heel0=h, trim0=st0, x_ref=x_ref,
-                                      tol_force=tol_force, tol_lever=tol_lever,
-                                      max_iter=max_iter, max_step=max_step, search=False,
-                                      ap=ap, fp=fp)
-            except ConvergenceError:
-                e = None
+            # Each refinement's notes are kept and said only for the one returned (or all,
+            # when none is): three refinements of one loll said three times, at three
+            # slightly different angles, before.
+            with captured() as records:
+                try:
+                    e = solve_equilibrium(body, load, rho, heel0=h, trim0=st0, x_ref=x_ref,
+                                          tol_force=tol_force, tol_lever=tol_lever,
+                                          max_iter=max_iter, max_step=max_step,
+                                          search=False, ap=ap, fp=fp, _refining=True)
+                except ConvergenceError:
+                    e = None
+            said[id(e) if e is not None else len(said)] = records
             if e is not None:
                 entry.update(heel=e.heel, trim=e.trim, stable=e.stable, refined=True)
                 if e.stable and all(abs(e.heel - o.heel) > 1e-6 or abs(e.trim - o.trim) > 1e-6
@@ -705,6 +715,8 @@ def _from_unstable_start(body, load, rho, start, x_ref, tol_force, tol_lever, ma
                     solved.append(e)
         eqs.append(entry)
     if not solved:
+        for records in said.values():
+            replay(records)
         raise ConvergenceError(
             "equilibrium: the starting attitude (heel %.3f deg, trim %.3f deg) is unstable "
             "(GM_T = %.4g m) and the heel search found no stable equilibrium (zeros of GZ "
@@ -717,16 +729,26 @@ def _from_unstable_start(body, load, rho, start, x_ref, tol_force, tol_lever, ma
 
     solved.sort(key=dist)
     best = solved[0]
+    replay(said[id(best)])
     what = "capsized" if abs(best.heel) > 90.0 or abs(best.trim) > 60.0 else "loll"
-    listing = "; ".join("heel %.4f deg, trim %.4f deg (%s)" % (
-        e["heel"], e["trim"], "stable" if e["stable"] else "unstable") for e in eqs)
+    # Two zeros of the heel search may refine to one attitude: listed once.
+    items = ["heel %.4f deg, trim %.4f deg (%s)" % (
+        _plain(e["heel"]), _plain(e["trim"]), "stable" if e["stable"] else "unstable")
+        for e in eqs]
+    listing = "; ".join(t for i, t in enumerate(items) if t not in items[:i])
+    moved = (", trim %.4f deg" % _plain(best.trim)) if abs(best.trim - st0) > 1e-3 else ""
     note(best.notes, "the starting attitude (heel %.3f deg, trim %.3f deg) is unstable "
          "(GM_T = %.4g m, GM_L = %.4g m); the equilibria on the heel range: %s; this is the "
-         "stable one nearest the start, an angle of %s at heel %.4f deg"
-         % (sh, st0, start.H[0, 0], start.H[1, 1], listing, what, best.heel))
+         "stable one nearest the start, an angle of %s at heel %.4f deg%s"
+         % (sh, st0, start.H[0, 0], start.H[1, 1], listing, what, _plain(best.heel), moved))
     best.equilibria = eqs
     best.evaluations += ev.evaluations
     return best
+
+
+def _plain(angle):
+    """An angle as printed to 4 decimals, without a negative zero ("-0.0000")."""
+    return round(float(angle), 4) + 0.0
 
 
 def _multi_start(body, load, rho, starts, x_ref, tol_force, tol_lever, max_iter, max_step):
