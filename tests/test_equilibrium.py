@@ -188,6 +188,40 @@ def test_a_loll_is_said_once():
     assert e.stable and e.trim == pytest.approx(37.3747, abs=1e-4)
 
 
+def _open_deck_box():
+    """The 100 x 10 x 10 m box without its deck (z = 10): open, its enclosed volume
+    undefined (the divergence sum gave 8333 m3 for the 10 000 m3 box)."""
+    v, f = shapes.box(100.0, 10.0, 10.0)
+    deck = np.all(np.asarray(v)[np.asarray(f)][:, :, 2] == 10.0, axis=1)
+    return make_body((v, np.asarray(f)[~deck]))
+
+
+def test_an_open_body_floats_up_to_its_lowest_open_edge():
+    """8600 t float the open-deck box at T = 8600 / (1.025 * 1000) m (it was 'the body
+    sinks ... fully submerged displacement 1.025 * 8333.33 = 8541.67 t'); what needs more
+    than the volume below the deck's edge is refused, saying the mesh is open."""
+    body = _open_deck_box()
+    e = equilibrium(body, 8600.0, (50.0, 0.0, 3.0))
+    assert e.draft == pytest.approx(8600.0 / (RHO * 1000.0), rel=1e-9) and e.stable
+    assert e.volume == pytest.approx(8600.0 / RHO, rel=TOL_FORCE)
+    assert abs(e.heel) < 1e-9 and abs(e.trim) < 1e-9
+    with pytest.raises(TrihydroError) as exc:
+        equilibrium(body, 10300.0, (50.0, 0.0, 3.0))
+    msg = str(exc.value)
+    assert "fully submerged" not in msg and "8333" not in msg
+    assert msg.startswith("load: the body sinks to its open edges: at heel 0.0000 deg, trim "
+                          "0.0000 deg the water reaches the lowest open edge with 10000 m3 "
+                          "displaced, less than the 10048.8 m3 the load needs; the mesh of ")
+    assert msg.endswith("is open (open edges between z = 10 and 10 m), so its volume with "
+                        "the open part closed is unknown")
+    # Heeled 30 deg, the deck edge is under water before 9000 m3 are displaced.
+    with pytest.raises(TrihydroError, match=r"at heel 30\.0000 deg, trim 0\.0000 deg the water "
+                       r"reaches the lowest open edge with 7113\.25 m3 displaced"):
+        solve_offset(Counter(body), np.array([0.0, 0.5, math.sqrt(0.75)]), 9000.0)
+    assert solve_offset(Counter(body), np.array([0.0, 0.5, math.sqrt(0.75)]),
+                        6000.0)[1].volume == pytest.approx(6000.0, rel=TOL_FORCE)
+
+
 def test_capsizes_to_upside_down():
     # G near the deck of a shallow-draft box: it is stable only floating upside down.
     L, B, D, T = 10.0, 4.0, 3.0, 0.9

@@ -125,3 +125,43 @@ def _check_crossings(body, plane):
                 % (body.source or "model", c["what"],
                    c.get("under", "the surfaces cross at %d points found under it")
                    % int(under.sum()), p[0], p[1], p[2], c["why"]))
+
+
+def open_edge_z(body):
+    """(lowest, highest) z of the open edges' ends (m), or None for a closed body."""
+    oe = getattr(body, "open_edges", None)
+    if oe is None or not len(oe):
+        return None
+    z = body.vertices[np.asarray(oe).ravel(), 2]
+    return float(z.min()), float(z.max())
+
+
+def open_capacity(body):
+    """(volume, plane) of an open body upright with the water at its lowest open edge: the
+    most it displaces that is defined; None for a closed body."""
+    z = open_edge_z(body)
+    if z is None:
+        return None
+    from .kernel import wet_state          # here: the kernel imports this module
+    lid = Plane([0.0, 0.0, z[0]], [0.0, 0.0, 1.0])
+    return wet_state(body, lid, check=False).volume, lid
+
+
+def open_top(body, k, origin):
+    """For an open body, the offset c of the plane ``origin + c k`` (normal k) through the
+    lowest end of its open edges: the highest plane whose displaced volume is defined (the
+    volume with the open part closed is unknown). None for a closed body."""
+    oe = getattr(body, "open_edges", None)
+    if oe is None or not len(oe):
+        return None
+    return float(((body.vertices[np.asarray(oe).ravel()] - origin) @ k).min())
+
+
+def open_sink_message(body, what, volume, top, plane):
+    """The error of a load an open body cannot float with its open edges dry."""
+    return ("%s: the body sinks to its open edges: at %s the water reaches the lowest "
+            "open edge with %.6g m3 displaced, less than the %.6g m3 the load needs; the "
+            "mesh of %s is open (open edges between z = %.4g and %.4g m), so its volume "
+            "with the open part closed is unknown"
+            % (what, "heel %.4f deg, trim %.4f deg" % plane.angles(), top, volume,
+               body.source or "the model", *open_edge_z(body)))

@@ -64,6 +64,7 @@ import numpy as np
 
 from ..errors import ConvergenceError, TrihydroError, note
 from ..constants import RHO_SEA
+from ..hydro.dry import open_capacity, open_sink_message, open_top
 from ..hydro.kernel import check_open_edges, hydrostatics, wet_state
 from ..hydro.references import draft_marks, perpendiculars
 from .loads import FixedWeight
@@ -144,12 +145,18 @@ def rotate_normal(k, frame, w):
 
 
 def check_mass(body, mass, rho, what="load", volume=None):
-    """Raise unless 0 < mass < ρ·V_body (the body would sink); returns V_body (m³)."""
+    """Raise unless 0 < mass < ρ·V_body (the body would sink); returns V_body (m³; of an
+    open body, the volume below its lowest open edge, upright: :func:`open_capacity`)."""
     if not (isinstance(mass, (int, float, np.floating)) and math.isfinite(mass) and mass > 0):
         raise TrihydroError("%s: the mass must be a positive number of tonnes (got %r)"
                             % (what, mass))
     if not (math.isfinite(rho) and rho > 0):
         raise TrihydroError("the water density must be positive (got %r t/m3)" % rho)
+    cap = open_capacity(body)
+    if cap is not None:
+        if mass >= rho * cap[0] * (1.0 - TOL_FORCE):
+            raise TrihydroError(open_sink_message(body, what, mass / rho, *cap))
+        return cap[0]
     vol = body_volume(body) if volume is None else volume
     full = rho * vol
     if mass >= full * (1.0 - TOL_FORCE):
@@ -202,6 +209,13 @@ def solve_offset(ev, k, volume, c=None, state=None, tol=TOL_FORCE, max_iter=200)
             return c, st
         if br is None:
             br = _Bracket(c, st, volume, ev.body_volume)
+            top = open_top(ev.body, k, ev.origin)
+            if top is not None and c < top:     # an open body: V is known up to the top
+                lid = ev.plane(top, k)
+                vmax = ev(lid).volume
+                if vmax < volume - tol_v:
+                    raise TrihydroError(open_sink_message(ev.body, "load", volume, vmax, lid))
+                br.b, br.fb, br.lazy_b = top, vmax - volume, False
         if f < 0:
             br.a, br.fa, br.lazy_a = c, f, False
         else:
@@ -469,8 +483,7 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
         The perpendiculars (x, m) of the draft marks; default the model's
         (:func:`trihydro.hydro.references.perpendiculars`).
     _refining : bool
-        Internal: a refinement of the heel search, whose start is no attitude the user
-        gave; the search's own note says where it went.
+        Internal: a refinement of the heel search (whose own note says where it went).
 
     Returns
     -------
@@ -696,9 +709,7 @@ def _from_unstable_start(body, load, rho, start, x_ref, tol_force, tol_lever, ma
     for h, stable in found:
         entry = {"heel": h, "trim": st0, "stable": bool(stable), "refined": False}
         if stable:
-            # Each refinement's notes are kept and said only for the one returned (or all,
-            # when none is): three refinements of one loll said three times, at three
-            # slightly different angles, before.
+            # Notes said for the one returned only (or all, when none is): one loll, once.
             with captured() as records:
                 try:
                     e = solve_equilibrium(body, load, rho, heel0=h, trim0=st0, x_ref=x_ref,
