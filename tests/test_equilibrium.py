@@ -215,8 +215,8 @@ def test_an_open_body_floats_up_to_its_lowest_open_edge():
     assert msg.endswith("is open (open edges between z = 10 and 10 m), so its volume with "
                         "the open part closed is unknown")
     # Heeled 30 deg, the deck edge is under water before 9000 m3 are displaced.
-    with pytest.raises(TrihydroError, match=r"at heel 30\.0000 deg, trim 0\.0000 deg the water "
-                       r"reaches the lowest open edge with 7113\.25 m3 displaced"):
+    with pytest.raises(TrihydroError, match=r"at heel 30\.0000 deg, trim 0\.0000 deg the "
+                       r"water reaches the lowest open edge with 7113\.25 m3 displaced"):
         solve_offset(Counter(body), np.array([0.0, 0.5, math.sqrt(0.75)]), 9000.0)
     assert solve_offset(Counter(body), np.array([0.0, 0.5, math.sqrt(0.75)]),
                         6000.0)[1].volume == pytest.approx(6000.0, rel=TOL_FORCE)
