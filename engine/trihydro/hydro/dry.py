@@ -136,15 +136,12 @@ def open_edge_z(body):
     return float(z.min()), float(z.max())
 
 
-def open_capacity(body):
-    """(volume, plane) of an open body upright with the water at its lowest open edge: the
-    most it displaces that is defined; None for a closed body."""
+def open_lid(body):
+    """The level plane through an open body's lowest open edge: the one below which
+    upright its volume is defined (the most it displaces that is known); None for a
+    closed body."""
     z = open_edge_z(body)
-    if z is None:
-        return None
-    from .kernel import wet_state          # here: the kernel imports this module
-    lid = Plane([0.0, 0.0, z[0]], [0.0, 0.0, 1.0])
-    return wet_state(body, lid, check=False).volume, lid
+    return None if z is None else Plane([0.0, 0.0, z[0]], [0.0, 0.0, 1.0])
 
 
 def open_top(body, k, origin):

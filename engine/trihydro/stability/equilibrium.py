@@ -64,7 +64,7 @@ import numpy as np
 
 from ..errors import ConvergenceError, TrihydroError, note
 from ..constants import RHO_SEA
-from ..hydro.dry import open_capacity, open_sink_message, open_top
+from ..hydro.dry import open_lid, open_sink_message, open_top
 from ..hydro.kernel import check_open_edges, hydrostatics, wet_state
 from ..hydro.references import draft_marks, perpendiculars
 from .loads import FixedWeight
@@ -146,17 +146,18 @@ def rotate_normal(k, frame, w):
 
 def check_mass(body, mass, rho, what="load", volume=None):
     """Raise unless 0 < mass < ρ·V_body (the body would sink); returns V_body (m³; of an
-    open body, the volume below its lowest open edge, upright: :func:`open_capacity`)."""
+    open body, the volume below its lowest open edge, upright: ``open_lid``)."""
     if not (isinstance(mass, (int, float, np.floating)) and math.isfinite(mass) and mass > 0):
         raise TrihydroError("%s: the mass must be a positive number of tonnes (got %r)"
                             % (what, mass))
     if not (math.isfinite(rho) and rho > 0):
         raise TrihydroError("the water density must be positive (got %r t/m3)" % rho)
-    cap = open_capacity(body)
-    if cap is not None:
-        if mass >= rho * cap[0] * (1.0 - TOL_FORCE):
-            raise TrihydroError(open_sink_message(body, what, mass / rho, *cap))
-        return cap[0]
+    lid = open_lid(body)
+    if lid is not None:
+        vol = wet_state(body, lid, check=False).volume
+        if mass >= rho * vol * (1.0 - TOL_FORCE):
+            raise TrihydroError(open_sink_message(body, what, mass / rho, vol, lid))
+        return vol
     vol = body_volume(body) if volume is None else volume
     full = rho * vol
     if mass >= full * (1.0 - TOL_FORCE):
