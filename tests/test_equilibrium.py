@@ -183,6 +183,43 @@ def test_capsizes_to_upside_down():
     assert any("capsized" in n for n in e.notes)
 
 
+def _box_json(tmp_path):
+    import json
+    v = [[0, -5, 0], [100, -5, 0], [100, 5, 0], [0, 5, 0],
+         [0, -5, 10], [100, -5, 10], [100, 5, 10], [0, 5, 10]]
+    f = [[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4], [1, 2, 6],
+         [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]]
+    p = tmp_path / "box.json"
+    p.write_text(json.dumps({"units": "m", "components": [
+        {"name": "hull", "role": "hull", "vertices": v, "faces": f}]}))
+    return str(p)
+
+
+@pytest.mark.parametrize("cog", ["3,0,50", "50,0,8"])
+def test_capsized_equilibrium_always_has_a_note(tmp_path, cog):
+    # LCG and VCG swapped (3, 0, 50): the start is no equilibrium at all, plain downhill
+    # ends upside down; (50, 0, 8): an unstable upright, the heel search finds 180 deg.
+    # Both are capsized, and both must say so, in the notes and on the "stable" line.
+    from conftest import run_cli as run
+    r = run("equilibrium", _box_json(tmp_path), "--mass", "4100", "--cog", cog)
+    assert r.returncode == 0, r.stderr
+    assert "trihydro: note: the equilibrium found is capsized: heel 180.0000 deg" in r.stderr
+    assert "it is stable in that inverted attitude" in r.stderr
+    assert "stable: yes (capsized: upside down or on end, heel 180.00 deg" in r.stdout
+    r = run("equilibrium", _box_json(tmp_path), "--mass", "4100", "--cog", "50,0,3")
+    assert r.returncode == 0 and "capsized" not in r.stderr + r.stdout
+    assert "stable: yes\n" in r.stdout
+
+
+def test_capsized_flag_and_note_from_a_plain_downhill_solve():
+    L, B, D, T = 100.0, 10.0, 10.0, 4.0
+    e = equilibrium(make_body(shapes.box(L, B, D)), RHO * L * B * T, (3.0, 0.0, 50.0))
+    assert e.capsized and e.as_dict()["capsized"] is True
+    assert sum("the equilibrium found is capsized" in n for n in e.notes) == 1
+    assert not equilibrium(make_body(shapes.box(L, B, D)), RHO * L * B * T,
+                           (50.0, 0.0, 3.0)).capsized
+
+
 # ---- independent exact checks -----------------------------------------------------------
 
 @pytest.mark.parametrize("cog, what", [

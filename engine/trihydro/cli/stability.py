@@ -61,7 +61,9 @@ def cmd_equilibrium(args):
     text += re.sub(r"-(0\.0+)(?=[,)])", r"\1",
                    "waterplane: point (%.6f, %.6f, %.6f), normal (%.9f, %.9f, %.9f)\n" % (
                        tuple(res.plane.point) + tuple(res.plane.normal)))
-    text += "stable: %s\n" % ("yes" if res.stable else "no")
+    text += "stable: %s%s\n" % ("yes" if res.stable else "no", (
+        " (capsized: upside down or on end, heel %.2f deg, trim %.2f deg; see the notes)"
+        % (res.heel, res.trim)) if res.capsized else "")
     text += "perpendiculars: AP x = %.4f m, FP x = %.4f m, Lpp = %.4f m (%s)\n" % (
         pp["ap"], pp["fp"], pp["lpp"], pp["source"])
     if len(res.equilibria) > 1:

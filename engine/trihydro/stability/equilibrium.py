@@ -338,6 +338,11 @@ class Equilibrium:
     marks: dict = field(default_factory=dict)
     perpendiculars: dict = field(default_factory=dict)
 
+    @property
+    def capsized(self):
+        """The attitude is capsized: |heel| > 90° (upside down) or |trim| > 60°."""
+        return is_capsized(self.heel, self.trim)
+
     def as_row(self):
         """Flat row for tables: attitude, B, GM, residuals."""
         return {"draft": self.draft, "heel": self.heel, "trim": self.trim,
@@ -357,12 +362,32 @@ class Equilibrium:
                 "cob": [float(x) for x in self.cob], "cog": [float(x) for x in self.cog],
                 "mass": self.mass, "waterplane": self.plane.as_dict(),
                 "gmt": self.gmt, "gml": self.gml, "stable": self.stable,
+                "capsized": self.capsized,
                 "residual": dict(self.residual), "iterations": self.iterations,
                 "evaluations": self.evaluations, "rho": self.rho, "x_ref": self.x_ref,
                 "load": self.load, "hydrostatics": self.hydrostatics.as_row(),
                 "equilibria": [dict(e) for e in self.equilibria],
                 **self.marks, "perpendiculars": dict(self.perpendiculars),
                 "notes": list(self.notes)}
+
+
+#: Beyond these heel and trim angles (deg) an equilibrium is capsized (upside down).
+CAPSIZE_HEEL, CAPSIZE_TRIM = 90.0, 60.0
+
+
+def is_capsized(heel, trim):
+    """|heel| > :data:`CAPSIZE_HEEL` or |trim| > :data:`CAPSIZE_TRIM` (deg)."""
+    return abs(heel) > CAPSIZE_HEEL or abs(trim) > CAPSIZE_TRIM
+
+
+def capsize_note(notes, heel, trim, cog, stable):
+    """Say that the equilibrium at heel, trim (deg) is capsized, whatever the start was."""
+    note(notes, "the equilibrium found is capsized: heel %.4f deg, trim %.4f deg (beyond "
+         "%g deg of heel the body floats upside down, beyond %g deg of trim on end); it is "
+         "%s in that inverted attitude; if an upright equilibrium was expected, check the "
+         "mass and the centre of gravity (%.4g, %.4g, %.4g) m (LCG, TCG, VCG)"
+         % (heel, trim, CAPSIZE_HEEL, CAPSIZE_TRIM, "stable" if stable else "not stable",
+            cog[0], cog[1], cog[2]))
 
 
 def describe_load(load):
@@ -590,6 +615,10 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
                  "(GM_T = %.4g m, GM_L = %.4g m): the solver found the %s equilibrium at "
                  "heel %.4f deg, trim %.4f deg%s"
                  % (sh, stt, start.H[0, 0], start.H[1, 1], what, heel, trim, mirror))
+    if is_capsized(heel, trim):
+        # However it got there (an unstable start, or plain downhill from a start that
+        # was no equilibrium at all, e.g. LCG and VCG swapped): capsized is said out loud.
+        capsize_note(notes, heel, trim, cur.G, stable)
     if not stable:
         note(notes, "the equilibrium found at heel %.4f deg, trim %.4f deg is not stable "
              "(GM matrix eigenvalues %.4g, %.4g m)" % (heel, trim, lam[0], lam[1]))
