@@ -410,3 +410,46 @@ def test_largest_free_surface_effect_near_half_full(tri):
     for r in rows:
         assert r["gm"] - r["gm_eff"] == pytest.approx(r["ggv"], abs=1e-12)
         assert r["kg_v"] - r["vcg"] == pytest.approx(r["ggv"], abs=1e-12)
+
+
+OVERFLOW = """[lightship]
+mass = 1400.0
+cog = [35.78, 0.0, 7.50]
+[items.a]
+mass = MASS
+cog = [X, 0, 1]
+[items.b]
+mass = MASS
+cog = [X, 0, 1]
+"""
+
+
+@pytest.mark.parametrize("mass, x, message", [
+    ("1.7e308", "1", "m.toml: the total mass of the condition overflows (the light ship, "
+                     "items and tanks add up to more than 1.8e+308 t): check the masses"),
+    ("1e300", "1e10", "m.toml: the moments of the condition's masses (mass × centre, t·m) or "
+                      "its free-surface moments overflow: check the masses (total 2e+300 t)"),
+    ("1e30", "1", "m.toml: the condition (in the densest water accepted, 25 t/m³): the body "
+                  "sinks: the mass 2e+30 t is not less than the fully submerged"),
+])
+def test_masses_that_overflow_or_sink_in_any_water(tmp_path, mass, x, message):
+    # Before: numpy overflow warnings, then "cog (nan, 0, nan)", or with
+    # --allow-outside-cog a listing of "displacement inf t"; 1e30 t was listed as is.
+    from conftest import run_cli as run
+    import os
+    p = write(tmp_path, "m.toml", OVERFLOW.replace("MASS", mass).replace("X", x))
+    model = os.path.join(os.path.dirname(__file__), "..", "samples", "trimaran.3dm")
+    for extra in ((), ("--allow-outside-cog",)):
+        r = run("loading", model, "--loading", p, *extra)
+        assert r.returncode == 2 and "Warning" not in r.stderr, r.stderr
+        assert r.stderr.startswith("trihydro: error: " + message), r.stderr
+        assert r.stderr.count("\n") == 1
+
+
+def test_a_condition_that_sinks_in_sea_water_is_noted(tri):
+    from trihydro.stability.equilibrium import body_volume
+    full = 1.025 * body_volume(tri)
+    ld = parse_loading(cond(items__crew__mass=full, tanks__WB1__fill=0.4), "l.json"
+                       ).resolve(tri)
+    assert any("l.json: the condition's mass" in n and "it sinks in sea water" in n
+               for n in ld.notes)

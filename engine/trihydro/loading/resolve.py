@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..constants import RHO_SEA
 from ..errors import ConvergenceError, TrihydroError
 from ..geometry.plane import normal_from_angles
@@ -19,6 +21,12 @@ from ..hydro.tanks import Tank
 from .fluids import FluidShift, FreeSurfaceCorrection
 from .schema import (META_COG, META_MASS, METHODS, NOMINALLY_FULL, Item, TankFill, _Where,
                      check_fsm_trim, parse_into, read_file)
+
+
+#: The densest water (t/m³) the commands accept (:func:`trihydro.hydro.tanks.
+#: check_density_unit`): a condition heavier than the model fully submerged in it sinks
+#: in any water.
+MAX_DENSITY = 25.0
 
 
 class LoadingCondition:
@@ -309,27 +317,55 @@ class Loading:
         return tank.moulded_from_sounding(min(max(s, 0.0), H))
 
     def _totals(self):
-        m = self.lightship.mass
-        mom = self.lightship.mass * self.lightship.cog
-        for it in self.items:
-            m += it.mass
-            mom = mom + it.mass * it.cog
-        for t in self.tanks:
-            m += t.mass
-            mom = mom + t.mass * t.upright.cog
+        # Each mass is finite, but their sum or a moment may not be (two items of 1.7e308
+        # t): computed without numpy's warnings, then refused by name.
+        with np.errstate(over="ignore", invalid="ignore"):
+            m = self.lightship.mass
+            mom = self.lightship.mass * self.lightship.cog
+            for it in self.items:
+                m += it.mass
+                mom = mom + it.mass * it.cog
+            for t in self.tanks:
+                m += t.mass
+                mom = mom + t.mass * t.upright.cog
+            fsm = float(sum(t.fsm_t for t in self.tanks))
+            fm = self.lightship.mass * self.lightship.cog
+            for it in self.items:
+                fm = fm + it.mass * it.cog
+            for t in self.tanks:
+                if not t.free:
+                    fm = fm + t.mass * t.upright.cog
+        src = self.condition.source
+        if not math.isfinite(m):
+            raise TrihydroError("%s: the total mass of the condition overflows (the light "
+                                "ship, items and tanks add up to more than %.3g t): check "
+                                "the masses" % (src, np.finfo(float).max))
+        if not (np.all(np.isfinite(mom)) and np.all(np.isfinite(fm)) and math.isfinite(fsm)):
+            raise TrihydroError("%s: the moments of the condition's masses (mass × centre, "
+                                "t·m) or its free-surface moments overflow: check the masses "
+                                "(total %.6g t) and centres" % (src, m))
         self.mass = float(m)
+        self._check_sinks()
         self.cog = mom / m
-        self.fsm = float(sum(t.fsm_t for t in self.tanks))
+        self.fsm = fsm
         self.ggv = self.fsm / self.mass
         self.fixed_mass = float(self.lightship.mass + sum(it.mass for it in self.items)
                                 + sum(t.mass for t in self.tanks if not t.free))
-        fm = self.lightship.mass * self.lightship.cog
-        for it in self.items:
-            fm = fm + it.mass * it.cog
-        for t in self.tanks:
-            if not t.free:
-                fm = fm + t.mass * t.upright.cog
         self.fixed_moment = fm
+
+    def _check_sinks(self):
+        """Refuse a mass no accepted water could float, note one that sinks in sea water."""
+        from ..stability.equilibrium import body_volume, check_mass
+        src = self.condition.source
+        check_mass(self.body, self.mass, MAX_DENSITY, what="%s: the condition (in the "
+                   "densest water accepted, %g t/m³)" % (src, MAX_DENSITY))
+        full = RHO_SEA * body_volume(self.body)
+        if self.mass >= full:
+            self.notes.append("%s: the condition's mass %.6g t is not less than the fully "
+                              "submerged displacement of %s in sea water (rho %g t/m³), "
+                              "%.6g t: it sinks in sea water" % (
+                                  src, self.mass, self.body.source or "the model", RHO_SEA,
+                                  full))
 
     @property
     def kg(self):
