@@ -154,3 +154,37 @@ def test_the_cli_error_names_the_components_and_the_place(tmp_path):
     assert len(err) == 1
     assert 'plus.json: components "A" and "B" pass through each other under the waterline' \
         in err[0]
+
+
+@pytest.mark.parametrize("scale", [1e50, 1e99, 1e-100])
+def test_huge_and_tiny_coordinates_neither_overflow_nor_warn(scale):
+    # Before: float32 boxes and cones overflowed (RuntimeWarnings, NaN normals) beyond
+    # 3.4e38, and |n|² in the narrow phase beyond 1e77; the work is now on coordinates
+    # scaled by a power of two, exactly.
+    import warnings
+    a, b = _plus()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        found = find_intersections(*_merged((a[0] * scale, a[1]), (b[0] * scale, b[1])))
+        assert list(found) == [(0, 1)]
+        p = found[(0, 1)] / scale
+        assert np.all(np.abs(np.abs(p[:, :2]) - 0.5) < 1e-12)
+        assert np.all((p[:, 2] >= 0) & (p[:, 2] <= 1))
+        pow2 = find_intersections(*_merged((a[0] * 2.0 ** 300, a[1]),
+                                           (b[0] * 2.0 ** 300, b[1])))
+        assert np.array_equal(pow2[(0, 1)] / 2.0 ** 300,
+                              find_intersections(*_merged(a, b))[(0, 1)])
+        touch = shapes.box(1, 1, 1, origin=(1, 1, 0))
+        assert find_intersections(*_merged((shapes.box(1, 1, 1)[0] * scale,
+                                            shapes.box(1, 1, 1)[1]),
+                                           (touch[0] * scale, touch[1]))) == {}
+
+
+def test_a_model_scaled_by_1e50_loads_without_warnings(tmp_path):
+    v, f = shapes.box(1e52, 1e51, 1e51, origin=(0, 0, 0))
+    p = tmp_path / "huge.json"
+    p.write_text(json.dumps({"units": "m", "components": [
+        {"name": "h", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
+    r = run_cli("hydrostatics", str(p), "--draft", "5e50")
+    assert r.returncode == 0 and "Warning" not in r.stderr, r.stderr
+    assert "5.0000e+153" in r.stdout                   # the volume, 1e52 × 1e51 × 5e50

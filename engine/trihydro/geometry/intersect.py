@@ -20,6 +20,8 @@ never cross.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .topology import winding_numbers
@@ -496,6 +498,13 @@ def find_intersections(tris, faces, label, shell=None, closed=None, m=64,
     T = len(tris)
     if T < 2:
         return {}
+    # Work on coordinates scaled by a power of two to at most 1 in magnitude: exact (every
+    # test is invariant under it, and float32 rounds x·2^-e as it rounds x), and neither
+    # the float32 boxes and cones nor the products of the narrow phase (|n|² grows as the
+    # fourth power of the coordinates) overflow, up to limits.MAX_COORDINATE and beyond.
+    big = float(np.abs(tris).max())
+    scale = math.ldexp(1.0, -math.frexp(big)[1]) if 0.0 < big < math.inf else 1.0
+    tris = tris * scale
     corners = tris.reshape(-1, 3)
     size = float((corners.max(axis=0) - corners.min(axis=0)).max()) or 1.0
     key = lab if shell is None else np.asarray(shell, np.int64) * (int(lab.max()) + 1) + lab
@@ -524,7 +533,7 @@ def find_intersections(tris, faces, label, shell=None, closed=None, m=64,
             gr_i.append(i[g])
             gr_j.append(j[g])
             gr_p.append(pg)
-    res = {k: np.unique(np.concatenate(p), axis=0) for k, p in out.items()}
+    res = {k: np.unique(np.concatenate(p), axis=0) / scale for k, p in out.items()}
     if gr_i:
         gi, gj, gp = np.concatenate(gr_i), np.concatenate(gr_j), np.concatenate(gr_p)
         a, b = lab[gi], lab[gj]
@@ -542,7 +551,7 @@ def find_intersections(tris, faces, label, shell=None, closed=None, m=64,
             yes = quadrants_cross(union, gp[sel], _unit_normals(A), _unit_normals(B),
                                   1e-3 * edge)
             if yes.any():
-                res[k] = np.unique(gp[sel][yes], axis=0)
+                res[k] = np.unique(gp[sel][yes], axis=0) / scale
     return res
 
 
