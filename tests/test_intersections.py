@@ -185,6 +185,9 @@ def test_a_model_scaled_by_1e50_loads_without_warnings(tmp_path):
     p = tmp_path / "huge.json"
     p.write_text(json.dumps({"units": "m", "components": [
         {"name": "h", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
-    r = run_cli("hydrostatics", str(p), "--draft", "5e50")
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")              # run_cli is in this process
+        r = run_cli("hydrostatics", str(p), "--draft", "5e50")
     assert r.returncode == 0 and "Warning" not in r.stderr, r.stderr
     assert "5.0000e+153" in r.stdout                   # the volume, 1e52 × 1e51 × 5e50

@@ -439,8 +439,11 @@ def test_masses_that_overflow_or_sink_in_any_water(tmp_path, mass, x, message):
     import os
     p = write(tmp_path, "m.toml", OVERFLOW.replace("MASS", mass).replace("X", x))
     model = os.path.join(os.path.dirname(__file__), "..", "samples", "trimaran.3dm")
+    import warnings
     for extra in ((), ("--allow-outside-cog",)):
-        r = run("loading", model, "--loading", p, *extra)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")          # run_cli is in this process
+            r = run("loading", model, "--loading", p, *extra)
         assert r.returncode == 2 and "Warning" not in r.stderr, r.stderr
         assert r.stderr.startswith("trihydro: error: " + message), r.stderr
         assert r.stderr.count("\n") == 1
