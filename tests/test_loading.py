@@ -456,3 +456,33 @@ def test_a_condition_that_sinks_in_sea_water_is_noted(tri):
                        ).resolve(tri)
     assert any("l.json: the condition's mass" in n and "it sinks in sea water" in n
                for n in ld.notes)
+
+
+def _ship_with(*tanks):
+    hull = Component("h", "hull", *shapes.box(100.0, 10.0, 10.0))
+    return Body([hull] + [Component(n, "tank", *shapes.box(10.0, 4.0, 2.0, origin=o))
+                          for n, o in tanks], source="ship.json")
+
+
+def test_filling_a_tank_outside_the_hull_or_two_that_overlap_is_an_error():
+    # Before: no word; the fluid of a tank at x = 200 m was weighed where no ship is, and
+    # the common volume of two overlapping tanks twice.
+    base = {"lightship": {"mass": 2000.0, "cog": [50.0, 0.0, 3.0]}}
+    out = _ship_with(("T", (200.0, 0.0, 1.0)))
+    with pytest.raises(TrihydroError) as e:
+        parse_loading(dict(base, tanks={"T": {"fill": 0.5, "density": 1.0}}), "l.json"
+                      ).resolve(out)
+    assert str(e.value) == ("l.json: [tanks.T]: the tank lies wholly outside the hulls of the "
+                            "model ship.json (80 m³): its fluid would not be in the ship")
+    parse_loading(dict(base, tanks={"T": {"fill": 0.0, "density": 1.0}}), "l.json"
+                  ).resolve(out)                              # empty: nothing wrong
+    two = _ship_with(("A", (10.0, 0.0, 1.0)), ("B", (15.0, 0.0, 1.0)))
+    with pytest.raises(TrihydroError) as e:
+        parse_loading(dict(base, tanks={"A": {"fill": 0.5, "density": 1.0},
+                                        "B": {"fill": 0.2, "density": 1.0}}), "l.json"
+                      ).resolve(two)
+    assert str(e.value) == ('l.json: [tanks.B]: tanks "A" and "B" of the model ship.json '
+                            'overlap (about 40 m³ lies in both) and both hold fluid: the '
+                            'fluid there would count twice; fill only one of them')
+    parse_loading(dict(base, tanks={"A": {"fill": 0.5, "density": 1.0}}), "l.json"
+                  ).resolve(two)

@@ -447,3 +447,51 @@ def test_two_tanks_of_one_name_are_refused_when_the_model_is_read(tmp_path):
     assert r.returncode == 2 and 'a tank (component 1, layer "Tanks", x 10..20 m) and a ' \
         'tank (component 2, layer "Tanks2", x 30..40 m) are both named "WB"' in r.stderr, \
         r.stderr
+
+
+# ---- tanks and compartments against the hulls (hydro/spaces.py) -------------------------
+
+def _ship(*spaces):
+    from trihydro import Body
+    hull = Component("h", "hull", *shapes.box(100.0, 10.0, 10.0, origin=(0.0, 0.0, 0.0)))
+    return Body([hull] + [Component(n, r, *shapes.box(*size, origin=o))
+                          for n, r, size, o in spaces], source="ship.json")
+
+
+def test_a_tank_inside_the_hull_even_on_its_shell_has_no_note():
+    b = _ship(("WB1", "tank", (10.0, 10.0, 4.0), (10.0, 0.0, 0.0)),     # on bottom and sides
+              ("WB2", "tank", (10.0, 8.0, 4.0), (20.0, 0.0, 0.5)))      # touches WB1
+    assert not [n for n in b.notes if "outside the hulls" in n or "overlap" in n], b.notes
+    assert b.space_outside == {} and b.space_overlaps == []
+
+
+def test_a_tank_outside_the_hull_is_noted_with_its_volume_outside():
+    b = _ship(("t", "tank", (10.0, 4.0, 2.0), (200.0, 0.0, 1.0)),
+              ("p", "tank", (10.0, 4.0, 2.0), (95.0, 0.0, 1.0)),       # half beyond x = 100
+              ("c", "compartment", (10.0, 4.0, 2.0), (-20.0, 0.0, 1.0)))
+    notes = "\n".join(b.notes)
+    assert ('ship.json: tank "t" lies wholly outside the hulls: about 80 m³ (100 %) of its '
+            '80 m³, 8 of its 8 vertices; its fluid would not be in the ship: a loading that '
+            'fills it is an error') in notes
+    assert ('ship.json: tank "p" lies partly outside the hulls: about 40 m³ (50 %) of its '
+            '80 m³, 4 of its 8 vertices; check its mesh against the hull\'s') in notes
+    assert ('compartment "c" lies wholly outside the hulls: about 80 m³ (100 %) of its 80 m³, '
+            '8 of its 8 vertices; flooding it would take away buoyancy the hull does not '
+            'have') in notes
+    assert b.space_outside["t"]["wholly"] and not b.space_outside["p"]["wholly"]
+
+
+def test_two_tanks_that_overlap_are_noted_by_name():
+    b = _ship(("WB1", "tank", (10.0, 8.0, 4.0), (10.0, 0.0, 0.5)),
+              ("WB2", "tank", (10.0, 8.0, 4.0), (15.0, 0.0, 0.5)),
+              ("C1", "compartment", (30.0, 10.0, 10.0), (0.0, 0.0, 0.0)),   # holds both
+              ("C2", "compartment", (30.0, 10.0, 10.0), (15.0, 0.0, 0.0)))
+    notes = "\n".join(b.notes)
+    assert ('ship.json: tanks "WB1" and "WB2" overlap: about 160 m³ (50 % of "WB1") lies in '
+            'both, so its fluid would count twice; a loading that fills both is an error'
+            ) in notes
+    assert 'compartments "C1" and "C2" overlap: about 1500 m³ (50 % of "C1")' in notes
+    assert "so its flooding would count twice" in notes
+    assert [(a, b_) for a, b_, _ in b.space_overlaps] == [("WB1", "WB2"), ("C1", "C2")]
+    # A tank inside a compartment is what compartments are for: no note.
+    assert "WB1\" and \"C1" not in notes and "C1\" and \"WB1" not in notes

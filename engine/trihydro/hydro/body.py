@@ -618,6 +618,8 @@ class Body(Solid):
             common = self._overlaps(hulls)
             self._crossings(hulls)
             self._common_faces(common)
+            from .spaces import check_spaces
+            check_spaces(self)               # tanks inside the hulls, not overlapping
         else:
             self.__dict__.pop("_morton", None)
 

@@ -282,6 +282,7 @@ class Loading:
             if rule != "none" and 0.0 < fill < 1.0 and fill >= self.nominally_full - 1e-12:
                 rule = "nominally full"
             self.tanks.append(TankLoad(tank, moulded, tf, rule, self.nominally_full, normal))
+        _check_spaces(self, named)
         empty = [t.name for t in self.tanks if t.spec is None]
         if empty:
             self.notes.append("%s: tanks not in the loading are empty: %s"
@@ -345,27 +346,13 @@ class Loading:
                                 "t·m) or its free-surface moments overflow: check the masses "
                                 "(total %.6g t) and centres" % (src, m))
         self.mass = float(m)
-        self._check_sinks()
+        _check_sinks(self)
         self.cog = mom / m
         self.fsm = fsm
         self.ggv = self.fsm / self.mass
         self.fixed_mass = float(self.lightship.mass + sum(it.mass for it in self.items)
                                 + sum(t.mass for t in self.tanks if not t.free))
         self.fixed_moment = fm
-
-    def _check_sinks(self):
-        """Refuse a mass no accepted water could float, note one that sinks in sea water."""
-        from ..stability.equilibrium import body_volume, check_mass
-        src = self.condition.source
-        check_mass(self.body, self.mass, MAX_DENSITY, what="%s: the condition (in the "
-                   "densest water accepted, %g t/m³)" % (src, MAX_DENSITY))
-        full = RHO_SEA * body_volume(self.body)
-        if self.mass >= full:
-            self.notes.append("%s: the condition's mass %.6g t is not less than the fully "
-                              "submerged displacement of %s in sea water (rho %g t/m³), "
-                              "%.6g t: it sinks in sea water" % (
-                                  src, self.mass, self.body.source or "the model", RHO_SEA,
-                                  full))
 
     @property
     def kg(self):
@@ -471,6 +458,39 @@ class Loading:
         new.tanks.append(tf)
         return Loading(new, self.body, self.method, self.nominally_full, 0.0, self.fsm_trim,
                        self._tank_objects)
+
+
+def _check_spaces(ld, named):
+    """A filled tank wholly outside the hulls, or two filled tanks that overlap (see
+    :mod:`trihydro.hydro.spaces`): the weight would be wrong, silently."""
+    W = ld.condition
+    full = {t.name for t in ld.tanks if t.moulded > 0}
+    model = ld.body.source or "model"
+    for name, d in getattr(ld.body, "space_outside", {}).items():
+        if name in full and d["wholly"]:
+            raise W.error(named[name].path, 'the tank lies wholly outside the hulls of the '
+                          'model %s (%.6g m³): its fluid would not be in the ship'
+                          % (model, d["volume"]), show_value=False)
+    for a, b, v in getattr(ld.body, "space_overlaps", []):
+        if a in full and b in full:
+            raise W.error(named[b].path, 'tanks "%s" and "%s" of the model %s overlap '
+                          '(about %.4g m³ lies in both) and both hold fluid: the fluid '
+                          'there would count twice; fill only one of them'
+                          % (a, b, model, v), show_value=False)
+
+
+def _check_sinks(ld):
+    """Refuse a mass no accepted water could float, note one that sinks in sea water."""
+    from ..stability.equilibrium import body_volume, check_mass
+    src = ld.condition.source
+    check_mass(ld.body, ld.mass, MAX_DENSITY, what="%s: the condition (in the "
+               "densest water accepted, %g t/m³)" % (src, MAX_DENSITY))
+    full = RHO_SEA * body_volume(ld.body)
+    if ld.mass >= full:
+        ld.notes.append("%s: the condition's mass %.6g t is not less than the fully "
+                        "submerged displacement of %s in sea water (rho %g t/m³), %.6g t: "
+                        "it sinks in sea water"
+                        % (src, ld.mass, ld.body.source or "the model", RHO_SEA, full))
 
 
 def _row(name, kind, mass, cog, fsm=0.0):

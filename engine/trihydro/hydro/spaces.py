@@ -1,0 +1,146 @@
+"""Tanks and compartments against the hulls: each must lie inside them, and two tanks (or
+two compartments) must not overlap.
+
+A loading takes a tank's fluid from the tank's own mesh: a tank outside every hull puts a
+weight where the ship is not, and two tanks that overlap hold the fluid of their common
+volume twice. Neither shows in any number a loading prints, so :func:`check_spaces`,
+called when a :class:`trihydro.hydro.body.Body` is built, says so in a note naming the
+spaces and how much of their volume is at fault, and records what it found
+(``body.space_outside``, ``body.space_overlaps``); a loading that fills such a tank is
+then an error (:mod:`trihydro.loading.resolve`).
+
+The tests are winding numbers (:func:`trihydro.geometry.topology.winding_numbers`) of
+sample points: the space's vertices, and the centres of a grid of cells over its box that
+lie inside it, which estimate the volumes.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import note
+from ..geometry.topology import box_overlap_pairs, winding_numbers
+
+#: Point-triangle pairs one winding-number test may take (points are sampled evenly
+#: below it); a model's check stays well under a second.
+MAX_WORK = 400_000
+#: Cells per axis of the grid that samples a space's inside (even).
+GRID = 8
+
+
+def _even(ids, k):
+    """At most k of the indices ``ids``, evenly spread."""
+    if len(ids) <= k:
+        return ids
+    return ids[np.linspace(0, len(ids) - 1, max(1, k)).astype(np.int64)]
+
+
+def _inside_samples(comp):
+    """Centres of grid cells inside a closed component, as a sample of its volume."""
+    tris = comp.vertices[comp.faces]
+    lo, hi = comp.vertices.min(axis=0), comp.vertices.max(axis=0)
+    n = GRID
+    while n > 2 and n ** 3 * len(tris) > MAX_WORK:
+        n -= 2                                       # even: centres symmetric in the box
+    axes = [lo[a] + (hi[a] - lo[a]) * (np.arange(n) + 0.5) / n for a in range(3)]
+    g = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    w, on = winding_numbers(g, tris, return_on=True)
+    return g[(np.abs(w) > 0.5) & ~on]
+
+
+def _outside(points, tris, threshold, box=None):
+    """(count, of): how many of the points lie outside the closed triangles, of how many
+    tested. Points outside ``box`` (lo, hi) are out for certain; of the others an even
+    sample within MAX_WORK point-triangle pairs is tested, |w| <= threshold and not on a
+    triangle being out, and the count scaled to all of them."""
+    n = len(points)
+    if not n:
+        return 0.0, 0
+    far = (np.zeros(n, bool) if box is None
+           else ~np.all((points >= box[0]) & (points <= box[1]), axis=1))
+    rest = np.flatnonzero(~far)
+    ids = _even(rest, max(1, MAX_WORK // max(1, len(tris))))
+    if not len(ids):
+        return float(n), n
+    w, on = winding_numbers(points[ids], tris, return_on=True)
+    out = (np.abs(w) <= threshold) & ~on
+    return float(far.sum()) + out.mean() * len(rest), n
+
+
+def check_spaces(body):
+    """Tanks and compartments outside the hulls, and tanks (compartments) that overlap.
+
+    Notes go to ``body.notes``. Sets ``body.space_outside``: {name: dict(volume, outside
+    (m³, estimated), fraction, vertices_out, vertices, wholly)}, and
+    ``body.space_overlaps``: [(name_a, name_b, volume m³ estimated)].
+    """
+    body.space_outside = {}
+    body.space_overlaps = []
+    spaces = [c for c in body.components if c.role in ("tank", "compartment")
+              and c.is_closed and len(c.faces)]
+    if not spaces:
+        return
+    src = body.source or "model"
+    samples = {c.name: _inside_samples(c) for c in spaces}
+    vols = {c.name: abs(c.volume()) for c in spaces}
+    if all(h.is_closed for h in body.hulls):        # an open hull has no inside to test
+        hull = body.tris
+        hlo, hhi = body.lo, body.hi
+        for c in spaces:
+            # Vertices on the hull's surface are in (a tank against the shell): only a
+            # winding number clearly below 1/2 is out.
+            v_out, nv = _outside(c.vertices, hull, 0.25, (hlo, hhi))
+            pts = samples[c.name]
+            s_out, ns = _outside(pts, hull, 0.5, (hlo, hhi))
+            if v_out == 0 and s_out == 0:
+                continue
+            frac = s_out / ns if ns else float(v_out == nv)
+            wholly = v_out == nv and s_out == ns
+            d = {"volume": vols[c.name], "outside": frac * vols[c.name], "fraction": frac,
+                 "vertices_out": int(round(v_out)), "vertices": nv, "wholly": wholly}
+            body.space_outside[c.name] = d
+            note(body.notes, "%s: %s \"%s\" lies %s outside the hulls: about %.4g m³ (%.0f "
+                 "%%) of its %.6g m³, %d of its %d vertices%s; %s" % (
+                     src, c.role, c.name, "wholly" if wholly else "partly", d["outside"],
+                     100.0 * frac, vols[c.name], d["vertices_out"], d["vertices"],
+                     _sampled(c, len(hull)), _why_outside(c.role, wholly)))
+    for role in ("tank", "compartment"):
+        group = [c for c in spaces if c.role == role]
+        if len(group) < 2:
+            continue
+        lo = np.array([c.vertices.min(axis=0) for c in group])
+        hi = np.array([c.vertices.max(axis=0) for c in group])
+        size = float((hi.max(axis=0) - lo.min(axis=0)).max()) or 1.0
+        for i, j in box_overlap_pairs(lo, hi, 1e-9 * size):
+            a, b = group[i], group[j]
+            if vols[a.name] > vols[b.name]:
+                a, b = b, a                          # sample the smaller one
+            pts = samples[a.name]
+            if not len(pts):
+                continue
+            out, n = _outside(pts, b.vertices[b.faces], 0.5,
+                              (b.vertices.min(axis=0), b.vertices.max(axis=0)))
+            frac = 1.0 - out / n
+            if frac <= 0.0:
+                continue
+            v = frac * vols[a.name]
+            x, y = sorted((a.name, b.name))
+            body.space_overlaps.append((x, y, v))
+            note(body.notes, "%s: %ss \"%s\" and \"%s\" overlap: about %.4g m³ (%.0f %% of "
+                 "\"%s\") lies in both, %s" % (src, role, x, y, v, 100.0 * frac, a.name,
+                                              "so its fluid would count twice; a loading "
+                                              "that fills both is an error" if role == "tank"
+                                              else "so its flooding would count twice"))
+
+
+def _sampled(comp, n_tris):
+    """' (estimated from a sample)' when the vertices were sampled."""
+    return (" (estimated from a sample)" if len(comp.vertices) * n_tris > MAX_WORK
+            else "")
+
+
+def _why_outside(role, wholly):
+    if not wholly:
+        return "check its mesh against the hull's"
+    if role == "tank":
+        return "its fluid would not be in the ship: a loading that fills it is an error"
+    return "flooding it would take away buoyancy the hull does not have"
