@@ -54,7 +54,7 @@ MAX_BYTES = 2 << 30
 #: 5M-triangle model's gigabyte is not.
 MAX_ENTRY_BYTES = 512 << 20
 #: Bump when an entry's layout changes.
-FORMAT = 1
+FORMAT = 2
 _SUFFIX = ".pickle"
 
 
