@@ -152,3 +152,40 @@ def test_a_request_loading_is_held_to_the_same_rule(payload):
     assert "(20, 0, 3000) m lies 2994 m outside" in env["error"]
     near = {"lightship": {"mass": 1400, "cog": [20, 0, 3]}}
     assert handle({"command": "equilibrium", "loading": near}, payload=payload)["ok"] is True
+
+
+# -- duplicate keys in the JSON that crosses the transport ------------------------------
+
+def test_a_reply_with_a_key_twice_is_refused_naming_the_request(tmp_path):
+    # Before: json.loads kept the last "protocol" silently and the reply was taken.
+    fake = tmp_path / "dup_engine.py"
+    fake.write_text("import sys\n"
+                    "print('{\"ok\": true, \"protocol\": %d, \"result\": {\"x\": 1, \"x\": 2}}')\n"
+                    % PROTOCOL)
+    tr = SubprocessTransport(command=[sys.executable, str(fake)], env=ENV)
+    with pytest.raises(TrihydroError) as e:
+        tr.run({"command": "ping"})
+    assert str(e.value) == ('subprocess: the reply to the request "ping": JSON: duplicate key '
+                            '"x" in one object (keys "x"); each key may appear once')
+
+
+def test_in_process_replies_are_held_to_the_same_rule(monkeypatch):
+    # A dict with keys 1 and "1" dumps as one JSON object holding "1" twice.
+    monkeypatch.setattr(transport, "handle", lambda request, payload=None, body=None: {
+        "ok": True, "protocol": PROTOCOL, "result": {1: "a", "1": "b"}})
+    env = InProcessTransport().envelope({"command": "ping"})
+    assert env == {"ok": False, "protocol": PROTOCOL, "error": (
+        'in-process: the reply to the request "ping": JSON: duplicate key "1" in one object '
+        '(keys "1"); each key may appear once')}
+
+
+def test_parse_request_refuses_a_key_twice():
+    from trihydro.service.protocol import parse_request
+    assert parse_request('{"command": "ping"}') == {"command": "ping"}
+    with pytest.raises(TrihydroError) as e:
+        parse_request('{"command": "gz", "heels": [0], "heels": [10]}', "run --request")
+    assert str(e.value).startswith("run --request: the request '{\"command\": \"gz\", ")
+    assert str(e.value).endswith(': JSON: duplicate key "heels" in one object (keys '
+                                 '"command", "heels"); each key may appear once')
+    with pytest.raises(TrihydroError, match="run: the request '{': not JSON"):
+        parse_request("{")

@@ -124,6 +124,47 @@ def stamp(request):
     return out
 
 
+def _what(request):
+    """'the request "gz"' (its command), for messages."""
+    cmd = request.get("command") if isinstance(request, dict) else None
+    return 'the request "%s"' % cmd if isinstance(cmd, str) else "the request"
+
+
+def parse_json(text, what, syntax=True):
+    """JSON text (a request, an envelope) to Python, refusing a key given twice in one
+    object (json alone keeps the last without a word): TrihydroError naming ``what``;
+    also for text that is not JSON, unless ``syntax`` is False (then ValueError)."""
+    from ..datafile import DuplicateKeyError, json_loads
+    try:
+        return json_loads(text)
+    except DuplicateKeyError as exc:
+        raise TrihydroError("%s: JSON: duplicate key %s in one object (keys %s); each key "
+                            "may appear once" % (what, _json_key(exc.key), ", ".join(
+                                _json_key(k) for k in dict.fromkeys(exc.keys))))
+    except ValueError as exc:
+        if not syntax:
+            raise
+        raise TrihydroError("%s: not JSON (%s)" % (what, exc))
+
+
+def _json_key(k):
+    import json
+    return json.dumps(k)
+
+
+def parse_request(text, where="run"):
+    """The JSON text of a request, parsed (duplicate keys refused): ``where`` names its
+    source in the message, e.g. the ``--request`` argument."""
+    return parse_json(text, "%s: the request %s" % (where, _short(text)))
+
+
+def parse_envelope(text, request, where="engine"):
+    """The JSON text of the engine's reply to ``request``, parsed: a reply that holds a
+    key twice is refused, naming the request it answers (text that is not JSON at all
+    raises ValueError: the caller says the engine did not answer)."""
+    return parse_json(text, "%s: the reply to %s" % (where, _what(request)), syntax=False)
+
+
 def check_request(request):
     """The request as a dict with a known command and this protocol, or TrihydroError."""
     if not isinstance(request, dict):

@@ -26,7 +26,7 @@ import sys
 import tempfile
 
 from ..errors import TrihydroError
-from .protocol import PROTOCOL, check_request, handle, stamp, unwrap
+from .protocol import PROTOCOL, check_request, handle, parse_envelope, stamp, unwrap
 
 
 # ---------------------------------------------------------------------------------------
@@ -54,8 +54,13 @@ class InProcessTransport:
                 body = self.body_for(payload)
             except TrihydroError as exc:
                 return {"ok": False, "protocol": PROTOCOL, "error": str(exc)}
-        # Through JSON, so that both transports hand back the very same numbers.
-        return json.loads(json.dumps(handle(stamp(request), body=body)))
+        # Through JSON, so that both transports hand back the very same numbers (and the
+        # same refusal of a key given twice, e.g. 1 and "1" in one dict).
+        try:
+            return parse_envelope(json.dumps(handle(stamp(request), body=body)), request,
+                                  self.name)
+        except TrihydroError as exc:
+            return {"ok": False, "protocol": PROTOCOL, "error": str(exc)}
 
     def run(self, request, payload=None, body=None):
         return unwrap(self.envelope(request, payload, body), self.name)
@@ -122,7 +127,7 @@ class SubprocessTransport:
                 pass
         text = proc.stdout.strip()
         try:
-            return json.loads(text)
+            return parse_envelope(text, request, self.name)    # a key twice: refused
         except ValueError:
             tail = (proc.stderr or "").strip().splitlines()[-3:]
             raise TrihydroError("the engine (%s) did not answer (exit status %s)%s"
