@@ -159,9 +159,8 @@ def test_a_request_loading_is_held_to_the_same_rule(payload):
 def test_a_reply_with_a_key_twice_is_refused_naming_the_request(tmp_path):
     # Before: json.loads kept the last "protocol" silently and the reply was taken.
     fake = tmp_path / "dup_engine.py"
-    fake.write_text("import sys\n"
-                    "print('{\"ok\": true, \"protocol\": %d, \"result\": {\"x\": 1, \"x\": 2}}')\n"
-                    % PROTOCOL)
+    fake.write_text("print('{\"ok\": true, \"protocol\": %d, "
+                    "\"result\": {\"x\": 1, \"x\": 2}}')\n" % PROTOCOL)
     tr = SubprocessTransport(command=[sys.executable, str(fake)], env=ENV)
     with pytest.raises(TrihydroError) as e:
         tr.run({"command": "ping"})
