@@ -58,7 +58,6 @@ from __future__ import annotations
 
 import math
 import weakref
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -67,6 +66,7 @@ from ..constants import RHO_SEA
 from ..hydro.dry import open_lid, open_sink_message, open_top
 from ..hydro.kernel import check_open_edges, hydrostatics, wet_state
 from ..hydro.references import draft_marks, perpendiculars
+from .records import Equilibrium, capsize_note, describe_load, is_capsized
 from .loads import FixedWeight
 from ..geometry.plane import Plane
 
@@ -276,141 +276,6 @@ class _Bracket:
                 or (self.lazy_b and not (kn is not None and x < self.c0 + kn[1]))):
             self.exact()
         return (self.lazy_a or self.a < x) and (self.lazy_b or x < self.b)
-
-
-# ---------------------------------------------------------------------------------------
-# The result
-
-@dataclass
-class Equilibrium:
-    """A free-floating equilibrium.
-
-    Attributes (body axes; m, t, degrees)
-    -------------------------------------
-    plane : Plane
-        The waterplane (point, upward normal).
-    draft : float
-        Draft at ``x_ref`` (NaN for a vertical plane).
-    heel, trim : float
-    displacement, volume : float
-    cob : ndarray, shape (3,)
-        Centre of buoyancy B.
-    cog : ndarray, shape (3,)
-        Centre of gravity G of the load at this plane.
-    mass : float
-    gmt, gml : float
-        GM_T = I_T/V − (G − B)·k, GM_L = I_L/V − (G − B)·k, about the plane's own axes
-        (less the load's free-surface virtual rise, if it gives one).
-    residual : dict
-        ``force``: |ρV − m|/m; ``moment``: |(B − G) × k| (m, the lever of the residual
-        moment; times Δ for t·m).
-    iterations : int
-        Tilt (Newton) iterations; ``evaluations`` counts the kernel calls.
-    hydrostatics : Hydrostatics
-        The full report at the final plane.
-    load : dict
-        The load's description.
-    stable : bool
-        The GM matrix at the equilibrium is positive definite.
-    energy : float
-        U = (G − B)·k (m): the potential energy per unit weight, which the solver
-        minimises; between equilibria of one load, the lower is the more stable.
-    rho, x_ref : float
-    notes : list of str
-    marks : dict
-        Draft marks (m, :func:`trihydro.hydro.references.draft_marks`): ``draft_ap``,
-        ``draft_fp``, ``draft_mid``, ``draft_lcf``, ``trim_by_stern_m``.
-    perpendiculars : dict
-        ``ap``, ``fp``, ``lpp`` (m) and where they came from.
-    equilibria : list of dict
-        From an unstable start, every equilibrium the heel search found: ``heel``,
-        ``trim`` (deg), ``stable`` and ``refined`` (solved free-floating, else the heel of
-        the GZ zero at the start's trim); empty otherwise.
-    """
-
-    plane: Plane
-    draft: float
-    heel: float
-    trim: float
-    displacement: float
-    volume: float
-    cob: np.ndarray
-    cog: np.ndarray
-    mass: float
-    gmt: float
-    gml: float
-    residual: dict
-    iterations: int
-    evaluations: int
-    hydrostatics: object
-    load: dict
-    rho: float
-    x_ref: float
-    stable: bool
-    energy: float
-    notes: list = field(default_factory=list)
-    equilibria: list = field(default_factory=list)
-    marks: dict = field(default_factory=dict)
-    perpendiculars: dict = field(default_factory=dict)
-
-    @property
-    def capsized(self):
-        """The attitude is capsized: |heel| > 90° (upside down) or |trim| > 60°."""
-        return is_capsized(self.heel, self.trim)
-
-    def as_row(self):
-        """Flat row for tables: attitude, B, GM, residuals."""
-        return {"draft": self.draft, "heel": self.heel, "trim": self.trim,
-                "displacement": self.displacement, "volume": self.volume,
-                "lcb": float(self.cob[0]), "tcb": float(self.cob[1]), "vcb": float(self.cob[2]),
-                "lcg": float(self.cog[0]), "tcg": float(self.cog[1]), "vcg": float(self.cog[2]),
-                "gmt": self.gmt, "gml": self.gml,
-                "residual_force": self.residual["force"],
-                "residual_moment": self.residual["moment"],
-                "iterations": self.iterations, **self.marks,
-                "waterplane": self.plane.as_dict()}
-
-    def as_dict(self):
-        """The public JSON object (see docs/stability.md)."""
-        return {"draft": self.draft, "heel": self.heel, "trim": self.trim,
-                "displacement": self.displacement, "volume": self.volume,
-                "cob": [float(x) for x in self.cob], "cog": [float(x) for x in self.cog],
-                "mass": self.mass, "waterplane": self.plane.as_dict(),
-                "gmt": self.gmt, "gml": self.gml, "stable": self.stable,
-                "capsized": self.capsized,
-                "residual": dict(self.residual), "iterations": self.iterations,
-                "evaluations": self.evaluations, "rho": self.rho, "x_ref": self.x_ref,
-                "load": self.load, "hydrostatics": self.hydrostatics.as_row(),
-                "equilibria": [dict(e) for e in self.equilibria],
-                **self.marks, "perpendiculars": dict(self.perpendiculars),
-                "notes": list(self.notes)}
-
-
-#: Beyond these heel and trim angles (deg) an equilibrium is capsized (upside down).
-CAPSIZE_HEEL, CAPSIZE_TRIM = 90.0, 60.0
-
-
-def is_capsized(heel, trim):
-    """|heel| > :data:`CAPSIZE_HEEL` or |trim| > :data:`CAPSIZE_TRIM` (deg)."""
-    return abs(heel) > CAPSIZE_HEEL or abs(trim) > CAPSIZE_TRIM
-
-
-def capsize_note(notes, heel, trim, cog, stable):
-    """Say that the equilibrium at heel, trim (deg) is capsized, whatever the start was."""
-    note(notes, "the equilibrium found is capsized: heel %.4f deg, trim %.4f deg (beyond "
-         "%g deg of heel the body floats upside down, beyond %g deg of trim on end); it is "
-         "%s in that inverted attitude; if an upright equilibrium was expected, check the "
-         "mass and the centre of gravity (%.4g, %.4g, %.4g) m (LCG, TCG, VCG)"
-         % (heel, trim, CAPSIZE_HEEL, CAPSIZE_TRIM, "stable" if stable else "not stable",
-            cog[0], cog[1], cog[2]))
-
-
-def describe_load(load):
-    """``load.describe()`` if it has one, else ``{"method": <the load's class name>}``."""
-    d = getattr(load, "describe", None)
-    if callable(d):
-        return d()
-    return {"method": type(load).__name__}
 
 
 def virtual_rise(load, plane):

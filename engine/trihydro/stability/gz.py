@@ -48,14 +48,14 @@ import numpy as np
 
 from .criteria import GZCurve, angle_of_vanishing_stability, area_under, gz_max
 from ..errors import ConvergenceError, TrihydroError, note
-from .equilibrium import (TOL_FORCE, TOL_LEVER, Counter, check_mass, describe_load,
-                          gm_matrix, normal_rad, solve_equilibrium, solve_offset, virtual_rise)
+from .equilibrium import (TOL_FORCE, TOL_LEVER, Counter, check_mass, gm_matrix,
+                          normal_rad, solve_equilibrium, solve_offset, virtual_rise)
 from ..constants import RHO_SEA
 from ..hydro.kernel import check_open_edges
 from ..hydro.references import draft_marks, perpendiculars
 from .loads import FixedWeight
 from .openings import deck_edge_points, immersion_angle, unique_sorted
-from .records import GZPoint, GZResult
+from .records import GZPoint, GZResult, describe_load
 from .search import (SLOPE_STEP, gz_of, hermite, list_heel, refine_zero, slope_at,
                      upright_slope)
 
