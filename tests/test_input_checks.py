@@ -293,7 +293,7 @@ _TV = shapes.box(2.0, 2.0, 1.0, origin=(4.0, 0.0, 0.5))[0].tolist()
     ({"vertices": _TV[:5] + [[1, None, 2]] + _TV[6:]},
      "vertices[5][1] = None: expected a number"),
     ({"vertices": _TV[:1] + [[1e308, 0, 1]] + _TV[2:]},
-     "vertices[1][0] = 1e+308: larger than 1e+100: not a coordinate"),
+     "vertices[1][0] = 1e+308: larger than 1e+50: not a coordinate"),
     ({"role": 7}, "role 7: expected a name (hull, tank, compartment, windage, ignore)"),
 ])
 def test_payload_values_name_the_place(tmp_path, capsys, tank, expect):
@@ -391,3 +391,25 @@ def test_units_option_with_a_payload_and_a_3dm(tmp_path, box_stl):
     assert r.returncode == 2
     assert ("--units 'furlong': unknown length unit (use m, mm, cm, dm, km, in, ft, yd"
             in r.stderr)
+
+
+def test_the_largest_coordinates_give_finite_moments():
+    """Coordinates up to MAX_COORDINATE give every quantity finite and no numpy warning
+    (the volume's second moments are fifth powers of a length); beyond it, refused."""
+    import warnings
+
+    from trihydro import Body, Component, TrihydroError, hydrostatics
+    from trihydro.geometry import shapes
+    from trihydro.limits import MAX_COORDINATE
+    v, f = shapes.box(1, 1, 1)
+    s = 0.99 * MAX_COORDINATE
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        h = hydrostatics(Body([Component("big", "hull", v * s, f)]), draft=0.4 * s,
+                         heel=10.0)
+    row = h.as_row()
+    nums = {k: x for k, x in row.items() if isinstance(x, float)}
+    assert nums and all(np.isfinite(x) for x in nums.values()), nums
+    assert h.volume == pytest.approx(0.4 * s ** 3, rel=1e-3)
+    with pytest.raises(TrihydroError, match="coordinates beyond 1e\\+50"):
+        Component("bigger", "hull", v * 2 * MAX_COORDINATE, f)

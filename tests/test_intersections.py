@@ -180,14 +180,14 @@ def test_huge_and_tiny_coordinates_neither_overflow_nor_warn(scale):
                                            (touch[0] * scale, touch[1]))) == {}
 
 
-def test_a_model_scaled_by_1e50_loads_without_warnings(tmp_path):
-    v, f = shapes.box(1e52, 1e51, 1e51, origin=(0, 0, 0))
+def test_a_model_near_the_largest_coordinates_loads_without_warnings(tmp_path):
+    v, f = shapes.box(1e49, 1e48, 1e48, origin=(0, 0, 0))     # limits.MAX_COORDINATE 1e50
     p = tmp_path / "huge.json"
     p.write_text(json.dumps({"units": "m", "components": [
         {"name": "h", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
     import warnings
     with warnings.catch_warnings():
         warnings.simplefilter("error")              # run_cli is in this process
-        r = run_cli("hydrostatics", str(p), "--draft", "5e50")
+        r = run_cli("hydrostatics", str(p), "--draft", "5e47")
     assert r.returncode == 0 and "Warning" not in r.stderr, r.stderr
-    assert "5.0000e+153" in r.stdout                   # the volume, 1e52 × 1e51 × 5e50
+    assert "5.0000e+144" in r.stdout                   # the volume, 1e49 × 1e48 × 5e47

@@ -17,9 +17,10 @@ MAX_TRIANGLES = 5000000
 #: The most (triangle, draft) crossings an upright table may hold: each is a waterline
 #: segment kept with its row (about 400 bytes at the peak), so 5 M is about 2 GB.
 MAX_CUT_PAIRS = 5_000_000
-#: Largest magnitude of a coordinate (m or model units): beyond it, squares and cross
-#: products of coordinates overflow float64 and the moments are not finite.
-MAX_COORDINATE = 1e100
+#: Largest magnitude of a coordinate (m or model units): the kernel's moments go up to the
+#: fifth power of a length (the volume's second moments), which overflow float64 beyond
+#: about 1e61; 1e50 keeps them and the products of them finite.
+MAX_COORDINATE = 1e50
 #: The most added-weight stages of flooding a damage case may be solved in: the rules ask
 #: for a handful (MSC.1/Circ.1461 §9; SOLAS II-1 Reg. 7-2.2), each stage is an equilibrium.
 MAX_STAGES = 200

@@ -308,11 +308,13 @@ def drop_bad_faces(v, f, scale, where, notes):
     twice in every integral, and a triangle and its reverse cancel in the volume but not in
     the wetted area, so both go. ``where`` names the component in the messages.
     """
-    n = face_normals(v, f)
-    area2 = n[:, 0] ** 2 + n[:, 1] ** 2 + n[:, 2] ** 2        # (2 × area)²
+    # (2 × area / scale²)²: in units of the model's size, so that the fourth powers of
+    # coordinates up to MAX_COORDINATE do not overflow.
+    n = face_normals(v, f) / (scale * scale)
+    area2 = n[:, 0] ** 2 + n[:, 1] ** 2 + n[:, 2] ** 2
     del n
     degenerate = ((f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 0] == f[:, 2])
-                  | (area2 <= (1e-14 * scale) ** 4))
+                  | (area2 <= 1e-56))
     if degenerate.any():
         note(notes, "%s: dropped %d degenerate (zero-area) triangles of %d"
              % (where, int(degenerate.sum()), len(f)))
@@ -321,7 +323,7 @@ def drop_bad_faces(v, f, scale, where, notes):
             raise TrihydroError("%s: every triangle is degenerate" % where)
     keep, dups, pairs = remove_coincident(f)
     if dups or pairs:
-        gone = float(0.5 * np.sqrt(area2[~keep]).sum())
+        gone = float(0.5 * np.sqrt(area2[~keep]).sum()) * scale * scale
         what = []
         if dups:
             what.append("%d repeated triangles (the same face given twice: a doubled "
