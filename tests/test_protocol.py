@@ -188,3 +188,19 @@ def test_parse_request_refuses_a_key_twice():
                                  '"command", "heels"); each key may appear once')
     with pytest.raises(TrihydroError, match="run: the request '{': not JSON"):
         parse_request("{")
+
+
+def test_run_refuses_a_key_given_twice_in_the_request_or_the_payload(tmp_path, payload):
+    from conftest import run_cli
+    r = run_cli("run", "--request", '{"command": "ping", "command": "gz"}')
+    env = json.loads(r.stdout)
+    assert env["ok"] is False and 'duplicate key "command"' in env["error"]
+    assert env["error"].startswith("run: the request")
+    p = tmp_path / "p.json"
+    text = json.dumps(payload)
+    p.write_text(text[:-1] + ', "units": "m"}')          # "units" a second time
+    r = run_cli("run", "--payload", p, "--request", '{"command": "hydrostatics", '
+                '"drafts": [3.0]}')
+    env = json.loads(r.stdout)
+    assert env["ok"] is False and 'duplicate key "units"' in env["error"]
+    assert "run: the payload" in env["error"]

@@ -12,7 +12,6 @@ The hidden ``trihydro run --payload FILE --request JSON|@FILE`` is the subproces
 """
 from __future__ import annotations
 
-import json
 import os
 import sys
 
@@ -156,7 +155,8 @@ def cmd_draw(args):
 
 def cmd_run(args):
     from ..io.output import to_json
-    from ..service.protocol import PROTOCOL, handle
+    from ..errors import TrihydroError
+    from ..service.protocol import PROTOCOL, handle, parse_json, parse_request
 
     def fail(msg):
         sys.stdout.write(to_json({"ok": False, "protocol": PROTOCOL, "error": msg}))
@@ -166,16 +166,20 @@ def cmd_run(args):
         if text.startswith("@"):
             with open(text[1:], "r", encoding="utf-8") as fh:
                 text = fh.read()
-        request = json.loads(text)
-    except (OSError, ValueError) as exc:
+        request = parse_request(text, "run")
+    except OSError as exc:
         return fail("run: cannot read the request %r (%s)" % (args.request[:80], exc))
+    except TrihydroError as exc:
+        return fail(str(exc))
     payload = None
     if args.payload:
         try:
             with open(args.payload, "r", encoding="utf-8") as fh:
-                payload = json.load(fh)
-        except (OSError, ValueError) as exc:
+                payload = parse_json(fh.read(), "run: the payload %s" % args.payload)
+        except OSError as exc:
             return fail("run: cannot read the payload %s (%s)" % (args.payload, exc))
+        except TrihydroError as exc:
+            return fail(str(exc))
     sys.stdout.write(to_json(handle(request, payload=payload)))
 
 
