@@ -10,8 +10,9 @@ spaces and how much of their volume is at fault, and records what it found
 then an error (:mod:`trihydro.loading.resolve`).
 
 The tests are winding numbers (:func:`trihydro.geometry.topology.winding_numbers`) of
-sample points: the space's vertices, and the centres of a grid of cells over its box that
-lie inside it, which estimate the volumes.
+sample points: the space's vertices (on a large hull an even sample, the extreme ones
+along each axis always in) and, where one is out or two spaces' boxes overlap, the centres
+of a grid of cells over its box that lie inside it, which estimate the volumes.
 """
 from __future__ import annotations
 
@@ -20,9 +21,9 @@ import numpy as np
 from ..errors import note
 from ..geometry.topology import box_overlap_pairs, winding_numbers
 
-#: Point-triangle pairs one winding-number test may take (points are sampled evenly
-#: below it); a model's check stays well under a second.
-MAX_WORK = 400_000
+#: Point-triangle pairs one winding-number test may take (about 250 ns each; points are
+#: sampled below it, the extreme ones first), so that a model's check takes tens of ms.
+MAX_WORK = 150_000
 #: Cells per axis of the grid that samples a space's inside (even).
 GRID = 8
 
@@ -58,7 +59,13 @@ def _outside(points, tris, threshold, box=None):
     far = (np.zeros(n, bool) if box is None
            else ~np.all((points >= box[0]) & (points <= box[1]), axis=1))
     rest = np.flatnonzero(~far)
-    ids = _even(rest, max(1, MAX_WORK // max(1, len(tris))))
+    k = max(1, MAX_WORK // max(1, len(tris)))
+    ids = _even(rest, k)
+    if len(ids) < len(rest):
+        # The points farthest out along each axis (the likeliest to be outside) first.
+        q = points[rest]
+        ext = rest[np.concatenate([q.argmin(axis=0), q.argmax(axis=0)])]
+        ids = np.unique(np.concatenate([ext, _even(rest, max(0, k - len(ext)))]))
     if not len(ids):
         return float(n), n
     w, on = winding_numbers(points[ids], tris, return_on=True)
@@ -80,7 +87,14 @@ def check_spaces(body):
     if not spaces:
         return
     src = body.source or "model"
-    samples = {c.name: _inside_samples(c) for c in spaces}
+    cache = {}
+
+    def samples(c):
+        """Grid points inside ``c`` (made when a volume is to be estimated)."""
+        if c.name not in cache:
+            cache[c.name] = _inside_samples(c)
+        return cache[c.name]
+
     vols = {c.name: abs(c.volume()) for c in spaces}
     if all(h.is_closed for h in body.hulls):        # an open hull has no inside to test
         hull = body.tris
@@ -89,10 +103,9 @@ def check_spaces(body):
             # Vertices on the hull's surface are in (a tank against the shell): only a
             # winding number clearly below 1/2 is out.
             v_out, nv = _outside(c.vertices, hull, 0.25, (hlo, hhi))
-            pts = samples[c.name]
-            s_out, ns = _outside(pts, hull, 0.5, (hlo, hhi))
-            if v_out == 0 and s_out == 0:
-                continue
+            if v_out == 0:
+                continue                       # every vertex (tested) inside: inside
+            s_out, ns = _outside(samples(c), hull, 0.5, (hlo, hhi))
             frac = s_out / ns if ns else float(v_out == nv)
             wholly = v_out == nv and s_out == ns
             d = {"volume": vols[c.name], "outside": frac * vols[c.name], "fraction": frac,
@@ -114,7 +127,7 @@ def check_spaces(body):
             a, b = group[i], group[j]
             if vols[a.name] > vols[b.name]:
                 a, b = b, a                          # sample the smaller one
-            pts = samples[a.name]
+            pts = samples(a)
             if not len(pts):
                 continue
             out, n = _outside(pts, b.vertices[b.faces], 0.5,
