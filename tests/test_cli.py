@@ -335,7 +335,12 @@ def test_plane_and_coefficient_messages_print_plain_numbers(tmp_path):
     r = run("hydrostatics", path, "--draft", "4", "--x-ref", "-50", "--trim", "1")
     assert r.returncode == 0, r.stderr
     assert "boxes.json: cb = 1.436 > 1 at draft 4 m at x = -50 m: " in r.stderr
-    assert "boxes.json: cm = 1.0002 > 1 at draft 5.746 m at x = 50 m: " in r.stderr
     assert "= 1 > 1" not in r.stderr
-    r = run("hydrostatics", path, "--draft", "4", "--x-ref", "50", "--trim", "1")
-    assert "cm = 1.0002 > 1 at draft 4 m at x = 50 m: " in r.stderr
+    # The midship section is the vertical station, whatever the trim: a box's C_M is 1
+    # (it was 1/cos 1° = 1.00015 from a section square to the trimmed waterplane).
+    assert "cm = " not in r.stderr
+    r = run("hydrostatics", path, "--draft", "4", "--x-ref", "50", "--trim", "1",
+            "--format", "json")
+    row = json.loads(r.stdout)["rows"][0]
+    assert "cm = " not in r.stderr and row["midship_area"] == pytest.approx(40.0, rel=1e-12)
+    assert row["cm"] == pytest.approx(1.0, rel=1e-12)

@@ -39,6 +39,18 @@ def test_box_closed_form():
     np.testing.assert_allclose(h.force, [0, 0, 1.025 * 9.80665 * L * B * T], atol=1e-9)
 
 
+@pytest.mark.parametrize("heel, trim", [(0.0, 1.0), (0.0, -3.0), (20.0, 3.0), (-35.0, 0.5)])
+def test_the_midship_section_is_the_vertical_station(heel, trim):
+    """At any attitude A_M is the area of the station x = x_ref under the waterplane. A
+    box's station is a B × D rectangle, and the waterline crosses it on a straight line
+    through (y = 0, z = T) whose linear term integrates to zero: A_M = B T exactly (a
+    section square to a trimmed waterplane gave B T / cos θ, and C_M above 1)."""
+    L, B, D, T = 100.0, 10.0, 10.0, 4.0
+    h = hydrostatics(make_body(shapes.box(L, B, D)), draft=T, heel=heel, trim=trim)
+    assert h.draft == pytest.approx(T, rel=1e-12)
+    assert h.midship_area == pytest.approx(B * T, rel=1e-12)
+
+
 def test_wedge_closed_form():
     L, B, H, T = 20.0, 6.0, 3.0, 2.0
     h = hydrostatics(make_body(shapes.wedge(L, B, H)), draft=T)

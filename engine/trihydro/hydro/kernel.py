@@ -628,8 +628,17 @@ def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, 
     Q = plane.frame()
     d = plane.draft_at(x_ref)
     q = np.array([x_ref, 0.0, d]) if math.isfinite(d) else plane.point
-    sec = section_segments(body, q, Q[0])
-    am = submerged_section_area(sec, q, Q)
+    k = plane.normal
+    if math.isfinite(d) and abs(k[2]) > 1e-9:
+        # The midship section is the body's station x = x_ref (vertical, whatever the
+        # trim). Its points have z' = k·(r − q) = k_y y' + k_z z' in the (y, z) plane: the
+        # shoelace in (y, z') is k_z times the area.
+        xs = np.array([1.0, 0.0, 0.0])
+        sec = section_segments(body, q, xs)
+        am = submerged_section_area(sec, q, np.array([xs, [0.0, 1.0, 0.0], k])) / k[2]
+    else:                                   # a plane on end: the section across its axis
+        sec = section_segments(body, q, Q[0])
+        am = submerged_section_area(sec, q, Q)
     # The T of the coefficients: the draft from z = 0 (the moulded baseline, so that a
     # sonar dome below it does not count), else the depth of the deepest wet point.
     draft_ref = plane.draft_at(x_ref)
