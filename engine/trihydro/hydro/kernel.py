@@ -652,11 +652,11 @@ def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, 
 PAIRS_PER_CHUNK = 100_000
 
 
-def _cut_pairs(body, mom, d, ds_order, jlo, jhi, zmid):
-    """Add to ``mom`` (D, 31) the tips of the triangles cut at the drafts of sorted
-    positions ``jlo[t]`` to ``jhi[t]`` for each triangle t; return their waterline
+def _cut_pairs(body, mom, d, ds_order, ids, jlo, jhi, zmid):
+    """Add to ``mom`` (D, 31) the tips of the triangles ``ids`` cut at the drafts of
+    sorted positions ``jlo[i]`` to ``jhi[i]`` for each ``ids[i]``; return their waterline
     segments (S, 2, 3), keys (S, 2) and draft rows (S,), grouped by draft."""
-    tri = np.repeat(np.arange(len(jlo)), jhi - jlo)
+    tri = np.repeat(ids, jhi - jlo)
     j = ds_order[ranges_to_indices(jlo, jhi)]
     # Group the pairs by draft (a radix sort on small integers).
     o = np.argsort(j.astype(np.int16) if len(d) < 32768 else j, kind="stable")
@@ -750,11 +750,13 @@ def upright_table(body, drafts, rho=RHO_SEA, x_ref=None):
             "average), more than the limit of %d (about 2 GB): give fewer drafts or a "
             "coarser step" % (src, D, int(cum[-1]), int(cum[-1]) // D, MAX_CUT_PAIRS))
     segs, keyss, rows = [], [], []
+    ids = np.flatnonzero(jhi > jlo)                     # the triangles any draft cuts
+    jlo, jhi = jlo[ids], jhi[ids]
     k0 = 0
     while k0 < D:
         k1 = int(np.searchsorted(cum, cum[k0] + PAIRS_PER_CHUNK, side="right")) - 1
         k1 = min(max(k1, k0 + 1), D)
-        seg, keys, j = _cut_pairs(body, mom, d, ds_order, np.clip(jlo, k0, k1),
+        seg, keys, j = _cut_pairs(body, mom, d, ds_order, ids, np.clip(jlo, k0, k1),
                                   np.clip(jhi, k0, k1), zmid)
         segs.append(seg)
         keyss.append(keys)
