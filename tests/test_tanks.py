@@ -495,3 +495,25 @@ def test_two_tanks_that_overlap_are_noted_by_name():
     assert [(a, b_) for a, b_, _ in b.space_overlaps] == [("WB1", "WB2"), ("C1", "C2")]
     # A tank inside a compartment is what compartments are for: no note.
     assert "WB1\" and \"C1" not in notes and "C1\" and \"WB1" not in notes
+
+
+@pytest.mark.parametrize("which", ["box", "sphere", "wigley"])
+def test_the_ray_winding_numbers_are_the_solid_angles(which):
+    """The spaces' containment test (one vertical ray a point) gives the exact winding
+    numbers (solid angles) wherever it is sure, and is unsure on the surface."""
+    from trihydro.geometry import shapes
+    from trihydro.geometry.topology import winding_numbers
+    from trihydro.hydro.spaces import ray_winding
+    v, f = {"box": shapes.box(4, 2, 3, n=(5, 3, 4)),
+            "sphere": shapes.sphere(2.0, (0, 0, 2), n=24),
+            "wigley": shapes.wigley(nx=30, nz=10)}[which]
+    rng = np.random.default_rng(3)
+    lo, hi = v.min(0), v.max(0)
+    pts = np.concatenate([lo - 0.2 * (hi - lo) + rng.random((600, 3)) * 1.4 * (hi - lo),
+                          v[:40]])
+    w, unsure = ray_winding(pts, v[f])
+    ww, on = winding_numbers(pts, v[f], return_on=True)
+    sure = ~unsure
+    assert np.array_equal(w[sure], np.round(ww[sure]).astype(int))
+    assert set(np.unique(w[sure])) == {0, 1}                    # both sides are sampled
+    assert unsure[600:].all() and not on[sure].any()

@@ -9,8 +9,9 @@ spaces and how much of their volume is at fault, and records what it found
 (``body.space_outside``, ``body.space_overlaps``); a loading that fills such a tank is
 then an error (:mod:`trihydro.loading.resolve`).
 
-The tests are winding numbers (:func:`trihydro.geometry.topology.winding_numbers`) of
-sample points: the space's vertices (on a large hull an even sample, the extreme ones
+The tests are winding numbers (:func:`ray_winding`, one vertical ray a point; the
+solid angles of :func:`trihydro.geometry.topology.winding_numbers` where a ray is unsure)
+of sample points: the space's vertices (on a large hull an even sample, the extreme ones
 along each axis always in) and, where one is out or two spaces' boxes overlap, the centres
 of a grid of cells over its box that lie inside it, which estimate the volumes.
 """
@@ -21,9 +22,9 @@ import numpy as np
 from ..errors import note
 from ..geometry.topology import box_overlap_pairs, winding_numbers
 
-#: Point-triangle pairs one winding-number test may take (about 250 ns each; points are
-#: sampled below it, the extreme ones first), so that a model's check takes tens of ms.
-MAX_WORK = 150_000
+#: Point-triangle pairs one test may take (:func:`ray_winding`, about 10 ns each; points
+#: are sampled below it, the extreme ones always in), so a space's check takes a few ms.
+MAX_WORK = 1_000_000
 #: Cells per axis of the grid that samples a space's inside (even).
 GRID = 8
 
@@ -48,17 +49,73 @@ def _inside_samples(comp):
     return g[(np.abs(w) > 0.5) & ~on]
 
 
-def _outside(points, tris, threshold, box=None):
+def ray_winding(points, tris, chunk=32, scale=None):
+    """Winding numbers of points about a closed triangle mesh, by a vertical ray each.
+
+    The ray from p upward crosses the triangles whose xy-projection holds p above p; for
+    a mesh wound outward each crossing adds sign(n_z), so the sum is the winding number
+    (1 inside, 0 outside). With barycentric weights λ_i of p in a projection of signed
+    area A: p is inside it when every λ_i A > 0, and the crossing is at
+    z = Σ λ_i z_i. A point whose ray meets an edge or a vertex in projection (some
+    |λ_i| ≤ 1e-9), or that lies on a face (|z − p_z| ≤ 1e-9 of the mesh's size), is
+    *unsure* (left to the exact :func:`winding_numbers`). A few
+    comparisons per point–triangle pair: some 20 times cheaper than the solid angles.
+
+    Returns
+    -------
+    w : ndarray of int, shape (P,)
+    unsure : ndarray of bool, shape (P,)
+    """
+    P = len(points)
+    w = np.zeros(P, np.int64)
+    unsure = np.zeros(P, bool)
+    if not P or not len(tris):
+        return w, unsure
+    x, y, z = tris[:, :, 0], tris[:, :, 1], tris[:, :, 2]
+    if scale is None:
+        scale = float(np.ptp(tris.reshape(-1, 3), axis=0).max())
+    tol = 1e-9 * (scale or 1.0)
+    xlo, xhi, ylo, yhi = x.min(axis=1), x.max(axis=1), y.min(axis=1), y.max(axis=1)
+    area = ((x[:, 1] - x[:, 0]) * (y[:, 2] - y[:, 0])
+            - (x[:, 2] - x[:, 0]) * (y[:, 1] - y[:, 0]))
+    for s0 in range(0, P, chunk):
+        p = points[s0:s0 + chunk]
+        px, py = p[:, 0:1], p[:, 1:2]
+        ci, ti = np.nonzero((xlo <= px) & (px <= xhi) & (ylo <= py) & (py <= yhi)
+                            & (area != 0.0))
+        if not len(ci):
+            continue
+        X, Y, Z, A = x[ti], y[ti], z[ti], area[ti]
+        qx, qy = points[s0 + ci, 0], points[s0 + ci, 1]
+        lam = np.empty((len(ti), 3))
+        for i in range(3):
+            j, k = (i + 1) % 3, (i + 2) % 3
+            lam[:, i] = ((X[:, j] - qx) * (Y[:, k] - qy) - (X[:, k] - qx) * (Y[:, j] - qy)) / A
+        edge = np.any(np.abs(lam) <= 1e-9, axis=1) & np.all(lam >= -1e-9, axis=1)
+        hit = np.all(lam > 1e-9, axis=1)
+        dz = (lam * Z).sum(axis=1) - points[s0 + ci, 2]
+        above = dz > 0
+        np.add.at(w, s0 + ci[hit & above], np.sign(A[hit & above]).astype(np.int64))
+        # On a face (a tank's top against the deck) or its ray along an edge.
+        unsure[s0 + ci[edge | (hit & (np.abs(dz) <= tol))]] = True
+    return w, unsure
+
+
+def _outside(points, tris, threshold, box=None, toward=None):
     """(count, of): how many of the points lie outside the closed triangles, of how many
     tested. Points outside ``box`` (lo, hi) are out for certain; of the others an even
     sample within MAX_WORK point-triangle pairs is tested, |w| <= threshold and not on a
-    triangle being out, and the count scaled to all of them."""
+    triangle being out, and the count scaled to all of them. A point whose ray is unsure
+    (on a face, along an edge) is tested again a hair (1e-7 of the mesh's size) toward
+    ``toward`` (the space's centre: just inside the space at that corner), and only
+    those still unsure by the exact solid angles."""
     n = len(points)
     if not n:
         return 0.0, 0
     far = (np.zeros(n, bool) if box is None
            else ~np.all((points >= box[0]) & (points <= box[1]), axis=1))
     rest = np.flatnonzero(~far)
+    scale = float(np.max(box[1] - box[0])) if box is not None else 1.0
     k = max(1, MAX_WORK // max(1, len(tris)))
     ids = _even(rest, k)
     if len(ids) < len(rest):
@@ -68,7 +125,20 @@ def _outside(points, tris, threshold, box=None):
         ids = np.unique(np.concatenate([ext, _even(rest, max(0, k - len(ext)))]))
     if not len(ids):
         return float(n), n
-    w, on = winding_numbers(points[ids], tris, return_on=True)
+    w, unsure = ray_winding(points[ids], tris, scale=scale)
+    w = w.astype(float)
+    on = np.zeros(len(ids), bool)
+    if unsure.any() and toward is not None:
+        u = np.flatnonzero(unsure)
+        q = points[ids[u]]
+        d = np.asarray(toward, float) - q
+        nd = np.linalg.norm(d, axis=1)
+        # ... and a tenth of that sideways, off the symmetry planes' edges (y = 0).
+        q = (q + d * (1e-7 * scale / np.where(nd > 0, nd, 1.0))[:, None]
+             + 1e-8 * scale * np.array([0.5377, 0.8431, 0.0]))
+        w[u], unsure[u] = ray_winding(q, tris, scale=scale)
+    if unsure.any():                         # still unsure: the exact solid angles
+        w[unsure], on[unsure] = winding_numbers(points[ids[unsure]], tris, return_on=True)
     out = (np.abs(w) <= threshold) & ~on
     return float(far.sum()) + out.mean() * len(rest), n
 
@@ -102,10 +172,10 @@ def check_spaces(body):
         for c in spaces:
             # Vertices on the hull's surface are in (a tank against the shell): only a
             # winding number clearly below 1/2 is out.
-            v_out, nv = _outside(c.vertices, hull, 0.25, (hlo, hhi))
+            v_out, nv = _outside(c.vertices, hull, 0.25, (hlo, hhi), c.vertices.mean(axis=0))
             if v_out == 0:
                 continue                       # every vertex (tested) inside: inside
-            s_out, ns = _outside(samples(c), hull, 0.5, (hlo, hhi))
+            s_out, ns = _outside(samples(c), hull, 0.5, (hlo, hhi), c.vertices.mean(axis=0))
             frac = s_out / ns if ns else float(v_out == nv)
             wholly = v_out == nv and s_out == ns
             d = {"volume": vols[c.name], "outside": frac * vols[c.name], "fraction": frac,
