@@ -484,3 +484,22 @@ def test_result_dict_has_the_public_keys():
     assert d["hydrostatics"]["displacement"] == pytest.approx(2000.0, rel=TOL_FORCE)
     again = Plane(d["waterplane"]["point"], d["waterplane"]["normal"])
     assert again.angles() == pytest.approx((e.heel, e.trim), abs=1e-12)
+
+
+def test_a_neutral_direction_is_not_unstable():
+    """A cube half immersed with G 0.5 m under its centre: the upright is unstable
+    (GM = 2.5 + 100/60 − 4.5 = −1/3 m) and the wall-sided GZ vanishes again at
+    tan² φ = −2 GM / BM = 0.4, φ = 32.3115°, where the heel is stiff (0.7888 m) and the
+    trim exactly neutral (the eigenvalue is −2e-15 m of round-off). That equilibrium is
+    found and stable, with a note; it was refused as 'no stable equilibrium'."""
+    from trihydro import Body, Component
+    from trihydro.geometry import shapes
+    from trihydro.stability.equilibrium import solve_equilibrium
+    from trihydro.stability.loads import FixedWeight
+    body = Body([Component("cube", "hull", *shapes.box(10, 10, 10, origin=(0, 0, 0)))])
+    eq = solve_equilibrium(body, FixedWeight(512.5, (5.0, 0.0, 4.5)))
+    assert eq.stable and abs(eq.heel) == pytest.approx(math.degrees(math.atan(math.sqrt(0.4))),
+                                                       abs=1e-6)
+    assert eq.gmt == pytest.approx(1.6667 * 0.4 / math.cos(math.atan(math.sqrt(0.4))),
+                                   abs=1e-3)
+    assert any("neutral in one direction" in n for n in eq.notes)

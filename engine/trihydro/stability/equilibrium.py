@@ -74,6 +74,9 @@ from ..geometry.plane import Plane
 TOL_FORCE = 1e-9
 #: Lever residual |(B − G) × k| at convergence, as a fraction of the body's length.
 TOL_LEVER = 1e-7
+#: A GM eigenvalue within NEUTRAL × L of 0 (m) is neutral (round-off of an exactly neutral
+#: direction, e.g. a cube's trim at its heeled equilibrium), not unstable.
+NEUTRAL = 1e-9
 
 
 # ---------------------------------------------------------------------------------------
@@ -419,7 +422,8 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
     start = cur
     # The start is itself an (unstable) equilibrium: G over B on an attitude with a
     # negative GM (the upright of a symmetric hull with G too high). Worth a note.
-    start_unstable = bool(cur.H is not None and np.linalg.eigvalsh(cur.H).min() < 0
+    start_unstable = bool(cur.H is not None
+                          and np.linalg.eigvalsh(cur.H).min() < -NEUTRAL * L
                           and cur.lever <= 1e-4 * L)
     if start_unstable and search:
         return _from_unstable_start(body, load, rho, start, x_ref, tol_force, tol_lever,
@@ -484,7 +488,7 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
     hyd = hydrostatics(body, plane=plane, rho=rho, x_ref=x_ref)
     H = cur.H
     lam = np.linalg.eigvalsh(H)
-    stable = bool(lam[0] > 0)
+    stable = bool(lam[0] > -NEUTRAL * L)
     heel, trim = plane.angles()
     if (start_unstable or kicked) and not _refining:
         sh, stt = start.st.plane.angles()
@@ -505,6 +509,9 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
     if not stable:
         note(notes, "the equilibrium found at heel %.4f deg, trim %.4f deg is not stable "
              "(GM matrix eigenvalues %.4g, %.4g m)" % (heel, trim, lam[0], lam[1]))
+    elif lam[0] <= NEUTRAL * L:
+        note(notes, "the equilibrium is neutral in one direction (its smallest GM is 0 to "
+             "round-off, %.3g m): nearby attitudes are equilibria too" % lam[0])
     elif lam[0] < 1e-6 * L:
         note(notes, "the equilibrium is nearly neutral (smallest GM %.3g m): nearby "
              "attitudes are almost equilibria too" % lam[0])
