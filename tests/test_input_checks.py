@@ -413,3 +413,20 @@ def test_the_largest_coordinates_give_finite_moments():
     assert h.volume == pytest.approx(0.4 * s ** 3, rel=1e-3)
     with pytest.raises(TrihydroError, match="coordinates beyond 1e\\+50"):
         Component("bigger", "hull", v * 2 * MAX_COORDINATE, f)
+
+
+def test_round_off_snaps_on_the_size_but_angles_do_not():
+    """Values below 1e-12 of the body's size (L, L², L³ by quantity) print as 0; an angle
+    is no length: a 1e13 m model's 10° heel stays 10 (it printed 0)."""
+    from trihydro.io.output import set_snap_scale, snap
+    try:
+        set_snap_scale(1e13)
+        row = snap({"heel": 10.0, "trim": -3.0, "theta_max": 25.0, "tcb": 4.0,
+                    "volume": 1e20, "draft": 5.0})
+        assert row == {"heel": 10.0, "trim": -3.0, "theta_max": 25.0, "tcb": 0.0,
+                       "volume": 0.0, "draft": 0.0}
+        set_snap_scale(100.0)
+        assert snap({"heel": 4e-13, "tcb": 4e-18, "lcb": 50.0}) == {
+            "heel": 0.0, "tcb": 0.0, "lcb": 50.0}
+    finally:
+        set_snap_scale(None)

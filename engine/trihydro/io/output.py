@@ -35,6 +35,9 @@ _SNAP = {"L": None}
 _POWER = {"waterplane_area": 2, "wetted_area": 2, "midship_area": 2, "windage_area": 2,
           "underwater_area": 2, "area": 2, "volume": 3, "displacement": 3, "mass": 3,
           "it": 4, "il": 4, "ixy": 4, "normal": 0}
+#: Angles (degrees) snap below 1e-12 whatever the size (a 1e13 m model's 10° heel is data).
+_ANGLE = ("heel", "trim", "list_angle", "angle", "trim_0", "heel_h")
+_ANGLE_PREFIX = ("theta_", "phi")
 #: Keys never snapped: residuals and counts are data at any size.
 _KEEP = ("residual", "iterations", "evaluations", "relative_difference")
 
@@ -48,7 +51,7 @@ def set_snap_scale(length):
 def snap(v, key=None, length=None):
     """``v`` with round-off snapped to 0 and every -0.0 made 0.0 (recursively).
 
-    |v| < 1e-12 L^p, p from the key (:data:`_POWER`, default 1: lengths and angles),
+    |v| < 1e-12 L^p, p from the key (:data:`_POWER`, default 1: lengths; 0 for angles),
     counts as zero. Residuals are kept as they are.
     """
     L = _SNAP["L"] if length is None else length
@@ -66,7 +69,9 @@ def snap(v, key=None, length=None):
             return 0.0
         if L is not None and math.isfinite(f) and not (
                 isinstance(key, str) and any(w in key for w in _KEEP)):
-            if abs(f) < 1e-12 * L ** _POWER.get(key, 1):
+            p = (0 if isinstance(key, str) and (key in _ANGLE or key.startswith(_ANGLE_PREFIX))
+                 else _POWER.get(key, 1))
+            if abs(f) < 1e-12 * L ** p:
                 return 0.0
         return f
     return v
