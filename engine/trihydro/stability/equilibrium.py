@@ -643,7 +643,8 @@ def _from_unstable_start(body, load, rho, start, x_ref, tol_force, tol_lever, ma
     solved.sort(key=dist)
     best = solved[0]
     replay(said[id(best)])
-    what = "capsized" if abs(best.heel) > 90.0 or abs(best.trim) > 60.0 else "loll"
+    what = ("capsized, at heel" if is_capsized(best.heel, best.trim)
+            else "an angle of loll at heel")
     # Two zeros of the heel search may refine to one attitude: listed once.
     items = ["heel %.4f deg, trim %.4f deg (%s)" % (
         _plain(e["heel"]), _plain(e["trim"]), "stable" if e["stable"] else "unstable")
@@ -652,7 +653,7 @@ def _from_unstable_start(body, load, rho, start, x_ref, tol_force, tol_lever, ma
     moved = (", trim %.4f deg" % _plain(best.trim)) if abs(best.trim - st0) > 1e-3 else ""
     note(best.notes, "the starting attitude (heel %.3f deg, trim %.3f deg) is unstable "
          "(GM_T = %.4g m, GM_L = %.4g m); the equilibria on the heel range: %s; this is the "
-         "stable one nearest the start, an angle of %s at heel %.4f deg%s"
+         "stable one nearest the start, %s %.4f deg%s"
          % (sh, st0, start.H[0, 0], start.H[1, 1], listing, what, _plain(best.heel), moved))
     best.equilibria = eqs
     best.evaluations += ev.evaluations
