@@ -420,3 +420,19 @@ def test_the_gz_plot_keeps_gms_tangent_below_the_angle_label(wigley_stl, tmp_pat
     finally:
         import matplotlib.pyplot as plt
         plt.close(fig)
+
+
+def test_the_equilibria_line_names_each_attitude_once(tmp_path):
+    """A 9 × 10 × 10 m box, 300 t, G (4.5, 0, 4.3): upright unstable in both directions;
+    two zeros of the heel search refine to the same loll in trim (37.37°). The line
+    gives heel and trim, each attitude once, and no −0.0000."""
+    v, f = shapes.box(9, 10, 10, origin=(0, 0, 0))
+    p = tmp_path / "b9.json"
+    p.write_text(json.dumps({"units": "m", "components": [
+        {"name": "b", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
+    r = run("equilibrium", p, "--mass", 300, "--cog", "4.5,0,4.3")
+    assert r.returncode == 0, r.stderr
+    line = [ln for ln in r.stdout.splitlines() if ln.startswith("equilibria on")][0]
+    items = line.split(": ", 1)[1].split("; ")
+    assert len(items) == len(set(items)) and "-0.0000" not in line
+    assert sum("trim 37.37" in it and "(stable)" in it for it in items) == 1
