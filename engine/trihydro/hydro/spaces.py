@@ -45,7 +45,7 @@ def _inside_samples(comp):
         n -= 2                                       # even: centres symmetric in the box
     axes = [lo[a] + (hi[a] - lo[a]) * (np.arange(n) + 0.5) / n for a in range(3)]
     g = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    w, on = winding_numbers(g, tris, return_on=True)
+    w, on = _winding(g, tris, float(np.max(hi - lo)))
     return g[(np.abs(w) > 0.5) & ~on]
 
 
@@ -101,6 +101,19 @@ def ray_winding(points, tris, chunk=32, scale=None):
     return w, unsure
 
 
+def _winding(points, tris, scale, unsure=None, w=None):
+    """(w, on): winding numbers (float) by :func:`ray_winding`, the exact solid angles of
+    :func:`winding_numbers` for the points whose ray is unsure (``unsure`` and ``w`` when
+    the rays were cast already); ``on``: on a triangle."""
+    if unsure is None:
+        w, unsure = ray_winding(points, tris, scale=scale)
+    w = w.astype(float)
+    on = np.zeros(len(points), bool)
+    if unsure.any():
+        w[unsure], on[unsure] = winding_numbers(points[unsure], tris, return_on=True)
+    return w, on
+
+
 def _outside(points, tris, threshold, box=None, toward=None):
     """(count, of): how many of the points lie outside the closed triangles, of how many
     tested. Points outside ``box`` (lo, hi) are out for certain; of the others an even
@@ -125,20 +138,18 @@ def _outside(points, tris, threshold, box=None, toward=None):
         ids = np.unique(np.concatenate([ext, _even(rest, max(0, k - len(ext)))]))
     if not len(ids):
         return float(n), n
-    w, unsure = ray_winding(points[ids], tris, scale=scale)
-    w = w.astype(float)
-    on = np.zeros(len(ids), bool)
+    pts = points[ids]
+    w, unsure = ray_winding(pts, tris, scale=scale)
     if unsure.any() and toward is not None:
         u = np.flatnonzero(unsure)
-        q = points[ids[u]]
+        q = pts[u]
         d = np.asarray(toward, float) - q
         nd = np.linalg.norm(d, axis=1)
         # ... and a tenth of that sideways, off the symmetry planes' edges (y = 0).
         q = (q + d * (1e-7 * scale / np.where(nd > 0, nd, 1.0))[:, None]
              + 1e-8 * scale * np.array([0.5377, 0.8431, 0.0]))
         w[u], unsure[u] = ray_winding(q, tris, scale=scale)
-    if unsure.any():                         # still unsure: the exact solid angles
-        w[unsure], on[unsure] = winding_numbers(points[ids[unsure]], tris, return_on=True)
+    w, on = _winding(pts, tris, scale, unsure, w)      # still unsure: the solid angles
     out = (np.abs(w) <= threshold) & ~on
     return float(far.sum()) + out.mean() * len(rest), n
 
