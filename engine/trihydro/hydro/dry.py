@@ -127,13 +127,26 @@ def _check_crossings(body, plane):
                    % int(under.sum()), p[0], p[1], p[2], c["why"]))
 
 
-def open_edge_z(body):
-    """(lowest, highest) z of the open edges' ends (m), or None for a closed body."""
+def _open_ends(body):
+    """The ends of the body's open edges, shape (M, 3), or None for a closed body."""
     oe = getattr(body, "open_edges", None)
     if oe is None or not len(oe):
         return None
-    z = body.vertices[np.asarray(oe).ravel(), 2]
-    return float(z.min()), float(z.max())
+    return body.vertices[np.asarray(oe).ravel()]
+
+
+def open_edge_z(body):
+    """(lowest, highest) z of the open edges' ends (m), or None for a closed body."""
+    ends = _open_ends(body)
+    return None if ends is None else (float(ends[:, 2].min()), float(ends[:, 2].max()))
+
+
+def open_top(body, k, origin):
+    """For an open body, the offset c of the plane ``origin + c k`` (normal k) through the
+    lowest end of its open edges: the highest plane whose displaced volume is defined (the
+    volume with the open part closed is unknown). None for a closed body."""
+    ends = _open_ends(body)
+    return None if ends is None else float(((ends - origin) @ k).min())
 
 
 def open_lid(body):
@@ -142,16 +155,6 @@ def open_lid(body):
     closed body."""
     z = open_edge_z(body)
     return None if z is None else Plane([0.0, 0.0, z[0]], [0.0, 0.0, 1.0])
-
-
-def open_top(body, k, origin):
-    """For an open body, the offset c of the plane ``origin + c k`` (normal k) through the
-    lowest end of its open edges: the highest plane whose displaced volume is defined (the
-    volume with the open part closed is unknown). None for a closed body."""
-    oe = getattr(body, "open_edges", None)
-    if oe is None or not len(oe):
-        return None
-    return float(((body.vertices[np.asarray(oe).ravel()] - origin) @ k).min())
 
 
 def open_sink_message(body, what, volume, top, plane):
