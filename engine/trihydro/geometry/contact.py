@@ -79,15 +79,9 @@ def contact_patch(vertices, faces, shell, max_pairs=50_000_000):
             continue
         poly, cnt, ip, jn = poly[keep], cnt[keep], ip[keep], jn[keep]
         # Lift the fans back onto the plane of the P triangle: cn . x = d.
-        fan = _fan(poly, cnt)                                     # (F, 3, 2), owner
-        tri2, owner = fan
-        c3 = cn[P[ip[owner]]]
-        tri3 = np.empty(tri2.shape[:2] + (3,))
-        tri3[:, :, axes[0]] = tri2[:, :, 0]
-        tri3[:, :, axes[1]] = tri2[:, :, 1]
-        tri3[:, :, k] = ((d[P[ip[owner]]][:, None] - c3[:, None, axes[0]] * tri2[:, :, 0]
-                          - c3[:, None, axes[1]] * tri2[:, :, 1]) / c3[:, None, k])
-        pieces.append(tri3)
+        tri2, owner = _fan(poly, cnt)                             # (F, 3, 2), owner
+        pieces.append(_lift(tri2, axes, k, cn[P[ip[owner]]][:, None, :],
+                            d[P[ip[owner]]][:, None]))
         for x, y in set(zip(shell[P][ip].tolist(), shell[N][jn].tolist())):
             touching.add((min(x, y), max(x, y)))
     if not pieces:
@@ -96,6 +90,17 @@ def contact_patch(vertices, faces, shell, max_pairs=50_000_000):
     total = float(face_areas(patch.reshape(-1, 3), np.arange(3 * len(patch)).reshape(-1, 3)
                              ).sum())
     return patch, total, touching
+
+
+def _lift(p2, axes, k, n, d):
+    """Points (..., 2) given in the coordinates ``axes`` of a plane n·x = d, back in 3-D
+    (..., 3): the dropped coordinate k from the plane's equation (n broadcasts (..., 3),
+    d (...))."""
+    out = np.empty(p2.shape[:-1] + (3,))
+    out[..., axes[0]] = p2[..., 0]
+    out[..., axes[1]] = p2[..., 1]
+    out[..., k] = (d - n[..., axes[0]] * p2[..., 0] - n[..., axes[1]] * p2[..., 1]) / n[..., k]
+    return out
 
 
 def _plane_groups(v, faces):
@@ -187,11 +192,8 @@ def coplanar_overlaps(vertices, faces, shell, max_pairs=50_000_000):
             for x, y in set(zip(a.tolist(), b.tolist())):
                 sel = (a == x) & (b == y)
                 pts2 = np.concatenate([p[:c] for p, c in zip(poly[sel], cnt[sel])])
-                pts = np.empty((len(pts2), 3))
-                pts[:, axes[0]], pts[:, axes[1]] = pts2[:, 0], pts2[:, 1]
-                c3 = cn[S[ip[sel][0]]]
-                pts[:, k] = (d[S[ip[sel][0]]] - c3[axes[0]] * pts2[:, 0]
-                             - c3[axes[1]] * pts2[:, 1]) / c3[k]
+                first = S[ip[sel][0]]
+                pts = _lift(pts2, axes, k, cn[first], d[first])
                 old = out.get((x, y))
                 out[(x, y)] = (pts if old is None else np.concatenate([old[0], pts]),
                                float(area[sel].sum()) + (0.0 if old is None else old[1]))
