@@ -625,7 +625,6 @@ def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, 
                 else "the waterplane %s is above the whole body" % plane)
         raise TrihydroError("%s: %s; the body is fully submerged"
                             % (body.source or "model", what))
-    Q = plane.frame()
     d = plane.draft_at(x_ref)
     q = np.array([x_ref, 0.0, d]) if math.isfinite(d) else plane.point
     k = plane.normal
@@ -637,13 +636,12 @@ def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, 
         sec = section_segments(body, q, xs)
         am = submerged_section_area(sec, q, np.array([xs, [0.0, 1.0, 0.0], k])) / k[2]
     else:                                   # a plane on end: the section across its axis
+        Q = plane.frame()
         sec = section_segments(body, q, Q[0])
         am = submerged_section_area(sec, q, Q)
     # The T of the coefficients: the draft from z = 0 (the moulded baseline, so that a
     # sonar dome below it does not count), else the depth of the deepest wet point.
-    draft_ref = plane.draft_at(x_ref)
-    depth = (draft_ref if math.isfinite(draft_ref) and draft_ref > 0
-             else (-smin if smin < 0 else 0.0))
+    depth = d if math.isfinite(d) and d > 0 else (-smin if smin < 0 else 0.0)
     return properties_batch(body, [plane], mom[None], seg, keys,
                             np.zeros(len(seg), dtype=np.int64), [depth], rho, x_ref, [am])[0]
 
