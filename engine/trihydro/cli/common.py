@@ -310,15 +310,29 @@ INPUT_ARGUMENTS = (("model", "input model"), ("loading", "loading condition file
 OUTPUT_ARGUMENTS = (("output", "-o"), ("plot", "--plot"), ("results", "--results"))
 
 
-def check_outputs(args):
+def check_outputs(args, inputs=(), folders=()):
     """Refuse, before any work, output paths that cannot be written: a missing or
     read-only folder, a folder, an unknown plot format, one of the inputs, or two
-    outputs on one file."""
+    outputs on one file.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The command's arguments: its outputs are those of :data:`OUTPUT_ARGUMENTS`, its
+        inputs those of :data:`INPUT_ARGUMENTS`.
+    inputs : iterable of (str, str)
+        ``(description, path)`` of further input files of a command that has more (a
+        list of results files, a mapping file, a tolerance file...).
+    folders : iterable of (str, str, list of str)
+        ``(option, folder, file names)``: an output folder (``--plot DIR``) and the names
+        the command may write in it. The folder must be one or be creatable.
+    """
     import os
 
     from ..io.files import PLOT_FORMATS, STDOUT, check_output, same_file
-    inputs = [(desc, getattr(args, name)) for name, desc in INPUT_ARGUMENTS
-              if isinstance(getattr(args, name, None), str)]
+    inputs = [(d, p) for d, p in inputs if isinstance(p, str)] + [
+        (desc, getattr(args, name)) for name, desc in INPUT_ARGUMENTS
+        if isinstance(getattr(args, name, None), str)]
     seen = []
     for name, opt in OUTPUT_ARGUMENTS:
         path = getattr(args, name, None)
@@ -334,6 +348,21 @@ def check_outputs(args):
                 raise TrihydroError("%s %s is also the file of %s: give two files"
                                     % (opt, path, other_opt))
         seen.append((opt, path))
+    for opt, folder, names in folders:
+        if folder == "":
+            raise TrihydroError("%s: the folder name is empty" % opt)
+        if os.path.exists(folder) and not os.path.isdir(folder):
+            raise TrihydroError("%s %s: is not a folder" % (opt, folder))
+        parent = folder
+        while not os.path.isdir(parent):        # the first folder that exists
+            up = os.path.dirname(os.path.abspath(parent))
+            if up == os.path.abspath(parent):
+                break
+            parent = up
+        _probe_folder(opt, folder, parent)
+        if os.path.isdir(folder):
+            for n in names:
+                check_output(os.path.join(folder, n), opt, inputs, allow_stdout=False)
 
 
 class _NoBar:
@@ -401,49 +430,6 @@ def sweep_map(args, fn, body, items, desc="items"):
                             progress=update)
     finally:
         close()
-
-
-def check_outputs_against(args, inputs, folders=()):
-    """Refuse, before any work, an output of the command that is one of ``inputs``.
-
-    :func:`check_outputs` knows the inputs of :data:`INPUT_ARGUMENTS`; a command with
-    more (a list of files, a mapping file, a tolerance file...) names them here.
-
-    Parameters
-    ----------
-    args : argparse.Namespace
-        The command's arguments; its outputs are those of :data:`OUTPUT_ARGUMENTS`.
-    inputs : iterable of (str, str)
-        ``(description, path)`` of the further input files.
-    folders : iterable of (str, str, list of str)
-        ``(option, folder, file names)``: an output folder (``--plot DIR``) and the names
-        the command may write in it. The folder must be one or be creatable.
-    """
-    import os
-
-    from ..io.files import check_output
-    inputs = [(d, p) for d, p in inputs if isinstance(p, str)] + [
-        (desc, getattr(args, name)) for name, desc in INPUT_ARGUMENTS
-        if isinstance(getattr(args, name, None), str)]
-    for name, opt in OUTPUT_ARGUMENTS:
-        path = getattr(args, name, None)
-        if isinstance(path, str):
-            check_output(path, opt, inputs, allow_stdout=opt != "--plot")
-    for opt, folder, names in folders:
-        if folder == "":
-            raise TrihydroError("%s: the folder name is empty" % opt)
-        if os.path.exists(folder) and not os.path.isdir(folder):
-            raise TrihydroError("%s %s: is not a folder" % (opt, folder))
-        parent = folder
-        while not os.path.isdir(parent):        # the first folder that exists
-            up = os.path.dirname(os.path.abspath(parent))
-            if up == os.path.abspath(parent):
-                break
-            parent = up
-        _probe_folder(opt, folder, parent)
-        if os.path.isdir(folder):
-            for n in names:
-                check_output(os.path.join(folder, n), opt, inputs, allow_stdout=False)
 
 
 def _probe_folder(opt, folder, parent):

@@ -7,8 +7,8 @@ import sys
 
 from .args import (add_loading_arguments, add_mass_arguments, add_model_arguments,
                    add_output_arguments, add_rho_argument, heel_angle, number, trim_angle)
-from .common import (check_load_args, check_outputs_against, check_rho, emit,
-                     load_from_args, load_model, parse_numbers, render)
+from .common import (check_load_args, check_outputs, check_rho, emit, load_from_args,
+                     load_model, parse_numbers, render)
 from ..errors import TrihydroError
 from ..io.output import format_table
 
@@ -62,7 +62,7 @@ def cmd_compare(args):
     from ..io.theirs.common import QUANTITIES
     check_rho(args.rho)
     _check_theirs_once(args.theirs)
-    check_outputs_against(
+    check_outputs(
         args, [("results file", p) for p in args.theirs]
         + [("mapping file", args.mapping), ("tolerance file", args.tolerances)],
         folders=[("--plot", args.plot_dir, ["compare_%s.png" % q for q in QUANTITIES])]

@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 
 from .args import add_model_arguments, add_rho_argument, number
-from .common import check_outputs_against, check_rho, load_model, parse_numbers, progress
+from .common import check_outputs, check_rho, load_model, parse_numbers, progress
 from ..errors import TrihydroError
 
 
@@ -53,9 +53,9 @@ def cmd_report(args):
     if not args.output.lower().endswith((".html", ".htm", ".pdf", ".xlsx")):
         raise TrihydroError("report: -o %s: the booklet is written as .html, .pdf or .xlsx"
                             % args.output)
-    check_outputs_against(args, [("loading condition file", p) for p in args.loading]
-                          + [("damage cases file", args.damage_cases),
-                             ("damage criteria file", args.damage_criteria)])
+    check_outputs(args, [("loading condition file", p) for p in args.loading]
+                  + [("damage cases file", args.damage_cases),
+                     ("damage criteria file", args.damage_criteria)])
     check_rho(args.rho)
     body = load_model(args)
     from .compare import check_x_ref
