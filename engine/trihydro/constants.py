@@ -12,3 +12,7 @@ RHO_SEA = 1.025
 
 #: Fresh water density (t/m³).
 RHO_FRESH = 1.000
+
+#: The densest fluid or water (t/m³) a density may give: above it a value is taken as
+#: kg/m³ (:func:`trihydro.hydro.tanks.check_density_unit`).
+MAX_DENSITY = 25.0

@@ -37,7 +37,7 @@ import numpy as np
 
 from .body import Solid
 from ..geometry.clip import chain_loops, clip_below
-from ..constants import RHO_FRESH, RHO_SEA
+from ..constants import MAX_DENSITY, RHO_FRESH, RHO_SEA
 from ..errors import ConvergenceError, TrihydroError
 from ..geometry.moments import contraction, k_moments_in_frame, moments_k_cm, triangle_moments
 from ..geometry.plane import Plane, normal_from_angles, plane_frame
@@ -102,9 +102,9 @@ def fluid_density(value, where="fluid"):
 
 
 def check_density_unit(rho, where, option=None):
-    """Refuse a density above 25 t/m³ (denser than any fluid, or a hull's water): a value
+    """Refuse a density above MAX_DENSITY, 25 t/m³ (denser than any fluid or water): a value
     in kg/m³. ``option`` (say ``--rho``) adds the corrected value to the message."""
-    if rho > 25.0:
+    if rho > MAX_DENSITY:
         raise TrihydroError("%s: density %g t/m³ is not plausible; densities are in t/m³ "
                             "(sea water %g), not kg/m³%s"
                             % (where, rho, RHO_SEA, "" if option is None else

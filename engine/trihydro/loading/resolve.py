@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from ..constants import RHO_SEA
+from ..constants import MAX_DENSITY, RHO_SEA
 from ..errors import ConvergenceError, TrihydroError
 from ..geometry.plane import normal_from_angles
 from ..hydro.calibration import max_free_surface_moment
@@ -23,10 +23,6 @@ from .schema import (META_COG, META_MASS, METHODS, NOMINALLY_FULL, Item, TankFil
                      check_fsm_trim, parse_into, read_file)
 
 
-#: The densest water (t/m³) the commands accept (:func:`trihydro.hydro.tanks.
-#: check_density_unit`): a condition heavier than the model fully submerged in it sinks
-#: in any water.
-MAX_DENSITY = 25.0
 
 
 class LoadingCondition:
