@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..datafile import read_data
+from ..datafile import check_table, read_data
 from ..errors import TrihydroError
 from ..geometry.clip import clip_below
 from ..limits import check_count
@@ -174,10 +174,7 @@ def _cross_groups(v, where):
 def _case(d, where, groups, cargo):
     if not isinstance(d, dict):
         raise TrihydroError("%s: must be a table" % where)
-    for k in d:
-        if k not in ("name", "compartments", "permeability", "cross_flooding", "cargo"):
-            raise TrihydroError('%s: unknown key "%s" (known: name, compartments, '
-                                'permeability, cross_flooding, cargo)' % (where, k))
+    check_table(d, where, ("name", "compartments", "permeability", "cross_flooding", "cargo"))
     if "compartments" not in d:
         raise TrihydroError('%s: missing key "compartments"' % where)
     name = d.get("name")
@@ -232,9 +229,7 @@ def parse_cases(data, source="cases"):
         w = "%s: [[cross_flooding]] #%d" % (source, i)
         if not isinstance(g, dict) or "compartments" not in g:
             raise TrihydroError('%s: needs "compartments"' % w)
-        for k in g:
-            if k != "compartments":
-                raise TrihydroError('%s: unknown key "%s" (known: compartments)' % (w, k))
+        check_table(g, w, ("compartments",))
         groups.append(_group(g["compartments"], '%s: "compartments"' % w))
     raw = data.get("case")
     if not isinstance(raw, list) or not raw:
@@ -254,10 +249,7 @@ def parse_cases(data, source="cases"):
         w = "%s: [[opening]] #%d" % (source, i)
         if not isinstance(o, dict) or "point" not in o:
             raise TrihydroError('%s: needs "point" = [x, y, z] (m)' % w)
-        for k in o:
-            if k not in ("name", "point", "progressive"):
-                raise TrihydroError('%s: unknown key "%s" (known: name, point, progressive)'
-                                    % (w, k))
+        check_table(o, w, ("name", "point", "progressive"))
         pt = o["point"]
         if not (isinstance(pt, list) and len(pt) == 3 and all(
                 isinstance(x, (int, float)) and not isinstance(x, bool) for x in pt)):
