@@ -40,6 +40,9 @@ FORMATS = {".toml": "toml", ".json": "json"}
 #: ``what`` (what the file is, for the unknown-type message), ``ext``, ``kind`` ("TOML"
 #: or "JSON"), ``line`` and ``column`` (1-based), ``reason`` (the parser's or the
 #: system's words, without the position).
+#: A JSON object that holds one key twice (every JSON reader: files, payloads, requests).
+DUPLICATE = ("{name}: JSON: duplicate key {key} in one object (keys {keys}); each key may "
+             "appear once")
 MESSAGES = {
     "missing": "{path}: no such file",
     "unreadable": "{name}: cannot read the file ({reason})",
@@ -51,8 +54,7 @@ MESSAGES = {
     "syntax_nowhere": "{name}: {kind} syntax error: {reason}",
     "deep": "{name}: {kind} nested too deeply",
     "top": "{name}: the top level must be a table (a JSON object), not {top}",
-    "duplicate": "{name}: JSON: duplicate key {key} in one object (keys {keys}); each key "
-                 "may appear once (TOML refuses it too)",
+    "duplicate": DUPLICATE + " (TOML refuses it too)",
 }
 
 
@@ -81,10 +83,12 @@ def json_loads(text):
     return json.loads(text, object_pairs_hook=_unique_pairs)
 
 
-def duplicate_message(name, exc):
-    """The one-line error for a :class:`DuplicateKeyError` in the file ``name``."""
+def duplicate_message(name, exc, template=None):
+    """The one-line error for a :class:`DuplicateKeyError` in ``name`` (a file; with
+    ``template`` :data:`DUPLICATE`, any JSON text)."""
     keys = ", ".join(json.dumps(k) for k in dict.fromkeys(exc.keys))
-    return MESSAGES["duplicate"].format(name=name, key=json.dumps(exc.key), keys=keys)
+    return (template or MESSAGES["duplicate"]).format(name=name, key=json.dumps(exc.key),
+                                                      keys=keys)
 
 #: Older wordings that tests and docs hold for some files (pass them in ``messages``):
 #: tomli's own text after the file's name, and the JSON position before the reason.

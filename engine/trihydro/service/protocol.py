@@ -134,22 +134,15 @@ def parse_json(text, what, syntax=True):
     """JSON text (a request, an envelope) to Python, refusing a key given twice in one
     object (json alone keeps the last without a word): TrihydroError naming ``what``;
     also for text that is not JSON, unless ``syntax`` is False (then ValueError)."""
-    from ..datafile import DuplicateKeyError, json_loads
+    from ..datafile import DUPLICATE, DuplicateKeyError, duplicate_message, json_loads
     try:
         return json_loads(text)
     except DuplicateKeyError as exc:
-        raise TrihydroError("%s: JSON: duplicate key %s in one object (keys %s); each key "
-                            "may appear once" % (what, _json_key(exc.key), ", ".join(
-                                _json_key(k) for k in dict.fromkeys(exc.keys))))
+        raise TrihydroError(duplicate_message(what, exc, DUPLICATE))
     except ValueError as exc:
         if not syntax:
             raise
         raise TrihydroError("%s: not JSON (%s)" % (what, exc))
-
-
-def _json_key(k):
-    import json
-    return json.dumps(k)
 
 
 def parse_request(text, where="run"):
