@@ -21,6 +21,7 @@ from ..geometry.topology import (Edges, box_overlap_pairs, compact, face_normals
 from ..geometry.contact import contact_patch, coplanar_overlaps
 from ..geometry.tree import TriangleTree, morton_codes
 from .roles import ROLES  # noqa: F401 -- the one tuple of roles
+from .spaces import check_space_names, check_spaces
 
 
 class Component:
@@ -600,8 +601,9 @@ class Body(Solid):
     notes : list of str, optional
         Notes from the loader; the components' own notes are added.
     check : bool
-        Look for hulls that overlap or surfaces that cross (default). False only for a
-        body made of hulls that another body has checked already, together.
+        Look for tanks or compartments of one name, hulls that overlap or surfaces that
+        cross, and spaces outside the hulls (default). False only for a body made of
+        hulls that another body has checked already, together.
     """
 
     def __init__(self, components, source=None, meta=None, notes=None, check=True):
@@ -610,6 +612,8 @@ class Body(Solid):
         self.notes = list(notes or [])
         for c in self.components:
             self.notes.extend(c.notes)
+        if check:
+            check_space_names(self.components, source or "model")
         hulls = self.hulls
         if not hulls:
             held = ", ".join('"%s" (%s)' % (c.name, c.role) for c in self.components) or "nothing"
@@ -620,7 +624,6 @@ class Body(Solid):
             common = self._overlaps(hulls)
             self._crossings(hulls)
             self._common_faces(common)
-            from .spaces import check_spaces
             check_spaces(self)               # tanks inside the hulls, not overlapping
         else:
             self.__dict__.pop("_morton", None)

@@ -22,8 +22,7 @@ import numpy as np
 from ..errors import TrihydroError, note
 from ..units import MM_EXTENT, suggest_unit, to_metres
 from .body import ROLES, Body, Component
-from .validate import (check_space_names, density_value, face_array, permeability_value,
-                       vertex_array)
+from .validate import density_value, face_array, permeability_value, vertex_array
 
 
 def body_from_payload(data, source="payload", tanks=None):
@@ -135,7 +134,6 @@ def _finish(comps, path, meta=None, explicit_units=True):
     millimetres) and :func:`trihydro.units.suggest_unit` may add a note.
     """
     notes = []
-    check_space_names(comps, os.path.basename(path))
     body = Body(comps, source=os.path.basename(path), meta=meta, notes=notes)
     extent = float(np.ptp(body.vertices, axis=0).max())
     if not explicit_units and extent > MM_EXTENT:

@@ -1,5 +1,5 @@
-"""Tanks and compartments against the hulls: each must lie inside them, and two tanks (or
-two compartments) must not overlap.
+"""Tanks and compartments against the hulls: each must lie inside them, two tanks (or
+two compartments) must not overlap, and no two may share a name (:func:`check_space_names`).
 
 A loading takes a tank's fluid from the tank's own mesh: a tank outside every hull puts a
 weight where the ship is not, and two tanks that overlap hold the fluid of their common
@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import note
+from ..errors import TrihydroError, note
 from ..geometry.topology import box_overlap_pairs, winding_numbers
 
 #: Point-triangle pairs one test may take (:func:`ray_winding`, about 10 ns each; points
@@ -27,6 +27,42 @@ from ..geometry.topology import box_overlap_pairs, winding_numbers
 MAX_WORK = 1_000_000
 #: Cells per axis of the grid that samples a space's inside (even).
 GRID = 8
+
+
+def check_space_names(components, source):
+    """Refuse two tanks or compartments of one name.
+
+    A loading condition, ``tank --tank`` and the damage cases refer to tanks and
+    compartments by name, and a tank's fluid has one free surface in one closed space:
+    two spaces of one name would leave one of them silently out. Hull parts may share a
+    name (the pieces of one hull, the two amas).
+
+    Raises
+    ------
+    TrihydroError
+        Naming both components: their roles, places in the model (index, layer) and
+        x extents.
+    """
+    seen = {}
+    for i, c in enumerate(components):
+        if c.role not in ("tank", "compartment"):
+            continue
+        other = seen.get(c.name)
+        if other is None:
+            seen[c.name] = (i, c)
+            continue
+
+        def where(k, comp):
+            v = np.asarray(comp.vertices, dtype=float)
+            layer = comp.extra.get("layer")
+            return "a %s (component %d%s, x %.4g..%.4g m)" % (
+                comp.role, k, ', layer "%s"' % layer if layer else "",
+                float(v[:, 0].min()), float(v[:, 0].max()))
+
+        raise TrihydroError('%s: %s and %s are both named "%s": tanks and compartments are '
+                            "referred to by name (loading conditions, tank --tank, damage "
+                            "cases), so each name must be unique; rename one"
+                            % (source, where(*other), where(i, c), c.name))
 
 
 def _even(ids, k):

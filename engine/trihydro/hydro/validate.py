@@ -149,39 +149,3 @@ def permeability_value(value, where):
     if not (0.0 < mu <= 1.0):
         raise TrihydroError("%s: permeability %s: out of range (0, 1]" % (where, _show(value)))
     return mu
-
-
-def check_space_names(components, source):
-    """Refuse two tanks or compartments of one name.
-
-    A loading condition, ``tank --tank`` and the damage cases refer to tanks and
-    compartments by name, and a tank's fluid has one free surface in one closed space:
-    two spaces of one name would leave one of them silently out. Hull parts may share a
-    name (the pieces of one hull, the two amas).
-
-    Raises
-    ------
-    TrihydroError
-        Naming both components: their roles, places in the model (index, layer) and
-        x extents.
-    """
-    seen = {}
-    for i, c in enumerate(components):
-        if c.role not in ("tank", "compartment"):
-            continue
-        other = seen.get(c.name)
-        if other is None:
-            seen[c.name] = (i, c)
-            continue
-
-        def where(k, comp):
-            v = np.asarray(comp.vertices, dtype=float)
-            layer = comp.extra.get("layer")
-            return "a %s (component %d%s, x %.4g..%.4g m)" % (
-                comp.role, k, ', layer "%s"' % layer if layer else "",
-                float(v[:, 0].min()), float(v[:, 0].max()))
-
-        raise TrihydroError('%s: %s and %s are both named "%s": tanks and compartments are '
-                            "referred to by name (loading conditions, tank --tank, damage "
-                            "cases), so each name must be unique; rename one"
-                            % (source, where(*other), where(i, c), c.name))

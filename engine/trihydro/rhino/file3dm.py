@@ -254,8 +254,6 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
                                    roles_for(roles, c.name, len(comps), src),
                                    density=g.density, permeability=g.permeability,
                                    extra=extra, space=g.space))
-    from ..hydro.validate import check_space_names
-    check_space_names(out, src)
     return Body(out, source=src, meta=meta, notes=notes)
 
 
