@@ -66,14 +66,8 @@ def cmd_equilibrium(args):
         % (res.heel, res.trim)) if res.capsized else "")
     text += "perpendiculars: AP x = %.4f m, FP x = %.4f m, Lpp = %.4f m (%s)\n" % (
         pp["ap"], pp["fp"], pp["lpp"], pp["source"])
-    def deg(a):
-        return "%.4f" % (a if abs(a) >= 5e-5 else 0.0)      # no -0.0000
-
-    # Two zeros of the heel search may refine to one attitude: listed once.
-    found = list(dict.fromkeys(
-        "heel %s deg, trim %s deg (%s)" % (deg(e["heel"]), deg(e["trim"]),
-                                           "stable" if e["stable"] else "unstable")
-        for e in res.equilibria))
+    from ..stability.equilibrium import equilibria_items
+    found = equilibria_items(res.equilibria)
     if len(found) > 1:
         text += "equilibria on the heel range: %s\n" % "; ".join(found)
     text += _notes_text(res.notes)

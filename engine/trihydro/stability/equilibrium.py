@@ -645,11 +645,7 @@ def _from_unstable_start(body, load, rho, start, x_ref, tol_force, tol_lever, ma
     replay(said[id(best)])
     what = ("capsized, at heel" if is_capsized(best.heel, best.trim)
             else "an angle of loll at heel")
-    # Two zeros of the heel search may refine to one attitude: listed once.
-    items = ["heel %.4f deg, trim %.4f deg (%s)" % (
-        _plain(e["heel"]), _plain(e["trim"]), "stable" if e["stable"] else "unstable")
-        for e in eqs]
-    listing = "; ".join(t for i, t in enumerate(items) if t not in items[:i])
+    listing = "; ".join(equilibria_items(eqs))
     moved = (", trim %.4f deg" % _plain(best.trim)) if abs(best.trim - st0) > 1e-3 else ""
     note(best.notes, "the starting attitude (heel %.3f deg, trim %.3f deg) is unstable "
          "(GM_T = %.4g m, GM_L = %.4g m); the equilibria on the heel range: %s; this is the "
@@ -658,6 +654,16 @@ def _from_unstable_start(body, load, rho, start, x_ref, tol_force, tol_lever, ma
     best.equilibria = eqs
     best.evaluations += ev.evaluations
     return best
+
+
+def equilibria_items(eqs):
+    """The equilibria of a heel search (``Equilibrium.equilibria``) as text, "heel ... deg,
+    trim ... deg (stable)", each attitude once: two zeros of the search may refine to
+    one."""
+    items = ["heel %.4f deg, trim %.4f deg (%s)" % (
+        _plain(e["heel"]), _plain(e["trim"]), "stable" if e["stable"] else "unstable")
+        for e in eqs]
+    return list(dict.fromkeys(items))
 
 
 def _plain(angle):
