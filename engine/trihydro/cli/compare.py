@@ -95,8 +95,7 @@ def check_x_ref(body, x, what="--x-ref"):
     lose their digits to cancellation."""
     if x is None:
         return
-    from ..io.compare import _x_extent
-    lo, hi = _x_extent(body)
+    lo, hi = float(body.lo[0]), float(body.hi[0])        # the hulls' x extent
     if not lo <= x <= hi:
         raise TrihydroError("%s %g: outside the hulls' length (x %.6g..%.6g m); it is the "
                             "station of the drafts 'amidships' and of the midship section"

@@ -230,8 +230,9 @@ def _x_extent(body):
 # The comparison
 
 class _Ctx:
-    def __init__(self, body, tolerances, rho, x_ref, loading):
+    def __init__(self, body, tolerances, rho, x_ref, loading, allow_outside_cog=False):
         self.body, self.tol, self.rho, self.loading = body, tolerances, rho, loading
+        self.allow_outside_cog = allow_outside_cog
         self.x_ref = body.x_mid if x_ref is None else float(x_ref)
         self.B = _breadth(body)
         from ..hydro.references import perpendiculars
@@ -371,7 +372,7 @@ def _gz_load(ctx, their, rec):
     cog = [lcg, c.get("tcg", 0.0), c["kg"]]
     from ..stability.loads import check_cog
     check_cog(ctx.body, cog, "%s: their condition's centre of gravity" % rec.where,
-              allow=getattr(ctx, "allow_outside_cog", False), notes=ctx.notes)
+              allow=ctx.allow_outside_cog, notes=ctx.notes)
     return FixedWeight(d, cog), "Δ %.6g t, G (%.4f, %.4f, %.4f)" % (d, *cog)
 
 
@@ -435,8 +436,7 @@ def compare(body, files, tolerances=None, rho=RHO_SEA, x_ref=None, loading=None,
     Comparison
     """
     tol = load_tolerances(None) if tolerances is None else tolerances
-    ctx = _Ctx(body, tol, rho, x_ref, loading)
-    ctx.allow_outside_cog = allow_outside_cog
+    ctx = _Ctx(body, tol, rho, x_ref, loading, allow_outside_cog)
     for f in files:
         for rec in f.records:
             if rec.kind == "hydrostatics":
