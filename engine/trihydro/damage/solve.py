@@ -41,6 +41,7 @@ from ..jsonable import plain
 from ..stability.equilibrium import solve_equilibrium
 from ..stability.gz import gz_curve
 from ..stability.openings import deck_edge_points
+from ..stability.records import is_capsized
 from ..stability.loads import FixedWeight
 from . import criteria as dcrit
 from .cases import DamageCase, Opening
@@ -323,7 +324,7 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
         note(notes, "no damaged equilibrium found (capsize?): %s" % exc)
         return res
     notes.extend(eq.notes)
-    if abs(eq.heel) > 90 or abs(eq.trim) > 60:
+    if is_capsized(eq.heel, eq.trim):
         # The state found lies on its side or end: its drafts (thousands of metres off the
         # marks) and GM describe no ship afloat, so none is reported (null, "-" in the
         # table), nor floodwater; the note keeps the attitude found.

@@ -19,6 +19,7 @@ from ..hydro.tanks import Tank, TankGroup
 from ..stability.equilibrium import solve_equilibrium, virtual_rise
 from ..stability.gz import gz_curve
 from ..stability.openings import deck_edge_points
+from ..stability.records import is_capsized
 from . import criteria as dcrit
 from .records import _KINK, TOL_LEVER, _equilibrium_dict, _quiet_kinks
 
@@ -185,7 +186,7 @@ def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap,
             note(notes, "added weight, stage %d of %d: %s" % (i, n, exc))
             out.append(row)
             break
-        if abs(eq.heel) > 90 or abs(eq.trim) > 60:
+        if is_capsized(eq.heel, eq.trim):
             # As the final stage: no drafts or GM of a state on its side or end.
             row["status"] = "capsizes"
             if judge is not None:

@@ -494,7 +494,7 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
         sh, stt = start.st.plane.angles()
         moved = math.degrees(math.acos(max(-1.0, min(1.0, float(start.k @ cur.k)))))
         if moved > 1e-3:
-            what = "capsized" if abs(heel) > 90.0 or abs(trim) > 60.0 else "loll"
+            what = "capsized" if is_capsized(heel, trim) else "loll"
             mirror = ("; a body and load symmetric about y = 0 have its mirror image "
                       "(heel %.4f deg) too" % -heel
                       if 1e-3 < abs(heel) < 180.0 - 1e-3 else "")
