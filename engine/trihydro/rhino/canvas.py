@@ -49,6 +49,15 @@ LENGTH_POWER = {"m": 1, "m2": 2, "m3": 3, "m4": 4}
 PASS_COLOUR, FAIL_COLOUR, NA_COLOUR = (0, 140, 60, 255), (210, 20, 20, 255), (120, 120, 120, 255)
 
 
+def use_layers(doc, *kinds):
+    """Create the layers of ``kinds`` (keys of :data:`LAYERS`) in ``doc``, in that order;
+    their ``(path, colour)``, in the same order."""
+    out = [LAYERS[k] for k in kinds]
+    for path, col in out:
+        doc.add_layer(path, col)
+    return out
+
+
 def text_value(v):
     """A user-text value: floats with all their digits (repr), lists comma-joined."""
     if v is None:

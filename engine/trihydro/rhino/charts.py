@@ -15,8 +15,8 @@ import math
 
 from ..errors import TrihydroError
 from ..hydro.drafts import nice_step  # (the charts' tick steps; numpy-free)
-from .canvas import (FAIL_COLOUR, LAYERS, NA_COLOUR, PASS_COLOUR, chart_size, finite, fmt,
-                     text_at, text_height, vadd, vcross, vdot, vscale, vsub, vunit)
+from .canvas import (FAIL_COLOUR, NA_COLOUR, PASS_COLOUR, chart_size, finite, fmt, text_at,
+                     text_height, use_layers, vadd, vcross, vdot, vscale, vsub, vunit)
 
 
 #: Curve colours of the hydrostatic chart.
@@ -234,10 +234,8 @@ def hydrostatic_chart(doc, result, frame=None):
         frame = chart_frame(result["bbox"], u, 0)
     w, h = chart_size(result["bbox"], u)
     th = text_height(w)
-    chart_layer, chart_col = LAYERS["hydro_chart"]
-    curve_layer, _ = LAYERS["hydro_curves"]
-    doc.add_layer(chart_layer, chart_col)
-    doc.add_layer(curve_layer, LAYERS["hydro_curves"][1])
+    (chart_layer, chart_col), (curve_layer, _) = use_layers(doc, "hydro_chart",
+                                                             "hydro_curves")
     drafts = [u.length(r["draft"]) for r in rows]
     d0, d1, ds = nice_range(min(drafts), max(drafts), 6)
     dax = Axis(d0, d1, ds, h)
@@ -339,11 +337,8 @@ def gz_chart(doc, result, frame=None):
         frame = chart_frame(result["bbox"], u, 1)
     w, h = chart_size(result["bbox"], u)
     th = text_height(w)
-    ch_layer, ch_col = LAYERS["gz_chart"]
-    cv_layer, cv_col = LAYERS["gz_curve"]
-    cr_layer, cr_col = LAYERS["gz_criteria"]
-    for layer, col in (LAYERS["gz_chart"], LAYERS["gz_curve"], LAYERS["gz_criteria"]):
-        doc.add_layer(layer, col)
+    (ch_layer, ch_col), (cv_layer, cv_col), (cr_layer, cr_col) = use_layers(
+        doc, "gz_chart", "gz_curve", "gz_criteria")
     hx = Axis(*nice_range(min(heel), max(heel), 8, include_zero=True), length=w)
     gy = Axis(*nice_range(min(gz), max(gz), 6, include_zero=True), length=h)
     doc.add_polyline(ch_layer, [frame.at(0, 0), frame.at(w, 0), frame.at(w, h),

@@ -30,7 +30,8 @@ import math
 
 # The adapter protocol, units and user text are part of the drawing library's interface.
 from .canvas import (DAMAGE_LAYERS, GROUPS, LAYERS, Document, RecordingDocument,  # noqa: F401
-                     Units, chart_size, fmt, text_at, text_height, text_values, vadd, vscale)
+                     Units, chart_size, fmt, text_at, text_height, text_values, use_layers,
+                     vadd, vscale)
 from .charts import gz_chart, hydrostatic_chart
 
 
@@ -44,8 +45,7 @@ def waterlines(doc, result):
     whole draft (all loops together), in document units.
     """
     u = doc.units
-    layer, col = LAYERS["waterlines"]
-    doc.add_layer(layer, col)
+    (layer, col), = use_layers(doc, "waterlines")
     eu = result.get("units") or {}
     n = 0
     for r in result.get("rows") or []:
@@ -99,11 +99,8 @@ def draw_equilibrium(doc, result):
     u = doc.units
     w, _ = chart_size(result["bbox"], u)
     th = text_height(w)
-    lp_layer, lp_col = LAYERS["eq_loops"]
-    wp_layer, wp_col = LAYERS["eq_plane"]
-    pt_layer, pt_col = LAYERS["eq_points"]
-    for layer, col in (LAYERS["eq_plane"], LAYERS["eq_loops"], LAYERS["eq_points"]):
-        doc.add_layer(layer, col)
+    (wp_layer, wp_col), (lp_layer, lp_col), (pt_layer, pt_col) = use_layers(
+        doc, "eq_plane", "eq_loops", "eq_points")
     att = {"trihydro.draft": u.length(result.get("draft")), "trihydro.heel": result["heel"],
            "trihydro.trim": result["trim"], "trihydro.displacement": result["displacement"],
            "trihydro.units": u.unit}
@@ -185,10 +182,7 @@ def draw_free_surfaces(doc, result):
     u = doc.units
     w, _ = chart_size(result["bbox"], u)
     th = text_height(w)
-    fs_layer, fs_col = LAYERS["fs_surfaces"]
-    pt_layer, pt_col = LAYERS["fs_points"]
-    doc.add_layer(fs_layer, fs_col)
-    doc.add_layer(pt_layer, pt_col)
+    (fs_layer, fs_col), (pt_layer, pt_col) = use_layers(doc, "fs_surfaces", "fs_points")
     n = 0
     for t in result.get("tanks") or []:
         info = {"trihydro.tank": t["name"], "trihydro.status": t["status"],
