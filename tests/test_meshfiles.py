@@ -78,6 +78,20 @@ def _ascii_text(fmt, sep=" ", indent=" ", eol="\n"):
     return (eol.join(out) + eol).encode()
 
 
+def _lines(text):
+    """The line path's (vertices, faces) of one ASCII block, or None."""
+    from trihydro.io.meshfiles import _ascii_lines, _facets
+    found = _facets(text)
+    return _ascii_lines(found) if found else None
+
+
+def _fast(text):
+    """The blanking path's corners (3F, 3) of one ASCII block, or None."""
+    from trihydro.io.meshfiles import _ascii_fast, _facets
+    found = _facets(text)
+    return _ascii_fast(found) if found else None
+
+
 @pytest.mark.parametrize("fmt,sep,indent,eol", [
     ("%.6g", " ", " ", "\n"),            # some numbers with exponents (1e-07), most without
     ("%.3f", " ", " ", "\n"),            # no exponent at all
@@ -87,9 +101,8 @@ def _ascii_text(fmt, sep=" ", indent=" ", eol="\n"):
     ("%.0e", "  ", "", "\n"),            # 3e+00 and the like
 ])
 def test_ascii_fast_path_reads_what_the_careful_path_reads(fmt, sep, indent, eol):
-    from trihydro.io.meshfiles import _ascii_fast
     text = _ascii_text(fmt, sep, indent, eol)
-    fast = _ascii_fast(text)
+    fast = _fast(text)
     assert fast is not None
     ref = _careful(text)
     assert fast.shape == ref.shape and np.array_equal(fast.view(np.uint64), ref.view(np.uint64))
@@ -108,7 +121,6 @@ def test_ascii_fast_path_reads_what_the_careful_path_reads(fmt, sep, indent, eol
     (b"vertex 0.5", b"vertex 0.5 1"),         # a number too many
 ])
 def test_ascii_fast_path_refuses_anything_else(old, new):
-    from trihydro.io.meshfiles import _ascii_fast
     for fmt in ("%.6g", "%.3f", "%.6e"):
         text = _ascii_text(fmt)
         # Put the change in the middle (a number 0.5 is made there if none is).
@@ -118,7 +130,122 @@ def test_ascii_fast_path_refuses_anything_else(old, new):
             text = text[:mid] + b"vertex 0.5 0.25 0.125" + text[line_end:]
         i = text.find(old, mid if old.startswith(b"vertex") else text.rfind(old, 0, mid))
         bad = text[:i] + new + text[i + len(old):]
-        assert _ascii_fast(bad) is None, (fmt, old, new)
+        assert _fast(bad) is None, (fmt, old, new)
+
+
+def _careful_welded(text):
+    from trihydro.io.meshfiles import _weld64
+    v, f = _weld64(_careful(text))
+    return v, f.reshape(-1, 3)
+
+
+@pytest.mark.parametrize("fmt,sep,indent,eol", [
+    ("%.6g", " ", " ", "\n"),            # some numbers with exponents (1e-07), most without
+    ("%.3f", " ", " ", "\n"),            # no exponent at all
+    ("%.6e", " ", "  ", "\n"),           # every number with one
+    ("%.17G", "\t", "\t", "\r\n"),       # upper-case exponents, tabs, CR LF
+    ("%r", " ", "", "\n"),               # no indent; repr (1e-07, -0.0)
+    ("%.0e", "  ", "", "\n"),            # 3e+00 and the like
+])
+def test_ascii_line_path_reads_what_the_careful_path_reads(fmt, sep, indent, eol):
+    # Welded on the text of the distinct lines, then on their values: the same vertices,
+    # bit for bit, and the same faces, in the same order, as every line parsed and welded.
+    text = _ascii_text(fmt, sep, indent, eol)
+    fast = _lines(text)
+    assert fast is not None
+    v, f = _careful_welded(text)
+    assert fast[0].shape == v.shape and np.array_equal(fast[0].view(np.uint64), v.view(np.uint64))
+    assert np.array_equal(fast[1], f)
+
+
+def test_ascii_line_path_welds_values_written_two_ways():
+    # 0.5 and 5e-1 (and 0 and -0.0) are one vertex, as when every line is parsed.
+    text = _ascii_text("%.6g")
+    first = text.find(b"vertex")
+    line = text[first:text.find(b"\n", first)]
+    other = b"vertex " + b" ".join(b"%.17e" % float(x) for x in line.split()[1:])
+    k = text.rfind(line)
+    assert k > first
+    text = text[:k] + other + text[k + len(line):]
+    fast = _lines(text)
+    v, f = _careful_welded(text)
+    assert np.array_equal(fast[0], v) and np.array_equal(fast[1], f)
+    assert len(v) == len(_lines(_ascii_text("%.6g"))[0])
+
+
+@pytest.mark.parametrize("old,new", [
+    (b"vertex 0.5", b"vertex 0.5a"),          # a letter glued to a number
+    (b"vertex 0.5", b"vertex nan"),           # not a finite number
+    (b"vertex 0.5", b"vertex 1e999"),         # nor this
+    (b"vertex 0.5", b"vertex e5"),            # an exponent with no number
+    (b"vertex 0.5", b"vertex 0.5e"),          # a number with no exponent
+    (b"vertex 0.5", b"vertex 0.5."),
+    (b"vertex 0.5", b"vertex 0.5,"),          # punctuation
+    (b"vertex 0.5", b"vertex 0.5 1"),         # a number too many
+    (b"vertex 0.5", b"vertex 0.5 vertex"),    # a keyword too many
+    (b"vertex 0.5", b"vertex0.5"),            # a keyword glued to a number
+    (b"vertex 0.5", b"0.5 vertex"),           # the keyword not first
+    (b"outer loop", b"outer lop"),            # a keyword misspelt
+    (b"outer loop", b"inner loop"),
+    (b"vertex", b"vertx"),
+    (b"endloop", b"endloop endloop"),
+    (b"endloop", b"endloop\n"),               # a line more
+])
+def test_ascii_line_path_refuses_anything_else(old, new):
+    for fmt in ("%.6g", "%.3f", "%.6e"):
+        text = _ascii_text(fmt)
+        # Put the change in the middle (a number 0.5 is made there if none is).
+        mid = text.find(b"vertex", len(text) // 2)
+        line_end = text.find(b"\n", mid)
+        if old.startswith(b"vertex 0.5"):
+            text = text[:mid] + b"vertex 0.5 0.25 0.125" + text[line_end:]
+        i = text.find(old, mid if old.startswith(b"vertex") else text.rfind(old, 0, mid))
+        bad = text[:i] + new + text[i + len(old):]
+        assert _lines(bad) is None, (fmt, old, new)
+
+
+@pytest.mark.parametrize("a,b", [
+    (b"vertex 1 2", b"vertex 3 4 5 6"),     # a number short in one line, one over in another
+    (b"vertex 1 2", b"3 vertex 4 5 6"),     # and every fourth word still a keyword
+])
+def test_ascii_line_path_counts_the_words_of_each_line(a, b):
+    text = _ascii_text("%.6g")
+    i = text.find(b"vertex", len(text) // 2)
+    j = text.find(b"\n", i)
+    k = text.find(b"\n", j + 1)
+    assert text[j + 1:k].strip().startswith(b"vertex")
+    text = text[:i] + a + b"\n" + b + text[k:]
+    assert _lines(text) is None
+
+
+@pytest.mark.parametrize("bad", [b"0.5e", b"0.5.", b"0.5-"])
+def test_ascii_line_path_reads_the_last_number_to_its_end(bad):
+    # A new vertex in the last vertex line is the last distinct line: the parse must not
+    # stop at its bad number unseen.
+    text = _ascii_text("%.6g")
+    k = text.rfind(b"vertex")
+    end = text.find(b"\n", k)
+    text = text[:k] + b"vertex 9 9 " + bad + text[end:]
+    assert _lines(text) is None
+
+
+@pytest.mark.parametrize("old,new", [
+    (b"endloop\n endfacet", b"endloop endfacet\n"),   # as many lines, the vertex lines kept
+    (b"endloop\n endfacet", b"endloop endfacet"),     # a line fewer a facet
+    (b"\n facet", b"\n\n facet"),                     # blank lines
+    (b"\n   vertex", b" vertex"),                     # the whole loop on one line
+])
+def test_ascii_stl_laid_out_otherwise_reads_the_same(tmp_path, old, new):
+    # Read by the line path where its vertex lines are where it takes them, else by the
+    # careful path: the same mesh either way.
+    text = _ascii_text("%.6g")
+    odd = text.replace(old, new)
+    assert odd != text
+    (tmp_path / "a.stl").write_bytes(text)
+    (tmp_path / "b.stl").write_bytes(odd)
+    (_, va, fa), = read_stl(str(tmp_path / "a.stl"))
+    (_, vb, fb), = read_stl(str(tmp_path / "b.stl"))
+    assert np.array_equal(va, vb) and np.array_equal(fa, fb)
 
 
 def test_ascii_stl_careful_path_names_the_bad_line(tmp_path):

@@ -6,9 +6,11 @@ file is empty, truncated or not what its extension claims.
 
 STL is read without trimesh (and so without importing scipy): a binary STL is one
 ``np.frombuffer`` over its 50-byte records (the file mapped into memory, not copied); in an
-ASCII STL, each ``solid`` block becomes one part, its keywords blanked by one
-``bytes.translate`` and its numbers parsed by one ``np.fromstring`` when the block is well
-formed, else by a regular expression over its ``vertex`` lines (which names the bad line).
+ASCII STL, each ``solid`` block becomes one part. A block written one keyword to a line
+has its ``vertex`` lines welded on their text and only the distinct ones parsed, by one
+``np.fromstring``; another well-formed block has its keywords blanked by one
+``bytes.translate`` and all its numbers parsed at once; any other is read by a regular
+expression over its ``vertex`` lines (which names a bad line).
 Triangle soups are welded on the bit patterns of their coordinates (float32 for binary,
 float64 for ASCII).
 """
@@ -130,12 +132,17 @@ def _ascii(path, data, name):
     for k, (pos, sname) in enumerate(starts):
         end = starts[k + 1][0] if k + 1 < len(starts) else len(data)
         block = data[pos:end]
-        raw = _ascii_fast(block)
+        label = sname or (name if len(starts) == 1 else "%s %d" % (name, k))
+        found = _facets(block)
+        welded = _ascii_lines(found) if found else None
+        if welded is not None:
+            parts.append((label,) + welded)
+            continue
+        raw = _ascii_fast(found) if found else None
         if raw is not None:
             _check_finite(path, raw, "triangle", 3)
             v, f = _weld64(raw)
-            label = sname or (name if len(starts) == 1 else "%s %d" % (name, k))
-            parts.append((label, v, f))
+            parts.append((label, v, f.reshape(-1, 3)))
             continue
         nums = _VERTEX.findall(block)
         nfacet = len(_FACET.findall(block))
@@ -159,8 +166,7 @@ def _ascii(path, data, name):
         _check_finite(path, raw, "triangle", 3)
         # ASCII numbers are decimal: weld on the float64 values as written.
         v, f = _weld64(raw)
-        label = sname or (name if len(starts) == 1 else "%s %d" % (name, k))
-        parts.append((label, v, f))
+        parts.append((label, v, f.reshape(-1, 3)))
     if not parts:
         raise TrihydroError("%s: empty or truncated file (no facets)" % path)
     if data.rfind(b"endsolid") < 0:
@@ -190,17 +196,11 @@ _BLANK_ALL = _blanking(b"")
 _BLANK_BUT_E = _blanking(b"eE")
 
 
-def _ascii_fast(block):
-    """The vertices of one well-formed ``solid`` block, shape (3F, 3), or None.
-
-    The keywords are blanked and every number is parsed at once (``np.fromstring``, the
-    same values as the careful path). A few passes over the bytes decide first that
-    nothing else is there: the block's letters, the e's left out, must spell ``facet
-    normal``, ``outer loop``, ``vertex`` three times, ``endloop``, ``endfacet`` for each
-    facet, in that order; every other e must be an exponent (inside a number, so not
-    after a blank); and the numbers must be 12 per facet. Anything else returns None,
-    for the careful path.
-    """
+def _facets(block):
+    """(body, number of facets, letters) of one ``solid`` block whose letters, the e's
+    left out, spell ``facet normal``, ``outer loop``, ``vertex`` three times, ``endloop``,
+    ``endfacet`` for each facet, in that order (the body is the text between the solid
+    line and ``endsolid``); else None."""
     nl = block.find(b"\n")
     stop = block.rfind(b"endsolid")
     if nl < 0 or stop < nl:
@@ -211,6 +211,89 @@ def _ascii_fast(block):
     nfacet = len(plain) // len(_FACET_LETTERS)
     if not nfacet or plain != _FACET_LETTERS * nfacet:
         return None
+    return body, nfacet, letters
+
+
+#: Bytes of a vertex line: its keyword, numbers and blanks.
+_VERTEX_TEXT = np.zeros(256, bool)
+_VERTEX_TEXT[np.frombuffer(b"vertx0123456789+-.eE \t\r\n", np.uint8)] = True
+_BLANK = np.zeros(256, bool)
+_BLANK[np.frombuffer(b" \t\r\n", np.uint8)] = True
+_VERTEX_WORD = np.frombuffer(b"vertex", np.uint8)
+
+
+def _ascii_lines(found):
+    """The welded vertices (N, 3) and faces (F, 3) of a block laid out one keyword to a
+    line (seven lines a facet, as exporters write it), or None.
+
+    The three ``vertex`` lines of each facet are taken from their places in the list of
+    lines and welded on their text first (a vertex is written about six times, each time
+    alike), so only the distinct lines are parsed (``np.fromstring``) and then welded on
+    their values (:func:`_weld64`): the same vertices and faces, in the same order, as
+    parsing every line. Checked: the keyword sequence (:func:`_facets`); each taken line
+    is four words, ``vertex`` and three numbers (the keyword sequence leaves no other
+    ``vertex`` in it); every number is read to its end and is finite (numpy 2 raises at a
+    bad number; numpy 1 stops there with a warning, so a line ``0 0 0`` is parsed after
+    the last, which a bad last number would leave unread). The facet normals are not
+    read, as on the careful path. ``found`` is :func:`_facets` of the block. Anything
+    else returns None, for :func:`_ascii_fast`.
+    """
+    body, nfacet = found[:2]
+    lines = body.split(b"\n")
+    if len(lines) != 7 * nfacet + 1 or lines[-1].strip():
+        return None
+    corners = [b""] * (3 * nfacet)
+    corners[0::3], corners[1::3], corners[2::3] = lines[2::7], lines[3::7], lines[4::7]
+    del lines
+    distinct = dict.fromkeys(corners)           # first-use order
+    n = len(distinct)
+    distinct = dict(zip(distinct, range(n)))
+    ids = np.fromiter(map(distinct.__getitem__, corners), np.int64, len(corners))
+    del corners
+    text = b"\n".join(distinct)
+    u = np.frombuffer(text, np.uint8)
+    if not _VERTEX_TEXT[u].all():
+        return None
+    blank = _BLANK[u]
+    words = np.flatnonzero(~blank[1:] & blank[:-1]) + 1
+    if not blank[0]:
+        words = np.concatenate([[0], words])
+    if len(words) != 4 * n or not (np.bincount(
+            np.searchsorted(np.flatnonzero(u == 10), words), minlength=n) == 4).all():
+        return None
+    first = words[0::4]                         # each line's first word: "vertex" and a blank
+    if first[-1] + 6 >= len(u) or not _BLANK[u[first + 6]].all() \
+            or not (u[first[:, None] + np.arange(6)] == _VERTEX_WORD).all():
+        return None
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            nums = np.fromstring(text.replace(b"vertex", b"      ") + b"\n0 0 0",
+                                 dtype=np.float64, sep=" ")
+        except ValueError:
+            return None
+    if len(nums) != 3 * n + 3:
+        return None
+    nums = nums[:-3].reshape(-1, 3)
+    if not np.isfinite(nums).all():
+        return None                         # the careful path names the first
+    v, fu = _weld64(nums)
+    return v, fu[ids].reshape(-1, 3)
+
+
+def _ascii_fast(found):
+    """The vertices of one well-formed ``solid`` block, shape (3F, 3), or None.
+
+    The keywords are blanked and every number is parsed at once (``np.fromstring``, the
+    same values as the careful path). ``found`` is :func:`_facets` of the block: its
+    letters, the e's left out, spell ``facet normal``, ``outer loop``, ``vertex`` three
+    times, ``endloop``, ``endfacet`` for each facet, in that order. A few passes over the
+    bytes decide that nothing else is there: every other e must be an exponent (inside a
+    number, so not after a blank); and the numbers must be 12 per facet. Anything else
+    returns None, for the careful path.
+    """
+    body, nfacet, letters = found
     n_exp = letters.count(b"e") - _FACET_E * nfacet      # lowercase e's of exponents
     if n_exp < 0:
         return None
@@ -266,10 +349,13 @@ def _weld32(raw):
     words = np.zeros((n, 4), np.float32)
     np.add(raw, np.float32(0.0), out=words.reshape(-1, 3, 4)[:, :, :3])   # −0.0 -> +0.0
     bits = words.view(np.uint64)                        # (n, 2)
-    return _weld_bits(words[:, :3], bits)
+    v, f = _weld_bits(words[:, :3], bits)
+    return v, f.reshape(-1, 3)
 
 
 def _weld64(raw):
+    """Weld float64 vertices (n, 3) on their bit patterns (−0.0 made +0.0); returns the
+    vertices and each row's vertex number, shape (n,)."""
     raw = raw + 0.0
     bits = np.ascontiguousarray(raw).view(np.uint64)
     return _weld_bits(raw, bits)
@@ -286,7 +372,7 @@ def _weld_bits(raw, bits):
     # Each corner of the soup gets its group's number (scattered back through order).
     f = np.empty(len(raw), np.int64)
     f[order] = np.repeat(rank[first], np.diff(starts))
-    return v, f.reshape(-1, 3)
+    return v, f
 
 
 def read_with_trimesh(path):
