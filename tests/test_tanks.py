@@ -517,3 +517,22 @@ def test_the_ray_winding_numbers_are_the_solid_angles(which):
     assert np.array_equal(w[sure], np.round(ww[sure]).astype(int))
     assert set(np.unique(w[sure])) == {0, 1}                    # both sides are sampled
     assert unsure[600:].all() and not on[sure].any()
+
+
+def test_a_tank_across_the_gap_of_two_hulls_is_noted_though_its_vertices_are_inside():
+    # A catamaran: two 100 x 4 x 10 m hulls (|y| 3..7 m). A 10 x 12 x 2 m box tank across
+    # both (|y| <= 6) has all 8 corners inside them, but the gap |y| < 3 holds half of it.
+    from trihydro import Body
+    hulls = [Component("h%d" % k, "hull", *shapes.box(100.0, 4.0, 10.0, origin=(0.0, y, 0.0)))
+             for k, y in enumerate((-5.0, 5.0))]
+    tank = Component("X", "tank", *shapes.box(10.0, 12.0, 2.0, origin=(40.0, 0.0, 1.0)))
+    b = Body(hulls + [tank], source="cat.json")
+    d = b.space_outside["X"]
+    assert not d["wholly"] and d["vertices_out"] == 0
+    assert d["outside"] == pytest.approx(120.0, rel=0.2)    # a grid estimate of 120 m³
+    note_ = [n for n in b.notes if 'tank "X"' in n]
+    assert note_ and ('cat.json: tank "X" lies partly outside the hulls: about' in note_[0])
+    assert "0 of its 8 vertices but " in note_[0] and "edge middles and face centres" in note_[0]
+    # Inside one hull, on its shell, or filling the other: no note.
+    ok = Component("Y", "tank", *shapes.box(10.0, 4.0, 2.0, origin=(40.0, 5.0, 0.0)))
+    assert "Y" not in Body(hulls + [ok]).space_outside

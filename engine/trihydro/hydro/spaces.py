@@ -12,8 +12,10 @@ then an error (:mod:`trihydro.loading.resolve`).
 The tests are winding numbers (:func:`ray_winding`, one vertical ray a point; the
 solid angles of :func:`trihydro.geometry.topology.winding_numbers` where a ray is unsure)
 of sample points: the space's vertices (on a large hull an even sample, the extreme ones
-along each axis always in) and, where one is out or two spaces' boxes overlap, the centres
-of a grid of cells over its box that lie inside it, which estimate the volumes.
+along each axis always in), then, when all are in, its edges' middles and faces' centres
+(a face may span a gap of a concave hull), and, where one is out or two spaces' boxes
+overlap, the centres of a grid of cells over its box that lie inside it, which estimate
+the volumes.
 """
 from __future__ import annotations
 
@@ -85,7 +87,28 @@ def _inside_samples(comp):
     return g[(np.abs(w) > 0.5) & ~on]
 
 
-def ray_winding(points, tris, chunk=32, scale=None):
+def _surface_points(comp):
+    """The middles of a closed component's edges and the centres of its faces, (K, 3)."""
+    tris = comp.vertices[comp.faces]
+    mids = 0.5 * (tris + tris[:, [1, 2, 0]])                 # each edge twice: once kept
+    a, b = comp.faces, comp.faces[:, [1, 2, 0]]
+    once = (a < b).ravel()
+    return np.concatenate([mids.reshape(-1, 3)[once], tris.mean(axis=1)])
+
+
+def projections(tris):
+    """The triangles' xy projections for :func:`ray_winding`: (xlo, xhi, ylo, yhi, A),
+    each shape (T,), with A the signed area ×2 of the projection. A mesh tested many
+    times is projected once."""
+    x, y = tris[:, :, 0], tris[:, :, 1]
+    area = ((x[:, 1] - x[:, 0]) * (y[:, 2] - y[:, 0])
+            - (x[:, 2] - x[:, 0]) * (y[:, 1] - y[:, 0]))
+    lo, hi = np.minimum, np.maximum
+    return (lo(lo(x[:, 0], x[:, 1]), x[:, 2]), hi(hi(x[:, 0], x[:, 1]), x[:, 2]),
+            lo(lo(y[:, 0], y[:, 1]), y[:, 2]), hi(hi(y[:, 0], y[:, 1]), y[:, 2]), area)
+
+
+def ray_winding(points, tris, chunk=32, scale=None, proj=None):
     """Winding numbers of points about a closed triangle mesh, by a vertical ray each.
 
     The ray from p upward crosses the triangles whose xy-projection holds p above p; for
@@ -96,6 +119,7 @@ def ray_winding(points, tris, chunk=32, scale=None):
     |λ_i| ≤ 1e-9), or that lies on a face (|z − p_z| ≤ 1e-9 of the mesh's size), is
     *unsure* (left to the exact :func:`winding_numbers`). A few
     comparisons per point–triangle pair: some 20 times cheaper than the solid angles.
+    ``proj``: :func:`projections` of ``tris``, if made already.
 
     Returns
     -------
@@ -111,9 +135,7 @@ def ray_winding(points, tris, chunk=32, scale=None):
     if scale is None:
         scale = float(np.ptp(tris.reshape(-1, 3), axis=0).max())
     tol = 1e-9 * (scale or 1.0)
-    xlo, xhi, ylo, yhi = x.min(axis=1), x.max(axis=1), y.min(axis=1), y.max(axis=1)
-    area = ((x[:, 1] - x[:, 0]) * (y[:, 2] - y[:, 0])
-            - (x[:, 2] - x[:, 0]) * (y[:, 1] - y[:, 0]))
+    xlo, xhi, ylo, yhi, area = projections(tris) if proj is None else proj
     for s0 in range(0, P, chunk):
         p = points[s0:s0 + chunk]
         px, py = p[:, 0:1], p[:, 1:2]
@@ -150,14 +172,15 @@ def _winding(points, tris, scale, unsure=None, w=None):
     return w, on
 
 
-def _outside(points, tris, threshold, box=None, toward=None):
+def _outside(points, tris, threshold, box=None, toward=None, proj=None):
     """(count, of): how many of the points lie outside the closed triangles, of how many
     tested. Points outside ``box`` (lo, hi) are out for certain; of the others an even
     sample within MAX_WORK point-triangle pairs is tested, |w| <= threshold and not on a
     triangle being out, and the count scaled to all of them. A point whose ray is unsure
     (on a face, along an edge) is tested again a hair (1e-7 of the mesh's size) toward
     ``toward`` (the space's centre: just inside the space at that corner), and only
-    those still unsure by the exact solid angles."""
+    those still unsure by the exact solid angles. ``proj``: :func:`projections` of
+    ``tris``, if made already."""
     n = len(points)
     if not n:
         return 0.0, 0
@@ -175,7 +198,8 @@ def _outside(points, tris, threshold, box=None, toward=None):
     if not len(ids):
         return float(n), n
     pts = points[ids]
-    w, unsure = ray_winding(pts, tris, scale=scale)
+    proj = projections(tris) if proj is None else proj
+    w, unsure = ray_winding(pts, tris, scale=scale, proj=proj)
     if unsure.any() and toward is not None:
         u = np.flatnonzero(unsure)
         q = pts[u]
@@ -184,7 +208,7 @@ def _outside(points, tris, threshold, box=None, toward=None):
         # ... and a tenth of that sideways, off the symmetry planes' edges (y = 0).
         q = (q + d * (1e-7 * scale / np.where(nd > 0, nd, 1.0))[:, None]
              + 1e-8 * scale * np.array([0.5377, 0.8431, 0.0]))
-        w[u], unsure[u] = ray_winding(q, tris, scale=scale)
+        w[u], unsure[u] = ray_winding(q, tris, scale=scale, proj=proj)
     w, on = _winding(pts, tris, scale, unsure, w)      # still unsure: the solid angles
     out = (np.abs(w) <= threshold) & ~on
     return float(far.sum()) + out.mean() * len(rest), n
@@ -216,22 +240,35 @@ def check_spaces(body):
     if all(h.is_closed for h in body.hulls):        # an open hull has no inside to test
         hull = body.tris
         hlo, hhi = body.lo, body.hi
+        proj = projections(hull)
         for c in spaces:
             # Vertices on the hull's surface are in (a tank against the shell): only a
             # winding number clearly below 1/2 is out.
-            v_out, nv = _outside(c.vertices, hull, 0.25, (hlo, hhi), c.vertices.mean(axis=0))
+            centre = c.vertices.mean(axis=0)
+            v_out, nv = _outside(c.vertices, hull, 0.25, (hlo, hhi), centre, proj)
+            between = ""
             if v_out == 0:
-                continue                       # every vertex (tested) inside: inside
-            s_out, ns = _outside(samples(c), hull, 0.5, (hlo, hhi), c.vertices.mean(axis=0))
+                # Every vertex (tested) inside: so are the faces, unless one spans a gap
+                # of the hull (a box across a catamaran's two hulls): its edges' middles
+                # and centre show it.
+                p_out, npts = _outside(_surface_points(c), hull, 0.25, (hlo, hhi), centre,
+                                       proj)
+                if p_out == 0:
+                    continue
+                between = (" but %d of its %d edge middles and face centres"
+                           % (int(round(p_out)), npts))
+            s_out, ns = _outside(samples(c), hull, 0.5, (hlo, hhi), centre, proj)
+            if between and s_out == 0:
+                continue                       # a sliver of a face: below the grid's cells
             frac = s_out / ns if ns else float(v_out == nv)
             wholly = v_out == nv and s_out == ns
             d = {"volume": vols[c.name], "outside": frac * vols[c.name], "fraction": frac,
                  "vertices_out": int(round(v_out)), "vertices": nv, "wholly": wholly}
             body.space_outside[c.name] = d
             note(body.notes, "%s: %s \"%s\" lies %s outside the hulls: about %.4g m³ (%.0f "
-                 "%%) of its %.6g m³, %d of its %d vertices%s; %s" % (
+                 "%%) of its %.6g m³, %d of its %d vertices%s%s; %s" % (
                      src, c.role, c.name, "wholly" if wholly else "partly", d["outside"],
-                     100.0 * frac, vols[c.name], d["vertices_out"], d["vertices"],
+                     100.0 * frac, vols[c.name], d["vertices_out"], d["vertices"], between,
                      _sampled(c, len(hull)), _why_outside(c.role, wholly)))
     for role in ("tank", "compartment"):
         group = [c for c in spaces if c.role == role]
