@@ -106,6 +106,13 @@ v, f = shapes.box(%(L)r, %(B)r, %(D)r, n=(4, 2, 2))
 body = trihydro.Body([trihydro.Component("box", "hull", v, f)])
 with open(sys.argv[1], "w") as fh:
     json.dump(body.to_payload(), fh)
+with open(sys.argv[2], "w") as fh:          # the same box as an ASCII STL
+    fh.write("solid box\n")
+    for t in v[f]:
+        fh.write(" facet normal 0 0 0\n  outer loop\n")
+        fh.writelines("   vertex %%r %%r %%r\n" %% tuple(map(float, p)) for p in t)
+        fh.write("  endloop\n endfacet\n")
+    fh.write("endsolid box\n")
 print(json.dumps({"version": trihydro.__version__, "file": trihydro.__file__}))
 """
 
@@ -133,7 +140,8 @@ def test_the_wheel_runs_hydrostatics_and_gz_on_python39(venv39, tmp_path):
     assert not have & {"scipy", "trimesh", "rhino3dm", "matplotlib", "tqdm", "shapely"}
 
     payload = tmp_path / "box.json"
-    info = json.loads(run([py, "-c", SCRIPT % dict(L=L, B=B, D=D), str(payload)],
+    stl = tmp_path / "box.stl"
+    info = json.loads(run([py, "-c", SCRIPT % dict(L=L, B=B, D=D), str(payload), str(stl)],
                           cwd=str(tmp_path)))
     from trihydro import __version__
     assert info["version"] == __version__
@@ -147,6 +155,9 @@ def test_the_wheel_runs_hydrostatics_and_gz_on_python39(venv39, tmp_path):
         assert r["vcb"] == pytest.approx(t / 2, rel=1e-12)
         assert r["bmt"] == pytest.approx(B ** 2 / (12 * t), rel=1e-12)
         assert r["waterplane_area"] == pytest.approx(L * B, rel=1e-12)
+    # The ASCII STL reader (numpy alone) gives the payload's numbers.
+    assert json.loads(run([exe, "hydrostatics", str(stl), "--drafts", "1:3:1", "--format",
+                           "json"], cwd=str(tmp_path)))["rows"] == rows
 
     # GZ of a wall-sided box (exact until the deck edge immerses at atan((D-T)/(B/2)) =
     # 31.0 deg): GZ = sin(phi) (GM + BM tan^2(phi) / 2).
