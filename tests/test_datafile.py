@@ -132,3 +132,29 @@ def test_tolerance_and_mapping_files_too(tmp_path):
         read_mapping(str(m))
     assert str(e.value) == ("map.json: the top level must be a table (a JSON object), "
                             "not an array")
+
+
+@pytest.mark.parametrize("name,text", [
+    ("big.json", '{"lightship": {"mass": 1%s, "cog": [1, 0, 1]}}' % ("0" * 5000)),
+    ("big.toml", "[lightship]\nmass = 1%s\ncog = [1, 0, 1]\n" % ("0" * 5000)),
+])
+def test_an_integer_beyond_pythons_4300_digits_is_one_line(tmp_path, capsys, name, text):
+    # Python refuses to convert more than 4300 digits (a ValueError, not a syntax error).
+    from trihydro.geometry import shapes
+    from trihydro import Body, Component
+    import json
+    model = tmp_path / "box.json"
+    model.write_text(json.dumps(Body([Component("h", "hull", *shapes.box(10, 4, 3))])
+                                .to_payload()))
+    p = write(tmp_path, name, text)
+    assert main(["loading", str(model), "--loading", str(p), "--no-cache"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("trihydro: error: big.")
+    assert ("must be finite" in err), err
+    # The model payload too: a face index of 5001 digits.
+    pay = json.loads(model.read_text())
+    text = json.dumps(pay).replace("[0, ", "[1%s, " % ("0" * 5000), 1)
+    model.write_text(text)
+    assert main(["hydrostatics", str(model), "--draft", "1", "--no-cache"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("trihydro: error: box.json: components[0]")

@@ -192,3 +192,56 @@ def test_muted_keeps_notes_off_the_log_but_on_the_objects(caplog):
         note(notes, "after")
     assert notes == ["a kink there", "a kink here", "a list", "after"]
     assert [r.getMessage() for r in caplog.records] == ["a list", "after"]
+
+
+def _box_payload(**extra):
+    v, f = shapes.box(10, 4, 3)
+    tank_v, tank_f = shapes.box(2, 2, 1, origin=(4.0, 0.0, 0.5))
+    tank = {"name": "WB", "role": "tank", "vertices": tank_v.tolist(),
+            "faces": tank_f.tolist()}
+    tank.update(extra)
+    return {"units": "m", "components": [
+        {"name": "h", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}, tank]}
+
+
+@pytest.mark.parametrize("extra,message", [
+    # A typo would leave the tank at permeability 1 in silence.
+    ({"permeabilty": 0.5}, 'p.json: components[1]: unknown key "permeabilty" (known: name, '
+                           'role, vertices, faces, density, permeability, space, cargo, '
+                           'open_to_sea)'),
+    # "false" is a string, so true to Python: the compartment would flood in every case.
+    ({"open_to_sea": "false"}, 'p.json: components[1]: open_to_sea "false": expected true '
+                               'or false'),
+    ({"open_to_sea": 0}, "components[1]: open_to_sea 0: expected true or false"),
+    ({"name": ""}, 'components[1]: name "": expected a name (a non-empty string)'),
+    ({"name": 5}, "components[1]: name 5: expected a name (a non-empty string)"),
+    ({"name": "W\nB"}, 'components[1]: name "W\\nB": a name is one line of text'),
+    ({"space": 3}, "components[1]: space 3: expected a name"),
+    ({"cargo": False}, "components[1]: cargo false: expected a name"),
+])
+def test_payload_keys_and_their_types_are_checked(extra, message):
+    with pytest.raises(TrihydroError) as e:
+        body_from_payload(_box_payload(**extra), source="p.json")
+    assert message in str(e.value)
+
+
+def test_payload_unknown_top_level_key_and_a_hull_density():
+    pay = _box_payload()
+    pay["colour"] = "red"
+    with pytest.raises(TrihydroError, match=r'p\.json: unknown key "colour" \(known: units, '
+                                            r'components, meta, source\)'):
+        body_from_payload(pay, source="p.json")
+    pay = _box_payload(open_to_sea=False)
+    pay["components"][0]["density"] = 5
+    b = body_from_payload(pay, source="p.json")
+    assert 'p.json: components[0] ("h"): density 5 on a hull is not used: a density is a ' \
+        "tank's fluid (the sea's is --rho)" in b.notes
+    assert not b.component("WB").extra.get("open_to_sea")
+
+
+def test_evaluate_case_reads_its_payload_as_every_payload_is_read():
+    from trihydro.damage import evaluate_case
+    pay = _box_payload(open_to_sea="false")
+    pay["components"][1]["role"] = "compartment"
+    with pytest.raises(TrihydroError, match=r'components\[1\]: open_to_sea "false"'):
+        evaluate_case(pay, None, {"name": "c", "compartments": ["WB"]})

@@ -77,10 +77,17 @@ def _unique_pairs(pairs):
     return out
 
 
+def _parse_int(text):
+    # Python converts at most 4300 digits (ValueError); a longer integer is read as a
+    # float (inf from 309 digits on), which every number's finite check refuses.
+    return int(text) if len(text) <= 400 else float(text)
+
+
 def json_loads(text):
     """``json.loads`` that raises :class:`DuplicateKeyError` on a key given twice in one
-    object (every JSON input goes through it)."""
-    return json.loads(text, object_pairs_hook=_unique_pairs)
+    object (every JSON input goes through it); an integer of more than 400 digits is read
+    as a float (inf), so that the checks of numbers refuse it."""
+    return json.loads(text, object_pairs_hook=_unique_pairs, parse_int=_parse_int)
 
 
 def duplicate_message(name, exc, template=None):
@@ -185,6 +192,9 @@ def read_data(path, what="file", messages=None) -> DataFile:
         if line is None:
             raise fail("syntax_nowhere", kind=kind, reason=reason) from None
         raise fail("syntax_toml", kind=kind, line=line, column=col, reason=reason) from None
+    except ValueError as exc:        # an integer of more than 4300 digits (TOML has no hook)
+        raise TrihydroError("%s: a number too long to read (%s): numbers must be finite"
+                            % (name, str(exc).split(";")[0])) from None
     if not isinstance(data, dict):
         raise fail("top", top=_type_name(data))
     return DataFile(data, name, text, fmt)

@@ -514,7 +514,8 @@ def evaluate_case(payload, loading, case, options=None):
     Parameters
     ----------
     payload : dict
-        The model as the JSON payload (``Body.to_payload()``, metres), or a Body.
+        The model as the JSON payload (``Body.to_payload()``; read and checked as
+        every payload is, :func:`trihydro.hydro.payload.body_from_payload`), or a Body.
     loading : dict, str or None
         A loading mapping (as a loading file holds), a file path, or None (light ship).
     case : dict
@@ -530,7 +531,12 @@ def evaluate_case(payload, loading, case, options=None):
     """
     from ..loading.resolve import parse_loading
     opts = dict(options or {})
-    body = payload if isinstance(payload, Body) else body_from_payload(payload)
+    if isinstance(payload, Body):
+        body = payload
+    else:
+        from ..hydro.payload import body_from_payload
+        src = payload.get("source") if isinstance(payload, dict) else None
+        body = body_from_payload(payload, source=src if isinstance(src, str) else "payload")
     if isinstance(loading, dict):
         loading = parse_loading(loading, source="loading")
     if "openings" in opts:
@@ -539,24 +545,6 @@ def evaluate_case(payload, loading, case, options=None):
                             if isinstance(o, dict) else o for o in opts["openings"]]
     res = solve(body, loading, case, **opts)
     return to_json(res)
-
-
-def body_from_payload(payload, source="payload"):
-    """A Body from the JSON payload in metres (``Body.to_payload()``)."""
-    from ..hydro.body import Component
-    if not isinstance(payload, dict) or not isinstance(payload.get("components"), list):
-        raise TrihydroError("%s: expected {\"units\": \"m\", \"components\": [...]}" % source)
-    if payload.get("units", "m") != "m":
-        raise TrihydroError("%s: evaluate_case takes a payload in metres (got units %r)"
-                            % (source, payload.get("units")))
-    comps = []
-    for c in payload["components"]:
-        extra = {k: c[k] for k in ("open_to_sea", "cargo") if c.get(k)} or None
-        comps.append(Component(c.get("name", "component"), c.get("role", "hull"),
-                               c["vertices"], c["faces"], density=c.get("density"),
-                               permeability=c.get("permeability"), source=source,
-                               space=c.get("space"), extra=extra))
-    return Body(comps, source=payload.get("source", source), meta=payload.get("meta"))
 
 
 def to_json(res):

@@ -15,24 +15,36 @@ mesh-file loaders share its helpers (shell roles, the unit check).
 """
 from __future__ import annotations
 
+import json
 import os
 
 import numpy as np
 
+from ..datafile import check_table
 from ..errors import TrihydroError, note
 from ..units import MM_EXTENT, suggest_unit, to_metres
 from .body import ROLES, Body, Component
 from .validate import density_value, face_array, permeability_value, vertex_array
 
 
+#: The keys of a payload and of its components (a typo such as "permeabilty" would
+#: otherwise leave a tank at μ = 1 in silence).
+PAYLOAD_KEYS = ("units", "components", "meta", "source")
+COMPONENT_KEYS = ("name", "role", "vertices", "faces", "density", "permeability", "space",
+                  "cargo", "open_to_sea")
+
+
 def body_from_payload(data, source="payload", tanks=None):
     """Build a Body from the payload dict ``{"units", "components": [...]}``.
 
     ``tanks`` as for :func:`load` (inner shells of payload components that are tanks).
+    Unknown keys, a name or a space that is not a string, and an ``open_to_sea`` that
+    is not true or false are errors naming the component.
     """
     if not isinstance(data, dict):
         raise TrihydroError("%s: the payload must be a JSON object with \"units\" and "
                             "\"components\"" % source)
+    check_table(data, source, PAYLOAD_KEYS)
     units = data.get("units", "m")
     scale = to_metres(units, source)
     roles = parse_shell_roles(tanks)
@@ -44,10 +56,21 @@ def body_from_payload(data, source="payload", tanks=None):
         where = "%s: components[%d]" % (source, i)
         if not isinstance(c, dict):
             raise TrihydroError("%s: must be an object" % where)
+        check_table(c, where, COMPONENT_KEYS)
         for key in ("vertices", "faces"):
             if key not in c:
                 raise TrihydroError("%s: missing key \"%s\"" % (where, key))
-        name = str(c.get("name", "component%d" % i))
+        for key in ("name", "space", "cargo"):
+            if key in c and not (isinstance(c[key], str) and c[key].strip()):
+                raise TrihydroError("%s: %s %s: expected a name (a non-empty string)"
+                                    % (where, key, json.dumps(c[key])))
+        if "open_to_sea" in c and not isinstance(c["open_to_sea"], bool):
+            raise TrihydroError("%s: open_to_sea %s: expected true or false"
+                                % (where, json.dumps(c["open_to_sea"])))
+        name = c.get("name", "component%d" % i)
+        if any(ord(ch) < 32 for ch in name):
+            raise TrihydroError("%s: name %s: a name is one line of text (it heads table "
+                                "rows and file columns)" % (where, json.dumps(name)))
         place = '%s ("%s")' % (where, name)
         if any(isinstance(c[k], (list, tuple)) and len(c[k]) == 0
                for k in ("vertices", "faces")):
@@ -70,9 +93,13 @@ def body_from_payload(data, source="payload", tanks=None):
         permeability = (permeability_value(c["permeability"], place)
                         if "permeability" in c else None)
         extra = {k: c[k] for k in ("open_to_sea", "cargo") if c.get(k)} or None
-        out.extend(make_components(
+        made = make_components(
             name, role, v * scale, f, source, roles_for(roles, name, len(comps), source),
-            density=density, permeability=permeability, space=c.get("space"), extra=extra))
+            density=density, permeability=permeability, space=c.get("space"), extra=extra)
+        if density is not None and role != "tank":
+            note(made[0].notes, "%s: density %s on a %s is not used: a density is a tank's "
+                 "fluid (the sea's is --rho)" % (place, json.dumps(c["density"]), role))
+        out.extend(made)
     meta = data.get("meta") if isinstance(data.get("meta"), dict) else None
     return _finish(out, source, meta, explicit_units="units" in data)
 

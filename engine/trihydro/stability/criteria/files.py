@@ -28,6 +28,10 @@ def is_number(v):
 
 
 def type_name(v):
+    if isinstance(v, (int, float)) and not isinstance(v, bool) and not is_number(v):
+        return "%s (a number must be finite)" % (
+            "an integer of %d digits" % len(str(abs(v))) if isinstance(v, int)
+            and abs(v) < 10 ** 4000 else v)
     return {dict: "table", list: "list", str: "string", bool: "boolean"}.get(
         type(v), type(v).__name__)
 
