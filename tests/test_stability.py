@@ -410,3 +410,52 @@ def test_deck_edge_of_the_trimaran_sample_is_its_sheer():
         z = pts[owner == i, 2]
         # Every deck-edge point lies on the (flat) deck of its hull.
         assert z.min() >= top - 0.05 * np.ptp(comp.vertices[:, 2]), comp.name
+
+
+def test_openings_far_outside_the_model_are_refused(tmp_path):
+    """A downflooding point, a deck-edge point or a damage opening beyond the model's box
+    grown by its size (typed in mm, or in other axes) is refused, as a centre of gravity
+    is: the infinite waterplane would still reach it at a plausible angle."""
+    from trihydro.damage import solve
+    from trihydro.damage.cases import DamageCase as Case
+    from trihydro import Body, Component
+    from trihydro.stability.gz import gz_curve
+    from trihydro.stability.loads import FixedWeight
+    hull = Component("h", "hull", *shapes.box(10, 4, 3))
+    room = Component("R", "compartment", *shapes.box(2, 2, 1, origin=(4.0, 0.0, 0.5)))
+    body = Body([hull, room], source="box.json")
+    load = FixedWeight(41.0, [5.0, 0.0, 1.0])
+    # The deck corner (5, -2, 3) typed in mm: a θf of 56.3 deg, not 48.4.
+    with pytest.raises(TrihydroError) as e:
+        gz_curve(body, load, [0, 30, 60], downflooding=[("vent", [5000.0, -2000.0, 3000.0])])
+    assert str(e.value) == (
+        'downflooding point "vent" (5000, -2000, 3000) m lies 4990 m outside the model\'s '
+        "bounding box (x 0..10, y -2..2, z 0..3 m), more than the model's size (10 m): is it "
+        "in mm? (in metres it would be (5, -2, 3)): it cannot be on the model; check its "
+        "units and axes")
+    with pytest.raises(TrihydroError, match=r'deck-edge point "2" \(500, -2, 3\) m lies 490 m'):
+        gz_curve(body, load, [0, 30], deck_edge=[[5.0, -2.0, 3.0], [500.0, -2.0, 3.0]])
+    with pytest.raises(TrihydroError, match=r'^opening "door" \(8000, -2000, 3000\) m lies'):
+        solve(body, None, Case("c", ["R"]), openings=[("door", [8000.0, -2000.0, 3000.0])])
+    # On the model (the deck corner itself): θf of the wall-sided box.
+    r = gz_curve(body, load, np.arange(0.0, 61.0, 5.0), downflooding=[("vent", [5, -2, 3])])
+    assert 45.0 < r.summary["theta_f"] < 50.0
+
+
+@pytest.mark.parametrize("name,text,message", [
+    ("p.toml", '[[point]]\nname = "v"\nx = 60\ny = -4\nz = 3.5\nposition = [60, -4, 12]\n',
+     'p.toml: point 1 ("v"): gives both position and x, y, z; give one'),
+    ("p.json", '[{"name": "v", "x": 60, "y": -4, "z": 3.5, "position": [60, -4, 12]}]',
+     'p.json: point 1 ("v"): gives both position and x, y, z; give one'),
+    ("p.json", '[{"name": "v", "x": 60, "y": -4, "zz": 3.5}]',
+     'p.json: point 1 ("v"): unknown key "zz"'),
+    ("p.json", '{"points": [[60, -4, 3.5]], "other": 1}',
+     'p.json: unknown key "other" beside "points"'),
+])
+def test_a_points_file_refuses_contradictions_and_unknown_keys(tmp_path, name, text, message):
+    from trihydro.stability.openings import read_points
+    p = tmp_path / name
+    p.write_text(text)
+    with pytest.raises(TrihydroError) as e:
+        read_points(str(p))
+    assert message in str(e.value)

@@ -40,7 +40,7 @@ from ..hydro.references import perpendiculars
 from ..jsonable import plain
 from ..stability.equilibrium import solve_equilibrium
 from ..stability.gz import gz_curve
-from ..stability.openings import deck_edge_points
+from ..stability.openings import check_points, deck_edge_points
 from ..stability.records import is_capsized
 from ..stability.loads import FixedWeight
 from . import criteria as dcrit
@@ -226,6 +226,7 @@ def solve(body, loading, case, criteria=None, method="lost-buoyancy", stages=5, 
     x_ap, x_fp, perp_how = perpendiculars(body, x_ap, x_fp, notes=notes, say=False)
     ops = [o if isinstance(o, Opening) else Opening(str(o[0]), np.asarray(o[1], float))
            for o in openings]
+    check_points(body, [(o.name, o.point) for o in ops], "opening")
     src = _Source(body, loading, fluids)
     if intact is None:
         intact = solve_equilibrium(body, src.load(body), rho=rho, x_ref=x_ref, ap=x_ap,

@@ -54,7 +54,7 @@ from ..constants import RHO_SEA
 from ..hydro.kernel import check_open_edges
 from ..hydro.references import draft_marks, perpendiculars
 from .loads import FixedWeight
-from .openings import deck_edge_points, immersion_angle, unique_sorted
+from .openings import check_points, deck_edge_points, immersion_angle, unique_sorted
 from .records import GZPoint, GZResult, describe_load
 from .search import (SLOPE_STEP, gz_of, hermite, list_heel, refine_zero, slope_at,
                      upright_slope)
@@ -484,6 +484,10 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                             % (areas_from,))
     x_ref = body.x_mid if x_ref is None else float(x_ref)
     heels = validate_heels(heels)
+    check_points(body, list(downflooding or []), "downflooding point")
+    if deck_edge is not None and not isinstance(deck_edge, str):
+        check_points(body, [("%d" % i, p) for i, p in enumerate(
+            np.asarray(deck_edge, dtype=float).reshape(-1, 3), 1)], "deck-edge point")
     sw = _Sweep(body, load, rho, tol_force, tol_lever, max_iter)
     notes = []
     a_p, f_p, how = perpendiculars(body, ap, fp, say=False)   # the source says how

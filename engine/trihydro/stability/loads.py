@@ -41,6 +41,28 @@ class FixedWeight:
         return {"method": self.method, "mass": self.mass, "cog": self.cog.tolist()}
 
 
+def far_outside(body, point, where):
+    """The message for a point beyond the model's bounding box grown by the box's
+    largest dimension on every side (with the point in metres when it reads as mm), or
+    None when it lies within."""
+    g = np.asarray(point, dtype=float).reshape(3)
+    v = np.asarray(body.vertices, dtype=float)
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    size = float((hi - lo).max())
+    off = np.maximum(lo - g, g - hi).max() if np.all(np.isfinite(g)) else np.inf
+    if off <= size:
+        return None
+    msg = ("%s (%.6g, %.6g, %.6g) m lies %.4g m outside the model's bounding box "
+           "(x %.4g..%.4g, y %.4g..%.4g, z %.4g..%.4g m), more than the model's size "
+           "(%.4g m)" % ((where,) + tuple(g) + (off, lo[0], hi[0], lo[1], hi[1], lo[2], hi[2],
+                                                size)))
+    if np.all(np.isfinite(g)) and off > 100.0 * size:
+        mm = g / 1000.0
+        if np.all(mm >= lo - size) and np.all(mm <= hi + size):
+            msg += ": is it in mm? (in metres it would be (%.6g, %.6g, %.6g))" % tuple(mm)
+    return msg
+
+
 def check_cog(body, cog, where="the centre of gravity", allow=False, notes=None,
               hint="pass --allow-outside-cog"):
     """Refuse a centre of gravity far outside the model: beyond its bounding box grown by
@@ -60,21 +82,9 @@ def check_cog(body, cog, where="the centre of gravity", allow=False, notes=None,
         How to allow it (the option, or the request key of the service).
     """
     from ..errors import note
-    g = np.asarray(cog, dtype=float).reshape(3)
-    v = np.asarray(body.vertices, dtype=float)
-    lo, hi = v.min(axis=0), v.max(axis=0)
-    size = float((hi - lo).max())
-    off = np.maximum(lo - g, g - hi).max() if np.all(np.isfinite(g)) else np.inf
-    if off <= size:
+    msg = far_outside(body, cog, where)
+    if msg is None:
         return
-    msg = ("%s (%.6g, %.6g, %.6g) m lies %.4g m outside the model's bounding box "
-           "(x %.4g..%.4g, y %.4g..%.4g, z %.4g..%.4g m), more than the model's size "
-           "(%.4g m)" % ((where,) + tuple(g) + (off, lo[0], hi[0], lo[1], hi[1], lo[2], hi[2],
-                                                size)))
-    if np.all(np.isfinite(g)) and off > 100.0 * size:
-        mm = g / 1000.0
-        if np.all(mm >= lo - size) and np.all(mm <= hi + size):
-            msg += ": is it in mm? (in metres it would be (%.6g, %.6g, %.6g))" % tuple(mm)
     if allow:
         note(notes, msg)
         return

@@ -16,6 +16,7 @@ import os
 
 import numpy as np
 
+from ..datafile import check_table
 from ..errors import TrihydroError
 
 
@@ -118,6 +119,11 @@ def read_points(path):
         if isinstance(data, dict):
             for key in ("points", "point", "downflooding", "deck_edge"):
                 if key in data:
+                    others = sorted(set(data) - {key})
+                    if others:
+                        raise TrihydroError("%s: unknown key%s %s beside \"%s\""
+                                            % (name, "s" * (len(others) > 1),
+                                               ", ".join('"%s"' % k for k in others), key))
                     data = data[key]
                     break
         if isinstance(data, dict):
@@ -126,7 +132,15 @@ def read_points(path):
             raise TrihydroError("%s: expected a list of points" % name)
         for n, it in enumerate(data, 1):
             if isinstance(it, dict):
+                where = "%s: point %d%s" % (name, n, ' ("%s")' % it["name"] if "name" in it
+                                            else "")
+                check_table(it, where, ("name", "x", "y", "z", "position"))
+                xyz = [k for k in ("x", "y", "z") if k in it]
                 if "position" in it:
+                    if xyz:
+                        # Two places for one point: refused, not resolved by a guess.
+                        raise TrihydroError("%s: gives both position and %s; give one"
+                                            % (where, ", ".join(xyz)))
                     pos = it["position"]
                 else:
                     pos = [it.get("x"), it.get("y"), it.get("z")]
@@ -141,14 +155,34 @@ def read_points(path):
         try:
             p = np.asarray(pos, dtype=float).reshape(3)
         except (TypeError, ValueError):
-            raise TrihydroError("%s: point %d: expected three coordinates x, y, z (got %r)"
-                                % (name, n, pos))
+            raise TrihydroError("%s: point %d%s: expected three coordinates x, y, z (got %r)"
+                                % (name, n, ' ("%s")' % nm if nm is not None else "", pos))
         if not np.all(np.isfinite(p)):
             raise TrihydroError("%s: point %d: coordinates must be finite" % (name, n))
         out.append((str(nm) if nm is not None else "P%d" % n, p))
     if not out:
         raise TrihydroError("%s: no points in the file" % name)
     return out
+
+
+def check_points(body, points, what):
+    """Refuse named points far outside the model (:func:`trihydro.stability.loads.far_outside`,
+    the rule of every centre of gravity): an opening typed in mm, or in other axes, would
+    give a θf (or a progressive flooding) that looks plausible.
+
+    Parameters
+    ----------
+    body : Body
+    points : list of (name, ndarray (3,))
+    what : str
+        "downflooding point", "opening", "deck-edge point".
+    """
+    from .loads import far_outside
+    for name, p in points:
+        msg = far_outside(body, p, '%s "%s"' % (what, name))
+        if msg is not None:
+            raise TrihydroError("%s: it cannot be on the model; check its units and axes"
+                                % msg)
 
 
 def model_downflooding(body):
