@@ -14,7 +14,7 @@ from trihydro.cli.main import main
 MODEL = os.path.join(ROOT, "samples", "trimaran.3dm")
 CONDITIONS = [os.path.join(ROOT, "samples", "loading", n)
               for n in ("trimaran_ballast.toml", "trimaran_departure.toml")]
-WEATHER = os.path.join(ROOT, "engine", "trihydro", "data", "weather_example.toml")
+WEATHER = os.path.join(ROOT, "samples", "loading", "trimaran_weather.toml")
 
 
 @pytest.fixture(scope="module")
@@ -242,3 +242,54 @@ def test_default_table_masses_of_a_small_craft_are_not_rounded_to_zero():
     from trihydro.report.booklet import _round_mass
     assert _round_mass(4.2371) == 4.24 and _round_mass(0.8123) == 0.812
     assert _round_mass(1512.3) == 1510.0 and _round_mass(123.4) == 120.0
+
+
+def _one_condition_booklet(weather, loading):
+    import trihydro
+    from trihydro.report.booklet import BookletOptions, build_booklet
+    opt = BookletOptions(heels=tuple(float(h) for h in range(0, 91, 5)), weather=weather,
+                         kn_masses=(1400.0,), lkg_displacements=(1500.0,), lkg_tol=0.05,
+                         drafts=(3.0, 3.3), figures=False)
+    return build_booklet(trihydro.load(MODEL), [loading], opt).conditions[0]
+
+
+def test_booklet_of_one_condition_gives_the_weather_numbers_of_criteria():
+    """The weather file's [ship] displacement and kg apply in the booklet as in `criteria`
+    (one code path): the same φ0, areas, inputs and override notes."""
+    import json
+    from conftest import run_cli as run
+    example = os.path.join(ROOT, "engine", "trihydro", "data", "weather_example.toml")
+    c = _one_condition_booklet(example, CONDITIONS[1])
+    r = run("criteria", MODEL, "--loading", CONDITIONS[1], "--weather", example,
+            "--heel", "0:90:5", "--format", "json")
+    assert r.returncode == 0, r.stderr
+    got = json.loads(r.stdout)
+    mine = c.results.weather.as_dict()
+    for k in ("lw1", "lw2", "phi0", "phi1", "phi2", "area_a", "area_b", "k", "r", "s", "T"):
+        assert mine[k] == got["weather"][k], k
+    assert mine["inputs"]["displacement"] == {"value": 1400.0,
+                                              "source": "file weather_example.toml"}
+    assert mine["inputs"]["kg"]["value"] == 7.5
+    assert mine["notes"] == got["weather"]["notes"]
+    assert any("[ship] displacement = 1400 overrides 1689.71 from the condition" in n
+               for n in c.notes)
+    by = {x["id"]: x["actual"] for x in got["results"]}
+    assert {x.id: x.actual for x in c.results} == by
+
+
+def test_booklet_of_several_conditions_refuses_one_condition_s_weather_values(tmp_path):
+    """Δ, KG, d ... of one condition cannot be every condition's: an error naming the file
+    and the keys; the ship's own values (wind, bilge) are taken."""
+    from conftest import run_cli as run
+    w = tmp_path / "w.toml"
+    w.write_text('[wind]\narea = 900.0\nlever = 6.0\n[ship]\nbilge = "keels"\n'
+                 'bilge_keel_area = 20.0\ndisplacement = 1400.0\nkg = 7.5\n')
+    out = tmp_path / "b.xlsx"
+    r = run("report", MODEL, "--loading", CONDITIONS[0], "--loading", CONDITIONS[1],
+            "--weather", w, "-o", out)
+    assert r.returncode == 2
+    assert r.stderr == ("trihydro: error: w.toml: [ship] displacement, kg describe one "
+                        "loading condition, and this booklet has 2: remove them (each "
+                        "condition's own are taken from its hydrostatics), or make a "
+                        "booklet of that one condition\n")
+    assert not out.exists()

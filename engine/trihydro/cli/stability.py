@@ -359,20 +359,9 @@ def weather_defaults(body, res, rho):
     return condition_weather(body, res, rho, windage=False)["defaults"]
 
 
-def _weather_inputs(args, body, res):
-    """(weather source for evaluate, wind dict or None, the condition's record, notes):
-    :func:`trihydro.stability.windage.weather_input`."""
-    from ..stability.windage import weather_input
-    if args.weather is None:
-        return None, None, None, []
-    src, cond, notes = weather_input(body, res, args.rho, source=args.weather,
-                                     lever=args.windage_lever, bilge=args.bilge,
-                                     bilge_keel_area=args.bilge_keel_area)
-    return src, cond["wind"], cond, notes
-
-
 def cmd_criteria(args):
-    from ..stability.criteria import evaluate, load_criteria, results_to_rows
+    from ..stability.criteria import load_criteria, results_to_rows
+    from ..stability.windage import condition_criteria
     check_rho(args.rho)
     heels = parse_heels(args.heel)
     rules = load_criteria(args.criteria)
@@ -380,19 +369,15 @@ def cmd_criteria(args):
     body = load_model(args)
     load = load_from_args(args, body)
     res = _run_gz(args, body, load, heels)
-    notes = list(res.notes)
-    if args.weather:
-        # The weather criterion rolls back to windward, the other side of the list.
-        from ..stability.windage import curve_for_weather
-        res, more = curve_for_weather(lambda hs: _run_gz(args, body, load, hs), res, heels)
-        if more:
-            notes = list(res.notes) + [more]
-    curve = res.curve()
-    wsrc, wind, cond, wnotes = _weather_inputs(args, body, res)
-    notes.extend(wnotes)
+    # The weather criterion rolls back to windward, the other side of the list: the
+    # booklet judges each condition through the same function.
+    res, results, cond, wnotes = condition_criteria(
+        body, res, lambda hs: _run_gz(args, body, load, hs), heels, rules, args.rho,
+        weather=args.weather or None, lever=args.windage_lever, bilge=args.bilge,
+        bilge_keel_area=args.bilge_keel_area, areas_from=args.areas_from,
+        heels_from="--heel")
+    notes = list(res.notes) + wnotes
     wd = cond["defaults"] if cond else weather_defaults(body, res, args.rho)
-    results = evaluate(rules, curve, weather=wsrc, weather_defaults=wd,
-                       areas_from=args.areas_from, wind=wind, heels_from="--heel")
     rows = results_to_rows(results)
     for r, cr in zip(rows, results):
         r["verdict"] = _verdict(r["passed"])

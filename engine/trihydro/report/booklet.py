@@ -146,14 +146,38 @@ def _criteria_rows(results):
     return rows
 
 
+def _check_weather_for_conditions(weather, n):
+    """Refuse a weather file's values of one loading condition in a booklet of ``n``.
+
+    Its ``[ship]`` keys that each condition's hydrostatics give (Δ, KG, GM, d, C_B, L_wl,
+    B) describe one condition: they cannot be every condition's. A booklet of one
+    condition applies them as ``trihydro criteria`` does."""
+    from collections.abc import Mapping
+    from pathlib import Path
+    from ..stability.criteria.files import read_file
+    from ..stability.criteria.weather import CONDITION_KEYS
+    if isinstance(weather, Mapping):
+        data, name = weather, "<weather>"
+    elif weather == "model":
+        return
+    else:
+        data, name = read_file(weather), Path(weather).name
+    ship = data.get("ship") if isinstance(data, Mapping) else None
+    keys = [k for k in CONDITION_KEYS if isinstance(ship, Mapping) and k in ship]
+    if keys:
+        raise TrihydroError(
+            "%s: [ship] %s describe one loading condition, and this booklet has %d: remove "
+            "them (each condition's own are taken from its hydrostatics), or make a "
+            "booklet of that one condition" % (name, ", ".join(keys), n))
+
+
 def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     from ..loading.resolve import read_loading
-    from ..stability.criteria import evaluate
     from ..stability.equilibrium import solve_equilibrium
     from ..stability.gz import gz_curve
     from ..stability.openings import immersion_angle
-    from ..stability.limiting_kg import weather_ship_data
     from ..stability.loads import check_cog
+    from ..stability.windage import condition_criteria
     cond = read_loading(path).resolve(body)
     name = cond.condition.name or os.path.splitext(os.path.basename(str(path)))[0]
     check_cog(body, cond.cog, "%s: the centre of gravity of the condition"
@@ -162,14 +186,19 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     load = cond.load(rho=opt.rho)
     eq = getattr(load, "equilibrium", None) or solve_equilibrium(body, load, rho=opt.rho,
                                                                  x_ref=x_ref)
-    res = gz_curve(body, load, heels, rho=opt.rho, downflooding=list(opt.downflooding),
-                   x_ref=x_ref)
-    wd = weather_ship_data(body, res, opt.rho) if opt.weather is not None else None
-    results = evaluate(rules, res.curve(), weather=opt.weather, weather_defaults=wd,
-                       heels_from=opt.heels_from)
+
+    def run(hs):
+        return gz_curve(body, load, hs, rho=opt.rho, downflooding=list(opt.downflooding),
+                        x_ref=x_ref)
+    res = run(heels)
+    # The criteria as `trihydro criteria` judges them (the weather file's values, the
+    # other side of a listed curve); the tables keep the curve at the booklet's heels.
+    _, results, _, wnotes = condition_criteria(body, res, run, heels, rules, opt.rho,
+                                               weather=opt.weather,
+                                               heels_from=opt.heels_from)
     c = Condition(name=name, source=os.path.basename(str(path)), loading=cond,
                   equilibrium=eq, gz=res, results=results,
-                  notes=list(cond.notes) + list(eq.notes) + list(res.notes)
+                  notes=list(cond.notes) + list(eq.notes) + list(res.notes) + wnotes
                   + ["%s: %s" % (r.id, n) for r in results for n in r.notes])
     slug = "c%d" % 0
     # Items with moments.
@@ -334,11 +363,8 @@ def _build_booklet(body, loadings, opt, title, tick):
     if not loadings:
         raise TrihydroError("report: give at least one loading condition (--loading FILE)")
     rules = load_criteria(opt.criteria)
-    if opt.weather is not None:
-        # The weather file's [ship] kg, gm and displacement are each condition's own.
-        from dataclasses import replace
-        from ..stability.limiting_kg import weather_without_load
-        opt = replace(opt, weather=weather_without_load(opt.weather))
+    if opt.weather is not None and len(loadings) > 1:
+        _check_weather_for_conditions(opt.weather, len(loadings))
     # The standard heels within the curves' range only: the criteria are judged on the
     # heels asked for (a curve to 10 deg is refused as by limiting-kg, not widened).
     heels = sorted(set(opt.heels) | {h for h in STANDARD_HEELS

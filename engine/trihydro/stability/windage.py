@@ -35,7 +35,7 @@ from ..errors import TrihydroError, require
 from ..geometry.clip import clip_below
 
 __all__ = ["LateralAreas", "lateral_areas", "project_union", "condition_weather",
-           "curve_for_weather", "weather_input"]
+           "curve_for_weather", "weather_input", "condition_criteria"]
 
 
 def _shapely():
@@ -362,7 +362,7 @@ def curve_for_weather(run, result, heels, reach=OTHER_SIDE_REACH):
 
 
 def weather_input(body, result, rho, source="model", lever="centroid", bilge=None,
-                  bilge_keel_area=None):
+                  bilge_keel_area=None, name=None):
     """The weather criterion's inputs for a condition: one rule for the command line, the
     plugin and the components.
 
@@ -384,6 +384,8 @@ def weather_input(body, result, rho, source="model", lever="centroid", bilge=Non
     bilge : {"round", "sharp"}, optional
     bilge_keel_area : float, optional
         Given on the command line or by a component; a file that says otherwise is an error.
+    name : str, optional
+        The name of a mapping ``source`` in messages (a file is named by its own name).
 
     Returns
     -------
@@ -394,7 +396,7 @@ def weather_input(body, result, rho, source="model", lever="centroid", bilge=Non
     from collections.abc import Mapping
     from .criteria import load_weather
     from .criteria.files import read_file
-    data, name = {}, "<weather>"
+    data, name = {}, name or "<weather>"
     if isinstance(source, Mapping):
         data = dict(source)
     elif source is not None and source != "model":
@@ -425,6 +427,56 @@ def weather_input(body, result, rho, source="model", lever="centroid", bilge=Non
     src = load_weather(data, defaults, cond["wind"], name=name)
     _check_against_body(body, src, rho, name)
     return src, cond, list(cond["notes"])
+
+
+def condition_criteria(body, result, run, heels, rules, rho, weather=None, lever="centroid",
+                       bilge=None, bilge_keel_area=None, areas_from="equilibrium",
+                       heels_from=None):
+    """A condition's criteria, the weather criterion included: one code path for
+    ``criteria`` and the booklet, so that both print the same numbers.
+
+    With ``weather`` the curve gets its other side where the criterion needs it
+    (:func:`curve_for_weather`) and the inputs are :func:`weather_input`'s: the condition's
+    own, overridden by what the file gives.
+
+    Parameters
+    ----------
+    body : Body
+    result : GZResult
+        The condition's curve at ``heels``.
+    run : callable
+        ``run(heels) -> GZResult``, the same condition and options.
+    heels : sequence of float
+    rules : criteria set, path or None
+    rho : float
+    weather : "model", str, Path, Mapping or None
+        None: no weather input (its checks are not evaluated).
+    lever, bilge, bilge_keel_area : as :func:`weather_input`'s
+    areas_from : {"equilibrium", "zero"}
+    heels_from : str, optional
+        What gave the heels, named when a criterion needs more of the curve.
+
+    Returns
+    -------
+    (GZResult, CriteriaResults, dict or None, list of str)
+        The curve the criteria were judged on (``result`` itself, or it with the other
+        side of the list), the results, the condition's record (:func:`condition_weather`;
+        None without ``weather``) and the notes beyond the curve's own.
+    """
+    from .criteria import evaluate
+    notes, cond, winput, wind = [], None, None, None
+    if weather is not None:
+        result, more = curve_for_weather(run, result, heels)
+        if more:
+            notes.append(more)
+        winput, cond, wnotes = weather_input(body, result, rho, source=weather, lever=lever,
+                                             bilge=bilge, bilge_keel_area=bilge_keel_area)
+        wind = cond["wind"]
+        notes.extend(wnotes)
+    results = evaluate(rules, result.curve(), weather=winput,
+                       weather_defaults=cond["defaults"] if cond else None,
+                       areas_from=areas_from, wind=wind, heels_from=heels_from)
+    return result, results, cond, notes
 
 
 def _check_against_body(body, w, rho, name):

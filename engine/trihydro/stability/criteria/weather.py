@@ -157,6 +157,9 @@ _WIND_KEYS = ("area", "lever", "centroid_height", "pressure")
 _ROLL_KEYS = ("angle", "k")
 _DEFAULT_KEYS = ("length_wl", "breadth", "draft", "block_coefficient", "displacement",
                  "gm", "kg")
+#: The [ship] keys a loading condition's own hydrostatics give: a file's describe one
+#: condition (a booklet of several refuses them).
+CONDITION_KEYS = _DEFAULT_KEYS
 
 
 @dataclass
