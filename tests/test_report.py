@@ -293,3 +293,30 @@ def test_booklet_of_several_conditions_refuses_one_condition_s_weather_values(tm
                         "condition's own are taken from its hydrostatics), or make a "
                         "booklet of that one condition\n")
     assert not out.exists()
+
+
+def test_booklet_tables_print_the_fluids_the_equilibrium_used(booklet):
+    """fsm_trim = "equilibrium": the item, free-surface and equilibrium tables and the
+    summary print the LCG, ΣFSM and KG_v the equilibrium was computed with (those of
+    `criteria --format json`'s load), not the fluids level."""
+    import json
+    from conftest import run_cli as run
+    r = run("criteria", MODEL, "--loading", CONDITIONS[1], "--heel", "0:90:5",
+            "--format", "json")
+    assert r.returncode == 0, r.stderr
+    load = json.loads(r.stdout)["load"]
+    assert load["fsm_trim"] == "equilibrium" and load["trim"] > 0.1
+    c = booklet[1].conditions[1]
+    tabs = {t["id"]: t for t in c.tables}
+    total, = [x for x in tabs["c2_items"]["rows"] if x["item"] == "total"]
+    assert total["lcg"] == load["lcg"] and total["fsm"] == load["fsm"]
+    tank, = [x for x in tabs["c2_fs"]["rows"] if x["tank"] == "Ballast tank"]
+    assert tank["fsm"] == load["fsm"]
+    assert tabs["c2_fs"]["title"].endswith(
+        "fluids at the equilibrium's trim %.4f deg)" % load["trim"])
+    assert "KG_v = KG + GG_v = %.4f m" % load["kg_v"] in tabs["c2_fs"]["note"]
+    eq = {x["quantity"]: x["value"] for x in tabs["c2_eq"]["rows"]}
+    assert eq["LCG / TCG / KG (fluids solid)"] == "%.4f / %.4f / %.4f" % (
+        load["lcg"], load["tcg"], load["kg"])
+    assert eq["free-surface correction GG_v"] == load["ggv"]
+    assert (c.summary["lcg"], c.summary["kg_v"]) == (load["lcg"], load["kg_v"])

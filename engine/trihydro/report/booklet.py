@@ -201,9 +201,12 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
                   notes=list(cond.notes) + list(eq.notes) + list(res.notes) + wnotes
                   + ["%s: %s" % (r.id, n) for r in results for n in r.notes])
     slug = "c%d" % 0
+    # The tables print the loading the computation used: with fsm_trim = "equilibrium"
+    # the fluids (their centres, i_T, so G and ΣFSM) at the equilibrium's trim.
+    fl = getattr(load, "loading", None) or cond
     # Items with moments.
     items = []
-    for r in cond.rows():
+    for r in fl.rows():
         m = r.get("mass") or 0.0
 
         def mom(k):
@@ -220,25 +223,28 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
                            ("tmom", "trans. moment", "t·m"), ("vcg", "VCG", "m"),
                            ("vmom", "vert. moment", "t·m"), ("fsm", "FSM", "t·m")], items))
     fs = []
-    for t in cond.tanks:
+    for t in fl.tanks:
         fs.append({"tank": t.name, "fill": 100.0 * t.fill, "mass": t.mass,
                    "density": t.tank.density, "status": t.status, "fsm": t.fsm_t})
+    at = ("" if fl.trim == 0.0 else
+          ", fluids at the equilibrium's trim %.4f deg" % fl.trim if cond.fsm_trim ==
+          "equilibrium" else ", fluids at trim %.4f deg" % fl.trim)
     c.tables.append(table(
-        slug + "_fs", "%s: free surfaces (method %s, nominally full at %g %%)"
-        % (name, cond.method, 100 * cond.nominally_full),
+        slug + "_fs", "%s: free surfaces (method %s, nominally full at %g %%%s)"
+        % (name, cond.method, 100 * cond.nominally_full, at),
         [("tank", "tank", ""), ("fill", "fill", "%"), ("mass", "mass", "t"),
          ("density", "density", "t/m³"), ("status", "free surface", ""),
          ("fsm", "FSM ρ·i_T", "t·m")], fs,
-        note="GG_v = ΣFSM/Δ = %.4f m; KG_v = KG + GG_v = %.4f m" % (cond.ggv, cond.kg_v)))
+        note="GG_v = ΣFSM/Δ = %.4f m; KG_v = KG + GG_v = %.4f m" % (fl.ggv, fl.kg_v)))
     h = eq.hydrostatics
     t_ap, t_fp = eq.plane.draft_at(x_ap), eq.plane.draft_at(x_fp)
     t_lcf = eq.plane.draft_at(float(h.cof[0]))
     summ = {"condition": name, "displacement": eq.displacement, "draft_mid": eq.draft,
             "draft_ap": t_ap, "draft_fp": t_fp, "draft_lcf": t_lcf,
             "trim_m": t_fp - t_ap, "trim": eq.trim, "list": eq.heel,
-            "lcb": float(h.cob[0]), "lcg": float(cond.cog[0]), "lcf": float(h.cof[0]),
-            "tcg": float(cond.cog[1]), "mct": h.mct, "kmt": h.kmt, "kg": cond.kg,
-            "fs_correction": cond.ggv, "kg_v": cond.kg_v, "gm": eq.gmt,
+            "lcb": float(h.cob[0]), "lcg": float(fl.cog[0]), "lcf": float(h.cof[0]),
+            "tcg": float(fl.cog[1]), "mct": h.mct, "kmt": h.kmt, "kg": fl.kg,
+            "fs_correction": fl.ggv, "kg_v": fl.kg_v, "gm": eq.gmt,
             "gz_max": res.summary["gz_max"], "theta_max": res.summary["theta_max"],
             "theta_f": res.summary["theta_f"], "theta_d": res.summary["theta_d"],
             "verdict": {True: "pass", False: "FAIL", None: "incomplete"}[results.passed]}
@@ -253,10 +259,10 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
         {"quantity": "trim angle (> 0 bow down)", "value": eq.trim, "unit": "deg"},
         {"quantity": "list (heel, > 0 starboard down)", "value": eq.heel, "unit": "deg"},
         {"quantity": "LCG / TCG / KG (fluids solid)",
-         "value": _joined(cond.cog[0], cond.cog[1], cond.kg), "unit": "m"},
+         "value": _joined(fl.cog[0], fl.cog[1], fl.kg), "unit": "m"},
         {"quantity": "LCB / LCF", "value": _joined(h.cob[0], h.cof[0]), "unit": "m"},
         {"quantity": "KM_T", "value": h.kmt, "unit": "m"},
-        {"quantity": "free-surface correction GG_v", "value": cond.ggv, "unit": "m"},
+        {"quantity": "free-surface correction GG_v", "value": fl.ggv, "unit": "m"},
         {"quantity": "GM_T corrected", "value": eq.gmt, "unit": "m"},
         {"quantity": "MCT 1 cm", "value": h.mct, "unit": "t·m/cm"},
         {"quantity": "TPC", "value": h.tpc, "unit": "t/cm"},

@@ -127,8 +127,8 @@ def limiting_kg_svg(lkg, conds):
         ax.annotate(r.governing or "none", (r.displacement, r.kg), fontsize=7,
                     textcoords="offset points", xytext=(4, 5), color="0.3")
     for i, c in enumerate(conds):
-        ax.plot([c.equilibrium.displacement], [c.loading.kg_v], "s", color="C%d" % (i + 1),
-                label="%s: KG_v %.3f m" % (c.name, c.loading.kg_v))
+        ax.plot([c.equilibrium.displacement], [c.summary["kg_v"]], "s",
+                color="C%d" % (i + 1), label="%s: KG_v %.3f m" % (c.name, c.summary["kg_v"]))
     ax.set_xlabel("displacement Δ [t]")
     ax.set_ylabel("KG [m]")
     ax.grid(True, alpha=0.3)
