@@ -285,6 +285,14 @@ def test_max_free_surface_for_consumables(tri):
     Lc = TANK_VOLUME / (math.pi * 9.0)
     assert wb.fsm_t == pytest.approx(1.025 * Lc * 6.0 ** 3 / 12, rel=1e-5)
     assert "max FSM" in wb.status
+    # The maximum at every fill (docs/tanks.md), nominally full (99 %) as empty and full.
+    for fill, status in ((0.0, "empty, max FSM"), (0.5, "partial, max FSM"),
+                         (0.99, "partial, max FSM"), (1.0, "full, max FSM")):
+        ld = parse_loading(cond(tanks__WB1__fill=fill, tanks__WB1__free_surface="max"),
+                           "l.json").resolve(tri)
+        t = next(t for t in ld.tanks if t.name == "WB1")
+        assert (t.fsm_t, t.status) == (wb.fsm_t, status), fill
+        assert ld.fsm == wb.fsm_t
     ld = parse_loading(cond(tanks__WB1__fill=0.4, tanks__WB1__free_surface="none"),
                        "l.json").resolve(tri)
     assert ld.fsm == 0

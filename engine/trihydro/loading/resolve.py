@@ -275,7 +275,9 @@ class Loading:
             moulded = self._moulded(tank, tf)
             fill = moulded / tank.capacity
             rule = tf.free_surface
-            if rule != "none" and 0.0 < fill < 1.0 and fill >= self.nominally_full - 1e-12:
+            # IS Code Part B 3.1.2 drops the FSM of a nominally full tank; a consumable's
+            # "max" (3.1.3.2) holds whatever the present fill, 99 % as 100 %.
+            if rule == "actual" and 0.0 < fill < 1.0 and fill >= self.nominally_full - 1e-12:
                 rule = "nominally full"
             self.tanks.append(TankLoad(tank, moulded, tf, rule, self.nominally_full, normal))
         _check_spaces(self, named)
