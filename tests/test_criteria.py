@@ -594,12 +594,38 @@ def test_weather_centroid_height_and_weather_input_object():
     (lambda d: d.update(roll={"k": -1}), r'\[roll\] key "k" must be the bilge factor'),
     (lambda d: d.update(roll={"angle": -15}), r'\[roll\] key "angle" must be φ1'),
     (lambda d: d.update(roll={"angle": 400}), r'\[roll\] key "angle" must be φ1'),
+    # Contradictory or incomplete bilge data (k of 2.3.4).
+    (lambda d: d["ship"].update(bilge="sharp", bilge_keel_area=20.0),
+     r'^<weather>: \[ship\] bilge = "sharp" contradicts bilge_keel_area = 20 m² \(A_k > 0 '
+     r'means bilge keels: k from Table 2.3.4-3\)$'),
+    (lambda d: d["ship"].update(bilge="keels"),
+     r'^<weather>: \[ship\] bilge = "keels" needs "bilge_keel_area" \(A_k > 0 m², for k '
+     r'of Table 2.3.4-3\), or \[roll\] k$'),
+    (lambda d: d["ship"].update(bilge="keels", bilge_keel_area=0.0), r'"keels" needs'),
 ])
 def test_weather_input_validation(mutate, message):
     data = pl_weather_input()
     mutate(data)
     with pytest.raises(TrihydroError, match=message):
         load_weather(data)
+
+
+def test_weather_bilge_keels_with_k_given_and_override_notes_only_for_a_change(capsys):
+    """[roll] k stands for the bilge data; a typed-in value equal to the condition's is
+    listed in the overrides but gets no note (docs/criteria.md: a note for each override
+    that changes a value)."""
+    data = pl_weather_input()
+    data["ship"].update(bilge="keels")
+    data["roll"] = {"k": 0.9}
+    assert load_weather(data).k == 0.9
+    data = pl_weather_input()
+    capsys.readouterr()
+    wi = load_weather(data, {"kg": data["ship"]["kg"], "draft": data["ship"]["draft"] * 1.001})
+    assert [o["key"] for o in wi.overrides] == ["draft", "kg"]
+    assert [n for n in wi.notes if "overrides" in n] == [
+        "<weather>: [ship] draft = %g overrides %g from the condition"
+        % (data["ship"]["draft"], data["ship"]["draft"] * 1.001)]
+    assert "kg = " not in capsys.readouterr().err
 
 
 def test_heels_short_of_a_criterion_blame_the_heels():

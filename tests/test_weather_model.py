@@ -164,6 +164,21 @@ def test_criteria_weather_from_the_model(tmp_path, capsys):
     capsys.readouterr()
     main(argv + ["--bilge", "sharp"])
     assert json.loads(capsys.readouterr().out)["weather"]["k"] == 0.7
+    # Sharp bilges and bilge keels, one of them on the command line: refused, both named.
+    wf.write_text("[ship]\nbilge_keel_area = 20\n")
+    assert main(base + ["--weather", str(wf), "--bilge", "sharp"]) == 2
+    assert capsys.readouterr().err.splitlines()[-1] == (
+        "trihydro: error: --bilge sharp contradicts [ship] bilge_keel_area = 20 in "
+        "weather.toml (A_k > 0 means bilge keels)")
+    assert main(argv + ["--bilge", "sharp", "--bilge-keel-area", "5"]) == 2
+    assert capsys.readouterr().err.splitlines()[-1] == (
+        "trihydro: error: --bilge sharp contradicts --bilge-keel-area 5 (A_k > 0 means "
+        "bilge keels)")
+    wf.write_text('[ship]\nbilge = "sharp"\n')
+    assert main(base + ["--weather", str(wf), "--bilge-keel-area", "5"]) == 2
+    assert capsys.readouterr().err.splitlines()[-1] == (
+        'trihydro: error: [ship] bilge = "sharp" in weather.toml contradicts '
+        "--bilge-keel-area 5 (A_k > 0 means bilge keels)")
 
 
 def test_downflooding_layer_gives_one_theta_f_everywhere(tmp_path, capsys):

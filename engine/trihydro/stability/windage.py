@@ -414,6 +414,18 @@ def weather_input(body, result, rho, source="model", lever="centroid", bilge=Non
         cond["notes"].append("the model's windage could not be computed; the weather file's "
                              "[wind] area and lever are used unchecked")
     ship = dict(data.get("ship") or {})
+    if isinstance(ship.get("bilge_keel_area"), (int, float)):
+        ak = bilge_keel_area if bilge_keel_area is not None else ship["bilge_keel_area"]
+    else:
+        ak = bilge_keel_area or 0.0
+    sharp = bilge if bilge is not None else ship.get("bilge")
+    if sharp == "sharp" and ak > 0.0 and (bilge is not None or bilge_keel_area is not None):
+        # Sharp bilges (k = 0.7) and bilge keels (Table 2.3.4-3), one from the command line.
+        said = ["--bilge sharp" if bilge is not None else
+                '[ship] bilge = "sharp" in %s' % name,
+                "--bilge-keel-area %g" % ak if bilge_keel_area is not None else
+                "[ship] bilge_keel_area = %g in %s" % (ak, name)]
+        raise TrihydroError("%s contradicts %s (A_k > 0 means bilge keels)" % tuple(said))
     for key, v in (("bilge", bilge), ("bilge_keel_area", bilge_keel_area)):
         if v is not None:
             if key in ship and ship[key] != v:

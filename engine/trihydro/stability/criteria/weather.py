@@ -198,6 +198,8 @@ class WeatherInput:
 
 #: A typed-in value further than this from the condition's (relative) is a warning.
 OVERRIDE_WARNING = 0.01
+#: A typed-in value this close to the condition's (relative) changes nothing: no note.
+SAME_VALUE = 1e-9
 
 
 def load_weather(source, defaults=None, wind=None, name=None):
@@ -279,6 +281,8 @@ def load_weather(source, defaults=None, wind=None, name=None):
         overrides.append({"key": key, "value": float(v), "computed": float(computed),
                           "relative_difference": float(rel), "warning": bool(warn),
                           "from": what})
+        if rel <= SAME_VALUE:
+            return                  # the note is for an override that changes a value
         if warn:
             notes.append(f"warning: {name}: [{table}] {key} = {v:g} overrides {computed:g} "
                          f"from the {what} ({100 * rel:.1f} % apart, more than "
@@ -307,6 +311,14 @@ def load_weather(source, defaults=None, wind=None, name=None):
     if not float(ship.get("bilge_keel_area", 0.0)) >= 0.0:
         raise bad("[ship] ", f'key "bilge_keel_area" must not be negative, got '
                              f'{ship["bilge_keel_area"]:g} m²')
+    # k of 2.3.4: 0.7 for sharp bilges, else Table 2.3.4-3 against A_k (1.0 at A_k = 0).
+    ak = float(ship.get("bilge_keel_area", 0.0))
+    if ship.get("bilge") == "sharp" and ak > 0.0:
+        raise bad("[ship] ", f'bilge = "sharp" contradicts bilge_keel_area = {ak:g} m² '
+                             f'(A_k > 0 means bilge keels: k from Table 2.3.4-3)')
+    if ship.get("bilge") == "keels" and ak == 0.0 and "k" not in roll:
+        raise bad("[ship] ", 'bilge = "keels" needs "bilge_keel_area" (A_k > 0 m², for k '
+                             'of Table 2.3.4-3), or [roll] k')
     for key, lo, hi, what in (("angle", 0.0, 90.0, "φ1 (deg), more than 0 and at most 90"),
                               ("k", 0.0, 1.0, "the bilge factor, more than 0 and at most "
                                               "1 (the Code's k lies in 0.7..1.0)")):
