@@ -129,6 +129,11 @@ def test_the_criteria_notes_are_logged_once_not_per_trial_kg(barge, caplog):
     ranges = [r.getMessage() for r in caplog.records if "data range" in r.getMessage()]
     assert row.kg is not None and row.curves >= 4
     assert len(ranges) == 1 and "B/d = " in ranges[0], ranges
+    # The weather notes name the file, not "<weather>".
+    said = [r.getMessage() for r in caplog.records if "overrides" in r.getMessage()]
+    assert said and all(m.split("warning: ")[-1].startswith("weather_example.toml: [")
+                        for m in said), said
+    assert not any("<weather>" in r.getMessage() for r in caplog.records)
 
 
 def test_tolerance_has_a_floor_and_the_bisection_ends(barge, tmp_path, capsys):

@@ -37,13 +37,14 @@ import contextlib
 import functools
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Optional, Tuple
 
 import numpy as np
 
 from ..errors import TrihydroError, muted, note
 from ..constants import RHO_SEA
-from .criteria import GZCurve, evaluate, load_criteria
+from .criteria import GZCurve, evaluate, load_criteria, load_weather
 from .equilibrium import Counter, check_mass, normal_rad, solve_offset
 from .loads import FixedWeight
 
@@ -163,6 +164,9 @@ class _Trial:
         self.cob = upright_buoyancy(body, self.mass, self.trim, options.rho)
         self.tan = math.tan(math.radians(self.trim))
         self.weather = weather_without_load(options.weather)
+        # The file's own name in the weather notes (the mapping read from it has none).
+        w = options.weather
+        self.weather_name = None if w is None or isinstance(w, dict) else Path(w).name
         self.curves = 0
         self.notes = []
         self.ship = None             # weather ship data less kg/gm (from the first curve)
@@ -189,12 +193,13 @@ class _Trial:
         """(verdict, results) of the criteria on ``curve`` with G at ``kg``; the notes of
         the criteria (the weather tables' range, ...) only when not ``quiet``: a trial
         KG's are alike, and the answer's are logged once."""
-        wd = None
-        if self.weather is not None:
-            wd = dict(self.ship or {})
-            wd.update(kg=kg, gm=curve.gm0, displacement=curve.displacement)
         with (muted() if quiet else contextlib.nullcontext()):
-            results = evaluate(self.rules, curve, weather=self.weather, weather_defaults=wd)
+            winput = None
+            if self.weather is not None:
+                wd = dict(self.ship or {})
+                wd.update(kg=kg, gm=curve.gm0, displacement=curve.displacement)
+                winput = load_weather(self.weather, wd, name=self.weather_name)
+            results = evaluate(self.rules, curve, weather=winput)
         verdict = not any(r.passed is False for r in results)
         return verdict, results
 
