@@ -185,6 +185,32 @@ def test_schema_errors_name_the_key(change, message):
         parse_loading(cond(**change), "l.json")
 
 
+def test_item_names_are_one_line_strings_and_not_the_totals_row():
+    """An item "total" gave two totals rows; "" and 5 were accepted; a line break broke
+    the listing's table. "lightship" was already refused."""
+    def items(*entries):
+        d = cond()
+        d["items"] = [dict(mass=1.0, cog=[1.0, 0.0, 1.0], **e) for e in entries]
+        return d
+    for entry, message in (({"name": "total"}, '[items.#1]: the item name "total" is the '
+                                               "listing's totals row: choose another"),
+                           ({"name": ""}, "[items.#1]: the item name must be a non-empty "
+                                          "string, got ''"),
+                           ({"name": " "}, "the item name must be a non-empty string"),
+                           ({"name": 5}, "[items.#1]: the item name must be a non-empty "
+                                         "string, got int"),
+                           ({"name": "a\nb"}, "[items.#1]: the item name 'a\\nb' must be one "
+                                             "line"),
+                           ({"name": "lightship"}, 'the item name "lightship" is used twice')):
+        with pytest.raises(TrihydroError) as e:
+            parse_loading(items(entry), "l.json")
+        assert message in str(e.value), str(e.value)
+    d = cond()
+    d["items"]["total"] = {"mass": 1.0, "cog": [1.0, 0.0, 1.0]}
+    with pytest.raises(TrihydroError, match=r'\[items.total\]: the item name "total"'):
+        parse_loading(d, "l.json")
+
+
 def test_capacity_errors(tri):
     for kind, value, msg in (("volume", 400.0, "more than the tank holds"),
                              ("mass", 400.0, "more than the tank holds"),

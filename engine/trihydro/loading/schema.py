@@ -262,6 +262,16 @@ def parse_into(lc, data, source="loading", text="", fmt="json"):
         if not isinstance(it, dict):
             raise W.error(path, "must be a table with mass and cog", it)
         _unknown(W, path, it, _ITEM_KEYS)
+        # A name heads its row of the listing: one non-empty line, not the totals' own.
+        if not isinstance(nm, str) or not nm.strip():
+            raise W.error(path, "the item name must be a non-empty string, got %s"
+                          % (repr(nm) if isinstance(nm, str) else type(nm).__name__),
+                          show_value=False)
+        if "\n" in nm or "\r" in nm:
+            raise W.error(path, "the item name %r must be one line" % nm, show_value=False)
+        if nm == "total":
+            raise W.error(path, 'the item name "total" is the listing\'s totals row: choose '
+                          'another', show_value=False)
         if str(nm) in seen or str(nm) == "lightship":
             raise W.error(path, 'the item name "%s" is used twice' % nm, show_value=False)
         seen.add(str(nm))
