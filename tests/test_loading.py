@@ -211,6 +211,16 @@ def test_item_names_are_one_line_strings_and_not_the_totals_row():
         parse_loading(d, "l.json")
 
 
+def test_a_nominally_full_threshold_well_below_98_percent_is_noted(tri):
+    d = cond(tanks__WB1__fill=0.6)
+    d["fluids"] = {"nominally_full": 0.5}
+    ld = parse_loading(d, "l.json").resolve(tri)
+    assert ("l.json: nominally full at 50 %, well below the IS Code's 98 % (Part B 3.1.2): "
+            "tanks filled above it have no free-surface effect") in ld.notes
+    d["fluids"] = {"nominally_full": 0.95}
+    assert not any("well below" in n for n in parse_loading(d, "l.json").resolve(tri).notes)
+
+
 def test_capacity_errors(tri):
     for kind, value, msg in (("volume", 400.0, "more than the tank holds"),
                              ("mass", 400.0, "more than the tank holds"),

@@ -134,6 +134,10 @@ LISTING_UNITS = {"item": "", "kind": "", "fill": "%", "volume": "m3", "density":
 LISTING_KEYS = tuple(LISTING_UNITS)
 
 
+#: A nominally-full threshold below this (the IS Code's is 0.98) gets a note.
+NOMINALLY_FULL_LOW = 0.9
+
+
 class TankLoad:
     """One tank of a resolved loading: the tank, its fluid amount and treatment.
 
@@ -223,6 +227,10 @@ class Loading:
         if not (0.0 < self.nominally_full <= 1.0):
             raise TrihydroError("%s: nominally full threshold %r out of range (0, 1]"
                                 % (src, nf))
+        if self.nominally_full < NOMINALLY_FULL_LOW:
+            self.notes.append("%s: nominally full at %g %%, well below the IS Code's 98 %% "
+                              "(Part B 3.1.2): tanks filled above it have no free-surface "
+                              "effect" % (src, 100 * self.nominally_full))
         # Light ship
         if condition.lightship is not None:
             self.lightship = condition.lightship
