@@ -185,6 +185,42 @@ def test_schema_errors_name_the_key(change, message):
         parse_loading(cond(**change), "l.json")
 
 
+def test_item_names_are_one_line_strings_and_not_the_totals_row():
+    """An item "total" gave two totals rows; "" and 5 were accepted; a line break broke
+    the listing's table. "lightship" was already refused."""
+    def items(*entries):
+        d = cond()
+        d["items"] = [dict(mass=1.0, cog=[1.0, 0.0, 1.0], **e) for e in entries]
+        return d
+    for entry, message in (({"name": "total"}, '[items.#1]: the item name "total" is the '
+                                               "listing's totals row: choose another"),
+                           ({"name": ""}, "[items.#1]: the item name must be a non-empty "
+                                          "string, got ''"),
+                           ({"name": " "}, "the item name must be a non-empty string"),
+                           ({"name": 5}, "[items.#1]: the item name must be a non-empty "
+                                         "string, got int"),
+                           ({"name": "a\nb"}, "[items.#1]: the item name 'a\\nb' must be one "
+                                             "line"),
+                           ({"name": "lightship"}, 'the item name "lightship" is used twice')):
+        with pytest.raises(TrihydroError) as e:
+            parse_loading(items(entry), "l.json")
+        assert message in str(e.value), str(e.value)
+    d = cond()
+    d["items"]["total"] = {"mass": 1.0, "cog": [1.0, 0.0, 1.0]}
+    with pytest.raises(TrihydroError, match=r'\[items.total\]: the item name "total"'):
+        parse_loading(d, "l.json")
+
+
+def test_a_nominally_full_threshold_well_below_98_percent_is_noted(tri):
+    d = cond(tanks__WB1__fill=0.6)
+    d["fluids"] = {"nominally_full": 0.5}
+    ld = parse_loading(d, "l.json").resolve(tri)
+    assert ("l.json: nominally full at 50 %, well below the IS Code's 98 % (Part B 3.1.2): "
+            "tanks filled above it have no free-surface effect") in ld.notes
+    d["fluids"] = {"nominally_full": 0.95}
+    assert not any("well below" in n for n in parse_loading(d, "l.json").resolve(tri).notes)
+
+
 def test_capacity_errors(tri):
     for kind, value, msg in (("volume", 400.0, "more than the tank holds"),
                              ("mass", 400.0, "more than the tank holds"),
@@ -285,6 +321,14 @@ def test_max_free_surface_for_consumables(tri):
     Lc = TANK_VOLUME / (math.pi * 9.0)
     assert wb.fsm_t == pytest.approx(1.025 * Lc * 6.0 ** 3 / 12, rel=1e-5)
     assert "max FSM" in wb.status
+    # The maximum at every fill (docs/tanks.md), nominally full (99 %) as empty and full.
+    for fill, status in ((0.0, "empty, max FSM"), (0.5, "partial, max FSM"),
+                         (0.99, "partial, max FSM"), (1.0, "full, max FSM")):
+        ld = parse_loading(cond(tanks__WB1__fill=fill, tanks__WB1__free_surface="max"),
+                           "l.json").resolve(tri)
+        t = next(t for t in ld.tanks if t.name == "WB1")
+        assert (t.fsm_t, t.status) == (wb.fsm_t, status), fill
+        assert ld.fsm == wb.fsm_t
     ld = parse_loading(cond(tanks__WB1__fill=0.4, tanks__WB1__free_surface="none"),
                        "l.json").resolve(tri)
     assert ld.fsm == 0

@@ -134,6 +134,10 @@ LISTING_UNITS = {"item": "", "kind": "", "fill": "%", "volume": "m3", "density":
 LISTING_KEYS = tuple(LISTING_UNITS)
 
 
+#: A nominally-full threshold below this (the IS Code's is 0.98) gets a note.
+NOMINALLY_FULL_LOW = 0.9
+
+
 class TankLoad:
     """One tank of a resolved loading: the tank, its fluid amount and treatment.
 
@@ -223,6 +227,10 @@ class Loading:
         if not (0.0 < self.nominally_full <= 1.0):
             raise TrihydroError("%s: nominally full threshold %r out of range (0, 1]"
                                 % (src, nf))
+        if self.nominally_full < NOMINALLY_FULL_LOW:
+            self.notes.append("%s: nominally full at %g %%, well below the IS Code's 98 %% "
+                              "(Part B 3.1.2): tanks filled above it have no free-surface "
+                              "effect" % (src, 100 * self.nominally_full))
         # Light ship
         if condition.lightship is not None:
             self.lightship = condition.lightship
@@ -275,7 +283,9 @@ class Loading:
             moulded = self._moulded(tank, tf)
             fill = moulded / tank.capacity
             rule = tf.free_surface
-            if rule != "none" and 0.0 < fill < 1.0 and fill >= self.nominally_full - 1e-12:
+            # IS Code Part B 3.1.2 drops the FSM of a nominally full tank; a consumable's
+            # "max" (3.1.3.2) holds whatever the present fill, 99 % as 100 %.
+            if rule == "actual" and 0.0 < fill < 1.0 and fill >= self.nominally_full - 1e-12:
                 rule = "nominally full"
             self.tanks.append(TankLoad(tank, moulded, tf, rule, self.nominally_full, normal))
         _check_spaces(self, named)

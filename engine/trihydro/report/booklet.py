@@ -146,14 +146,38 @@ def _criteria_rows(results):
     return rows
 
 
+def _check_weather_for_conditions(weather, n):
+    """Refuse a weather file's values of one loading condition in a booklet of ``n``.
+
+    Its ``[ship]`` keys that each condition's hydrostatics give (Δ, KG, GM, d, C_B, L_wl,
+    B) describe one condition: they cannot be every condition's. A booklet of one
+    condition applies them as ``trihydro criteria`` does."""
+    from collections.abc import Mapping
+    from pathlib import Path
+    from ..stability.criteria.files import read_file
+    from ..stability.criteria.weather import CONDITION_KEYS
+    if isinstance(weather, Mapping):
+        data, name = weather, "<weather>"
+    elif weather == "model":
+        return
+    else:
+        data, name = read_file(weather), Path(weather).name
+    ship = data.get("ship") if isinstance(data, Mapping) else None
+    keys = [k for k in CONDITION_KEYS if isinstance(ship, Mapping) and k in ship]
+    if keys:
+        raise TrihydroError(
+            "%s: [ship] %s describe one loading condition, and this booklet has %d: remove "
+            "them (each condition's own are taken from its hydrostatics), or make a "
+            "booklet of that one condition" % (name, ", ".join(keys), n))
+
+
 def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     from ..loading.resolve import read_loading
-    from ..stability.criteria import evaluate
     from ..stability.equilibrium import solve_equilibrium
     from ..stability.gz import gz_curve
     from ..stability.openings import immersion_angle
-    from ..stability.limiting_kg import weather_ship_data
     from ..stability.loads import check_cog
+    from ..stability.windage import condition_criteria
     cond = read_loading(path).resolve(body)
     name = cond.condition.name or os.path.splitext(os.path.basename(str(path)))[0]
     check_cog(body, cond.cog, "%s: the centre of gravity of the condition"
@@ -162,19 +186,27 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     load = cond.load(rho=opt.rho)
     eq = getattr(load, "equilibrium", None) or solve_equilibrium(body, load, rho=opt.rho,
                                                                  x_ref=x_ref)
-    res = gz_curve(body, load, heels, rho=opt.rho, downflooding=list(opt.downflooding),
-                   x_ref=x_ref)
-    wd = weather_ship_data(body, res, opt.rho) if opt.weather is not None else None
-    results = evaluate(rules, res.curve(), weather=opt.weather, weather_defaults=wd,
-                       heels_from=opt.heels_from)
+
+    def run(hs):
+        return gz_curve(body, load, hs, rho=opt.rho, downflooding=list(opt.downflooding),
+                        x_ref=x_ref)
+    res = run(heels)
+    # The criteria as `trihydro criteria` judges them (the weather file's values, the
+    # other side of a listed curve); the tables keep the curve at the booklet's heels.
+    _, results, _, wnotes = condition_criteria(body, res, run, heels, rules, opt.rho,
+                                               weather=opt.weather,
+                                               heels_from=opt.heels_from)
     c = Condition(name=name, source=os.path.basename(str(path)), loading=cond,
                   equilibrium=eq, gz=res, results=results,
-                  notes=list(cond.notes) + list(eq.notes) + list(res.notes)
+                  notes=list(cond.notes) + list(eq.notes) + list(res.notes) + wnotes
                   + ["%s: %s" % (r.id, n) for r in results for n in r.notes])
     slug = "c%d" % 0
+    # The tables print the loading the computation used: with fsm_trim = "equilibrium"
+    # the fluids (their centres, i_T, so G and ΣFSM) at the equilibrium's trim.
+    fl = getattr(load, "loading", None) or cond
     # Items with moments.
     items = []
-    for r in cond.rows():
+    for r in fl.rows():
         m = r.get("mass") or 0.0
 
         def mom(k):
@@ -191,25 +223,28 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
                            ("tmom", "trans. moment", "t·m"), ("vcg", "VCG", "m"),
                            ("vmom", "vert. moment", "t·m"), ("fsm", "FSM", "t·m")], items))
     fs = []
-    for t in cond.tanks:
+    for t in fl.tanks:
         fs.append({"tank": t.name, "fill": 100.0 * t.fill, "mass": t.mass,
                    "density": t.tank.density, "status": t.status, "fsm": t.fsm_t})
+    at = ("" if fl.trim == 0.0 else
+          ", fluids at the equilibrium's trim %.4f deg" % fl.trim if cond.fsm_trim ==
+          "equilibrium" else ", fluids at trim %.4f deg" % fl.trim)
     c.tables.append(table(
-        slug + "_fs", "%s: free surfaces (method %s, nominally full at %g %%)"
-        % (name, cond.method, 100 * cond.nominally_full),
+        slug + "_fs", "%s: free surfaces (method %s, nominally full at %g %%%s)"
+        % (name, cond.method, 100 * cond.nominally_full, at),
         [("tank", "tank", ""), ("fill", "fill", "%"), ("mass", "mass", "t"),
          ("density", "density", "t/m³"), ("status", "free surface", ""),
          ("fsm", "FSM ρ·i_T", "t·m")], fs,
-        note="GG_v = ΣFSM/Δ = %.4f m; KG_v = KG + GG_v = %.4f m" % (cond.ggv, cond.kg_v)))
+        note="GG_v = ΣFSM/Δ = %.4f m; KG_v = KG + GG_v = %.4f m" % (fl.ggv, fl.kg_v)))
     h = eq.hydrostatics
     t_ap, t_fp = eq.plane.draft_at(x_ap), eq.plane.draft_at(x_fp)
     t_lcf = eq.plane.draft_at(float(h.cof[0]))
     summ = {"condition": name, "displacement": eq.displacement, "draft_mid": eq.draft,
             "draft_ap": t_ap, "draft_fp": t_fp, "draft_lcf": t_lcf,
             "trim_m": t_fp - t_ap, "trim": eq.trim, "list": eq.heel,
-            "lcb": float(h.cob[0]), "lcg": float(cond.cog[0]), "lcf": float(h.cof[0]),
-            "tcg": float(cond.cog[1]), "mct": h.mct, "kmt": h.kmt, "kg": cond.kg,
-            "fs_correction": cond.ggv, "kg_v": cond.kg_v, "gm": eq.gmt,
+            "lcb": float(h.cob[0]), "lcg": float(fl.cog[0]), "lcf": float(h.cof[0]),
+            "tcg": float(fl.cog[1]), "mct": h.mct, "kmt": h.kmt, "kg": fl.kg,
+            "fs_correction": fl.ggv, "kg_v": fl.kg_v, "gm": eq.gmt,
             "gz_max": res.summary["gz_max"], "theta_max": res.summary["theta_max"],
             "theta_f": res.summary["theta_f"], "theta_d": res.summary["theta_d"],
             "verdict": {True: "pass", False: "FAIL", None: "incomplete"}[results.passed]}
@@ -224,10 +259,10 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
         {"quantity": "trim angle (> 0 bow down)", "value": eq.trim, "unit": "deg"},
         {"quantity": "list (heel, > 0 starboard down)", "value": eq.heel, "unit": "deg"},
         {"quantity": "LCG / TCG / KG (fluids solid)",
-         "value": _joined(cond.cog[0], cond.cog[1], cond.kg), "unit": "m"},
+         "value": _joined(fl.cog[0], fl.cog[1], fl.kg), "unit": "m"},
         {"quantity": "LCB / LCF", "value": _joined(h.cob[0], h.cof[0]), "unit": "m"},
         {"quantity": "KM_T", "value": h.kmt, "unit": "m"},
-        {"quantity": "free-surface correction GG_v", "value": cond.ggv, "unit": "m"},
+        {"quantity": "free-surface correction GG_v", "value": fl.ggv, "unit": "m"},
         {"quantity": "GM_T corrected", "value": eq.gmt, "unit": "m"},
         {"quantity": "MCT 1 cm", "value": h.mct, "unit": "t·m/cm"},
         {"quantity": "TPC", "value": h.tpc, "unit": "t/cm"},
@@ -334,11 +369,8 @@ def _build_booklet(body, loadings, opt, title, tick):
     if not loadings:
         raise TrihydroError("report: give at least one loading condition (--loading FILE)")
     rules = load_criteria(opt.criteria)
-    if opt.weather is not None:
-        # The weather file's [ship] kg, gm and displacement are each condition's own.
-        from dataclasses import replace
-        from ..stability.limiting_kg import weather_without_load
-        opt = replace(opt, weather=weather_without_load(opt.weather))
+    if opt.weather is not None and len(loadings) > 1:
+        _check_weather_for_conditions(opt.weather, len(loadings))
     # The standard heels within the curves' range only: the criteria are judged on the
     # heels asked for (a curve to 10 deg is refused as by limiting-kg, not widened).
     heels = sorted(set(opt.heels) | {h for h in STANDARD_HEELS
