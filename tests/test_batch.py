@@ -475,3 +475,41 @@ def test_nested_batch_bad_plots_and_too_many_workers_are_refused(tmp_path, capsy
             "the model); give at most 256\n") == capsys.readouterr().err
     assert main(["limiting-kg", WIGLEY, "--displacements", "2700", "--workers", "1000"]) == 2
     assert "--workers 1000: more than 256 worker processes" in capsys.readouterr().err
+
+
+def test_cases_writing_one_file_are_refused_before_anything_runs(tmp_path, capsys):
+    """Two cases' plots on one file, a case's plot on the batch's -o, --summary or jobs
+    file, or on another case's input: one would overwrite the other."""
+    loading = tmp_path / "ls.json"
+    loading.write_text('{\n  "lightship": {"mass": 2700, "cog": [50, 0, 4]}\n}\n')
+    head = '[defaults]\ncommand = "gz"\nmodel = "%s"\nheel = "0:60:30"\n' % WIGLEY
+    case = '[[case]]\nname = "%s"\nmass = 2700\ncog = "50,0,4"\nplot = "%s"\n'
+    same = str(tmp_path / "same.png")
+    jobs = write_jobs(tmp_path, head + case % ("a", same) + case % ("b", same))
+    out = tmp_path / "r.jsonl"
+    for extra in (["--list"], ["-o", str(out)]):
+        assert main(["batch", jobs] + extra) == 2
+        err = capsys.readouterr().err
+        assert ('case "b": --plot %s is also the --plot of case "a": give each case a file '
+                'of its own' % same) in err, err
+    assert not out.exists() and not os.path.exists(same)
+    png = str(tmp_path / "r.png")
+    jobs = write_jobs(tmp_path, head + case % ("a", png), name="one.toml")
+    for extra in (["--list", "-o", png], ["-o", png]):
+        assert main(["batch", jobs] + extra) == 2
+        assert ('case "a": --plot %s is also the batch\'s -o: give the case a file of its '
+                'own' % png) in capsys.readouterr().err
+    assert not os.path.exists(png)
+    jobs = write_jobs(tmp_path, head + case % ("a", str(tmp_path / "s.csv")), name="s.toml")
+    assert main(["batch", jobs, "-o", str(out), "--summary", str(tmp_path / "s.csv")]) == 2
+    assert "is also the batch's --summary" in capsys.readouterr().err
+    crit = tmp_path / "c.png"                      # an input file of case "b"
+    crit.write_text("not a picture\n")
+    jobs = write_jobs(tmp_path, head + case % ("a", crit) + '[[case]]\nname = "b"\n'
+                      'command = "criteria"\nmass = 2700\ncog = "50,0,4"\ncriteria = "%s"\n'
+                      % crit, name="in.toml")
+    assert main(["batch", jobs, "-o", str(out)]) == 2
+    assert ('trihydro: error: 1 problem in the cases, nothing was run:\n  case "a": --plot '
+            '%s is an input of case "b": refusing to write over an input\n' % crit
+            ) == capsys.readouterr().err
+    assert crit.read_text() == "not a picture\n" and not out.exists()

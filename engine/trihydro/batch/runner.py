@@ -5,7 +5,8 @@ The commands themselves belong to the command line: the runner reaches them thro
 *command runner* module, named by its import path (by default ``trihydro.cli.jobs``), so
 that this layer never imports the CLI. A command runner has
 
-- ``validate(cases) -> list of str``: every error of every case, before anything runs;
+- ``validate(cases, others) -> list of str``: every error of every case, before anything
+  runs (``others``: the batch's own files, ``(description, path)``, no case may write);
 - ``load(case) -> (body, notes)``: the case's model, loaded and NURBS-sampled;
 - ``model_key(case)``: cases with equal keys share one loaded model;
 - ``input_files(case) -> {option: path}``: input files to ship with the case;
@@ -149,7 +150,7 @@ def _resolve_runner(runner):
 
 
 def run(cases, executor=None, output=None, resume=False, workers=None, runner=None,
-        progress=None, timings=None, chunk=None):
+        progress=None, timings=None, chunk=None, others=()):
     """Run a batch of cases.
 
     Parameters
@@ -179,6 +180,9 @@ def run(cases, executor=None, output=None, resume=False, workers=None, runner=No
         plain executor; on Dask, n / (4 × workers) for a model of n cases, between 1 and
         16, so that every worker still gets four tasks of each model to balance. The
         default process pool runs one case a task.
+    others : iterable of (str, str)
+        ``(description, path)`` of further files of the batch's own (the jobs file, a
+        summary table) that no case may write; ``output`` is one without being named.
 
     Returns
     -------
@@ -197,7 +201,7 @@ def run(cases, executor=None, output=None, resume=False, workers=None, runner=No
         dup = sorted({n for n in names if names.count(n) > 1})
         raise TrihydroError("case names must be unique; repeated: %s" % ", ".join(dup))
     runner_name, mod = _resolve_runner(runner)
-    errors = mod.validate(cases)
+    errors = mod.validate(cases, others=_own_files(output, others))
     if errors:
         raise TrihydroError("%d problem%s in the cases, nothing was run:\n  %s" % (
             len(errors), "" if len(errors) == 1 else "s", "\n  ".join(errors)))
@@ -286,9 +290,16 @@ def map_body(fn, body, items, executor=None, workers=None, progress=None):
             shutil.rmtree(scratch, ignore_errors=True)
 
 
-def validate(cases, runner=None):
-    """Every problem of every case (an empty list when all can run)."""
-    return _resolve_runner(runner)[1].validate([Case.from_dict(c) for c in cases])
+def validate(cases, runner=None, output=None, others=()):
+    """Every problem of every case (an empty list when all can run); ``output`` and
+    ``others`` as for :func:`run`."""
+    return _resolve_runner(runner)[1].validate([Case.from_dict(c) for c in cases],
+                                               others=_own_files(output, others))
+
+
+def _own_files(output, others):
+    """The batch's own files, ``(description, path)``, that no case may write."""
+    return ([("the batch's -o", output)] if output is not None else []) + list(others)
 
 
 def command_lines(cases, runner=None):

@@ -38,8 +38,10 @@ def cmd_batch(args):
         check_output(out, "-o", inputs=jobs)
     for path in args.summary or []:
         summary.check(path, inputs=jobs + ([("results file", out)] if out else []))
+    own = [("the jobs file", args.jobs)] + [("the batch's --summary", p)
+                                            for p in args.summary or []]
     if args.list:
-        errors = validate(cases)
+        errors = validate(cases, output=out, others=own)
         if not errors:
             for c, argv in zip(cases, command_lines(cases)):
                 print("%s\t%s" % (c.name, " ".join(argv)))
@@ -55,7 +57,7 @@ def cmd_batch(args):
         try:
             records = run(cases, executor=ex.executor, output=out, resume=args.resume,
                           workers=args.workers, progress=update, timings=timings,
-                          chunk=args.chunk)
+                          chunk=args.chunk, others=own)
         finally:
             close()
     if out is None:

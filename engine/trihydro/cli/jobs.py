@@ -146,14 +146,23 @@ def _parse(case, extra=()):
     return _parser().parse_args(argv)
 
 
-def validate(cases):
+def validate(cases, others=()):
     """Every problem of every case, by case name (nothing runs while one remains).
 
     Checks the command, every option against the command's own parser, and the model
-    and input files; a missing model is reported once, with the cases that use it.
+    and input files; a missing model is reported once, with the cases that use it. Then
+    the files the cases write, against each other, every case's inputs and ``others``.
+
+    Parameters
+    ----------
+    cases : list of Case
+    others : iterable of (str, str)
+        ``(description, path)`` of the batch's own files (its results, its summary, the
+        jobs file), which no case may write.
     """
     errors = []
     missing = {}
+    parsed = []
     for c in cases:
         try:
             args = _parse(c)
@@ -168,7 +177,8 @@ def validate(cases):
         except TrihydroError as exc:
             errors.append('case "%s": %s' % (c.name, exc))
         try:
-            input_files(c)
+            parsed.append((c, [args.model] + list(input_files(c).values()),
+                           _outputs_of(args)))
         except TrihydroError as exc:
             errors.append('case "%s": %s' % (c.name, exc))
     for model, names in missing.items():
@@ -176,6 +186,55 @@ def validate(cases):
                                         else "")
         errors.append("model %s: no such file (case%s %s)"
                       % (model, "" if len(names) == 1 else "s", shown))
+    return errors + _collisions(parsed, others)
+
+
+def _outputs_of(args):
+    """``[(option, path)]`` of the files a parsed case writes."""
+    from .common import OUTPUT_ARGUMENTS
+    out = [(opt, getattr(args, name)) for name, opt in OUTPUT_ARGUMENTS
+           if isinstance(getattr(args, name, None), str) and getattr(args, name) != "-"]
+    if isinstance(getattr(args, "plot_dir", None), str):     # compare --plot DIR
+        from ..io.theirs.common import QUANTITIES
+        out += [("--plot", os.path.join(args.plot_dir, "compare_%s.png" % q))
+                for q in QUANTITIES]
+    return out
+
+
+def outputs(case):
+    """``[(option, path)]`` of the files a case writes (its plot, its booklet...)."""
+    return _outputs_of(_parse(case))
+
+
+def _collisions(parsed, others):
+    """Two cases writing one file, or a case writing the batch's own file or an input of
+    another case: each would silently overwrite the other (a case's own outputs and
+    inputs are checked by :func:`.common.check_outputs`)."""
+    def key(path):
+        return os.path.normcase(os.path.realpath(path))
+    others = [(d, p) for d, p in others if isinstance(p, str) and p != "-"]
+    errors = []
+    written = {}
+    for c, _, outs in parsed:
+        for opt, path in outs:
+            k = key(path)
+            hit = written.get(k)
+            if hit is not None and hit[0] != c.name:
+                errors.append('case "%s": %s %s is also the %s of case "%s": give each '
+                              'case a file of its own' % (c.name, opt, path, hit[1],
+                                                          hit[0]))
+            elif hit is None:
+                written[k] = (c.name, opt)
+            for desc, other in others:
+                if k == key(other):
+                    errors.append('case "%s": %s %s is also %s: give the case a file of '
+                                  'its own' % (c.name, opt, path, desc))
+    for c, ins, _ in parsed:
+        for path in ins:
+            hit = written.get(key(path))
+            if hit is not None and hit[0] != c.name:
+                errors.append('case "%s": %s %s is an input of case "%s": refusing to '
+                              'write over an input' % (hit[0], hit[1], path, c.name))
     return errors
 
 
