@@ -513,3 +513,13 @@ def test_cases_writing_one_file_are_refused_before_anything_runs(tmp_path, capsy
             '%s is an input of case "b": refusing to write over an input\n' % crit
             ) == capsys.readouterr().err
     assert crit.read_text() == "not a picture\n" and not out.exists()
+
+
+def test_a_cases_own_limits_apply_in_the_worker():
+    """A case's max_solves (and max_points) is its command line's, not the batch's."""
+    c = Case("few", "gz", {"model": WIGLEY, "mass": 2700, "cog": "50,0,4", "heel": "0:60:30",
+                           "max_solves": 2})
+    rec, = run([c], workers=1)
+    assert not rec["ok"] and rec["error"].endswith(
+        "3 solves on a model of %s triangles, more than the limit of 2 (raise it with "
+        "--max-solves N)" % rec["error"].split("on a model of ")[1].split()[0]), rec

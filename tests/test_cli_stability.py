@@ -119,6 +119,43 @@ def test_kn_checks_lcg_and_the_count_of_solves(wigley_stl):
         "values, more than the limit of 100000" in r.stderr
 
 
+def test_the_solves_of_a_run_are_budgeted_before_the_first(box_stl, capsys):
+    """--max-points bounds each list, not the work: 90 001 heels of a 12-triangle box took
+    35 s and 660 MB, 1000 masses × 91 heels of the trimaran 14 minutes."""
+    from trihydro.limits import check_solves, solve_limit
+    from trihydro.errors import TrihydroError
+    load = ["--mass", "3600", "--cog", "30,0,3"]
+    for argv, what in (
+            (["gz", box_stl] + load + ["--heel", "0:90:0.001"],
+             "gz: 90001 heels (one equilibrium solve each): 90001 solves"),
+            (["criteria", box_stl] + load + ["--heel", "0:90:0.005", "--weather"],
+             "criteria: 18001 heels (one equilibrium solve each, twice with --weather): "
+             "36002 solves"),
+            (["kn", box_stl, "--masses", "100:3700:0.1", "--heel", "0"],
+             "kn: 36001 masses × 1 heels (one solve each): 36001 solves"),
+            (["limiting-kg", box_stl, "--displacements", "1000:3000:5", "--heel", "0:60:1"],
+             "limiting-kg: 401 displacements × 1 trims × 61 heels (at least one GZ curve a "
+             "point): 24461 solves")):
+        capsys.readouterr()
+        assert main(argv) == 2, argv
+        assert capsys.readouterr().err == (
+            "trihydro: error: %s on a model of 12 triangles, more than the limit of 20000 "
+            "(raise it with --max-solves N)\n" % what)
+    assert main(["gz", box_stl] + load + ["--heel", "0:60:30", "--max-solves", "2"]) == 2
+    assert "3 solves on a model of 12 triangles, more than the limit of 2 (raise it with " \
+        "--max-solves N)" in capsys.readouterr().err
+    assert main(["gz", box_stl] + load + ["--heel", "0:60:30", "--max-solves", "3",
+                                          "--format", "json"]) == 0
+    # A larger model gets fewer: a solve costs about its triangles.
+    assert solve_limit(12) == solve_limit(10000) == 20000 and solve_limit(116000) == 1724
+    with pytest.raises(TrihydroError) as e:
+        check_solves(1725, 116000, "kn")
+    assert str(e.value) == ("kn: 1725 solves on a model of 116000 triangles, more than the "
+                            "limit of 1724 (20000 up to 10000 triangles, fewer on a larger "
+                            "model; raise it with --max-solves N)")
+    check_solves(1724, 116000, "kn")
+
+
 def test_criteria(wigley_stl, tmp_path):
     r = run("criteria", wigley_stl, "--mass", 2500, "--cog", "50,0,4.5", "--format", "json",
             "--plot", tmp_path / "c.png")

@@ -89,6 +89,15 @@ def test_loading_errors_without_traceback(model, tmp_path):
     assert r.returncode == 2 and "no such file" in r.stderr
 
 
+def test_ballast_sweep_solves_are_budgeted(model):
+    r = run("ballast-sweep", model, "--loading", SAMPLE_LOADING, "--tank", "Ballast tank",
+            "--fills", "0:1:0.25", "--max-solves", "4")
+    assert r.returncode == 2 and r.stderr.endswith(
+        "ballast-sweep: 5 fills (one free-floating equilibrium each, and the tank empty): 5 "
+        "solves on a model of %s triangles, more than the limit of 4 (raise it with "
+        "--max-solves N)\n" % r.stderr.split("on a model of ")[1].split()[0]), r.stderr
+
+
 def test_ballast_sweep_table_and_plot(model, tmp_path):
     png = tmp_path / "sweep.png"
     r = run("ballast-sweep", model, "--loading", SAMPLE_LOADING, "--tank", "Ballast tank",

@@ -251,6 +251,14 @@ def test_explicit_options_draw_only_what_is_asked(box_files, tmp_path):
         assert shoelace(o["points"]) == pytest.approx(400.0, rel=1e-12)
 
 
+def test_gz_solves_are_budgeted(box_files, tmp_path, capsys):
+    out = tmp_path / "o.3dm"
+    assert main(["draw", box_files["noship"], "--equilibrium", "820,20,0,2.5",
+                 "--gz", "0:60:10", "--max-solves", "6", "-o", str(out)]) == 2
+    assert ("draw --gz: 7 heels (one equilibrium solve each): 7 solves on a model of"
+            in capsys.readouterr().err) and not out.exists()
+
+
 def test_given_mass_and_centre(box_files, tmp_path):
     out = tmp_path / "o.3dm"
     assert main(["draw", box_files["noship"], "--equilibrium", "820,20,0,2.5",

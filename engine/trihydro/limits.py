@@ -24,6 +24,13 @@ MAX_COORDINATE = 1e50
 #: The most added-weight stages of flooding a damage case may be solved in: the rules ask
 #: for a handful (MSC.1/Circ.1461 §9; SOLAS II-1 Reg. 7-2.2), each stage is an equilibrium.
 MAX_STAGES = 200
+#: The most equilibrium solves (a heel of a GZ curve, a mass × heel of a KN table, a fill
+#: of a ballast sweep) a run may make on a model of up to SOLVE_TRIANGLES triangles; on a
+#: larger one the limit falls in proportion, since a solve costs about its triangles (1 to
+#: 2 ms on a 12-triangle box, about 10 ms on the 12 698-triangle trimaran): a few minutes
+#: at most, where --max-points alone let a run take hours.
+MAX_SOLVES = 20000
+SOLVE_TRIANGLES = 10000
 #: The most worker processes of a batch or a sweep (``--workers``): more would only
 #: exhaust the machine's processes and memory (each loads the model).
 MAX_WORKERS = 256
@@ -41,3 +48,28 @@ def check_count(count, what, limit=None, option="--max-points"):
                             % (what, ("%.4g" % count) if count >= 1e7 or not
                                math.isfinite(count) else "%d" % count, limit,
                                " (raise it with %s N)" % option if option else ""))
+
+
+def solve_limit(triangles, limit=None):
+    """The most solves on a model of ``triangles`` triangles: ``limit`` when given (the
+    user's ``--max-solves``), else :data:`MAX_SOLVES` scaled down beyond
+    :data:`SOLVE_TRIANGLES` triangles."""
+    if limit is not None:
+        return int(limit)
+    return max(1, MAX_SOLVES * SOLVE_TRIANGLES // max(int(triangles), SOLVE_TRIANGLES))
+
+
+def check_solves(solves, triangles, what, limit=None, option="--max-solves"):
+    """Refuse ``solves`` equilibrium solves on a model of ``triangles`` triangles above
+    :func:`solve_limit`, before the first one: the message gives the count, the model's
+    size and the option that raises the limit."""
+    cap = solve_limit(triangles, limit)
+    if not math.isfinite(solves) or solves > cap:
+        why = [] if limit is not None or triangles <= SOLVE_TRIANGLES else [
+            "%d up to %d triangles, fewer on a larger model" % (MAX_SOLVES, SOLVE_TRIANGLES)]
+        why += ["raise it with %s N" % option] if option else []
+        raise TrihydroError(
+            "%s: %s solves on a model of %d triangles, more than the limit of %d%s"
+            % (what, ("%.4g" % solves) if solves >= 1e7 or not math.isfinite(solves)
+               else "%d" % solves, triangles, cap,
+               " (%s)" % "; ".join(why) if why else ""))

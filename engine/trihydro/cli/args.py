@@ -69,12 +69,18 @@ def count(text):
 
 
 def add_limit_arguments(p):
-    """``--max-points N`` (the most values of a range) and ``--allow-outside-cog``."""
-    from ..limits import MAX_POINTS
+    """``--max-points N`` (the most values of a range), ``--max-solves N`` (the most
+    equilibrium solves) and ``--allow-outside-cog``."""
+    from ..limits import MAX_POINTS, MAX_SOLVES, SOLVE_TRIANGLES
     g = p.add_argument_group("limits")
     g.add_argument("--max-points", type=count, default=MAX_POINTS, metavar="N",
                    help="most values a range (drafts, heels, masses, fills, soundings) may "
                         "hold (default %d); checked before any work" % MAX_POINTS)
+    g.add_argument("--max-solves", type=count, default=None, metavar="N",
+                   help="most equilibrium solves (heels, masses x heels, fills) a run may "
+                        "make (default %d on a model of up to %d triangles, fewer on a "
+                        "larger one); checked before the first" % (MAX_SOLVES,
+                                                                    SOLVE_TRIANGLES))
     g.add_argument("--allow-outside-cog", action="store_true",
                    help="accept a centre of gravity farther outside the model's bounding "
                         "box than the model's size (a note instead of an error)")

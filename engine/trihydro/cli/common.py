@@ -17,7 +17,14 @@ from ..io.output import flatten_plane, format_csv, format_table, to_json
 # Numbers
 
 #: Run-wide limits, set by :func:`trihydro.cli.main.main` from ``--max-points``.
-LIMITS = {"points": None}
+LIMITS = {"points": None, "solves": None}
+
+
+def check_solves(solves, body, what):
+    """Refuse ``solves`` equilibrium solves on ``body`` beyond ``--max-solves`` (default
+    :func:`trihydro.limits.solve_limit` of its hulls' triangles), before the first."""
+    from ..limits import check_solves as _check
+    _check(solves, len(body.tris), what, LIMITS.get("solves"))
 
 
 def parse_numbers(text, what="value", limit=None, lo=None, hi=None, kind="values"):

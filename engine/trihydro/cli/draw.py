@@ -135,6 +135,9 @@ def cmd_draw(args):
             req["downflooding"] = flood
         heels = _heels(args.gz)
         if heels is not None:
+            from .common import check_solves
+            check_solves(len(heels), body, "draw --gz: %d heels (one equilibrium solve "
+                         "each)" % len(heels))
             req["heels"] = heels
         results["gz"] = eng.run(req, body=body)
         verdict = {True: "pass", False: "fail"}.get(results["gz"].get("passed"),

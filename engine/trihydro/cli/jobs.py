@@ -321,6 +321,11 @@ def _execute(case, body, files):
             setattr(args, dest, path)
     args._body = body
     out, err = io.StringIO(), io.StringIO()
+    from .common import LIMITS
+    saved = dict(LIMITS)
+    # The case's own --max-points and --max-solves, as its command line would set them.
+    LIMITS.update(points=getattr(args, "max_points", None),
+                  solves=getattr(args, "max_solves", None))
     with captured() as notes, contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         try:
             status = args.func(args)
@@ -328,6 +333,8 @@ def _execute(case, body, files):
             return {"case": case.name, "ok": False, "command": case.command,
                     "error": str(exc), "notes": _collect(notes, err),
                     "seconds": time.perf_counter() - t0}
+        finally:
+            LIMITS.update(saved)
     text = out.getvalue()
     try:
         result = json.loads(text) if text.strip() else None

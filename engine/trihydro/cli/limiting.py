@@ -70,6 +70,11 @@ def cmd_limiting_kg(args):
     body = load_model(args)
     opt = options_from_args(args, body)
     grid = [(d, t, rules, opt) for d in displacements for t in trims]
+    from .common import check_solves
+    # At least one free-trim GZ curve a point (the bisection adds a few more).
+    check_solves(len(grid) * len(opt.heels), body, "limiting-kg: %d displacements × %d "
+                 "trims × %d heels (at least one GZ curve a point)"
+                 % (len(displacements), len(trims), len(opt.heels)))
     from .batch import check_workers
     check_workers(args.workers)
     rows = sweep_map(args, _point, body, grid, desc="limiting KG")

@@ -134,6 +134,7 @@ def main(argv=None):
     log.propagate = False
     log.setLevel(logging.ERROR if args.quiet else logging.WARNING)
     LIMITS["points"] = getattr(args, "max_points", None)
+    LIMITS["solves"] = getattr(args, "max_solves", None)
     try:
         check_outputs(args)
         from ..io.output import set_snap_scale

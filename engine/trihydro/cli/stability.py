@@ -14,7 +14,8 @@ from ..io.output import format_table
 from .args import (add_loading_arguments, add_mass_arguments, add_model_arguments,
                    add_output_arguments, add_perpendicular_arguments, add_rho_argument,
                    add_x_origin_argument, heel_angle, number, trim_angle)
-from .common import (check_load_args, check_loading_options, check_rho, fmt as _fmt,
+from .common import (check_load_args, check_loading_options, check_rho, check_solves,
+                     fmt as _fmt,
                      origin_from_args, origin_text, load_from_args, load_model, parse_heels,
                      notes_text as _notes_text, parse_numbers, parse_vector, progress, render,
                      resolve_loading, write_plot)
@@ -225,6 +226,7 @@ def cmd_gz(args):
     heels = parse_heels(args.heel)
     check_load_args(args)
     body = load_model(args)
+    check_solves(len(heels), body, "gz: %d heels (one equilibrium solve each)" % len(heels))
     load = load_from_args(args, body)
     res = _run_gz(args, body, load, heels)
     from ..hydro.references import shift_rows, x_origin
@@ -303,6 +305,8 @@ def cmd_kn(args):
     check_count(len(masses) * len(heels), "kn: %d masses × %d heels (one solve each)"
                 % (len(masses), len(heels)), LIMITS.get("points"))
     body = load_model(args)
+    check_solves(len(masses) * len(heels), body, "kn: %d masses × %d heels (one solve each)"
+                 % (len(masses), len(heels)))
     if args.lcg is not None:
         _check_lcg(body, args.lcg, getattr(args, "allow_outside_cog", False))
     res = kn_curves(body, masses, heels, rho=args.rho, lcg=args.lcg, x_ref=args.x_ref,
@@ -378,6 +382,10 @@ def cmd_criteria(args):
     rules = load_criteria(args.criteria)
     check_load_args(args)
     body = load_model(args)
+    # The weather criterion may add as many heels again, on the windward side.
+    check_solves(len(heels) * (2 if args.weather else 1), body, "criteria: %d heels (one "
+                 "equilibrium solve each%s)" % (len(heels), ", twice with --weather"
+                                                if args.weather else ""))
     load = load_from_args(args, body)
     res = _run_gz(args, body, load, heels)
     notes = list(res.notes)

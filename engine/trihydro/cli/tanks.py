@@ -235,6 +235,9 @@ def cmd_ballast_sweep(args):
                             % (body.source or "model", args.tank,
                                ", ".join(names) if names else "none"))
     fills = parse_numbers(args.fills, "--fills", lo=0.0, hi=1.0, kind="fills")
+    from .common import check_solves
+    check_solves(len(set(fills) | {0.0}), body, "ballast-sweep: %d fills (one free-floating "
+                 "equilibrium each, and the tank empty)" % len(fills))
     from contextlib import closing
     with closing(progress(None, total=len(set(fills) | {0.0}), desc="fills")) as bar:
         rows = ballast_sweep(body, loading, args.tank, fills, args.rho, bar)
