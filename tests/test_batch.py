@@ -523,3 +523,28 @@ def test_a_cases_own_limits_apply_in_the_worker():
     assert not rec["ok"] and rec["error"].endswith(
         "3 solves on a model of %s triangles, more than the limit of 2 (raise it with "
         "--max-solves N)" % rec["error"].split("on a model of ")[1].split()[0]), rec
+
+
+def test_a_report_case_writes_the_booklet_its_output_names(tmp_path, capsys):
+    """A report has no JSON of its own: the case names its booklet (``output``), which is
+    checked as the other files the cases write."""
+    model = os.path.join(ROOT, "samples", "trimaran.3dm")
+    loading = os.path.join(ROOT, "samples", "loading", "trimaran_departure.toml")
+    case = ('[[case]]\nname = "%s"\ncommand = "report"\nmodel = "%s"\nloading = "%s"\n'
+            'heel = "0:60:10"\n' % ("%s", model, loading))
+    html = tmp_path / "r.html"
+    jobs = write_jobs(tmp_path, case % "r" + 'output = "%s"\n' % html)
+    out = tmp_path / "res.jsonl"
+    assert main(["-q", "batch", jobs, "-o", str(out), "--workers", "1"]) == 0
+    rec, = [json.loads(x) for x in out.read_text().splitlines()]
+    assert rec["ok"] and rec["result"] == {"output": str(html)}, rec
+    assert html.read_text().lstrip().lower().startswith("<!doctype html")
+    two = write_jobs(tmp_path, (case % "a" + 'output = "%s"\n' % html)
+                     + (case % "b" + 'output = "%s"\n' % html), name="two.toml")
+    assert main(["batch", two, "--list"]) == 2
+    assert ('case "b": -o %s is also the -o of case "a": give each case a file of its own'
+            % html) in capsys.readouterr().err
+    none = write_jobs(tmp_path, case % "n", name="none.toml")
+    assert main(["batch", none, "--list"]) == 2
+    assert ('case "n": the following arguments are required: -o/--output'
+            in capsys.readouterr().err)

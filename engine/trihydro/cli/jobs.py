@@ -94,7 +94,8 @@ def argv_of(case):
             by_flag[s] = a
     for key, value in opts.items():
         flag = "--" + str(key).replace("_", "-")
-        if key in RESERVED or key.replace("-", "_") in RESERVED:
+        if (key in RESERVED or key.replace("-", "_") in RESERVED) and not _product(actions,
+                                                                                   key):
             raise _ArgError("option %r is set by the batch (each case's JSON output is "
                             "its record)" % key)
         action = by_flag.get(flag)
@@ -118,6 +119,13 @@ def argv_of(case):
             continue
         argv.append("%s=%s" % (flag, _value(case, action, value)))
     return argv
+
+
+def _product(actions, key):
+    """``output`` of a command whose product is that file (``report -o``, ``draw -o``,
+    required), not a copy of its JSON: the case names it, as its ``plot``."""
+    a = actions.get("output")
+    return key == "output" and a is not None and a.required
 
 
 def _must_be_file(action):
@@ -311,7 +319,8 @@ def execute(case, body, files):
 
 def _execute(case, body, files):
     t0 = time.perf_counter()
-    args = _parse(case, ["--format", "json"])
+    # A command without --format (report) writes its product to its own -o.
+    args = _parse(case, ["--format", "json"] if "format" in _actions(case.command) else [])
     for key, path in files.items():          # the shipped copies, item by item
         dest, i = key.rsplit("#", 1)
         cur = getattr(args, dest)
@@ -340,6 +349,8 @@ def _execute(case, body, files):
         result = json.loads(text) if text.strip() else None
     except ValueError:
         result = {"text": text}
+    if result is None and _product(_actions(case.command), "output"):
+        result = {"output": args.output}          # the booklet it wrote
     rec = {"case": case.name, "ok": True, "command": case.command, "result": result,
            "notes": _collect(notes, err), "seconds": time.perf_counter() - t0}
     if isinstance(status, int) and status:
