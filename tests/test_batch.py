@@ -277,6 +277,61 @@ def test_resume_after_a_kill_neither_recomputes_nor_duplicates(tmp_path):
     assert all(r["ok"] for r in after)
 
 
+def _children(pid):
+    """The process ids whose parent is ``pid`` (Linux /proc)."""
+    kids = []
+    for d in os.listdir("/proc"):
+        try:
+            with open("/proc/%s/stat" % d) as fh:
+                if int(fh.read().rsplit(")", 1)[1].split()[1]) == pid:
+                    kids.append(int(d))
+        except (OSError, ValueError, IndexError):
+            pass
+    return kids
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="needs /proc")
+def test_workers_end_when_the_batch_is_killed(tmp_path):
+    """SIGKILL of the batch alone (not its process group): its pool's workers, which
+    would be reparented and sleep forever, notice and end."""
+    lines = ['[defaults]\ncommand = "gz"\nheel = "0:90:1"\nmodel = "%s"\n' % WIGLEY,
+             '[sweep]\nmass = [%s]\ncog = "50,0,4"\n' % ", ".join(str(2300 + 20 * i)
+                                                              for i in range(40))]
+    jobs = write_jobs(tmp_path, "".join(lines))
+    out = tmp_path / "r.jsonl"
+    p = subprocess.Popen([sys.executable, "-m", "trihydro.cli", "batch", jobs, "-o", str(out),
+                          "--workers", "2"], env=ENV, start_new_session=True,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        t0 = time.time()
+        while time.time() - t0 < 120:
+            if out.exists() and len(out.read_text().splitlines()) >= 1:
+                break
+            time.sleep(0.05)
+        workers = _children(p.pid)
+        assert workers, "no worker processes"
+        os.kill(p.pid, signal.SIGKILL)
+        p.wait()
+        t0 = time.time()
+        while time.time() - t0 < 20 and any(_alive(w) for w in workers):
+            time.sleep(0.1)
+        assert not [w for w in workers if _alive(w)], "workers outlived the batch"
+    finally:
+        try:
+            os.killpg(p.pid, signal.SIGKILL)       # whatever is left of this test's batch
+        except OSError:
+            pass
+
+
+def _alive(pid):
+    """True while ``pid`` runs (a zombie, reaped by init, counts as ended)."""
+    try:
+        with open("/proc/%d/stat" % pid) as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
 def test_summary_csv_and_parquet(tmp_path):
     cases = gz_cases(4)
     recs = run(cases, workers=1)

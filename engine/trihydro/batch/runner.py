@@ -273,7 +273,8 @@ def map_body(fn, body, items, executor=None, workers=None, progress=None):
             fh.write(blob)
         blob = path
         executor = cf.ProcessPoolExecutor(max_workers=min(workers or os.cpu_count() or 1,
-                                                          max(1, len(items))))
+                                                          max(1, len(items))),
+                                          initializer=_worker.die_with_parent)
     elif getattr(executor, "_client", None) is not None:
         blob = executor._client.scatter(blob, broadcast=False)
     try:
@@ -479,7 +480,8 @@ def _run_local(todo, mod, runner_name, workers, finished, timings=None):
     try:
         groups = _groups(todo, mod)
         meta = {}
-        with cf.ProcessPoolExecutor(max_workers=min(workers, max(1, len(groups)))) as pool:
+        with cf.ProcessPoolExecutor(max_workers=min(workers, max(1, len(groups))),
+                                    initializer=_worker.die_with_parent) as pool:
             futs = {key: pool.submit(_worker.load_task, runner_name, cs[0].as_dict())
                     for key, cs in groups.items()}
             for key, f in futs.items():
@@ -496,7 +498,8 @@ def _run_local(todo, mod, runner_name, workers, finished, timings=None):
         os.makedirs(markers)
         while jobs:
             broken = []
-            with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
+            with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)),
+                                        initializer=_worker.die_with_parent) as pool:
                 futures = {}
                 for i, (c, m, files) in enumerate(jobs):
                     marker = os.path.join(markers, "%d" % i)
@@ -531,7 +534,7 @@ def _run_local(todo, mod, runner_name, workers, finished, timings=None):
 def _isolated(runner_name, c, m, files):
     """One case in a pool of its own: its record, or the failure of a worker that died."""
     from concurrent.futures.process import BrokenProcessPool
-    with cf.ProcessPoolExecutor(max_workers=1) as pool:
+    with cf.ProcessPoolExecutor(max_workers=1, initializer=_worker.die_with_parent) as pool:
         f = pool.submit(_worker.run_task, runner_name, c.as_dict(), m["digest"], m["path"],
                         files)
         try:

@@ -11,7 +11,10 @@ import hashlib
 import importlib
 import os
 import pickle
+import signal
+import sys
 import tempfile
+import threading
 import time
 
 from ..errors import TrihydroError
@@ -23,6 +26,35 @@ _BODIES = {}
 _FILES = {}
 _SCRATCH = []
 _DERIVED = set()
+
+
+def die_with_parent():
+    """Process-pool initializer: end this worker when the process that started it dies.
+
+    A batch killed with SIGKILL cannot shut its pool down, and its workers, reparented,
+    would sleep forever. On Linux the kernel sends them SIGKILL with their parent's death
+    (``prctl(PR_SET_PDEATHSIG)``); elsewhere, or if that fails, a daemon thread polls
+    ``os.getppid()`` every second.
+    """
+    parent = os.getppid()
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+            libc = ctypes.CDLL(None, use_errno=True)
+            if libc.prctl(1, int(signal.SIGKILL), 0, 0, 0) == 0:   # 1: PR_SET_PDEATHSIG
+                if os.getppid() != parent:          # it died before prctl took effect
+                    os._exit(1)
+                return
+        except (OSError, AttributeError):
+            pass
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True,
+                     name="trihydro-parent-watch").start()
+
+
+def _watch_parent(parent):
+    while os.getppid() == parent:
+        time.sleep(1.0)
+    os._exit(1)
 
 
 def pack_body(body):
