@@ -277,6 +277,61 @@ def test_resume_after_a_kill_neither_recomputes_nor_duplicates(tmp_path):
     assert all(r["ok"] for r in after)
 
 
+def _children(pid):
+    """The process ids whose parent is ``pid`` (Linux /proc)."""
+    kids = []
+    for d in os.listdir("/proc"):
+        try:
+            with open("/proc/%s/stat" % d) as fh:
+                if int(fh.read().rsplit(")", 1)[1].split()[1]) == pid:
+                    kids.append(int(d))
+        except (OSError, ValueError, IndexError):
+            pass
+    return kids
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="needs /proc")
+def test_workers_end_when_the_batch_is_killed(tmp_path):
+    """SIGKILL of the batch alone (not its process group): its pool's workers, which
+    would be reparented and sleep forever, notice and end."""
+    lines = ['[defaults]\ncommand = "gz"\nheel = "0:90:1"\nmodel = "%s"\n' % WIGLEY,
+             '[sweep]\nmass = [%s]\ncog = "50,0,4"\n' % ", ".join(str(2300 + 20 * i)
+                                                              for i in range(40))]
+    jobs = write_jobs(tmp_path, "".join(lines))
+    out = tmp_path / "r.jsonl"
+    p = subprocess.Popen([sys.executable, "-m", "trihydro.cli", "batch", jobs, "-o", str(out),
+                          "--workers", "2"], env=ENV, start_new_session=True,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        t0 = time.time()
+        while time.time() - t0 < 120:
+            if out.exists() and len(out.read_text().splitlines()) >= 1:
+                break
+            time.sleep(0.05)
+        workers = _children(p.pid)
+        assert workers, "no worker processes"
+        os.kill(p.pid, signal.SIGKILL)
+        p.wait()
+        t0 = time.time()
+        while time.time() - t0 < 20 and any(_alive(w) for w in workers):
+            time.sleep(0.1)
+        assert not [w for w in workers if _alive(w)], "workers outlived the batch"
+    finally:
+        try:
+            os.killpg(p.pid, signal.SIGKILL)       # whatever is left of this test's batch
+        except OSError:
+            pass
+
+
+def _alive(pid):
+    """True while ``pid`` runs (a zombie, reaped by init, counts as ended)."""
+    try:
+        with open("/proc/%d/stat" % pid) as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
 def test_summary_csv_and_parquet(tmp_path):
     cases = gz_cases(4)
     recs = run(cases, workers=1)
@@ -475,3 +530,76 @@ def test_nested_batch_bad_plots_and_too_many_workers_are_refused(tmp_path, capsy
             "the model); give at most 256\n") == capsys.readouterr().err
     assert main(["limiting-kg", WIGLEY, "--displacements", "2700", "--workers", "1000"]) == 2
     assert "--workers 1000: more than 256 worker processes" in capsys.readouterr().err
+
+
+def test_cases_writing_one_file_are_refused_before_anything_runs(tmp_path, capsys):
+    """Two cases' plots on one file, a case's plot on the batch's -o, --summary or jobs
+    file, or on another case's input: one would overwrite the other."""
+    loading = tmp_path / "ls.json"
+    loading.write_text('{\n  "lightship": {"mass": 2700, "cog": [50, 0, 4]}\n}\n')
+    head = '[defaults]\ncommand = "gz"\nmodel = "%s"\nheel = "0:60:30"\n' % WIGLEY
+    case = '[[case]]\nname = "%s"\nmass = 2700\ncog = "50,0,4"\nplot = "%s"\n'
+    same = str(tmp_path / "same.png")
+    jobs = write_jobs(tmp_path, head + case % ("a", same) + case % ("b", same))
+    out = tmp_path / "r.jsonl"
+    for extra in (["--list"], ["-o", str(out)]):
+        assert main(["batch", jobs] + extra) == 2
+        err = capsys.readouterr().err
+        assert ('case "b": --plot %s is also the --plot of case "a": give each case a file '
+                'of its own' % same) in err, err
+    assert not out.exists() and not os.path.exists(same)
+    png = str(tmp_path / "r.png")
+    jobs = write_jobs(tmp_path, head + case % ("a", png), name="one.toml")
+    for extra in (["--list", "-o", png], ["-o", png]):
+        assert main(["batch", jobs] + extra) == 2
+        assert ('case "a": --plot %s is also the batch\'s -o: give the case a file of its '
+                'own' % png) in capsys.readouterr().err
+    assert not os.path.exists(png)
+    jobs = write_jobs(tmp_path, head + case % ("a", str(tmp_path / "s.csv")), name="s.toml")
+    assert main(["batch", jobs, "-o", str(out), "--summary", str(tmp_path / "s.csv")]) == 2
+    assert "is also the batch's --summary" in capsys.readouterr().err
+    crit = tmp_path / "c.png"                      # an input file of case "b"
+    crit.write_text("not a picture\n")
+    jobs = write_jobs(tmp_path, head + case % ("a", crit) + '[[case]]\nname = "b"\n'
+                      'command = "criteria"\nmass = 2700\ncog = "50,0,4"\ncriteria = "%s"\n'
+                      % crit, name="in.toml")
+    assert main(["batch", jobs, "-o", str(out)]) == 2
+    assert ('trihydro: error: 1 problem in the cases, nothing was run:\n  case "a": --plot '
+            '%s is an input of case "b": refusing to write over an input\n' % crit
+            ) == capsys.readouterr().err
+    assert crit.read_text() == "not a picture\n" and not out.exists()
+
+
+def test_a_cases_own_limits_apply_in_the_worker():
+    """A case's max_solves (and max_points) is its command line's, not the batch's."""
+    c = Case("few", "gz", {"model": WIGLEY, "mass": 2700, "cog": "50,0,4", "heel": "0:60:30",
+                           "max_solves": 2})
+    rec, = run([c], workers=1)
+    assert not rec["ok"] and rec["error"].endswith(
+        "3 solves on a model of %s triangles, more than the limit of 2 (raise it with "
+        "--max-solves N)" % rec["error"].split("on a model of ")[1].split()[0]), rec
+
+
+def test_a_report_case_writes_the_booklet_its_output_names(tmp_path, capsys):
+    """A report has no JSON of its own: the case names its booklet (``output``), which is
+    checked as the other files the cases write."""
+    model = os.path.join(ROOT, "samples", "trimaran.3dm")
+    loading = os.path.join(ROOT, "samples", "loading", "trimaran_departure.toml")
+    case = ('[[case]]\nname = "%s"\ncommand = "report"\nmodel = "%s"\nloading = "%s"\n'
+            'heel = "0:60:10"\n' % ("%s", model, loading))
+    html = tmp_path / "r.html"
+    jobs = write_jobs(tmp_path, case % "r" + 'output = "%s"\n' % html)
+    out = tmp_path / "res.jsonl"
+    assert main(["-q", "batch", jobs, "-o", str(out), "--workers", "1"]) == 0
+    rec, = [json.loads(x) for x in out.read_text().splitlines()]
+    assert rec["ok"] and rec["result"] == {"output": str(html)}, rec
+    assert html.read_text().lstrip().lower().startswith("<!doctype html")
+    two = write_jobs(tmp_path, (case % "a" + 'output = "%s"\n' % html)
+                     + (case % "b" + 'output = "%s"\n' % html), name="two.toml")
+    assert main(["batch", two, "--list"]) == 2
+    assert ('case "b": -o %s is also the -o of case "a": give each case a file of its own'
+            % html) in capsys.readouterr().err
+    none = write_jobs(tmp_path, case % "n", name="none.toml")
+    assert main(["batch", none, "--list"]) == 2
+    assert ('case "n": the following arguments are required: -o/--output'
+            in capsys.readouterr().err)

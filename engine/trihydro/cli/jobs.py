@@ -94,7 +94,8 @@ def argv_of(case):
             by_flag[s] = a
     for key, value in opts.items():
         flag = "--" + str(key).replace("_", "-")
-        if key in RESERVED or key.replace("-", "_") in RESERVED:
+        if (key in RESERVED or key.replace("-", "_") in RESERVED) and not _product(actions,
+                                                                                   key):
             raise _ArgError("option %r is set by the batch (each case's JSON output is "
                             "its record)" % key)
         action = by_flag.get(flag)
@@ -118,6 +119,13 @@ def argv_of(case):
             continue
         argv.append("%s=%s" % (flag, _value(case, action, value)))
     return argv
+
+
+def _product(actions, key):
+    """``output`` of a command whose product is that file (``report -o``, ``draw -o``,
+    required), not a copy of its JSON: the case names it, as its ``plot``."""
+    a = actions.get("output")
+    return key == "output" and a is not None and a.required
 
 
 def _must_be_file(action):
@@ -146,14 +154,23 @@ def _parse(case, extra=()):
     return _parser().parse_args(argv)
 
 
-def validate(cases):
+def validate(cases, others=()):
     """Every problem of every case, by case name (nothing runs while one remains).
 
     Checks the command, every option against the command's own parser, and the model
-    and input files; a missing model is reported once, with the cases that use it.
+    and input files; a missing model is reported once, with the cases that use it. Then
+    the files the cases write, against each other, every case's inputs and ``others``.
+
+    Parameters
+    ----------
+    cases : list of Case
+    others : iterable of (str, str)
+        ``(description, path)`` of the batch's own files (its results, its summary, the
+        jobs file), which no case may write.
     """
     errors = []
     missing = {}
+    parsed = []
     for c in cases:
         try:
             args = _parse(c)
@@ -168,7 +185,8 @@ def validate(cases):
         except TrihydroError as exc:
             errors.append('case "%s": %s' % (c.name, exc))
         try:
-            input_files(c)
+            parsed.append((c, [args.model] + list(input_files(c).values()),
+                           _outputs_of(args)))
         except TrihydroError as exc:
             errors.append('case "%s": %s' % (c.name, exc))
     for model, names in missing.items():
@@ -176,6 +194,55 @@ def validate(cases):
                                         else "")
         errors.append("model %s: no such file (case%s %s)"
                       % (model, "" if len(names) == 1 else "s", shown))
+    return errors + _collisions(parsed, others)
+
+
+def _outputs_of(args):
+    """``[(option, path)]`` of the files a parsed case writes."""
+    from .common import OUTPUT_ARGUMENTS
+    out = [(opt, getattr(args, name)) for name, opt in OUTPUT_ARGUMENTS
+           if isinstance(getattr(args, name, None), str) and getattr(args, name) != "-"]
+    if isinstance(getattr(args, "plot_dir", None), str):     # compare --plot DIR
+        from ..io.theirs.common import QUANTITIES
+        out += [("--plot", os.path.join(args.plot_dir, "compare_%s.png" % q))
+                for q in QUANTITIES]
+    return out
+
+
+def outputs(case):
+    """``[(option, path)]`` of the files a case writes (its plot, its booklet...)."""
+    return _outputs_of(_parse(case))
+
+
+def _collisions(parsed, others):
+    """Two cases writing one file, or a case writing the batch's own file or an input of
+    another case: each would silently overwrite the other (a case's own outputs and
+    inputs are checked by :func:`.common.check_outputs`)."""
+    def key(path):
+        return os.path.normcase(os.path.realpath(path))
+    others = [(d, p) for d, p in others if isinstance(p, str) and p != "-"]
+    errors = []
+    written = {}
+    for c, _, outs in parsed:
+        for opt, path in outs:
+            k = key(path)
+            hit = written.get(k)
+            if hit is not None and hit[0] != c.name:
+                errors.append('case "%s": %s %s is also the %s of case "%s": give each '
+                              'case a file of its own' % (c.name, opt, path, hit[1],
+                                                          hit[0]))
+            elif hit is None:
+                written[k] = (c.name, opt)
+            for desc, other in others:
+                if k == key(other):
+                    errors.append('case "%s": %s %s is also %s: give the case a file of '
+                                  'its own' % (c.name, opt, path, desc))
+    for c, ins, _ in parsed:
+        for path in ins:
+            hit = written.get(key(path))
+            if hit is not None and hit[0] != c.name:
+                errors.append('case "%s": %s %s is an input of case "%s": refusing to '
+                              'write over an input' % (hit[0], hit[1], path, c.name))
     return errors
 
 
@@ -252,7 +319,8 @@ def execute(case, body, files):
 
 def _execute(case, body, files):
     t0 = time.perf_counter()
-    args = _parse(case, ["--format", "json"])
+    # A command without --format (report) writes its product to its own -o.
+    args = _parse(case, ["--format", "json"] if "format" in _actions(case.command) else [])
     for key, path in files.items():          # the shipped copies, item by item
         dest, i = key.rsplit("#", 1)
         cur = getattr(args, dest)
@@ -262,6 +330,11 @@ def _execute(case, body, files):
             setattr(args, dest, path)
     args._body = body
     out, err = io.StringIO(), io.StringIO()
+    from .common import LIMITS
+    saved = dict(LIMITS)
+    # The case's own --max-points and --max-solves, as its command line would set them.
+    LIMITS.update(points=getattr(args, "max_points", None),
+                  solves=getattr(args, "max_solves", None))
     with captured() as notes, contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         try:
             status = args.func(args)
@@ -269,11 +342,15 @@ def _execute(case, body, files):
             return {"case": case.name, "ok": False, "command": case.command,
                     "error": str(exc), "notes": _collect(notes, err),
                     "seconds": time.perf_counter() - t0}
+        finally:
+            LIMITS.update(saved)
     text = out.getvalue()
     try:
         result = json.loads(text) if text.strip() else None
     except ValueError:
         result = {"text": text}
+    if result is None and _product(_actions(case.command), "output"):
+        result = {"output": args.output}          # the booklet it wrote
     rec = {"case": case.name, "ok": True, "command": case.command, "result": result,
            "notes": _collect(notes, err), "seconds": time.perf_counter() - t0}
     if isinstance(status, int) and status:
