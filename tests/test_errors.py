@@ -109,6 +109,26 @@ def test_inconsistent_winding_is_repaired_with_a_note():
     assert hydrostatics(Body([comp]), draft=1.5).volume == pytest.approx(60.0, rel=1e-13)
 
 
+def test_one_reversed_face_is_the_one_flipped_and_named():
+    # The minority of a shell is flipped: one face given the wrong way round is named,
+    # and the shell is not said to have pointed inward (findingsC F1).
+    v, f = shapes.box(10, 4, 3)
+    f = f.copy()
+    f[0] = f[0, ::-1]
+    comp = Component("h", "hull", v, f)
+    centre = "(%.4g, %.4g, %.4g)" % tuple(v[f[0]].mean(axis=0))
+    assert any("(3 edges); 1 triangle (index 0, centre at %s) was flipped to match its "
+               "neighbours" % centre in n for n in comp.notes), comp.notes
+    assert not any("pointed inward" in n for n in comp.notes)
+    assert hydrostatics(Body([comp]), draft=1.0).volume == pytest.approx(40.0, rel=1e-13)
+    # An inside-out box with one face right: that face is flipped, then the shell.
+    comp = Component("h", "hull", v, f[:, ::-1])
+    assert any("1 triangle (index 0," in n for n in comp.notes)
+    assert any("pointed inward" in n and "the component was flipped" in n
+               for n in comp.notes)
+    assert hydrostatics(Body([comp]), draft=1.0).volume == pytest.approx(40.0, rel=1e-13)
+
+
 def test_real_bad_mesh_is_repaired_then_refused_where_it_leaks():
     from conftest import reference_hull
     body = load(reference_hull("DTMB5512_close.obj"))

@@ -481,7 +481,8 @@ def orient(faces, edges=None):
 
     Faces joined by manifold edges (used by exactly two faces) form a shell; within a shell
     each face gets the parity that makes every shared edge run once each way (union-find
-    with parity), relative to the shell's first face.
+    with parity). The larger side of each shell keeps its winding, so that one face given
+    the wrong way round is the one flipped (on a tie, the side of the shell's first face).
 
     Parameters
     ----------
@@ -491,7 +492,7 @@ def orient(faces, edges=None):
     Returns
     -------
     faces : ndarray of int64, shape (T, 3)
-        Consistently wound (the first face of each shell keeps its winding).
+        Consistently wound (the majority of each shell keeps its winding).
     shell : ndarray of int64, shape (T,)
         Shell of each face, numbered by first face.
     flipped : int
@@ -503,6 +504,9 @@ def orient(faces, edges=None):
     f = np.asarray(faces, dtype=np.int64)
     e = edges if edges is not None else Edges(f)
     shell, flip, bad = connected_components(len(f), e.pair_faces, e.pair_same)
+    if flip.any():
+        size = np.bincount(shell)
+        flip ^= (2 * np.bincount(shell, weights=flip, minlength=len(size)) > size)[shell]
     out = f.copy()
     if flip.any():
         out[flip] = out[flip][:, ::-1]

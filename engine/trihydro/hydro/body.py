@@ -162,6 +162,7 @@ class Component:
             self.extracted = []
             return
         inconsistent = int(e.pair_same.sum())
+        f0 = f
         f, shell, nflip, conflict = orient(f, e)
         if len(conflict):
             raise TrihydroError(
@@ -181,8 +182,16 @@ class Component:
                  "between z = %.4g and %.4g m, first at %s; %s"
                  % (where, n_nm, mid[:, 2].min(), mid[:, 2].max(), _fmt(mid[0]), what))
         if inconsistent:
-            note(self.notes, "%s: inconsistent triangle winding (%d edges); %d triangles were "
-                 "flipped to match their neighbours" % (where, inconsistent, nflip))
+            fl = np.nonzero((f != f0).any(axis=1))[0]
+            # Indices are the file's while no face was dropped (the weld keeps the order).
+            ids = ("index " if nflip == 1 else "indices ") + _ids(fl) + ", " \
+                if len(f) == len(self.faces) else ""
+            at = "%s%s at %s" % (ids, "centre" if nflip == 1 else "the first's centre",
+                                 _fmt(v[f[fl[0]]].mean(axis=0)))
+            note(self.notes, "%s: inconsistent triangle winding (%d edges); %s" % (
+                where, inconsistent, "1 triangle (%s) was flipped to match its neighbours" % at
+                if nflip == 1 else "%d triangles were flipped to match their neighbours (%s)"
+                % (nflip, at)))
         if len(self.open_edges):
             z = v[self.open_edges].reshape(-1, 3)[:, 2]
             note(self.notes, "%s: %d open edges, between z = %.4g and %.4g m; they must stay "
