@@ -212,3 +212,30 @@ def test_muted_keeps_notes_off_the_log_but_on_the_objects(caplog):
         note(notes, "after")
     assert notes == ["a kink there", "a kink here", "a list", "after"]
     assert [r.getMessage() for r in caplog.records] == ["a list", "after"]
+
+
+def test_an_unwelded_triangle_soup_is_blamed_on_its_open_edges(tmp_path):
+    # Each face its own copies of its vertices, 1e-7 m apart (just beyond the weld
+    # tolerance of 1e-9 of the size): the error says the mesh is not welded and how far
+    # apart the copies are, and the crossings of its one-triangle shells are one note
+    # (findingsC F13).
+    from conftest import run_cli
+    v, f = shapes.wigley(nx=20, nz=8)
+    t = v[f] + np.random.default_rng(0).normal(scale=1e-7, size=(len(f), 3, 3))
+    p = tmp_path / "soup.json"
+    p.write_text(json.dumps({"units": "m", "components": [{
+        "name": "hull", "role": "hull", "vertices": t.reshape(-1, 3).tolist(),
+        "faces": np.arange(3 * len(f)).reshape(-1, 3).tolist()}]}))
+    r = run_cli("hydrostatics", p, "--draft", "4")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    lines = r.stderr.splitlines()
+    assert len(lines) < 10, lines[:12]
+    assert sum("pass through each other" in ln for ln in lines) == 1
+    assert any(" pairs of hull surfaces cross (shells " in ln for ln in lines)
+    err = [ln for ln in lines if ln.startswith("trihydro: error:")]
+    assert len(err) == 1
+    assert err[0].startswith('trihydro: error: soup.json: component "hull" is not welded: ')
+    assert "open edges are under the waterline" in err[0]
+    assert "apart are merged, beyond the weld tolerance of 1e-07 m (1e-9 of the model's " \
+        "size)" in err[0] and "Weld (join) its vertices in CAD" in err[0]
+    assert any('component "hull": the mesh is not welded: ' in ln for ln in lines)

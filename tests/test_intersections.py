@@ -191,3 +191,27 @@ def test_a_model_near_the_largest_coordinates_loads_without_warnings(tmp_path):
         r = run_cli("hydrostatics", str(p), "--draft", "5e47")
     assert r.returncode == 0 and "Warning" not in r.stderr, r.stderr
     assert "5.0000e+144" in r.stdout                   # the volume, 1e49 × 1e48 × 5e47
+
+
+def test_many_crossing_pairs_are_one_note():
+    # Five "+" pairs: one note for the crossings and one for the common faces, naming the
+    # first three pairs (README: each note once per run); the error is the deepest's.
+    comps = []
+    for k in range(5):
+        a, b = _plus(z0=0.1 * k)
+        for name, (v, f) in (("A%d" % k, a), ("B%d" % k, b)):
+            comps.append(Component(name, "hull", v + [10.0 * k, 0, 0], f))
+    body = Body(comps)
+    cross = [n for n in body.notes if "pass through each other" in n]
+    assert len(cross) == 1
+    assert cross[0].startswith('model: 5 pairs of hull surfaces cross (components "A0" and '
+                               '"B0" pass through each other; components "A1" and "B1" pass '
+                               'through each other; components "A2" and "B2" pass through '
+                               'each other; and 2 more), at ')
+    assert cross[0].endswith('(components "A0" and "B0" pass through each other): each is '
+                             'an error once any of its points is under water')
+    common = [n for n in body.notes if "coincide facing the same way" in n]
+    assert len(common) == 1 and common[0].startswith("model: 5 pairs of shells overlap")
+    with pytest.raises(TrihydroError, match='components "A0" and "B0" pass through each '
+                       'other under the waterline'):
+        hydrostatics(body, draft=0.5)

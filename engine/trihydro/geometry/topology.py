@@ -194,6 +194,28 @@ def weld_close(vertices, faces, tol):
     return v, f, m1 + m2
 
 
+def weld_gap(vertices, faces, tol):
+    """What a weld within ``tol`` would do to a mesh's open edges, without doing it.
+
+    Returns
+    -------
+    closed : int
+        Open edges less after the weld (0 when it merges nothing or closes nothing).
+    gap : float
+        The largest distance between a vertex of the faces and the one it would be merged
+        with (a distance between two of the mesh's vertices).
+    """
+    f = np.asarray(faces, dtype=np.int64)
+    v2, f2, merged = weld_close(vertices, f, tol)
+    if not merged:
+        return 0, 0.0
+    ok = (f2[:, 0] != f2[:, 1]) & (f2[:, 1] != f2[:, 2]) & (f2[:, 0] != f2[:, 2])
+    before = int((Edges(f, len(vertices)).count == 1).sum())
+    after = int((Edges(f2[ok], len(v2)).count == 1).sum())
+    d = np.sqrt(((np.asarray(vertices)[f] - v2[f2]) ** 2).sum(axis=2)).max()
+    return max(before - after, 0), float(d)
+
+
 def compact(vertices, faces):
     """Drop vertices that no face uses; returns (vertices, faces)."""
     f = np.asarray(faces, dtype=np.int64)

@@ -21,6 +21,7 @@ from ..geometry.topology import (Edges, box_overlap_pairs, compact, face_normals
 from ..geometry.contact import contact_patch, coplanar_overlaps
 from ..geometry.tree import TriangleTree, morton_codes
 from .roles import ROLES  # noqa: F401 -- the one tuple of roles
+from .dry import crossing_records, pair_notes, probe_weld
 from .spaces import check_space_names, check_spaces
 
 
@@ -65,6 +66,7 @@ class Component:
         self.shell_roles = dict(shell_roles or {})
         self._welded = bool(welded)
         self.extracted = []
+        self.weld_gap = None
         self.nonmanifold_edges = np.zeros((0, 2), np.int64)
         self.role = str(role)
         self.source = source
@@ -148,6 +150,8 @@ class Component:
                 f2 = drop_bad_faces(v2, f2, scale, where, self.notes)
                 v, f = compact(v2, f2)
                 e = Edges(f, len(v))
+            self.weld_gap = probe_weld(v, f, tol, int((e.count == 1).sum()), where,
+                                       self.notes)
         self.vertices = v
         self.open_edges = e.edges[e.count == 1]
         if self.role == "windage":
@@ -651,27 +655,8 @@ class Body(Solid):
         closed = np.array([not len(c.open_edges) for c in hulls])[part_of]
         found = find_intersections(self.tris, self.faces, shell, closed=closed,
                                    codes=self.__dict__.pop("_morton", None))
-        src = self.source or "model"
-        for (a, b), pts in sorted(found.items()):
-            pa, pb = part_of[a], part_of[b]
-            if a == b:
-                what = ('shell %d of component "%s" passes through itself'
-                        % (a - soffs[pa], self.part_names[pa]) if soffs[pa + 1] - soffs[pa] > 1
-                        else 'component "%s" passes through itself' % self.part_names[pa])
-                why = ("a surface that crosses itself has no one inside: the volume is wrong; "
-                       "repair the mesh")
-            else:
-                what = ('shells %d and %d of component "%s" pass through each other'
-                        % (a - soffs[pa], b - soffs[pa], self.part_names[pa]) if pa == pb
-                        else 'components "%s" and "%s" pass through each other'
-                        % (self.part_names[min(pa, pb)], self.part_names[max(pa, pb)]))
-                why = ("their common volume would count twice; make them meet without "
-                       "crossing, or join them into one closed mesh")
-            low = pts[np.argmin(pts[:, 2])]
-            note(self.notes, "%s: %s (the surfaces cross at %d points found, z = %.4g to "
-                 "%.4g m, the lowest at %s): an error once any of them is under water"
-                 % (src, what, len(pts), pts[:, 2].min(), pts[:, 2].max(), _fmt(low)))
-            self.crossings.append({"what": what, "why": why, "points": pts})
+        self.crossings.extend(crossing_records(found, part_of, soffs, self.part_names,
+                                               self.source or "model", self.notes))
 
     def _overlaps(self, hulls):
         """Closed shells of different hull components (or of one, side by side) whose
@@ -730,20 +715,23 @@ class Body(Solid):
                 if (a, b) in want]
         if not found:
             return common
-        pts, part, other = [], [], []
+        pts, part, other, items = [], [], [], []
         for a, b, inside, sampled in found:
             pa, pb = part_of[a], part_of[b]
             z = self.vertices[inside, 2]
             what = overlap(a, b)
-            note(self.notes, "%s: %s: %d vertices of one lie inside the other%s, between "
-                 "z = %.4g and %.4g m, first at %s; their common volume counts twice, which "
-                 "is an error once it is under water"
-                 % (self.source or "model", what, len(inside),
-                    " (vertices sampled)" if sampled else "", z.min(), z.max(),
-                    _fmt(self.vertices[inside[0]])))
+            items.append((what, self.vertices[inside], "%s: %s: %d vertices of one lie inside "
+                          "the other%s, between z = %.4g and %.4g m, first at %s; their "
+                          "common volume counts twice, which is an error once it is under "
+                          "water" % (self.source or "model", what, len(inside),
+                                     " (vertices sampled)" if sampled else "", z.min(),
+                                     z.max(), _fmt(self.vertices[inside[0]]))))
             pts.append(inside)
             part.append(np.full(len(inside), pa))
             other.append(np.full(len(inside), pb))
+        pair_notes(self.notes, self.source or "model", items, "shells overlap (vertices of "
+                   "one inside the other)", "; their common volume counts twice, which is an "
+                   "error once it is under water")
         ids = np.concatenate(pts)
         self.dry_edges = np.concatenate([self.dry_edges, np.stack([ids, ids], axis=1)])
         self.dry_kind = np.concatenate([self.dry_kind, np.ones(len(ids), np.int64)])
@@ -755,18 +743,22 @@ class Body(Solid):
         """Overlapping shells found by their common faces (:func:`coplanar_overlaps`):
         a note, and the corners of those faces must stay above water. Checked after the
         crossings, so that shells that also cross are said to cross first."""
+        items = []
         for a, b, what, pts, area in common:
             low = pts[np.argmin(pts[:, 2])]
-            note(self.notes, "%s: %s: their faces coincide facing the same way over %.6g "
-                 "m² (z = %.4g to %.4g m, the lowest at %s), so their common volume counts "
-                 "twice, which is an error once it is under water"
-                 % (self.source or "model", what, area, pts[:, 2].min(), pts[:, 2].max(),
-                    _fmt(low)))
+            items.append((what, pts, "%s: %s: their faces coincide facing the same way over "
+                          "%.6g m² (z = %.4g to %.4g m, the lowest at %s), so their common "
+                          "volume counts twice, which is an error once it is under water"
+                          % (self.source or "model", what, area, pts[:, 2].min(),
+                             pts[:, 2].max(), _fmt(low))))
             self.crossings.append({
                 "what": what, "points": pts,
                 "under": "their common faces have %d corners under it",
                 "why": "their common volume would count twice; make them touch without "
                        "overlapping, or join them into one closed mesh"})
+        pair_notes(self.notes, self.source or "model", items, "shells overlap (their faces "
+                   "coincide facing the same way)", ", so their common volume counts twice, "
+                   "which is an error once it is under water")
 
     @property
     def hulls(self):

@@ -4,14 +4,20 @@ Open edges, non-manifold edges that are not just closed shells meeting along an 
 vertices of one closed shell inside another (overlaps), and the points where hull
 surfaces cross (a shell through itself, two through each other): each is allowed above
 water with the note the body gave when it was built, and an error naming the
-components and the place once under water.
+components and the place once under water. Also the notes of those features when the
+body is built (many pairs of shells are one note) and the sign of a mesh exported unwelded.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..errors import TrihydroError
+from ..errors import TrihydroError, note
 from ..geometry.plane import Plane
+from ..geometry.topology import weld_gap
+
+#: Pairs of shells (crossing, overlapping) given one note each; more are one note, which
+#: names this many of them (a triangle soup can make thousands of pairs).
+PAIRS_NOTED = 3
 
 
 def heights(points, plane):
@@ -40,20 +46,29 @@ def check_open_edges(body, plane):
     body : Solid
     plane : Plane, or ndarray of shape (N,) with the heights of all the body's vertices.
     """
-    _check_dry(body, plane)
     oe = body.open_edges
-    if not len(oe):
-        return
-    under = _under_water(body, oe, plane)
-    if not under.any():
-        return
+    under = _under_water(body, oe, plane) if len(oe) else np.zeros(0, bool)
     idx = np.nonzero(under)[0]
     parts = body.open_edge_part[idx]
+    hulls = getattr(body, "hulls", None)
+    gaps = [hulls[i] for i in sorted(set(parts.tolist()))
+            if getattr(hulls[i], "weld_gap", None)] if hulls else []
+    if gaps:
+        # Unwelded: the open edges are the cause, whatever else (crossings) follows.
+        c = gaps[0]
+        raise TrihydroError(
+            '%s: component "%s" is not welded: %d open edges are under the waterline, for '
+            "example at %s; %s; the hull must be closed below the water"
+            % (body.source or "model", c.name, int(np.sum(parts == hulls.index(c))),
+               _fmt(body.vertices[oe[idx[parts == hulls.index(c)][0]]].mean(axis=0)),
+               weld_hint(len(c.open_edges), *c.weld_gap)))
+    _check_dry(body, plane)
+    if not len(idx):
+        return
     comps = sorted({body.part_names[i] for i in parts})
     mids = body.vertices[oe[idx]].mean(axis=1)
     first = ", ".join("(%.4g, %.4g, %.4g)" % tuple(m) for m in mids[:3])
     brep = ""
-    hulls = getattr(body, "hulls", None)
     if hulls:
         from .edges import labelled_edge_at
         ne = labelled_edge_at(hulls[parts[0]], mids[0])
@@ -165,3 +180,95 @@ def open_sink_message(body, what, volume, top, plane):
             "with the open part closed is unknown"
             % (what, "heel %.4f deg, trim %.4f deg" % plane.angles(), top, volume,
                body.source or "the model", *open_edge_z(body)))
+
+
+def _fmt(p):
+    return "(%.4g, %.4g, %.4g)" % tuple(p)
+
+
+def pair_notes(notes, src, items, many, each):
+    """One note per pair of shells, or one for all when more than :data:`PAIRS_NOTED`.
+
+    Parameters
+    ----------
+    notes : list of str
+    src : str
+        The file, for messages.
+    items : list of (str, ndarray of shape (P, 3), str)
+        Each pair's description ("shells 0 and 1 of ... pass through each other"), the
+        points found and the pair's own note.
+    many : str
+        What the pairs do, for the note of many ("hull surfaces cross").
+    each : str
+        The end of the note of many (what happens once a point is under water).
+    """
+    if len(items) <= PAIRS_NOTED:
+        for _, _, message in items:
+            note(notes, message)
+        return
+    pts = np.concatenate([p for _, p, _ in items])
+    low = min(items, key=lambda it: it[1][:, 2].min())
+    note(notes, "%s: %d pairs of %s (%s; and %d more), at %d points found, z = %.4g to "
+         "%.4g m, the lowest at %s (%s)%s"
+         % (src, len(items), many, "; ".join(w for w, _, _ in items[:PAIRS_NOTED]),
+            len(items) - PAIRS_NOTED, len(pts), pts[:, 2].min(), pts[:, 2].max(),
+            _fmt(low[1][np.argmin(low[1][:, 2])]), low[0], each))
+
+
+def crossing_records(found, part_of, first_shell, names, src, notes):
+    """The crossings of hull surfaces found (:func:`~trihydro.geometry.intersect.
+    find_intersections`: ``{(shell a, shell b): points}``) as records for
+    :func:`_check_crossings`, with their notes (:func:`pair_notes`).
+
+    ``part_of`` gives each shell's component, ``first_shell`` each component's first shell
+    (and the total last), ``names`` the components' names.
+    """
+    out, items = [], []
+    for (a, b), pts in sorted(found.items()):
+        pa, pb = part_of[a], part_of[b]
+        several = first_shell[pa + 1] - first_shell[pa] > 1
+        if a == b:
+            what = ('shell %d of component "%s" passes through itself'
+                    % (a - first_shell[pa], names[pa]) if several
+                    else 'component "%s" passes through itself' % names[pa])
+            why = ("a surface that crosses itself has no one inside: the volume is wrong; "
+                   "repair the mesh")
+        else:
+            what = ('shells %d and %d of component "%s" pass through each other'
+                    % (a - first_shell[pa], b - first_shell[pa], names[pa]) if pa == pb
+                    else 'components "%s" and "%s" pass through each other'
+                    % (names[min(pa, pb)], names[max(pa, pb)]))
+            why = ("their common volume would count twice; make them meet without "
+                   "crossing, or join them into one closed mesh")
+        low = pts[np.argmin(pts[:, 2])]
+        items.append((what, pts, "%s: %s (the surfaces cross at %d points found, z = %.4g "
+                      "to %.4g m, the lowest at %s): an error once any of them is under "
+                      "water" % (src, what, len(pts), pts[:, 2].min(), pts[:, 2].max(),
+                                 _fmt(low))))
+        out.append({"what": what, "why": why, "points": pts})
+    pair_notes(notes, src, items, "hull surfaces cross",
+               ": each is an error once any of its points is under water")
+    return out
+
+
+def probe_weld(v, f, tol, nopen, where, notes):
+    """Open edges left whose ends lie within 1000 × the weld tolerance ``tol`` of each
+    other: a note (in ``notes``, for the component ``where``), and, when that would close
+    most of the ``nopen`` open edges (a mesh exported unwelded, each face or patch its own
+    copies of the vertices), (closed, gap, tol) for ``Component.weld_gap``, else None."""
+    closed, gap = weld_gap(v, f, 1000 * tol) if nopen else (0, 0.0)
+    if not closed:
+        return None
+    whole = 2 * closed >= nopen           # else a crack or two
+    note(notes, "%s: %s%s" % (where, "the mesh is not welded: " if whole else "",
+                              weld_hint(nopen, closed, gap, tol)))
+    return (closed, gap, tol) if whole else None
+
+
+def weld_hint(nopen, closed, gap, tol):
+    """Why open edges are there when merging vertices a hair beyond the weld tolerance
+    closes them (``Component.weld_gap``), and what to do."""
+    return ("%d of its %d open edges close if vertices up to %.2g m apart are merged, "
+            "beyond the weld tolerance of %.3g m (1e-9 of the model's size): exported with "
+            "each face or patch its own copies of the vertices? Weld (join) its vertices in "
+            "CAD with a tolerance above %.2g m" % (closed, nopen, gap, tol, gap))
