@@ -503,3 +503,27 @@ def test_a_neutral_direction_is_not_unstable():
     assert eq.gmt == pytest.approx(1.6667 * 0.4 / math.cos(math.atan(math.sqrt(0.4))),
                                    abs=1e-3)
     assert any("neutral in one direction" in n for n in eq.notes)
+
+
+@pytest.mark.parametrize("command", ["equilibrium", "gz"])
+def test_a_mass_too_light_to_resolve_names_the_mass_not_the_solver(tmp_path, command):
+    # A draft of 1e-11 of the model's size is below its round-off: the error says the
+    # mass is too light, not that "offset" found no plane (findingsC F8).
+    import json
+    from conftest import run_cli as run
+    r = run(command, _box_json(tmp_path), "--mass", "1e-6", "--cog", "50,0,1")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "offset:" not in r.stderr
+    assert ("error: the mass (--mass, --masses or the condition's) displaces only "
+            "9.7561e-07 m3: it floats " in r.stderr)
+    assert ("a draft below what the model's round-off resolves: too light to float "
+            "meaningfully; give a larger mass\n" in r.stderr)
+    # A dinghy drawn in mm and read as metres: the same error asks for the unit.
+    v, f = shapes.box(4000.0, 1600.0, 600.0, origin=(0, -800.0, 0))
+    p = tmp_path / "dinghy.json"
+    p.write_text(json.dumps({"components": [
+        {"name": "hull", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
+    r = run(command, p, "--mass", "0.3", "--cog", "2,0,0.3")
+    assert r.returncode == 2 and "too light to float meaningfully; give a larger mass; " \
+        "the model is 4000 m across, larger than any ship: is it in another unit? In " \
+        "millimetres it is 4 m (--units mm)" in r.stderr

@@ -189,6 +189,29 @@ def test_millimetres_read_as_metres_is_an_error_that_suggests_the_unit(tmp_path)
     assert load(path, units="m").volume() == pytest.approx(2e13, rel=1e-12)
 
 
+@pytest.mark.parametrize("size,sizes", [
+    (4000.0, "In millimetres it is 4 m (--units mm), in centimetres 40 m (--units cm), in "
+             "inches 101.6 m (--units in)"),        # a 4 m dinghy in mm
+    (3937.0, "in inches 100 m (--units in)"),          # a 100 m ship in inches
+    (600.0, "In millimetres it is 0.6 m (--units mm)")])
+def test_a_model_larger_than_any_ship_gets_a_note_naming_the_units(tmp_path, caplog, size,
+                                                                   sizes):
+    # Over 500 m (and up to the 5 km of the error) without a unit: a note (findingsC F12);
+    # --units m takes it as metres without one.
+    v, f = shapes.box(size, size / 2.5, size / 6.7)
+    path = write_stl(tmp_path / "big.stl", v, f)
+    with caplog.at_level(logging.WARNING, logger="trihydro"):
+        load(path)
+    said = [r.getMessage() for r in caplog.records if "larger than any ship" in r.getMessage()]
+    assert len(said) == 1 and said[0].startswith(
+        "big.stl: the model is %.6g m across, larger than any ship: is it in another unit? "
+        % size) and sizes in said[0] and said[0].endswith("; --units m takes it as metres")
+    caplog.clear()
+    with caplog.at_level(logging.WARNING, logger="trihydro"):
+        load(path, units="m")
+    assert not [r for r in caplog.records if "larger than any ship" in r.getMessage()]
+
+
 def test_each_shell_is_oriented_on_its_own():
     # Two boxes in one mesh, one of them inside out: only that one is flipped.
     va, fa = shapes.box(2, 2, 2)

@@ -86,11 +86,23 @@ def parse_length(text, what="resolution"):
 MM_EXTENT = 5000.0
 
 
+#: A model read without units larger than this (m), and not over :data:`MM_EXTENT`, is
+#: larger than any ship (the largest are about 460 m long): a note gives its size in the
+#: units a small craft is drawn in.
+LARGE_EXTENT = 500.0
+
+
 def suggest_unit(extent_m):
     """A note when a model's size in metres looks like another unit, else None."""
     if extent_m > MM_EXTENT:
         return ("the model is %.6g m across: is it in millimetres? (pass --units mm)"
                 % extent_m)
+    if extent_m > LARGE_EXTENT:
+        return ("the model is %.6g m across, larger than any ship: is it in another unit? "
+                "In millimetres it is %.4g m (--units mm), in centimetres %.4g m (--units "
+                "cm), in inches %.4g m (--units in); --units m takes it as metres"
+                % (extent_m, extent_m * TO_METRES["mm"], extent_m * TO_METRES["cm"],
+                   extent_m * TO_METRES["in"]))
     if extent_m < 0.05:
         return "the model is only %.3g m across: is it in another unit?" % extent_m
     return None

@@ -239,10 +239,32 @@ def solve_offset(ev, k, volume, c=None, state=None, tol=TOL_FORCE, max_iter=200)
         f = st.volume - volume
     if abs(f) <= tol_v:
         return c, st
+    shallow = _too_light(ev, ev.plane(c, k), volume)
+    if shallow:
+        raise TrihydroError(shallow)
     raise ConvergenceError(
         "offset: no plane of normal %s displaces %.9g m3 (residual %.3g m3, relative %.3g, "
         "tolerance %.1g) after %d evaluations"
         % (np.round(k, 9).tolist(), volume, f, f / volume, tol, ev.evaluations))
+
+
+def _too_light(ev, plane, volume):
+    """Why no plane displaces ``volume`` when it floats the body on a film: the depth of
+    ``plane`` below the body's highest wet point is under 1e-6 of the model's size, where
+    the coordinates' round-off is a sizeable part of the volume. None otherwise."""
+    from ..hydro.dry import heights
+    from ..units import suggest_unit
+    v = ev.body.vertices
+    depth = -float(heights(v, plane).min())
+    size = float(np.ptp(v, axis=0).max())
+    if not (size > 0 and depth < 1e-6 * size):
+        return None
+    hint = suggest_unit(size)
+    return ("the mass (--mass, --masses or the condition's) displaces only %.6g m3: it "
+            "floats %.3g m deep on %s, %.6g m across (%.2g of its size), a draft below what "
+            "the model's round-off resolves: too light to float meaningfully; give a larger "
+            "mass%s" % (volume, max(depth, 0.0), ev.body.source or "the model", size,
+                        max(depth, 0.0) / size, "; " + hint if hint else ""))
 
 
 class _Bracket:
