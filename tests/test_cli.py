@@ -344,3 +344,54 @@ def test_plane_and_coefficient_messages_print_plain_numbers(tmp_path):
     row = json.loads(r.stdout)["rows"][0]
     assert "cm = " not in r.stderr and row["midship_area"] == pytest.approx(40.0, rel=1e-12)
     assert row["cm"] == pytest.approx(1.0, rel=1e-12)
+
+
+def _box_model(tmp_path, name, length, breadth, depth, origin=(0.0, 0.0, 0.0)):
+    v, f = shapes.box(length, breadth, depth, origin=origin)
+    p = tmp_path / name
+    p.write_text(json.dumps({"units": "m", "components": [
+        {"name": "hull", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
+    return str(p)
+
+
+def test_perpendiculars_far_beyond_the_hull_get_a_note(tmp_path):
+    # AP/FP 50 m off a 10 m hull: in mm or from another origin? (findingsC F14); within a
+    # tenth of the length, or taken from the waterline, no note.
+    box = _box_model(tmp_path, "box.json", 10, 4, 3)
+    r = run("hydrostatics", box, "--draft", "1", "--trim", "1", "--ap", "-50", "--fp", "60",
+            "--format", "csv")
+    assert r.returncode == 0, r.stderr
+    assert ("note: box.json: the AP (--ap) at x = -50 m lies 50 m aft of the hulls (x = 0 to "
+            "10 m, 10 m long): in another unit, or from another origin?" in r.stderr)
+    assert "the FP (--fp) at x = 60 m lies 50 m forward of the hulls" in r.stderr
+    r = run("hydrostatics", box, "--draft", "1", "--ap", "-0.5", "--fp", "10.9")
+    assert r.returncode == 0 and "lies" not in r.stderr, r.stderr
+    assert "lies" not in run("hydrostatics", box, "--draft", "1").stderr
+
+
+def test_a_hull_broader_than_long_gets_a_note_on_its_axes(tmp_path):
+    # Length along y (a rotated export): heel would be pitch (findingsC F4).
+    rot = _box_model(tmp_path, "rot.json", 4, 10, 3, origin=(-2, 5, 0))
+    r = run("hydrostatics", rot, "--draft", "1")
+    assert r.returncode == 0, r.stderr
+    assert ("note: rot.json: the hull is 10 m along y but 4 m along x: is x along its "
+            "length?" in r.stderr)
+    r = run("hydrostatics", _box_model(tmp_path, "box.json", 10, 4, 3), "--draft", "1")
+    assert "along y" not in r.stderr
+
+
+@pytest.mark.parametrize("attitude,normal", [(("--heel", "90"), "(0, 1, 0)"),
+                                             (("--heel", "-90"), "(0, -1, 0)"),
+                                             (("--trim", "90"), "(-1, 0, 0)")])
+def test_a_vertical_waterplane_says_the_draft_has_no_effect(tmp_path, attitude, normal):
+    # Through (x_ref, 0, T) with a horizontal normal: T does not move it (findingsC F6).
+    box = _box_model(tmp_path, "box.json", 10, 4, 3, origin=(0, -2, 0))
+    r = run("hydrostatics", box, "--drafts", "1,2.5", *attitude, "--format", "json")
+    assert r.returncode == 0, r.stderr
+    assert ("the waterplane is vertical (normal %s) and passes through (x_ref, 0, T), so "
+            "--drafts has no effect on it (every draft gives the same plane)" % normal
+            in r.stderr)
+    rows = json.loads(r.stdout)["rows"]
+    assert rows[0]["volume"] == rows[1]["volume"]
+    r = run("hydrostatics", box, "--draft", "1", "--heel", "89")
+    assert r.returncode == 0 and "vertical" not in r.stderr

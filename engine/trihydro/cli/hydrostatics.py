@@ -14,6 +14,21 @@ HYDRO_TABLE_KEYS = ("draft", "heel", "trim", "displacement", "volume", "lcb", "t
                     "cb", "cm", "cp", "cwp")
 
 
+def _vertical_note(args):
+    """A note when the heel or trim makes the waterplane vertical: the plane through
+    (x_ref, 0, T) then does not move with T, and every draft gives the same row."""
+    from ..errors import note
+    from ..geometry.plane import normal_from_angles
+    k = normal_from_angles(args.heel, args.trim)
+    if abs(k[2]) <= 1e-9:
+        note(None, "hydrostatics: at heel %g deg and trim %g deg the waterplane is vertical "
+             "(normal (%.4g, %.4g, %.4g)) and passes through (x_ref, 0, T), so %s has no "
+             "effect on it (every draft gives the same plane); give the plane with "
+             "--waterplane to place it elsewhere"
+             % (args.heel, args.trim, k[0] + 0.0, k[1] + 0.0, round(k[2], 9) + 0.0,
+                "--drafts" if args.drafts is not None else "--draft"))
+
+
 def cmd_hydrostatics(args):
     from ..hydro.kernel import ROW_KEYS, UNITS, hydrostatics, upright_table
     from ..geometry.plane import Plane
@@ -33,6 +48,7 @@ def cmd_hydrostatics(args):
     else:
         drafts = (parse_numbers(args.drafts, "--drafts") if args.drafts is not None
                   else parse_numbers(args.draft, "--draft"))
+        _vertical_note(args)
         if args.heel == 0 and args.trim == 0:
             # One vectorised pass over all drafts: no per-draft progress to show.
             results = upright_table(body, drafts, rho=args.rho, x_ref=x_ref)

@@ -143,4 +143,17 @@ def _finish(comps, path, meta=None, explicit_units=True):
     hint = suggest_unit(extent)
     if hint and not explicit_units:
         note(body.notes, "%s: %s" % (os.path.basename(path), hint))
+    _axis_note(body, os.path.basename(path))
     return body
+
+
+def _axis_note(body, name):
+    """A note when the one hull is broader (along y) than long (along x): a model whose
+    length lies along y (a rotated CAD export) would take pitch for heel."""
+    if len(body.hulls) != 1:
+        return
+    lx, ly = float(body.hi[0] - body.lo[0]), float(body.hi[1] - body.lo[1])
+    if ly > lx:
+        note(body.notes, "%s: the hull is %.6g m along y but %.6g m along x: is x along its "
+             "length? The engine takes x forward, y to port and z up (heel is about x); "
+             "rotate the model if its length lies along y" % (name, ly, lx))

@@ -91,7 +91,25 @@ def perpendiculars(body, ap=None, fp=None, notes=None, say=True):
     if not (math.isfinite(a) and math.isfinite(f)) or f <= a:
         raise TrihydroError("%s: the perpendiculars must have FP forward of AP (AP = %g, FP "
                             "= %g m)" % (body.source or "model", a, f))
+    _far_perpendiculars(body, a, f, src, notes)
     return a, f, "AP %s, FP %s" % (src[0], src[1])
+
+
+def _far_perpendiculars(body, a, f, src, notes):
+    """A note when a perpendicular given (or in the document) lies beyond the hulls' x
+    extent by more than a tenth of their length: in another unit, or from another origin?
+    (Drafts there are extrapolated along the waterplane.)"""
+    lo, hi = float(body.lo[0]), float(body.hi[0])
+    length = hi - lo
+    for name, x, how in (("AP", a, src[0]), ("FP", f, src[1])):
+        out = lo - x if x < lo else x - hi
+        if how in ("given", "document") and length > 0 and out > 0.1 * length:
+            note(notes, "%s: the %s (%s) at x = %.6g m lies %.4g m %s the hulls (x = %.6g to "
+                 "%.6g m, %.4g m long): in another unit, or from another origin? Its draft "
+                 "is extrapolated that far along the waterplane"
+                 % (body.source or "model", name, "--%s" % name.lower() if how == "given"
+                    else "document text trihydro.%s" % name.lower(), x, out,
+                    "aft of" if x < lo else "forward of", lo, hi, length))
 
 
 def _design_waterline_ends(body):
