@@ -109,6 +109,26 @@ def test_inconsistent_winding_is_repaired_with_a_note():
     assert hydrostatics(Body([comp]), draft=1.5).volume == pytest.approx(60.0, rel=1e-13)
 
 
+def test_one_reversed_face_is_the_one_flipped_and_named():
+    # The minority of a shell is flipped: one face given the wrong way round is named,
+    # and the shell is not said to have pointed inward (findingsC F1).
+    v, f = shapes.box(10, 4, 3)
+    f = f.copy()
+    f[0] = f[0, ::-1]
+    comp = Component("h", "hull", v, f)
+    centre = "(%.4g, %.4g, %.4g)" % tuple(v[f[0]].mean(axis=0))
+    assert any("(3 edges); 1 triangle (index 0, centre at %s) was flipped to match its "
+               "neighbours" % centre in n for n in comp.notes), comp.notes
+    assert not any("pointed inward" in n for n in comp.notes)
+    assert hydrostatics(Body([comp]), draft=1.0).volume == pytest.approx(40.0, rel=1e-13)
+    # An inside-out box with one face right: that face is flipped, then the shell.
+    comp = Component("h", "hull", v, f[:, ::-1])
+    assert any("1 triangle (index 0," in n for n in comp.notes)
+    assert any("pointed inward" in n and "the component was flipped" in n
+               for n in comp.notes)
+    assert hydrostatics(Body([comp]), draft=1.0).volume == pytest.approx(40.0, rel=1e-13)
+
+
 def test_real_bad_mesh_is_repaired_then_refused_where_it_leaks():
     from conftest import reference_hull
     body = load(reference_hull("DTMB5512_close.obj"))
@@ -167,6 +187,29 @@ def test_millimetres_read_as_metres_is_an_error_that_suggests_the_unit(tmp_path)
                        r"millimetres\? Pass --units mm"):
         load(path)
     assert load(path, units="m").volume() == pytest.approx(2e13, rel=1e-12)
+
+
+@pytest.mark.parametrize("size,sizes", [
+    (4000.0, "In millimetres it is 4 m (--units mm), in centimetres 40 m (--units cm), in "
+             "inches 101.6 m (--units in)"),        # a 4 m dinghy in mm
+    (3937.0, "in inches 100 m (--units in)"),          # a 100 m ship in inches
+    (600.0, "In millimetres it is 0.6 m (--units mm)")])
+def test_a_model_larger_than_any_ship_gets_a_note_naming_the_units(tmp_path, caplog, size,
+                                                                   sizes):
+    # Over 500 m (and up to the 5 km of the error) without a unit: a note (findingsC F12);
+    # --units m takes it as metres without one.
+    v, f = shapes.box(size, size / 2.5, size / 6.7)
+    path = write_stl(tmp_path / "big.stl", v, f)
+    with caplog.at_level(logging.WARNING, logger="trihydro"):
+        load(path)
+    said = [r.getMessage() for r in caplog.records if "larger than any ship" in r.getMessage()]
+    assert len(said) == 1 and said[0].startswith(
+        "big.stl: the model is %.6g m across, larger than any ship: is it in another unit? "
+        % size) and sizes in said[0] and said[0].endswith("; --units m takes it as metres")
+    caplog.clear()
+    with caplog.at_level(logging.WARNING, logger="trihydro"):
+        load(path, units="m")
+    assert not [r for r in caplog.records if "larger than any ship" in r.getMessage()]
 
 
 def test_each_shell_is_oriented_on_its_own():
@@ -245,3 +288,30 @@ def test_evaluate_case_reads_its_payload_as_every_payload_is_read():
     pay["components"][1]["role"] = "compartment"
     with pytest.raises(TrihydroError, match=r'components\[1\]: open_to_sea "false"'):
         evaluate_case(pay, None, {"name": "c", "compartments": ["WB"]})
+
+
+def test_an_unwelded_triangle_soup_is_blamed_on_its_open_edges(tmp_path):
+    # Each face its own copies of its vertices, 1e-7 m apart (just beyond the weld
+    # tolerance of 1e-9 of the size): the error says the mesh is not welded and how far
+    # apart the copies are, and the crossings of its one-triangle shells are one note
+    # (findingsC F13).
+    from conftest import run_cli
+    v, f = shapes.wigley(nx=20, nz=8)
+    t = v[f] + np.random.default_rng(0).normal(scale=1e-7, size=(len(f), 3, 3))
+    p = tmp_path / "soup.json"
+    p.write_text(json.dumps({"units": "m", "components": [{
+        "name": "hull", "role": "hull", "vertices": t.reshape(-1, 3).tolist(),
+        "faces": np.arange(3 * len(f)).reshape(-1, 3).tolist()}]}))
+    r = run_cli("hydrostatics", p, "--draft", "4")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    lines = r.stderr.splitlines()
+    assert len(lines) < 10, lines[:12]
+    assert sum("pass through each other" in ln for ln in lines) == 1
+    assert any(" pairs of hull surfaces cross (shells " in ln for ln in lines)
+    err = [ln for ln in lines if ln.startswith("trihydro: error:")]
+    assert len(err) == 1
+    assert err[0].startswith('trihydro: error: soup.json: component "hull" is not welded: ')
+    assert "open edges are under the waterline" in err[0]
+    assert "apart are merged, beyond the weld tolerance of 1e-07 m (1e-9 of the model's " \
+        "size)" in err[0] and "Weld (join) its vertices in CAD" in err[0]
+    assert any('component "hull": the mesh is not welded: ' in ln for ln in lines)

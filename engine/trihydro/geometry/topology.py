@@ -194,6 +194,28 @@ def weld_close(vertices, faces, tol):
     return v, f, m1 + m2
 
 
+def weld_gap(vertices, faces, tol):
+    """What a weld within ``tol`` would do to a mesh's open edges, without doing it.
+
+    Returns
+    -------
+    closed : int
+        Open edges less after the weld (0 when it merges nothing or closes nothing).
+    gap : float
+        The largest distance between a vertex of the faces and the one it would be merged
+        with (a distance between two of the mesh's vertices).
+    """
+    f = np.asarray(faces, dtype=np.int64)
+    v2, f2, merged = weld_close(vertices, f, tol)
+    if not merged:
+        return 0, 0.0
+    ok = (f2[:, 0] != f2[:, 1]) & (f2[:, 1] != f2[:, 2]) & (f2[:, 0] != f2[:, 2])
+    before = int((Edges(f, len(vertices)).count == 1).sum())
+    after = int((Edges(f2[ok], len(v2)).count == 1).sum())
+    d = np.sqrt(((np.asarray(vertices)[f] - v2[f2]) ** 2).sum(axis=2)).max()
+    return max(before - after, 0), float(d)
+
+
 def compact(vertices, faces):
     """Drop vertices that no face uses; returns (vertices, faces)."""
     f = np.asarray(faces, dtype=np.int64)
@@ -481,7 +503,8 @@ def orient(faces, edges=None):
 
     Faces joined by manifold edges (used by exactly two faces) form a shell; within a shell
     each face gets the parity that makes every shared edge run once each way (union-find
-    with parity), relative to the shell's first face.
+    with parity). The larger side of each shell keeps its winding, so that one face given
+    the wrong way round is the one flipped (on a tie, the side of the shell's first face).
 
     Parameters
     ----------
@@ -491,7 +514,7 @@ def orient(faces, edges=None):
     Returns
     -------
     faces : ndarray of int64, shape (T, 3)
-        Consistently wound (the first face of each shell keeps its winding).
+        Consistently wound (the majority of each shell keeps its winding).
     shell : ndarray of int64, shape (T,)
         Shell of each face, numbered by first face.
     flipped : int
@@ -503,6 +526,9 @@ def orient(faces, edges=None):
     f = np.asarray(faces, dtype=np.int64)
     e = edges if edges is not None else Edges(f)
     shell, flip, bad = connected_components(len(f), e.pair_faces, e.pair_same)
+    if flip.any():
+        size = np.bincount(shell)
+        flip ^= (2 * np.bincount(shell, weights=flip, minlength=len(size)) > size)[shell]
     out = f.copy()
     if flip.any():
         out[flip] = out[flip][:, ::-1]
