@@ -436,3 +436,54 @@ def test_the_equilibria_line_names_each_attitude_once(tmp_path):
     items = line.split(": ", 1)[1].split("; ")
     assert len(items) == len(set(items)) and "-0.0000" not in line
     assert sum("trim 37.37" in it and "(stable)" in it for it in items) == 1
+
+
+def _split_payload(path, v, f, plane_point, plane_normal, names):
+    """A closed mesh cut by a plane into two closed, touching parts (trimesh's slice and
+    cap), written as a payload of two hull components ``names`` (below, above)."""
+    m = trimesh.Trimesh(v, f, process=False)
+    comps = []
+    for name, n in zip(names, (-np.asarray(plane_normal, float), plane_normal)):
+        part = m.slice_plane(plane_point, n, cap=True)
+        assert part.is_watertight
+        comps.append({"name": name, "role": "hull", "vertices": part.vertices.tolist(),
+                      "faces": part.faces.tolist()})
+    path.write_text(json.dumps({"units": "m", "components": comps}))
+    return str(path)
+
+
+@pytest.mark.parametrize("cut", [((0, 0, 4.6), (0, 0, 1)), ((0, 0, 6.0), (0, 0, 1)),
+                                 ((30.0, 0, 0), (1, 0, 0))])
+def test_a_hull_split_into_touching_parts_has_the_whole_ones_criteria(tmp_path, cut):
+    """The joint of a bottom and its topside (or of two parts side by side) is inside the
+    body, not its deck edge: θd, the weather criterion's inputs (C_B among them) and
+    every criterion's required and actual values are those of the whole hull."""
+    m = trimesh.load(os.path.join(ROOT, "samples", "wigley.stl"), process=False)
+    whole = tmp_path / "whole.json"
+    whole.write_text(json.dumps({"units": "m", "components": [
+        {"name": "hull", "role": "hull", "vertices": m.vertices.tolist(),
+         "faces": m.faces.tolist()}]}))
+    split = _split_payload(tmp_path / "split.json", m.vertices, m.faces, *cut,
+                           names=("bottom", "topside"))
+    out = []
+    for path in (str(whole), split):
+        r = run("criteria", path, "--mass", 1374.5, "--cog", "50,0,3.9", "--weather",
+                "--format", "json")
+        assert r.returncode == 0, r.stderr
+        out.append(json.loads(r.stdout))
+    a, b = out
+    assert a["summary"]["theta_d"] == pytest.approx(55.304, abs=1e-3)
+    assert b["summary"]["theta_d"] == pytest.approx(a["summary"]["theta_d"], abs=1e-9)
+    assert a["passed"] is True and b["passed"] == a["passed"]
+    assert b["weather_defaults"]["block_coefficient_from"] == "overall"
+    for k in ("block_coefficient", "length_wl", "breadth", "draft", "gm", "kg"):
+        assert b["weather_defaults"][k] == pytest.approx(a["weather_defaults"][k],
+                                                         rel=1e-9), k
+    assert len(a["results"]) == len(b["results"])
+    for x, y in zip(a["results"], b["results"]):
+        assert (y["id"], y["verdict"]) == (x["id"], x["verdict"])
+        for k in ("required", "actual"):
+            if x[k] is None:
+                assert y[k] is None, (x["id"], k)
+            else:
+                assert y[k] == pytest.approx(x[k], rel=1e-9, abs=1e-12), (x["id"], k)

@@ -410,3 +410,43 @@ def test_deck_edge_of_the_trimaran_sample_is_its_sheer():
         z = pts[owner == i, 2]
         # Every deck-edge point lies on the (flat) deck of its hull.
         assert z.min() >= top - 0.05 * np.ptp(comp.vertices[:, 2]), comp.name
+
+
+@pytest.mark.parametrize("split", ["z", "x"])
+def test_deck_edge_of_a_box_split_into_touching_parts_is_the_whole_ones(split):
+    """The top of a lower part under an upper one, or the joint of two parts side by
+    side, is inside the body: the deck edge, and θd, are those of the whole box."""
+    from trihydro import Body, Component
+    L, B, D, T = 20.0, 10.0, 4.0, 3.0
+    whole = make_body(shapes.box(L, B, D, n=(4, 2, 2)))
+    if split == "z":
+        parts = [shapes.box(L, B, 1.5, n=(4, 2, 1)),
+                 shapes.box(L, B, D - 1.5, origin=(0, 0, 1.5), n=(2, 3, 1))]
+    else:
+        parts = [shapes.box(7.0, B, D, n=(2, 2, 2)),
+                 shapes.box(L - 7.0, B, D, origin=(7.0, 0, 0), n=(3, 2, 2))]
+    body = Body([Component("a", "hull", *parts[0]), Component("b", "hull", *parts[1])])
+    assert body.touching_parts == {(0, 1)}
+    pts, _ = deck_edge_points(body)
+    assert np.all(pts[:, 2] == D) and set(np.abs(pts[:, 1])) == {B / 2}
+    heels = np.arange(0.0, 25.1, 0.5)
+    r0 = gz_curve_mass(whole, RHO * L * B * T, (L / 2, 0.0, 2.0), heels)
+    r1 = gz_curve_mass(body, RHO * L * B * T, (L / 2, 0.0, 2.0), heels)
+    assert r1.summary["theta_d"] == pytest.approx(r0.summary["theta_d"], abs=1e-9)
+    assert r0.summary["theta_d"] == pytest.approx(math.degrees(math.atan(1 / 5)), abs=0.01)
+
+
+def test_deck_edge_beside_a_hull_part_standing_on_the_deck_is_kept():
+    """A part standing on a flat deck (a deckhouse modelled as hull) covers only the
+    deck under it: the deck's sheer beside it is still the deck edge."""
+    from trihydro import Body, Component
+    L, B, D = 20.0, 10.0, 4.0
+    main = shapes.box(L, B, D, n=(20, 4, 2))
+    house = shapes.box(6.0, 4.0, 2.0, origin=(7.0, 0.0, D), n=(2, 2, 1))
+    body = Body([Component("hull", "hull", *main), Component("house", "hull", *house)])
+    assert body.touching_parts == {(0, 1)}
+    pts, owner = deck_edge_points(body)
+    sheer = pts[owner == 0]
+    assert np.all(sheer[:, 2] == D) and set(np.abs(sheer[:, 1])) == {B / 2}
+    # The sheer at every station of the hull, the house's as well.
+    assert set(sheer[:, 0]) == set(np.unique(main[0][:, 0]))

@@ -311,3 +311,106 @@ def wet_areas(tris, h):
         f2 = np.where(two, 1.0 - h2 * h2 / ((h2 - h0) * (h2 - h1)), 0.0)
     frac = np.where(h2 < 0, 1.0, np.where(one, f1, np.where(two, f2, 0.0)))
     return area * frac
+
+
+def touch_groups(n, pairs):
+    """The groups of ``n`` items joined by ``pairs`` of touching ones (union-find).
+
+    Parameters
+    ----------
+    n : int
+    pairs : iterable of (int, int)
+
+    Returns
+    -------
+    list of list of int
+        Each group's items in increasing order; the groups in the order of their first.
+    """
+    root = list(range(n))
+
+    def find(a):
+        while root[a] != a:
+            root[a] = root[root[a]]
+            a = root[a]
+        return a
+
+    for a, b in pairs:
+        ra, rb = find(int(a)), find(int(b))
+        if ra != rb:
+            root[max(ra, rb)] = min(ra, rb)
+    groups = {}
+    for i in range(n):
+        groups.setdefault(find(i), []).append(i)
+    return [groups[k] for k in sorted(groups)]
+
+
+def on_triangles(points, tris, tol, chunk=1_000_000):
+    """Which ``points`` lie on one of ``tris`` (within ``tol``, boundary included).
+
+    Parameters
+    ----------
+    points : ndarray, shape (K, 3)
+    tris : ndarray, shape (M, 3, 3)
+    tol : float
+        Distance (m) within which a point counts as on a triangle.
+    chunk : int
+        The most (point, triangle) pairs tested at once; the pairs are those whose boxes
+        (the triangle's grown by ``tol``) hold the point.
+
+    Returns
+    -------
+    ndarray of bool, shape (K,)
+    """
+    p = np.asarray(points, float).reshape(-1, 3)
+    out = np.zeros(len(p), bool)
+    if not len(p) or tris is None or not len(tris):
+        return out
+    t = np.asarray(tris, float)
+    lo, hi = t.min(axis=1) - tol, t.max(axis=1) + tol
+    # Triangles sorted by their least x: each point meets only those that start before it.
+    order = np.argsort(lo[:, 0], kind="stable")
+    lo, hi, t = lo[order], hi[order], t[order]
+    reach = np.maximum.accumulate(hi[:, 0])
+    stop = np.searchsorted(lo[:, 0], p[:, 0], side="right")
+    start = np.searchsorted(reach, p[:, 0], side="left")
+    n = np.maximum(stop - start, 0)
+    cum = np.concatenate([[0], np.cumsum(n)])
+    i0 = 0
+    while i0 < len(p):
+        i1 = int(np.searchsorted(cum, cum[i0] + max(chunk, 1), side="right")) - 1
+        i1 = max(i1, i0 + 1)
+        ip = np.repeat(np.arange(i0, i1), n[i0:i1])
+        jt = (_ranges(start[i0:i1], start[i0:i1] + n[i0:i1]) if len(ip)
+              else np.zeros(0, np.int64))
+        box = np.all((p[ip] >= lo[jt]) & (p[ip] <= hi[jt]), axis=1)
+        ip, jt = ip[box], jt[box]
+        if len(ip):
+            hit = _distance(p[ip], t[jt]) <= tol
+            out[ip[hit]] = True
+        i0 = i1
+    return out
+
+
+def _distance(p, t):
+    """Distance of each point p (K, 3) to its triangle t (K, 3, 3) (Ericson's regions)."""
+    a, b, c = t[:, 0], t[:, 1], t[:, 2]
+    ab, ac = b - a, c - a
+    n = np.cross(ab, ac)
+    nn = (n * n).sum(axis=1)
+    ok = nn > 0
+    # Inside the prism over the triangle: the distance to its plane.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w = p - a
+        u = (np.cross(w, ac) * n).sum(axis=1) / nn
+        v = (np.cross(ab, w) * n).sum(axis=1) / nn
+        inside = ok & (u >= 0) & (v >= 0) & (u + v <= 1)
+        dplane = np.abs((w * n).sum(axis=1)) / np.sqrt(np.where(ok, nn, 1.0))
+    best = np.where(inside, dplane, np.inf)
+    # Otherwise the nearest of the three edges.
+    for q0, q1 in ((a, b), (b, c), (c, a)):
+        e = q1 - q0
+        ee = (e * e).sum(axis=1)
+        s = np.clip(((p - q0) * e).sum(axis=1) / np.where(ee > 0, ee, 1.0), 0.0, 1.0)
+        d = p - (q0 + s[:, None] * e)
+        best = np.minimum(best, np.sqrt((d * d).sum(axis=1)))
+    return best

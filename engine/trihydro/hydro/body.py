@@ -471,6 +471,7 @@ class Solid:
         self.area_weight = None
         self.contact_patch = None
         self.contact_area = 0.0
+        self.touching_parts = set()          # (i, j), i < j: parts whose faces touch
         if self.weight is None:
             self._contacts(parts)
         self.tree = TriangleTree(self.tris)
@@ -505,6 +506,8 @@ class Solid:
         self.contact_area = area
         part_of = np.concatenate([np.full(o1 - o0, i) for i, (o0, o1)
                                   in enumerate(zip(offs[:-1], offs[1:]))])
+        self.touching_parts = {tuple(sorted((int(part_of[a]), int(part_of[b]))))
+                               for a, b in touching if part_of[a] != part_of[b]}
         names = sorted({tuple(sorted({self.part_names[part_of[a]], self.part_names[part_of[b]]}))
                         for a, b in touching})
         what = "; ".join(" and ".join('"%s"' % n for n in pair) if len(pair) > 1

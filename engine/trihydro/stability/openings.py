@@ -22,14 +22,22 @@ from ..errors import TrihydroError
 def deck_edge_points(body, stations=200, tol=0.05):
     """Deck-edge (sheer line) points of each hull component, shape (N, 3).
 
-    Rule: each hull component is cut into ``stations`` equal bands along x. In each band,
-    the vertices within ``tol`` × (the component's height) of the band's highest vertex
-    are the deck there; its two outermost vertices (least and greatest y) are the deck
-    edge at that station. A band whose highest vertex lies more than that below the
-    highest of the bands within two stations of it holds no deck (only, say, points of a
-    raked stem between two sheer samples) and is skipped. On a flat or gently cambered
-    deck these are the two sheer points of the section; for a box, the four top corners. A deck whose camber or steps
-    exceed ``tol`` of the depth needs a user-given deck edge.
+    Rule: hull components that touch (coincident faces facing each other, the body's
+    ``touching_parts``) are one hull: the group's length is cut into ``stations`` equal
+    bands along x. In each band, a component's vertices within ``tol`` × (the group's
+    height) of the band's highest vertex are the deck there; its two outermost vertices
+    (least and greatest y) are the deck edge at that station. A band whose highest vertex
+    lies more than that below the highest of the bands within two stations of it holds no
+    deck (only, say, points of a raked stem between two sheer samples) and is skipped. On
+    a flat or gently cambered deck these are the two sheer points of the section; for a
+    box, the four top corners. A deck whose camber or steps exceed ``tol`` of the depth
+    needs a user-given deck edge.
+
+    A vertex on the faces where two shells touch (:attr:`contact_patch`) is inside the
+    body, not on a deck: it is never a deck-edge point, and a band whose highest vertex
+    is such a point, higher than any other deck vertex of the band, holds no deck of
+    that component (the top of a bottom part under its topside, the joint of two parts
+    side by side). Splitting a hull into touching parts leaves its deck edge as it was.
 
     Returns
     -------
@@ -37,36 +45,59 @@ def deck_edge_points(body, stations=200, tol=0.05):
     owner : ndarray of int, shape (N,)
         Index of the hull component (in ``body.hulls``) each point belongs to.
     """
+    from ..geometry.contact import on_triangles, touch_groups
+
+    hulls = body.hulls
+    patch = getattr(body, "contact_patch", None)
+    size = float(np.ptp(body.vertices, axis=0).max()) or 1.0
     pts, owner = [], []
-    for i, comp in enumerate(body.hulls):
-        v = comp.vertices
-        x0, x1 = float(v[:, 0].min()), float(v[:, 0].max())
-        height = float(np.ptp(v[:, 2])) or 1.0
+    for group in touch_groups(len(hulls), getattr(body, "touching_parts", ())):
+        gv = np.concatenate([hulls[i].vertices for i in group])
+        x0, x1 = float(gv[:, 0].min()), float(gv[:, 0].max())
+        height = float(np.ptp(gv[:, 2])) or 1.0
         span = (x1 - x0) or 1.0
-        band = np.minimum(((v[:, 0] - x0) / span * stations).astype(np.int64), stations - 1)
-        top = np.full(stations, -np.inf)
-        np.maximum.at(top, band, v[:, 2])
-        # A band that no deck vertex falls in (a raked stem between two sheer samples)
-        # would offer its stem points as "deck edge": keep only bands whose top is level
-        # with the highest top within two bands on either side.
-        pad = np.pad(top, 2, constant_values=-np.inf)
-        env = np.max(np.stack([pad[i:i + stations] for i in range(5)]), axis=0)
-        top[top < env - tol * height] = np.inf
-        deck = v[:, 2] >= top[band] - tol * height
-        idx = np.nonzero(deck)[0]
-        b = band[idx]
-        y = v[idx, 1]
-        # Outermost deck vertex per band: sort by (band, y), take the first and last.
-        order = np.lexsort((y, b))
-        bs = b[order]
-        first = np.r_[True, bs[1:] != bs[:-1]]
-        last = np.r_[bs[1:] != bs[:-1], True]
-        sel = unique_sorted(np.concatenate([idx[order][first], idx[order][last]]))
-        pts.append(v[sel])
-        owner.append(np.full(len(sel), i))
+        for i in group:
+            sel = _deck_edge(hulls[i].vertices, x0, span, height, stations, tol, patch,
+                             1e-9 * size, on_triangles)
+            pts.append(hulls[i].vertices[sel])
+            owner.append(np.full(len(sel), i))
     if not pts:
         return np.zeros((0, 3)), np.zeros(0, dtype=np.int64)
-    return np.concatenate(pts), np.concatenate(owner)
+    order = np.argsort(np.concatenate(owner), kind="stable")
+    return np.concatenate(pts)[order], np.concatenate(owner)[order]
+
+
+def _deck_edge(v, x0, span, height, stations, tol, patch, eps, on_triangles):
+    """Indices of one component's deck-edge vertices (see :func:`deck_edge_points`)."""
+    band = np.clip(((v[:, 0] - x0) / span * stations).astype(np.int64), 0, stations - 1)
+    top = np.full(stations, -np.inf)
+    np.maximum.at(top, band, v[:, 2])
+    # A band that no deck vertex falls in (a raked stem between two sheer samples)
+    # would offer its stem points as "deck edge": keep only bands whose top is level
+    # with the highest top within two bands on either side.
+    pad = np.pad(top, 2, constant_values=-np.inf)
+    env = np.max(np.stack([pad[k:k + stations] for k in range(5)]), axis=0)
+    top[top < env - tol * height] = np.inf
+    idx = np.nonzero(v[:, 2] >= top[band] - tol * height)[0]
+    if patch is not None and len(idx):
+        covered = on_triangles(v[idx], patch, eps)
+        if covered.any():
+            # A band whose highest deck vertex is covered by another shell holds none.
+            free = np.full(stations, -np.inf)
+            np.maximum.at(free, band[idx[~covered]], v[idx[~covered], 2])
+            hid = np.full(stations, -np.inf)
+            np.maximum.at(hid, band[idx[covered]], v[idx[covered], 2])
+            idx = idx[~covered & (free[band[idx]] >= hid[band[idx]] - eps)]
+    if not len(idx):
+        return idx
+    b = band[idx]
+    y = v[idx, 1]
+    # Outermost deck vertex per band: sort by (band, y), take the first and last.
+    order = np.lexsort((y, b))
+    bs = b[order]
+    first = np.r_[True, bs[1:] != bs[:-1]]
+    last = np.r_[bs[1:] != bs[:-1], True]
+    return unique_sorted(np.concatenate([idx[order][first], idx[order][last]]))
 
 
 def read_points(path):
