@@ -210,6 +210,36 @@ def test_split_into_touching_components_changes_nothing():
             assert getattr(r1, k) == pytest.approx(getattr(r0, k), rel=1e-11, abs=1e-10), k
 
 
+@pytest.mark.parametrize("axis", ["x", "z"])
+def test_split_into_touching_components_changes_no_coefficient(axis):
+    """Touching components are one hull for the coefficients: the per-hull record, the
+    C_B the weather criterion takes and the notes are the whole body's."""
+    from trihydro.stability.coefficients import add_hull_coefficients
+    whole = make_body(shapes.box(10.0, 4.0, 3.0, n=(4, 2, 2)))
+    if axis == "x":
+        a = shapes.box(4.0, 4.0, 3.0, n=(2, 2, 2))
+        b = shapes.box(6.0, 4.0, 3.0, origin=(4.0, 0, 0), n=(2, 2, 2))
+    else:
+        a = shapes.box(10.0, 4.0, 1.0, n=(2, 2, 1))
+        b = shapes.box(10.0, 4.0, 2.0, origin=(0, 0, 1.0), n=(3, 1, 2))
+    split = Body([Component("lower", "hull", *a), Component("upper", "hull", *b)])
+    planes = [Plane.from_draft(d, heel, trim, 5.0)
+              for d, heel, trim in ((1.0, 0, 0), (1.0, 5.0, 0), (2.0, 20.0, 3.0),
+                                    (0.5, 0, 0), (2.5, 0, 0))]
+    rows = []
+    for body in (whole, split):
+        res = [hydrostatics(body, plane=p, x_ref=5.0) for p in planes]
+        rows.append(add_hull_coefficients(body, [h.as_row() for h in res], res))
+    for r0, r1 in zip(*rows):
+        assert len(r1["hulls"]) == 1 and r1["hulls"][0]["name"] == "lower+upper"
+        for k in ("cb", "cm", "cp", "cwp", "cb_criteria"):
+            assert r1[k] == pytest.approx(r0[k], rel=1e-11), k
+        for k in ("volume", "lwl", "bwl", "draft", "cb", "cm", "cp", "cwp"):
+            assert r1["hulls"][0][k] == pytest.approx(r0["hulls"][0][k], rel=1e-11), k
+        assert r1["cb_criteria_from"] == r0["cb_criteria_from"] == "overall"
+        assert r1["coefficient_notes"] == r0["coefficient_notes"]
+
+
 def test_two_waterplane_routes_agree():
     body = make_body(shapes.sphere(3.0, (0, 0, 3.0), n=40))
     for d, heel, trim in PLANES:

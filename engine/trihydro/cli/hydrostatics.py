@@ -49,9 +49,9 @@ def cmd_hydrostatics(args):
         for r, h in zip(rows, results):
             r["loops"] = [lp.tolist() for lp in h.loops()]
     # Coefficients per hull beside the overall ones, and the C_B the criteria take.
-    from ..stability.coefficients import add_hull_coefficients
+    from ..stability.coefficients import add_hull_coefficients, hull_groups
     add_hull_coefficients(body, rows, results, args.rho)
-    names = [c.name for c in body.hulls]
+    names = [n for n, _ in hull_groups(body)]
     if args.plot:
         from ..plots.common import plot_hydrostatics
         write_plot(args, plot_hydrostatics(rows, title=body.source))

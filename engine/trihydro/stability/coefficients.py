@@ -9,7 +9,10 @@ no hull. Per hull (one wet hull component at the condition's waterplane):
 
 with L_i, B_i the hull's own waterline length and breadth (along the plane's axes), T_i
 the depth of its deepest wet point below the waterplane and A_M,i its submerged section
-at its own mid-length. A hull wholly under water (a pontoon) has no waterplane: its
+at its own mid-length. Hull components that touch (coincident faces facing each other:
+a bottom and its topside, a bulb on its hull) are one hull, named by their names joined
+with "+" (:func:`hull_groups`), so that splitting a hull into touching parts changes no
+coefficient. A hull wholly under water (a pontoon) has no waterplane: its
 coefficients are None. The weather criterion (2008 IS Code 2.3) uses C_B in its X2
 table: for one wet hull the overall value, for several the main hull's (the largest
 displaced volume among the hulls that cross the waterplane), and says so.
@@ -24,12 +27,27 @@ from ..errors import note
 from ..hydro.body import Body
 from ..hydro.kernel import RHO_SEA, hydrostatics, upright_table
 
-__all__ = ["hull_coefficients", "hull_coefficient_rows", "criteria_block_coefficient",
+__all__ = ["hull_groups", "hull_coefficients", "hull_coefficient_rows", "criteria_block_coefficient",
            "overall_coefficient_notes", "add_hull_coefficients"]
 
 #: The keys of one hull's record.
 HULL_KEYS = ("name", "volume", "lwl", "bwl", "draft", "waterplane_area", "midship_area",
              "cb", "cm", "cp", "cwp", "submerged")
+
+
+def hull_groups(body):
+    """The hulls of ``body``: its hull components, those that touch joined into one.
+
+    Returns
+    -------
+    list of (str, list of Component)
+        Each hull's name (its components' names joined with "+") and components, in the
+        order of the body's hull components.
+    """
+    from ..geometry.contact import touch_groups
+    comps = body.hulls
+    groups = touch_groups(len(comps), getattr(body, "touching_parts", ()))
+    return [("+".join(comps[i].name for i in g), [comps[i] for i in g]) for g in groups]
 
 
 def _ratio(a, b):
@@ -79,30 +97,32 @@ def hull_coefficient_rows(body, planes, rho=RHO_SEA, results=None):
     planes = list(planes)
     out = [[] for _ in planes]
     level = all(np.allclose(p.normal, (0.0, 0.0, 1.0), rtol=0.0, atol=0.0) for p in planes)
-    for c in body.hulls:
+    groups = hull_groups(body)
+    for name, comps in groups:
         # One hull: the body itself (its tanks and windage float nothing), built once.
         # Each of several: a body of its own, whose surfaces the whole body has checked.
-        sub = body if len(body.hulls) == 1 else Body([c], source=body.source, check=False)
+        sub = body if len(groups) == 1 else Body(comps, source=body.source, check=False)
         xm = sub.x_mid
-        heights = [p.heights(c.vertices) for p in planes]
+        verts = np.concatenate([c.vertices for c in comps])
+        heights = [p.heights(verts) for p in planes]
         lo = np.array([s.min() for s in heights])
         hi = np.array([s.max() for s in heights])
         cut = np.nonzero((lo < 0.0) & (hi > 0.0))[0]
         recs = {}
-        if results is not None and len(body.hulls) == 1 and all(
+        if results is not None and len(groups) == 1 and all(
                 float(h.x_ref) == float(xm) for h in results):
             for i in np.nonzero(lo < 0.0)[0]:
-                recs[int(i)] = _record(c.name, results[int(i)], -lo[i])
+                recs[int(i)] = _record(name, results[int(i)], -lo[i])
         elif level and len(cut):
             z = np.array([planes[i].point[2] for i in cut])
             for i, h in zip(cut, upright_table(sub, z, rho=rho, x_ref=xm)):
-                recs[int(i)] = _record(c.name, h, -lo[i])
+                recs[int(i)] = _record(name, h, -lo[i])
         for i in np.nonzero(lo < 0.0)[0]:
             i = int(i)
             if i not in recs:
                 h = hydrostatics(sub, plane=planes[i], rho=rho, x_ref=xm,
                                  allow_submerged=True)
-                recs[i] = _record(c.name, h, -lo[i])
+                recs[i] = _record(name, h, -lo[i])
         for i, r in recs.items():
             out[i].append(r)
     return out
