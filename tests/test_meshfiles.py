@@ -1,12 +1,13 @@
 """Mesh file readers: numpy STL readers against trimesh; raw-coordinate and corrupt-file checks;
 contacts between shells; units."""
+import json
 import os
 
 import numpy as np
 import pytest
 import trimesh
 
-from trihydro import TrihydroError, hydrostatics, load
+from trihydro import TrihydroError, hydrostatics, load, upright_table
 from trihydro.geometry import shapes
 from trihydro.io.meshfiles import read_stl
 
@@ -426,6 +427,48 @@ def test_a_block_coefficient_above_one_says_why(tmp_path):
     h = hydrostatics(load(p), draft=0.5)
     assert h.cb == pytest.approx(2.5 / 0.5, rel=1e-12)
     assert any("cb = 5 > 1 at draft 0.5 m" in n and "z = -2 m, below it" in n for n in h.notes)
+
+
+def test_the_coefficients_take_t_from_a_keel_above_z0(tmp_path):
+    """A model placed at z = 5 m: T is read from its keel, with a note, so the box's
+    C_B, C_M (and the weather criterion's C_B) are 1, as its own per-hull record."""
+    from conftest import run_cli as run
+    v, f = shapes.box(10, 4, 3, origin=(0, 0, 5.0))
+    p = str(tmp_path / "high.stl")
+    trimesh.Trimesh(v, f, process=False).export(p)
+    h = hydrostatics(load(p), draft=6.0)
+    assert (h.cb, h.cm, h.cp) == pytest.approx((1.0, 1.0, 1.0), rel=1e-12)
+    assert any("lowest point is at z = 5 m, above z = 0" in n and "T = draft - 5 m" in n
+               for n in h.notes)
+    t = upright_table(load(p), [5.5, 6.0, 7.0])
+    assert [r.cb for r in t] == pytest.approx([1.0, 1.0, 1.0], rel=1e-12)
+    r = run("hydrostatics", p, "--draft", "6", "--format", "json")
+    assert r.returncode == 0 and "T = draft - 5 m" in r.stderr
+    row = json.loads(r.stdout)["rows"][0]
+    assert row["cb_criteria"] == pytest.approx(1.0, rel=1e-12)
+    assert row["hulls"][0]["cb"] == pytest.approx(1.0, rel=1e-12)
+
+
+def test_upside_down_coefficients_take_the_depth_of_the_deepest_wet_point():
+    from trihydro import Body, Component
+    body = Body([Component("box", "hull", *shapes.box(10, 4, 3))])
+    h = hydrostatics(body, draft=2.0, heel=180.0)          # z 2..3 wet: 1 m deep
+    assert h.volume == pytest.approx(40.0, rel=1e-12)
+    assert (h.cb, h.cm) == pytest.approx((1.0, 1.0), rel=1e-12)
+    assert not any("lowest point" in n for n in h.notes)
+
+
+def test_round_off_above_one_at_a_vanishing_draft_is_no_note(tmp_path):
+    from conftest import run_cli as run
+    v, f = shapes.box(10, 4, 3)
+    p = str(tmp_path / "box.stl")
+    trimesh.Trimesh(v, f, process=False).export(p)
+    h = hydrostatics(load(p), draft=1e-9)
+    assert h.cb == pytest.approx(1.0, rel=1e-6)
+    assert not any("> 1" in n for n in h.notes)
+    r = run("hydrostatics", p, "--draft", "1e-9", "--format", "json")
+    assert r.returncode == 0 and "> 1" not in r.stderr
+    assert json.loads(r.stdout)["rows"][0]["coefficient_notes"] == []
 
 
 # -- overlaps and non-manifold edges ---------------------------------------------------

@@ -25,12 +25,13 @@ import numpy as np
 
 from ..geometry.clip import chain_loops, clip_tips, lone_tips, wet_codes
 from ..constants import G, RHO_SEA
-from ..errors import TrihydroError, note
+from ..errors import TrihydroError
 from ..geometry.moments import NCOL, moments_cm, to_plane_batch, weighted_moments_cm
 from ..geometry.plane import Plane
 from ..geometry.contact import wet_areas
 from ..geometry.tree import ranges_to_indices
 from .dry import check_open_edges, heights  # noqa: F401 -- re-exported
+from .form import above_one, coefficient_depth, note_coefficients, note_keel, upright_depths
 from .sections import section_segments, submerged_section_area, submerged_section_areas
 
 
@@ -291,8 +292,8 @@ def properties_batch(body, planes, mom, seg, keys, row, depth, rho, x_ref, secti
     row : ndarray of int, shape (S,)
         Plane index of each segment, sorted.
     depth : ndarray, shape (D,)
-        The T of the coefficients: the draft from z = 0 where it is positive, else the
-        depth of the deepest wet point below the plane.
+        The T of the coefficients (:mod:`trihydro.hydro.form`): the draft from the keel
+        (z = 0) where it is positive, else the depth of the deepest wet point.
     rho : float
         Water density (t/m³).
     x_ref : float
@@ -331,7 +332,7 @@ def properties_batch(body, planes, mom, seg, keys, row, depth, rho, x_ref, secti
         heel, trim = pl.angles()
         cb = ratio(V[i], lwl[i] * bwl[i] * depth[i])
         cm = ratio(section_area[i], bwl[i] * depth[i])
-        if odd is None and (cb > 1.0 + 1e-9 or cm > 1.0 + 1e-9):
+        if odd is None and (above_one(body, V[i], cb) or above_one(body, V[i], cm)):
             odd = (i, cb, cm)
         sel = slice(bounds[i], bounds[i + 1])
         out.append(Hydrostatics(
@@ -347,38 +348,10 @@ def properties_batch(body, planes, mom, seg, keys, row, depth, rho, x_ref, secti
             polygon={k: float(v[i]) for k, v in poly.items()}, x_ref=float(x_ref),
             segments=seg[sel], keys=keys[sel]))
     if odd is not None:
-        _note_coefficients(body, out[odd[0]], odd[1], odd[2])
+        note_coefficients(body, out[odd[0]], odd[1], odd[2])
+    if out:
+        note_keel(body, out[0])
     return out
-
-
-def _note_coefficients(body, h, cb, cm):
-    """Say why a form coefficient is above 1 (T is taken from z = 0, the baseline)."""
-    what = ("cb = %s" % _above_one(cb)) if cb > 1 else ("cm = %s" % _above_one(cm))
-    if body.lo[2] < -1e-9 * max(1.0, float(np.ptp(body.vertices[:, 2]))):
-        why = ("the coefficients take T from z = 0 (the baseline), and this model reaches "
-               "z = %.4g m, below it: is z = 0 its keel? (move the model so that it is)"
-               % body.lo[2])
-    elif body.lo[2] > 1e-9:
-        why = ("the coefficients take T from z = 0 (the baseline), and this model's lowest "
-               "point is at z = %.4g m, above it: T is then the depth of the deepest wet point "
-               "only where the plane is under z = 0" % body.lo[2])
-    else:
-        why = ("the hull under water reaches beyond the waterline's length or breadth "
-               "(L·B·T is the waterline's box down to z = 0)")
-    # A trimmed plane's draft depends on where it is read: say where (x_ref).
-    level = abs(float(h.plane.normal[0])) < 1e-12
-    where = "" if level else " at x = %.4g m" % h.x_ref
-    note(h.notes, "%s: %s > 1 at draft %.4g m%s: %s"
-         % (body.source or "model", what, h.draft, where, why))
-
-
-def _above_one(v):
-    """``v`` (> 1) with the digits that show it above 1: 1.000152 is not "1"."""
-    for digits in range(4, 13):
-        text = "%.*g" % (digits, v)
-        if float(text) > 1.0:
-            return text
-    return repr(float(v))
 
 
 # ---------------------------------------------------------------------------------------
@@ -639,9 +612,9 @@ def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, 
         Q = plane.frame()
         sec = section_segments(body, q, Q[0])
         am = submerged_section_area(sec, q, Q)
-    # The T of the coefficients: the draft from z = 0 (the moulded baseline, so that a
-    # sonar dome below it does not count), else the depth of the deepest wet point.
-    depth = d if math.isfinite(d) and d > 0 else (-smin if smin < 0 else 0.0)
+    # The T of the coefficients: the draft from the keel, z = 0 (the moulded baseline, so
+    # that a sonar dome below it does not count), else the deepest wet point's depth.
+    depth = coefficient_depth(body, k, d, smin)
     return properties_batch(body, [plane], mom[None], seg, keys,
                             np.zeros(len(seg), dtype=np.int64), [depth], rho, x_ref, [am])[0]
 
@@ -776,5 +749,5 @@ def upright_table(body, drafts, rho=RHO_SEA, x_ref=None):
     am = submerged_section_areas(sec, d)
     k = np.array([0.0, 0.0, 1.0])
     planes = [Plane([x_ref, 0.0, t], k) for t in d]
-    depth = np.where(d > 0, d, d - body.lo[2])           # the T of the coefficients
+    depth = upright_depths(body, d)                      # the T of the coefficients
     return properties_batch(body, planes, mom, seg, keys, j, depth, rho, x_ref, am)

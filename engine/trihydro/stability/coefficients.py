@@ -19,15 +19,18 @@ displaced volume among the hulls that cross the waterplane), and says so.
 """
 from __future__ import annotations
 
+import contextlib
 import math
 
 import numpy as np
 
-from ..errors import note
+from ..errors import muted, note
 from ..hydro.body import Body
+from ..hydro.form import KEEL_NOTE, above_one, keel_level
 from ..hydro.kernel import RHO_SEA, hydrostatics, upright_table
 
-__all__ = ["hull_groups", "hull_coefficients", "hull_coefficient_rows", "criteria_block_coefficient",
+__all__ = ["hull_groups", "hull_coefficients", "hull_coefficient_rows",
+           "criteria_block_coefficient",
            "overall_coefficient_notes", "add_hull_coefficients"]
 
 #: The keys of one hull's record.
@@ -98,34 +101,42 @@ def hull_coefficient_rows(body, planes, rho=RHO_SEA, results=None):
     out = [[] for _ in planes]
     level = all(np.allclose(p.normal, (0.0, 0.0, 1.0), rtol=0.0, atol=0.0) for p in planes)
     groups = hull_groups(body)
-    for name, comps in groups:
-        # One hull: the body itself (its tanks and windage float nothing), built once.
-        # Each of several: a body of its own, whose surfaces the whole body has checked.
-        sub = body if len(groups) == 1 else Body(comps, source=body.source, check=False)
-        xm = sub.x_mid
-        verts = np.concatenate([c.vertices for c in comps])
-        heights = [p.heights(verts) for p in planes]
-        lo = np.array([s.min() for s in heights])
-        hi = np.array([s.max() for s in heights])
-        cut = np.nonzero((lo < 0.0) & (hi > 0.0))[0]
-        recs = {}
-        if results is not None and len(groups) == 1 and all(
-                float(h.x_ref) == float(xm) for h in results):
-            for i in np.nonzero(lo < 0.0)[0]:
-                recs[int(i)] = _record(name, results[int(i)], -lo[i])
-        elif level and len(cut):
-            z = np.array([planes[i].point[2] for i in cut])
-            for i, h in zip(cut, upright_table(sub, z, rho=rho, x_ref=xm)):
-                recs[int(i)] = _record(name, h, -lo[i])
-        for i in np.nonzero(lo < 0.0)[0]:
-            i = int(i)
-            if i not in recs:
-                h = hydrostatics(sub, plane=planes[i], rho=rho, x_ref=xm,
-                                 allow_submerged=True)
-                recs[i] = _record(name, h, -lo[i])
-        for i, r in recs.items():
-            out[i].append(r)
+    # A hull of several keeps its own T_i; its body's keel is not the model's (an ama).
+    with (muted(KEEL_NOTE) if len(groups) > 1 else contextlib.nullcontext()):
+        for name, comps in groups:
+            _hull_rows(body, planes, rho, results, groups, name, comps, level, out)
     return out
+
+
+def _hull_rows(body, planes, rho, results, groups, name, comps, level, out):
+    """One hull's records at ``planes``, added to ``out`` (see
+    :func:`hull_coefficient_rows`)."""
+    # One hull: the body itself (its tanks and windage float nothing), built once.
+    # Each of several: a body of its own, whose surfaces the whole body has checked.
+    sub = body if len(groups) == 1 else Body(comps, source=body.source, check=False)
+    xm = sub.x_mid
+    verts = np.concatenate([c.vertices for c in comps])
+    heights = [p.heights(verts) for p in planes]
+    lo = np.array([s.min() for s in heights])
+    hi = np.array([s.max() for s in heights])
+    cut = np.nonzero((lo < 0.0) & (hi > 0.0))[0]
+    recs = {}
+    if results is not None and len(groups) == 1 and all(
+            float(h.x_ref) == float(xm) for h in results):
+        for i in np.nonzero(lo < 0.0)[0]:
+            recs[int(i)] = _record(name, results[int(i)], -lo[i])
+    elif level and len(cut):
+        z = np.array([planes[i].point[2] for i in cut])
+        for i, h in zip(cut, upright_table(sub, z, rho=rho, x_ref=xm)):
+            recs[int(i)] = _record(name, h, -lo[i])
+    for i in np.nonzero(lo < 0.0)[0]:
+        i = int(i)
+        if i not in recs:
+            h = hydrostatics(sub, plane=planes[i], rho=rho, x_ref=xm,
+                             allow_submerged=True)
+            recs[i] = _record(name, h, -lo[i])
+    for i, r in recs.items():
+        out[i].append(r)
 
 
 def _main_hull(hulls):
@@ -160,15 +171,19 @@ def criteria_block_coefficient(body, plane, overall_cb, rho=RHO_SEA, hulls=None,
     return main["cb"], 'hull "%s"' % main["name"], hulls, notes
 
 
-def overall_coefficient_notes(row, hulls):
+def overall_coefficient_notes(row, hulls, body=None):
     """Where the overall coefficients of a hydrostatics row have no meaning, and why.
 
     Parameters
     ----------
     row : dict
-        The row's ``cb``, ``cm``, ``cp``, ``cwp``, ``midship_area``, ``x_ref``.
+        The row's ``cb``, ``cm``, ``cp``, ``cwp``, ``midship_area``, ``x_ref`` (and
+        ``volume``).
     hulls : list of dict
         Its per-hull records (:func:`hull_coefficients`).
+    body : Body, optional
+        Gives the round-off a coefficient may exceed 1 by at a vanishing draft, and the
+        level T is read from (:mod:`trihydro.hydro.form`).
 
     Returns
     -------
@@ -179,15 +194,24 @@ def overall_coefficient_notes(row, hulls):
         out.append("%d hulls in the water: the overall Cb, Cm, Cp and Cwp divide by the "
                    "envelope of all of them (LWL x BWL of the whole waterplane) and describe "
                    "none; see the coefficients per hull" % len(hulls))
+    if body is None:
+        def over_one(v):
+            return v > 1.0 + 1e-9
+        z0 = 0.0
+    else:
+        def over_one(v):
+            return above_one(body, row.get("volume", 0.0), v)
+        z0 = keel_level(body)
     over = [(k, row.get(k)) for k in ("cb", "cm", "cp", "cwp")
-            if row.get(k) is not None and row[k] > 1.0 + 1e-9]
+            if row.get(k) is not None and over_one(row[k])]
+    t_from = "T from z = 0" if z0 == 0.0 else "T from the keel, z = %.4g m" % z0
     for k, v in over:
         why = {"cp": "the section at x_ref = %.4g m (Ax = %.4g m2) is smaller than the mean "
                      "section V/LWL: it cuts %s" % (
                          row.get("x_ref", math.nan), row.get("midship_area", math.nan),
                          "only part of the hulls" if len(hulls) > 1 else "a narrow part"),
-               "cm": "Ax at x_ref exceeds BWL x T (T from z = 0)",
-               "cb": "V exceeds LWL x BWL x T (T from z = 0)",
+               "cm": "Ax at x_ref exceeds BWL x T (%s)" % t_from,
+               "cb": "V exceeds LWL x BWL x T (%s)" % t_from,
                "cwp": "the waterplane exceeds LWL x BWL"}[k]
         out.append("overall %s = %.4g > 1 has no meaning as a fullness: %s"
                    % (k.capitalize(), v, why))
@@ -215,5 +239,6 @@ def add_hull_coefficients(body, rows, results, rho=RHO_SEA):
                                                  hulls=hulls, say=False)[:2]
         r["hulls"] = [{k: x[k] for k in HULL_KEYS} for x in hulls]
         r["cb_criteria"], r["cb_criteria_from"] = cb, cb_from
-        r["coefficient_notes"] = overall_coefficient_notes(dict(r, x_ref=h.x_ref), hulls)
+        r["coefficient_notes"] = overall_coefficient_notes(dict(r, x_ref=h.x_ref), hulls,
+                                                           body)
     return rows
