@@ -146,14 +146,15 @@ def test_the_solves_of_a_run_are_budgeted_before_the_first(box_stl, capsys):
         "--max-solves N)" in capsys.readouterr().err
     assert main(["gz", box_stl] + load + ["--heel", "0:60:30", "--max-solves", "3",
                                           "--format", "json"]) == 0
-    # A larger model gets fewer: a solve costs about its triangles.
-    assert solve_limit(12) == solve_limit(10000) == 20000 and solve_limit(116000) == 1724
+    # A larger model gets fewer, as the square root of its triangles (a solve's cost).
+    assert solve_limit(12) == solve_limit(10000) == 20000
+    assert solve_limit(116000) == 5872 and solve_limit(10 ** 6) == 2000
     with pytest.raises(TrihydroError) as e:
-        check_solves(1725, 116000, "kn")
-    assert str(e.value) == ("kn: 1725 solves on a model of 116000 triangles, more than the "
-                            "limit of 1724 (20000 up to 10000 triangles, fewer on a larger "
+        check_solves(5873, 116000, "kn")
+    assert str(e.value) == ("kn: 5873 solves on a model of 116000 triangles, more than the "
+                            "limit of 5872 (20000 up to 10000 triangles, fewer on a larger "
                             "model; raise it with --max-solves N)")
-    check_solves(1724, 116000, "kn")
+    check_solves(5872, 116000, "kn")
 
 
 def test_criteria(wigley_stl, tmp_path):

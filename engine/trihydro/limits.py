@@ -26,8 +26,9 @@ MAX_COORDINATE = 1e50
 MAX_STAGES = 200
 #: The most equilibrium solves (a heel of a GZ curve, a mass × heel of a KN table, a fill
 #: of a ballast sweep) a run may make on a model of up to SOLVE_TRIANGLES triangles; on a
-#: larger one the limit falls in proportion, since a solve costs about its triangles (1 to
-#: 2 ms on a 12-triangle box, about 10 ms on the 12 698-triangle trimaran): a few minutes
+#: larger one the limit falls as the square root of its triangles, as a solve's cost grows
+#: (the tree finds the triangles a plane cuts; free-trim GZ of Wigley hulls: 1.2 ms a
+#: solve at 8k triangles, 2.7 at 82k, 10 at 0.8 M, 68 at 8 M): some 20 to 50 s of solves
 #: at most, where --max-points alone let a run take hours.
 MAX_SOLVES = 20000
 SOLVE_TRIANGLES = 10000
@@ -56,7 +57,8 @@ def solve_limit(triangles, limit=None):
     :data:`SOLVE_TRIANGLES` triangles."""
     if limit is not None:
         return int(limit)
-    return max(1, MAX_SOLVES * SOLVE_TRIANGLES // max(int(triangles), SOLVE_TRIANGLES))
+    return max(1, int(MAX_SOLVES * math.sqrt(SOLVE_TRIANGLES
+                                             / max(int(triangles), SOLVE_TRIANGLES))))
 
 
 def check_solves(solves, triangles, what, limit=None, option="--max-solves"):
