@@ -530,3 +530,16 @@ def test_filling_a_tank_outside_the_hull_or_two_that_overlap_is_an_error():
                             'fluid there would count twice; fill only one of them')
     parse_loading(dict(base, tanks={"A": {"fill": 0.5, "density": 1.0}}), "l.json"
                   ).resolve(two)
+
+
+def test_keyword_values_are_read_in_any_case():
+    # One rule for the file's keywords: "SHIFT" and " Max " as "Level" always were.
+    a = parse_loading(cond(fluids={"method": "SHIFT", "fsm_trim": "Level"},
+                           tanks__WB1__free_surface=" Max "), "l.json")
+    b = parse_loading(cond(fluids={"method": "shift", "fsm_trim": "level"},
+                           tanks__WB1__free_surface="max"), "l.json")
+    assert (a.method, a.fsm_trim) == (b.method, b.fsm_trim) == ("shift", "level")
+    assert [t.free_surface for t in a.tanks] == [t.free_surface for t in b.tanks]
+    assert "max" in [t.free_surface for t in a.tanks]
+    with pytest.raises(TrihydroError, match=r"method"):
+        parse_loading(cond(fluids={"method": "shifty"}), "l.json")

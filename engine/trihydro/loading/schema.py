@@ -335,7 +335,7 @@ def parse_into(lc, data, source="loading", text="", fmt="json"):
             perm = _number(W, path + ("permeability",), t)
             if not (0.0 < perm <= 1.0):
                 raise W.error(path + ("permeability",), "out of range (0, 1]", perm)
-        fs = t.get("free_surface", "actual")
+        fs = _keyword(t.get("free_surface", "actual"))
         if fs not in FREE_SURFACE:
             raise W.error(path + ("free_surface",), "must be one of %s"
                           % ", ".join('"%s"' % x for x in FREE_SURFACE), fs)
@@ -350,10 +350,10 @@ def parse_into(lc, data, source="loading", text="", fmt="json"):
         raise W.error(("fluids",), "must be a table", fl)
     _unknown(W, ("fluids",), fl, _FLUIDS_KEYS)
     if "method" in fl:
-        if fl["method"] not in METHODS:
+        if _keyword(fl["method"]) not in METHODS:
             raise W.error(("fluids", "method"), 'must be "fsm" (free-surface correction) or '
                           '"shift" (actual fluid shift)', fl["method"])
-        lc.method = fl["method"]
+        lc.method = _keyword(fl["method"])
     if "nominally_full" in fl:
         v = _number(W, ("fluids", "nominally_full"), fl)
         if not (0.0 < v <= 1.0):
@@ -366,6 +366,12 @@ def parse_into(lc, data, source="loading", text="", fmt="json"):
         except TrihydroError as exc:
             raise W.error(("fluids", "fsm_trim"), str(exc), v)
     return lc
+
+
+def _keyword(v):
+    """A keyword value as the file's rule reads it: in any case, blanks around ignored
+    ("SHIFT", " Max " and "Level" alike); anything but a string as it is."""
+    return v.strip().lower() if isinstance(v, str) else v
 
 
 def check_fsm_trim(v):
