@@ -483,3 +483,36 @@ def test_small_paths_of_the_moments_and_the_tips_give_the_same_bits(monkeypatch)
                 assert np.array_equal(x.view(np.uint8), y.view(np.uint8))
             else:
                 assert x == y
+
+
+def _clipped_rectangle_area(y0, y1, z0, z1, a, b, c):
+    """Area of the rectangle [y0, y1] x [z0, z1] where a y + b z < c (polygon clipping)."""
+    poly = [(y0, z0), (y1, z0), (y1, z1), (y0, z1)]
+    out = []
+    for i in range(4):
+        p, q = poly[i], poly[(i + 1) % 4]
+        fp, fq = a * p[0] + b * p[1] - c, a * q[0] + b * q[1] - c
+        if fp < 0:
+            out.append(p)
+        if (fp < 0) != (fq < 0):
+            t = fp / (fp - fq)
+            out.append((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])))
+    return 0.5 * abs(sum(out[i][0] * out[(i + 1) % len(out)][1]
+                         - out[(i + 1) % len(out)][0] * out[i][1] for i in range(len(out))))
+
+
+@pytest.mark.parametrize("normal", [(0, 0, 1), (-0.3, 0.2, 0.9), (-1, 0, 1e-8),
+                                    (-1, 0, 1e-9), (-1, 0.4, 1e-12), (0.2, 1.0, 0.0),
+                                    (0.5, -0.6, -0.6), (-1, 1e-13, 0)])
+def test_the_midship_area_is_the_stations_at_every_attitude(normal):
+    # The station x = 5 of a 10 x 4 x 3 box is the rectangle |y| <= 2, 0 <= z <= 3; under
+    # the plane k.(r - p) < 0 it is that rectangle clipped by k_y y + k_z z < k.p - 5 k_x.
+    # No fallback near a plane on end: the area is continuous (it was 20 m², more than the
+    # station, at k_z = 1e-9 and 4 m² at 1e-8).
+    from trihydro.geometry.plane import Plane
+    body = Body([Component("b", "hull", *shapes.box(10.0, 4.0, 3.0))])
+    k = np.asarray(normal, float) / np.linalg.norm(normal)
+    p = np.array([5.3, 0.1, 1.2])
+    h = hydrostatics(body, plane=Plane(p, k), x_ref=5.0)
+    exact = _clipped_rectangle_area(-2.0, 2.0, 0.0, 3.0, k[1], k[2], k @ p - 5.0 * k[0])
+    assert h.midship_area == pytest.approx(exact, rel=1e-12, abs=1e-12)

@@ -32,7 +32,7 @@ from ..geometry.contact import wet_areas
 from ..geometry.tree import ranges_to_indices
 from .dry import check_open_edges, heights  # noqa: F401 -- re-exported
 from .form import above_one, coefficient_depth, note_coefficients, note_keel, upright_depths
-from .sections import section_segments, submerged_section_area, submerged_section_areas
+from .sections import section_segments, station_area, submerged_section_areas
 
 
 #: Row keys of the public JSON format, in order, with their units.
@@ -599,19 +599,9 @@ def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, 
         raise TrihydroError("%s: %s; the body is fully submerged"
                             % (body.source or "model", what))
     d = plane.draft_at(x_ref)
-    q = np.array([x_ref, 0.0, d]) if math.isfinite(d) else plane.point
     k = plane.normal
-    if math.isfinite(d) and abs(k[2]) > 1e-9:
-        # The midship section is the body's station x = x_ref (vertical, whatever the
-        # trim). Its points have z' = k·(r − q) = k_y y' + k_z z' in the (y, z) plane: the
-        # shoelace in (y, z') is k_z times the area.
-        xs = np.array([1.0, 0.0, 0.0])
-        sec = section_segments(body, q, xs)
-        am = submerged_section_area(sec, q, np.array([xs, [0.0, 1.0, 0.0], k])) / k[2]
-    else:                                   # a plane on end: the section across its axis
-        Q = plane.frame()
-        sec = section_segments(body, q, Q[0])
-        am = submerged_section_area(sec, q, Q)
+    # The midship section is the body's station x = x_ref, vertical whatever the attitude.
+    am = station_area(body, plane, x_ref)
     # The T of the coefficients: the draft from the keel, z = 0 (the moulded baseline, so
     # that a sonar dome below it does not count), else the deepest wet point's depth.
     depth = coefficient_depth(body, k, d, smin)

@@ -2,7 +2,7 @@
 
 The midship section gives C_M = A_M / (B T): :func:`section_segments` cuts the hulls by
 the plane x = x_ref (any plane: the tree finds the triangles near it) into oriented
-segments, and :func:`submerged_section_area` (one waterplane) or
+segments, and :func:`station_area` (one waterplane, any attitude) or
 :func:`submerged_section_areas` (upright, many drafts at once) close them along the
 waterline chord and sum the shoelace, A = ½ Σ (y_a z_b − y_b z_a), over the wet parts.
 """
@@ -30,22 +30,35 @@ def section_segments(body, point, normal):
     return seg
 
 
-def submerged_section_area(seg, point, frame):
-    """Area of a section below a waterplane, from its oriented segments.
+def station_area(body, plane, x_ref):
+    """Submerged area of the station x = ``x_ref`` (vertical, whatever the attitude)
+    under the waterplane ``plane``, m².
 
-    The segments are clipped to z′ < 0 (z′ = height above the waterplane through
-    ``point``, along ``frame[2]``); the section is closed along the waterline chord,
-    which adds nothing to the shoelace sum about a point on that chord. Coordinates are
-    (y′, z′) along ``frame[1]`` and ``frame[2]``, right-handed about ``frame[0]``.
+    In the station's plane, the waterplane k·(r − p) = 0 is the line
+    k_y y + k_z z = c; with n = |(k_y, k_z)|, the frame e₁ = (0, k_z, −k_y)/n along it
+    and z″ = k·(r − p)/n (the distance from it, negative under water) is orthonormal and
+    right-handed about +x, so the shoelace of the wet parts in (e₁·r, z″) is the area
+    itself at every trim and heel. A waterplane square to x (n = 0: on end) leaves the
+    station wholly wet or wholly dry.
     """
+    xs = np.array([1.0, 0.0, 0.0])
+    seg = section_segments(body, np.array([float(x_ref), 0.0, 0.0]), xs)
     if len(seg) == 0:
         return 0.0
-    rel = seg - point
-    return float(_wet_shoelace(rel @ frame[1], rel @ frame[2]))
+    k = np.asarray(plane.normal, float)
+    rel = seg - np.asarray(plane.point, float)
+    n = float(np.hypot(k[1], k[2]))
+    if n <= 1e-12:
+        if float(k @ (np.array([float(x_ref), 0.0, 0.0]) - plane.point)) >= 0.0:
+            return 0.0
+        z = rel[..., 2]
+        return float(_wet_shoelace(rel[..., 1], z - (z.max() + 1.0)))
+    e1 = np.array([0.0, k[2], -k[1]]) / n
+    return float(_wet_shoelace(rel @ e1, (rel @ k) / n))
 
 
 def submerged_section_areas(seg, drafts):
-    """Upright :func:`submerged_section_area` of one section (normal +x) at many drafts.
+    """Upright :func:`station_area` of one section (normal +x) at many drafts.
 
     Parameters
     ----------
