@@ -240,6 +240,35 @@ def test_split_into_touching_components_changes_no_coefficient(axis):
         assert r1["coefficient_notes"] == r0["coefficient_notes"]
 
 
+@pytest.mark.parametrize("one_mesh", [False, True])
+def test_a_thin_rudder_sets_neither_the_waterline_length_nor_the_perpendiculars(one_mesh):
+    """A rudder blade 0.2 mm thick across the waterline (its own component, or a second
+    shell of the hull's mesh): L_WL, B_WL, MCT, the coefficients and the default AP are
+    the hull's; a note says so; its volume counts."""
+    from trihydro.hydro.references import perpendiculars
+    hull = shapes.box(10.0, 4.0, 3.0)
+    blade = shapes.box(1.0, 2e-4, 2.0, origin=(-1.0, 0, 0))
+    if one_mesh:
+        v = np.concatenate([hull[0], blade[0]])
+        body = Body([Component("hull", "hull", v,
+                               np.concatenate([hull[1], blade[1] + len(hull[0])]))])
+    else:
+        body = Body([Component("hull", "hull", *hull), Component("rudder", "hull", *blade)])
+    box = make_body(hull)
+    for heel, trim in ((0, 0), (10.0, 0.5)):
+        h0 = hydrostatics(box, draft=1.0, heel=heel, trim=trim, x_ref=5.0)
+        h1 = hydrostatics(body, draft=1.0, heel=heel, trim=trim, x_ref=5.0)
+        assert (h1.lwl, h1.bwl) == (h0.lwl, h0.bwl)
+        assert h1.volume > h0.volume
+        assert h1.mct == pytest.approx(h0.mct, rel=1e-4)
+    assert hydrostatics(body, draft=1.0).volume == pytest.approx(40.0002, rel=1e-12)
+    t = upright_table(body, [0.5, 1.0], x_ref=5.0)
+    assert [r.lwl for r in t] == [10.0, 10.0]
+    assert perpendiculars(body, say=False)[:2] == (0.0, 10.0)
+    assert any("narrower (its y extent) than 5 % of the broadest hull: an appendage" in m
+               for m in h1.notes)
+
+
 def test_two_waterplane_routes_agree():
     body = make_body(shapes.sphere(3.0, (0, 0, 3.0), n=40))
     for d, heel, trim in PLANES:

@@ -31,6 +31,7 @@ from ..geometry.plane import Plane
 from ..geometry.contact import wet_areas
 from ..geometry.tree import ranges_to_indices
 from .dry import check_open_edges, heights  # noqa: F401 -- re-exported
+from .hullparts import note_slivers, waterline_keep
 from .form import above_one, coefficient_depth, note_coefficients, note_keel, upright_depths
 from .sections import section_segments, submerged_section_area, submerged_section_areas
 
@@ -318,7 +319,9 @@ def properties_batch(body, planes, mom, seg, keys, row, depth, rho, x_ref, secti
     disp = rho * V
     shared = frames[0] if np.all(frames == frames[0]) else frames
     xy = _in_plane(seg, points, shared, row)
-    lwl, bwl = extents(xy[0], xy[1], row, D)
+    # An appendage's waterline (a rudder blade) sets neither L_WL nor B_WL.
+    keep, slivers = waterline_keep(body, keys, row, D)
+    lwl, bwl = extents(xy[0][keep], xy[1][keep], row[keep], D)
     poly = polygon_properties(seg, points, shared, row, D, xy=xy)
     bounds = np.searchsorted(row, np.arange(D + 1))
     g = rho * G
@@ -347,6 +350,8 @@ def properties_batch(body, planes, mom, seg, keys, row, depth, rho, x_ref, secti
             rho=float(rho), force=g * c["force"][i], moment=g * c["moment"][i],
             polygon={k: float(v[i]) for k, v in poly.items()}, x_ref=float(x_ref),
             segments=seg[sel], keys=keys[sel]))
+    if slivers:
+        note_slivers(body, out[0].notes, slivers)
     if odd is not None:
         note_coefficients(body, out[odd[0]], odd[1], odd[2])
     if out:

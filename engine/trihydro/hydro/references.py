@@ -117,13 +117,17 @@ def _design_waterline_ends(body):
     import numpy as np
 
     from ..geometry.plane import Plane
+    from .hullparts import waterline_keep
     from .kernel import wet_moments
     design = _meta_number(body, "trihydro.design_draft")
     z = design if design is not None else 0.5 * (body.lo[2] + body.hi[2])
     plane = Plane([0.0, 0.0, z], [0.0, 0.0, 1.0])
-    _, seg, _ = wet_moments(body, plane)
+    _, seg, keys = wet_moments(body, plane)
+    seg = np.asarray(seg)
     if len(seg):
-        x = np.asarray(seg)[..., 0]
+        # An appendage's waterline (a rudder blade) is not the hull's end.
+        keep = waterline_keep(body, keys, np.zeros(len(seg), np.int64), 1)[0]
+        x = seg[keep][..., 0]
         return float(x.min()), float(x.max()), (
             "design waterline (z = %.4g m)" % z if design is not None
             else "waterline at mid-depth (z = %.4g m; no trihydro.design_draft)" % z)

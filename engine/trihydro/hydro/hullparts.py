@@ -1,0 +1,163 @@
+"""The hulls of a body, shell by shell: which shells make one hull, and which are slivers.
+
+A hull is not a component. A catamaran exported as one mesh is one component of two
+separate closed shells, and a hull built from joined solids is several components that
+touch. :func:`hull_pieces` groups the closed shells of all hull components into hulls:
+shells that share a vertex (meeting along an edge), whose faces touch (coincident faces
+facing each other, :attr:`Body.touching_shells`), or one inside the other's box in one
+component (a void in its solid) are one hull; the others are hulls of their own.
+
+The waterline's length and breadth (L_WL, B_WL, and the default AP and FP) are those of
+the hull proper. A shell narrower (its y extent) than :data:`SLIVER` of the broadest
+shell is an appendage (a rudder blade, a skeg, a strut, a fin crossing the water):
+:func:`waterline_keep` leaves its waterline out of those extents (its volume, waterplane
+area and inertia still count). A plane that wets only appendages keeps them.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import note
+from ..geometry.contact import touch_groups
+
+#: A shell whose breadth (y extent) is below this fraction of the broadest shell's is an
+#: appendage: its waterline sets neither L_WL nor B_WL nor the default AP/FP.
+SLIVER = 0.05
+
+
+def shell_offsets(body):
+    """Offsets (C + 1,) of each hull component's shells in the body's shell numbering."""
+    return np.cumsum([0] + [int(np.max(c.shell)) + 1 if hasattr(c, "shell") else 1
+                            for c in body.hulls])
+
+
+def vertex_shells(body):
+    """The shell (body numbering) of each of ``body.vertices`` (N,), cached."""
+    vs = body.__dict__.get("_vertex_shell")
+    if vs is None:
+        vs = np.zeros(len(body.vertices), np.int64)
+        offs = np.cumsum([0] + [len(c.vertices) for c in body.hulls])
+        for c, o, so in zip(body.hulls, offs[:-1], shell_offsets(body)[:-1]):
+            sh = getattr(c, "shell", np.zeros(len(c.faces), np.int64))
+            vs[c.faces.reshape(-1) + o] = np.repeat(sh, 3) + so
+        body.__dict__["_vertex_shell"] = vs
+    return vs
+
+
+def hull_pieces(body):
+    """The hulls of ``body`` as groups of (component index, its shells).
+
+    Returns
+    -------
+    list of list of (int, ndarray of int)
+        Per hull, in the order of its first shell: the hull components it takes shells
+        from (index into ``body.hulls``) and those shells (the component's numbering).
+    """
+    hulls = body.hulls
+    offs = shell_offsets(body)
+    pairs = set(getattr(body, "touching_shells", ()))
+    for c, so in zip(hulls, offs[:-1]):
+        sh = getattr(c, "shell", None)
+        if sh is None or int(sh.max()) == 0:
+            continue
+        # Shells that share a vertex: each face's shell with its vertices' least shell.
+        low = np.full(len(c.vertices), np.iinfo(np.int64).max)
+        np.minimum.at(low, c.faces.reshape(-1), np.repeat(sh, 3))
+        fs = np.repeat(sh, 3)
+        lv = low[c.faces.reshape(-1)]
+        for a, b in set(zip(fs[fs != lv].tolist(), lv[fs != lv].tolist())):
+            pairs.add((a + so, b + so))
+        # A shell inside another's box (a void in its solid) belongs to it.
+        S = int(sh.max()) + 1
+        r = c.vertices[c.faces]
+        lo = np.full((S, 3), np.inf)
+        hi = np.full((S, 3), -np.inf)
+        np.minimum.at(lo, sh, r.min(axis=1))
+        np.maximum.at(hi, sh, r.max(axis=1))
+        inside = (np.all(lo[:, None] >= lo[None], axis=2)
+                  & np.all(hi[:, None] <= hi[None], axis=2))
+        np.fill_diagonal(inside, False)
+        for a, b in zip(*np.nonzero(inside)):
+            pairs.add((int(a) + so, int(b) + so))
+    part = np.repeat(np.arange(len(hulls)), np.diff(offs))
+    out = []
+    for g in touch_groups(int(offs[-1]), pairs):
+        g = np.asarray(g)
+        out.append([(int(p), g[part[g] == p] - offs[p]) for p in np.unique(part[g])])
+    return out
+
+
+def sliver_shells(body):
+    """Which shells (body numbering) are appendages: a breadth (y extent) below
+    :data:`SLIVER` of the broadest shell's (bool array, cached)."""
+    thin = body.__dict__.get("_sliver_shells")
+    if thin is None:
+        S = int(shell_offsets(body)[-1])
+        y = body.vertices[:, 1]
+        vs = vertex_shells(body)
+        lo = np.full(S, np.inf)
+        hi = np.full(S, -np.inf)
+        np.minimum.at(lo, vs, y)
+        np.maximum.at(hi, vs, y)
+        b = np.where(hi >= lo, hi - lo, 0.0)
+        thin = b < SLIVER * b.max() if S > 1 else np.zeros(S, bool)
+        body.__dict__["_sliver_shells"] = thin
+    return thin
+
+
+def waterline_keep(body, keys, row, nrows):
+    """Which waterline segments set L_WL and B_WL: not an appendage's
+    (:func:`sliver_shells`), unless only appendages are wet at that plane.
+
+    Parameters
+    ----------
+    body : Solid
+        A body of hull components (any other solid keeps every segment).
+    keys : ndarray of int, shape (S, 2)
+        The segments' keys (a vertex index, or an edge's ``nv + a·nv + b``).
+    row : ndarray of int, shape (S,)
+        Plane of each segment.
+    nrows : int
+
+    Returns
+    -------
+    keep : ndarray of bool, shape (S,)
+    slivers : list of int
+        The shells left out somewhere.
+    """
+    keep = np.ones(len(row), bool)
+    if not len(row) or not getattr(body, "hulls", None) or int(shell_offsets(body)[-1]) < 2:
+        return keep, []
+    thin = sliver_shells(body)
+    if not thin.any():
+        return keep, []
+    nv = len(body.vertices)
+    k = np.asarray(keys)[:, 0]
+    vert = np.clip(np.where(k < nv, k, (k - nv) // max(nv, 1)), 0, nv - 1)
+    shell = vertex_shells(body)[vert]
+    keep = ~thin[shell]
+    # A plane that wets only appendages keeps them (they are all its waterline).
+    kept = np.bincount(np.asarray(row)[keep], minlength=nrows) > 0
+    keep |= ~kept[row]
+    return keep, sorted(set(shell[~keep].tolist()))
+
+
+def shell_name(body, shell):
+    """'component "NAME"' (or its shell) of a shell in the body's numbering."""
+    offs = shell_offsets(body)
+    p = int(np.searchsorted(offs, shell, side="right")) - 1
+    c = body.hulls[p]
+    return ('component "%s"' % c.name if offs[p + 1] - offs[p] == 1
+            else 'shell %d of component "%s"' % (shell - offs[p], c.name))
+
+
+def note_slivers(body, notes, slivers):
+    """The note on the appendages :func:`waterline_keep` left out of L_WL and B_WL
+    (``slivers``: their shells), the same at every plane."""
+    names = sorted({shell_name(body, s) for s in slivers})
+    note(notes, "%s: %s is narrower (its y extent) than %g %% of the broadest hull: an "
+         "appendage (a rudder blade, a strut); its waterline is left out of L_WL and B_WL "
+         "(so of MCT and the form coefficients) and of the default AP and FP, its volume "
+         "counts"
+         % (body.source or "model", " and ".join(names[:4]) + (" ..." if len(names) > 4
+                                                              else ""), 100 * SLIVER))
