@@ -524,3 +524,38 @@ def test_a_hull_split_into_touching_parts_has_the_whole_ones_criteria(tmp_path, 
                 assert y[k] is None, (x["id"], k)
             else:
                 assert y[k] == pytest.approx(x[k], rel=1e-9, abs=1e-12), (x["id"], k)
+
+
+def test_a_catamaran_meshed_as_one_component_has_the_two_components_criteria(tmp_path):
+    """Two closed shells of one component are two hulls: the weather criterion takes the
+    main hull's C_B (not the envelope's 0.5) and every criterion is the same as with the
+    two hulls as two components (findingsC F20)."""
+    port = shapes.box(10.0, 2.0, 3.0, origin=(0, -3.0, 0))
+    stbd = shapes.box(10.0, 2.0, 3.0, origin=(0, 3.0, 0))
+    comps = {"two": [("port", *port), ("stbd", *stbd)],
+             "one": [("cat", np.concatenate([port[0], stbd[0]]),
+                      np.concatenate([port[1], stbd[1] + len(port[0])]))]}
+    out = {}
+    for key, parts in comps.items():
+        path = tmp_path / ("%s.json" % key)
+        path.write_text(json.dumps({"units": "m", "components": [
+            {"name": n, "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}
+            for n, v, f in parts]}))
+        r = run("criteria", path, "--mass", 41, "--cog", "5,0,1.5", "--weather",
+                "--format", "json")
+        assert r.returncode == 0, r.stderr
+        out[key] = json.loads(r.stdout)
+    a, b = out["two"], out["one"]
+    assert b["weather_defaults"]["block_coefficient"] == pytest.approx(1.0, rel=1e-12)
+    assert b["weather_defaults"]["block_coefficient_from"] == 'hull "cat:0"'
+    for k in ("block_coefficient", "length_wl", "breadth", "draft", "gm", "kg"):
+        assert b["weather_defaults"][k] == pytest.approx(a["weather_defaults"][k],
+                                                         rel=1e-12), k
+    assert b["summary"]["theta_d"] == pytest.approx(a["summary"]["theta_d"], abs=1e-9)
+    for x, y in zip(a["results"], b["results"]):
+        assert (y["id"], y["verdict"]) == (x["id"], x["verdict"])
+        for k in ("required", "actual"):
+            if x[k] is None:
+                assert y[k] is None, (x["id"], k)
+            else:
+                assert y[k] == pytest.approx(x[k], rel=1e-9, abs=1e-12), (x["id"], k)

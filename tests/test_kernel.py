@@ -269,6 +269,39 @@ def test_a_thin_rudder_sets_neither_the_waterline_length_nor_the_perpendiculars(
                for m in h1.notes)
 
 
+def test_a_catamaran_meshed_as_one_component_has_the_two_components_coefficients():
+    """Two separate closed shells of one hull component are two hulls (and a void stays
+    with its solid): every per-hull record, the weather criterion's C_B and the notes
+    are those of the same hulls given as two components."""
+    from trihydro.stability.coefficients import add_hull_coefficients
+    port = shapes.box(10.0, 2.0, 3.0, origin=(0, -3.0, 0), n=(2, 1, 1))
+    stbd = shapes.box(10.0, 2.0, 3.0, origin=(0, 3.0, 0), n=(1, 2, 1))
+    void = shapes.box(2.0, 1.0, 1.0, origin=(4.0, 3.0, 1.5))
+    stbd = (np.concatenate([stbd[0], void[0]]),
+            np.concatenate([stbd[1], void[1][:, ::-1] + len(stbd[0])]))
+    two = Body([Component("port", "hull", *port), Component("stbd", "hull", *stbd)])
+    one = Body([Component("cat", "hull", np.concatenate([port[0], stbd[0]]),
+                          np.concatenate([port[1], stbd[1] + len(port[0])]))])
+    planes = [Plane.from_draft(d, heel, trim, 5.0)
+              for d, heel, trim in ((1.0, 0, 0), (1.0, 5.0, 0), (2.0, 20.0, 3.0),
+                                    (2.5, 0, 0))]
+    rows = []
+    for body in (two, one):
+        res = [hydrostatics(body, plane=p, x_ref=5.0) for p in planes]
+        rows.append(add_hull_coefficients(body, [h.as_row() for h in res], res))
+    for r0, r1 in zip(*rows):
+        assert [h["name"] for h in r1["hulls"]] == ["cat:0", "cat:1,2"]   # 2: the void
+        assert len(r0["hulls"]) == 2
+        for h0, h1 in zip(r0["hulls"], r1["hulls"]):
+            for k in ("volume", "lwl", "bwl", "draft", "cb", "cm", "cp", "cwp"):
+                assert h1[k] == pytest.approx(h0[k], rel=1e-11), k
+        assert r1["cb_criteria"] == pytest.approx(r0["cb_criteria"], rel=1e-11)
+        assert r0["cb_criteria_from"] == 'hull "port"'
+        assert r1["cb_criteria_from"] == 'hull "cat:0"'
+        assert r1["coefficient_notes"] == r0["coefficient_notes"]
+        assert r1["coefficient_notes"][0].startswith("2 hulls in the water")
+
+
 def test_two_waterplane_routes_agree():
     body = make_body(shapes.sphere(3.0, (0, 0, 3.0), n=40))
     for d, heel, trim in PLANES:

@@ -519,6 +519,7 @@ class Solid:
         self.contact_area = area
         part_of = np.concatenate([np.full(o1 - o0, i) for i, (o0, o1)
                                   in enumerate(zip(offs[:-1], offs[1:]))])
+        self.touching_shells = {(int(min(a, b)), int(max(a, b))) for a, b in touching}
         self.touching_parts = {tuple(sorted((int(part_of[a]), int(part_of[b]))))
                                for a, b in touching if part_of[a] != part_of[b]}
         names = sorted({tuple(sorted({self.part_names[part_of[a]], self.part_names[part_of[b]]}))

@@ -161,3 +161,39 @@ def note_slivers(body, notes, slivers):
          "counts"
          % (body.source or "model", " and ".join(names[:4]) + (" ..." if len(names) > 4
                                                               else ""), 100 * SLIVER))
+
+
+def hull_components(body):
+    """The hulls of ``body`` (:func:`hull_pieces`) as components.
+
+    Returns
+    -------
+    list of (str, list of Component)
+        Each hull's name and components: a hull component whole where all its shells are
+        in that hull, else a component of the shells that are (named ``NAME:i`` or
+        ``NAME:i,j``); the names of a hull's parts joined with "+".
+    """
+    from ..geometry.topology import Edges, compact
+    from .body import Component
+    out = []
+    for group in hull_pieces(body):
+        names, comps = [], []
+        for p, shells in group:
+            c = body.hulls[p]
+            sh = getattr(c, "shell", np.zeros(len(c.faces), np.int64))
+            if len(shells) == int(sh.max()) + 1:
+                names.append(c.name)
+                comps.append(c)
+                continue
+            name = "%s:%s" % (c.name, ",".join(str(int(i)) for i in shells))
+            sel = np.isin(sh, shells)
+            v, f = compact(c.vertices, c.faces[sel])
+            part = Component(name, "hull", v, f, source=c.source, check=False)
+            part.shell = np.unique(sh[sel], return_inverse=True)[1].reshape(-1)
+            e = Edges(f, len(v))
+            part.open_edges = e.edges[e.count == 1]
+            part.nonmanifold_edges = e.edges[e.loose_edges(f, part.shell)]
+            names.append(name)
+            comps.append(part)
+        out.append(("+".join(names), comps))
+    return out

@@ -39,7 +39,9 @@ HULL_KEYS = ("name", "volume", "lwl", "bwl", "draft", "waterplane_area", "midshi
 
 
 def hull_groups(body):
-    """The hulls of ``body``: its hull components, those that touch joined into one.
+    """The hulls of ``body``: its hull components, those that touch joined into one, and
+    the separate closed shells of one component (a catamaran meshed as one) apart
+    (:func:`trihydro.hydro.hullparts.hull_components`).
 
     Returns
     -------
@@ -47,10 +49,8 @@ def hull_groups(body):
         Each hull's name (its components' names joined with "+") and components, in the
         order of the body's hull components.
     """
-    from ..geometry.contact import touch_groups
-    comps = body.hulls
-    groups = touch_groups(len(comps), getattr(body, "touching_parts", ()))
-    return [("+".join(comps[i].name for i in g), [comps[i] for i in g]) for g in groups]
+    from ..hydro.hullparts import hull_components
+    return hull_components(body)
 
 
 def _ratio(a, b):
