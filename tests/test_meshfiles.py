@@ -358,6 +358,46 @@ def test_two_touching_boxes_have_the_wetted_area_of_one(tmp_path, heel):
         assert a.wetted_area == pytest.approx(4 * 2 + 2 * (4 + 2), abs=1e-9)
 
 
+def _flip_diagonal(v, f, x):
+    """The faces ``f`` with the quad of the face at ``x`` split by its other diagonal."""
+    f = np.array(f)
+    at = np.nonzero(np.all(np.isclose(v[f][:, :, 0], x), axis=1))[0]
+    t1, t2 = f[at[0]].tolist(), f[at[1]].tolist()
+    for r in range(3):
+        p, q, o = t1[r:] + t1[:r]
+        if p in t2 and q in t2:
+            break
+    w, = [i for i in t2 if i not in (p, q)]
+    f[at[0]], f[at[1]] = (q, o, w), (o, p, w)
+    return f
+
+
+@pytest.mark.parametrize("welded", [True, False])
+def test_two_touching_boxes_in_one_mesh_with_walls_split_differently(tmp_path, welded):
+    """Two closed boxes in ONE mesh touching along x = 2, the common face split by one
+    diagonal on one side and the other on the other: a wall inside the body, left out
+    (findingsC F15); the same numbers as the boxes as two components."""
+    a = shapes.box(2, 2, 2)
+    bv, bf = shapes.box(2, 2, 2, origin=(2, 0, 0))
+    bf = _flip_diagonal(bv, bf, 2.0)
+    m = trimesh.util.concatenate([trimesh.Trimesh(*a, process=False),
+                                  trimesh.Trimesh(bv, bf, process=False)])
+    if welded:
+        m.merge_vertices()
+    p = tmp_path / "one.json"
+    p.write_text(json.dumps({"units": "m", "components": [
+        {"name": "hull", "role": "hull", "vertices": m.vertices.tolist(),
+         "faces": m.faces.tolist()}]}))
+    body = load(str(p))
+    assert any("removed 4 triangles of a wall inside the mesh" in n for n in body.notes)
+    whole = load(two_boxes(tmp_path, False))
+    for heel in (0.0, 20.0):
+        h = hydrostatics(body, draft=1.0, heel=heel)
+        h0 = hydrostatics(whole, draft=1.0, heel=heel)
+        for k in ("volume", "wetted_area", "waterplane_area", "it", "il", "lwl", "bwl"):
+            assert getattr(h, k) == pytest.approx(getattr(h0, k), rel=1e-12, abs=1e-12), k
+
+
 def test_a_column_on_a_pontoon_does_not_count_its_footprint(tmp_path):
     pontoon = shapes.box(10, 6, 2, n=(5, 3, 1))
     column = shapes.box(2, 2, 4, origin=(4, 0, 2))

@@ -414,3 +414,57 @@ def _distance(p, t):
         d = p - (q0 + s[:, None] * e)
         best = np.minimum(best, np.sqrt((d * d).sum(axis=1)))
     return best
+
+
+def internal_walls(v, f, edges, scale):
+    """Faces of one mesh that form a wall inside it, triangulated differently each side.
+
+    Two closed parts that touch along a face and are meshed as one (joined solids in one
+    STL) have that face twice, facing opposite ways. When both sides are triangulated
+    alike the coincident triangles cancel (:func:`~trihydro.geometry.topology.
+    remove_coincident`); when not, the wall's outline is a set of non-manifold edges.
+    Here the faces of each plane through such an edge are split by the side they face;
+    where both sides cover the same outline (the same boundary edges), they are a wall
+    inside the body, and leaving both out makes the union of the parts one closed shell.
+
+    Parameters
+    ----------
+    v : ndarray, shape (N, 3)
+    f : ndarray of int, shape (T, 3)
+    edges : Edges
+        Of ``f``.
+    scale : float
+        The model's size: planes are told apart to 1e-9 of it.
+
+    Returns
+    -------
+    ndarray of bool, shape (T,)
+        True for the wall's faces (both sides).
+    """
+    wall = np.zeros(len(f), bool)
+    nm = np.nonzero(edges.count > 2)[0]
+    if not len(nm):
+        return wall
+    n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+    ln = np.sqrt((n * n).sum(axis=1))
+    u = n / np.where(ln > 0, ln, 1.0)[:, None]
+    # A sign per face that makes opposite faces of one plane share its key.
+    lead = np.argmax(np.abs(u) > 1e-6, axis=1)
+    side = np.sign(u[np.arange(len(u)), lead])
+    cu = u * side[:, None]
+    off = (cu * v[f[:, 0]]).sum(axis=1) / scale
+    key = np.round(np.column_stack([cu, off]) * 1e9).astype(np.int64)
+    cand = np.unique(np.concatenate(edges.edge_faces(nm)))
+    for k in np.unique(key[cand], axis=0):
+        same = np.nonzero(np.all(key == k, axis=1) & (ln > 0))[0]
+        outline = []
+        for s in (1.0, -1.0):
+            fs = f[same[side[same] == s]]
+            if not len(fs):
+                break
+            e = np.sort(np.concatenate([fs[:, [0, 1]], fs[:, [1, 2]], fs[:, [2, 0]]]), axis=1)
+            uniq, cnt = np.unique(e, axis=0, return_counts=True)
+            outline.append({tuple(r) for r in uniq[cnt == 1].tolist()})
+        if len(outline) == 2 and outline[0] and outline[0] == outline[1]:
+            wall[same] = True
+    return wall

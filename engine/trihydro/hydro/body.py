@@ -21,7 +21,7 @@ from ..geometry.topology import (Edges, box_overlap_pairs, compact, face_normals
 from ..geometry.contact import contact_patch, coplanar_overlaps
 from ..geometry.tree import TriangleTree, morton_codes
 from .roles import ROLES  # noqa: F401 -- the one tuple of roles
-from .dry import crossing_records, pair_notes, probe_weld
+from .dry import crossing_records, drop_walls, pair_notes, probe_weld
 from .spaces import check_space_names, check_spaces
 
 
@@ -134,6 +134,8 @@ class Component:
         f = drop_bad_faces(v, f, scale, where, self.notes)
         v, f = compact(v, f)
         e = Edges(f, len(v))
+        if (e.count > 2).any():
+            v, f, e = drop_walls(v, f, e, scale, where, self.notes)
         nopen = int((e.count == 1).sum())
         if nopen:
             # Open edges whose ends are a hair apart (decimal round-off in a text file):

@@ -272,3 +272,19 @@ def weld_hint(nopen, closed, gap, tol):
             "beyond the weld tolerance of %.3g m (1e-9 of the model's size): exported with "
             "each face or patch its own copies of the vertices? Weld (join) its vertices in "
             "CAD with a tolerance above %.2g m" % (closed, nopen, gap, tol, gap))
+
+
+def drop_walls(v, f, e, scale, where, notes):
+    """(v, f, e) less a wall inside the mesh (:func:`~trihydro.geometry.contact.
+    internal_walls`: two touching parts meshed as one, their common face triangulated
+    differently on each side), with a note; the same arrays where there is none."""
+    from ..geometry.contact import internal_walls
+    from ..geometry.topology import Edges, compact
+    wall = internal_walls(v, f, e, scale)
+    if not wall.any():
+        return v, f, e
+    note(notes, "%s: removed %d triangles of a wall inside the mesh (two parts that touch, "
+         "their common face triangulated differently on each side): the parts are one "
+         "closed shell" % (where, int(wall.sum())))
+    v, f = compact(v, f[~wall])
+    return v, f, Edges(f, len(v))
