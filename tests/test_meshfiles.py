@@ -398,6 +398,32 @@ def test_two_touching_boxes_in_one_mesh_with_walls_split_differently(tmp_path, w
             assert getattr(h, k) == pytest.approx(getattr(h0, k), rel=1e-12, abs=1e-12), k
 
 
+def test_every_object_of_an_obj_is_a_component(tmp_path):
+    """`o` lines make components, in the file's order (trimesh merged the objects of an
+    OBJ without materials into one mesh, and two boxes touching over a wall split by
+    other diagonals were refused as a shell inside another; findingsC F16)."""
+    lines = []
+    base = 1
+    for name, x0 in (("aft", 0.0), ("fwd", 5.0)):
+        lines.append("o %s" % name)
+        for z in (0, 3):
+            for x, y in ((x0, -2), (x0 + 5, -2), (x0 + 5, 2), (x0, 2)):
+                lines.append("v %g %g %g" % (x, y, z))
+        for q in ((1, 4, 3, 2), (5, 6, 7, 8), (1, 2, 6, 5), (2, 3, 7, 6), (3, 4, 8, 7),
+                  (4, 1, 5, 8)):
+            lines.append("f " + " ".join(str(i + base - 1) for i in q))
+        base += 8
+    p = tmp_path / "two.obj"
+    p.write_text("\n".join(lines) + "\n")
+    body = load(str(p))
+    assert [c.name for c in body.components] == ["aft", "fwd"]
+    ref = trimesh.load(str(p), process=False, split_objects=True)
+    for c in body.components:
+        assert c.volume() == pytest.approx(ref.geometry[c.name].volume, rel=1e-12)
+    h = hydrostatics(body, draft=1.0)
+    assert (h.volume, h.wetted_area) == pytest.approx((40.0, 68.0), rel=1e-12)
+
+
 def test_a_column_on_a_pontoon_does_not_count_its_footprint(tmp_path):
     pontoon = shapes.box(10, 6, 2, n=(5, 3, 1))
     column = shapes.box(2, 2, 4, origin=(4, 0, 2))

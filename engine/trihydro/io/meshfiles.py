@@ -405,7 +405,9 @@ def read_with_trimesh(path):
 
     name = os.path.splitext(os.path.basename(path))[0]
     try:
-        loaded = trimesh.load(path, force=None, process=False)
+        # Every `o` object of an OBJ is a component (trimesh merges them otherwise).
+        extra = {"split_objects": True} if ext == ".obj" else {}
+        loaded = trimesh.load(path, force=None, process=False, **extra)
     except (ImportError, UnicodeDecodeError):
         raise TrihydroError("%s: not a valid %s file (it is not text that trimesh can read)"
                             % (path, kind))
@@ -421,6 +423,8 @@ def read_with_trimesh(path):
         if not items:
             items = [(n, g, None) for n, g in loaded.geometry.items()
                      if isinstance(g, trimesh.Trimesh)]
+        if ext == ".obj":
+            items.sort(key=lambda it: _obj_order(path).get(it[0], len(items)))
     elif isinstance(loaded, trimesh.Trimesh):
         items = [(name, loaded, None)]
     else:
@@ -440,6 +444,16 @@ def read_with_trimesh(path):
     if not parts:
         raise TrihydroError("%s: empty or truncated file (no triangles)" % path)
     return parts
+
+
+def _obj_order(path):
+    """{object name: its place} of the `o` lines of an OBJ, in the file's order."""
+    with open(path, "rb") as fh:
+        names = re.findall(rb"^[ \t]*o[ \t]+([^\r\n]*?)[ \t]*$", fh.read(), re.M)
+    out = {}
+    for n in names:
+        out.setdefault(n.decode("utf-8", "replace"), len(out))
+    return out
 
 
 _OBJ_V = re.compile(rb"^[ \t]*v[ \t]+(\S+)[ \t]+(\S+)[ \t]+(\S+)", re.M)
