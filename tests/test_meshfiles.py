@@ -617,3 +617,23 @@ def test_closed_shells_meeting_along_an_edge_are_fine_under_water():
                   np.concatenate([f1, f2 + len(v1)]))
     assert any("closed shells meeting along edges" in n for n in c.notes)
     assert hydrostatics(Body([c]), draft=1.0).volume == pytest.approx(8.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("ext", ["stl", "obj", "json"])
+def test_mirror_is_refused_for_a_model_that_is_not_a_3dm(tmp_path, ext):
+    """--mirror was accepted and ignored for meshes and payloads (a half hull then failed
+    on its open edges): only the .3dm reader mirrors (findingsC F31)."""
+    from conftest import run_cli
+    v, f = shapes.box(10.0, 4.0, 3.0)
+    p = tmp_path / ("box." + ext)
+    if ext == "json":
+        p.write_text(json.dumps({"units": "m", "components": [
+            {"name": "hull", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
+    else:
+        trimesh.Trimesh(v, f, process=False).export(str(p))
+    r = run_cli("hydrostatics", p, "--draft", 1, "--mirror")
+    assert r.returncode == 2 and r.stdout == ""
+    assert r.stderr.strip() == ("trihydro: error: %s: --mirror mirrors the half hulls of a "
+                                ".3dm model only; mirror this %s in the CAD program (or give "
+                                "the whole hull)" % (p, ext.upper()))
+    assert run_cli("hydrostatics", p, "--draft", 1, "--no-mirror").returncode == 0

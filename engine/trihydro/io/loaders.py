@@ -41,7 +41,8 @@ def load(path, units=None, role="hull", resolution=None, mirror=None, tanks=None
     resolution : trihydro.nurbs.sampler.Resolution, optional
         NURBS sampling options for .3dm files.
     mirror : bool, optional
-        Mirror half hulls of a .3dm (None: detect).
+        Mirror half hulls of a .3dm (None: detect); True for any other format is an
+        error (only the .3dm reader mirrors).
     tanks : list of str, optional
         ``NAME=SHELL`` or ``NAME=COMPONENT:SHELL``: inner shells of a mesh file (or a
         payload component) that are tanks named NAME (see :func:`parse_shell_roles`).
@@ -54,6 +55,11 @@ def load(path, units=None, role="hull", resolution=None, mirror=None, tanks=None
     if units is not None:
         check_units_option(units)
     ext = os.path.splitext(path)[1].lower()
+    if mirror and ext != ".3dm":
+        # Only the .3dm reader mirrors; a mesh's half hull would fail on its open edges.
+        raise TrihydroError("%s: --mirror mirrors the half hulls of a .3dm model only; "
+                            "mirror this %s in the CAD program (or give the whole hull)"
+                            % (path, ext.lstrip(".").upper() or "file"))
     if ext == ".json":
         return load_payload_file(path, tanks=tanks, units=units)
     if ext == ".3dm":
