@@ -358,6 +358,72 @@ def test_two_touching_boxes_have_the_wetted_area_of_one(tmp_path, heel):
         assert a.wetted_area == pytest.approx(4 * 2 + 2 * (4 + 2), abs=1e-9)
 
 
+def _flip_diagonal(v, f, x):
+    """The faces ``f`` with the quad of the face at ``x`` split by its other diagonal."""
+    f = np.array(f)
+    at = np.nonzero(np.all(np.isclose(v[f][:, :, 0], x), axis=1))[0]
+    t1, t2 = f[at[0]].tolist(), f[at[1]].tolist()
+    for r in range(3):
+        p, q, o = t1[r:] + t1[:r]
+        if p in t2 and q in t2:
+            break
+    w, = [i for i in t2 if i not in (p, q)]
+    f[at[0]], f[at[1]] = (q, o, w), (o, p, w)
+    return f
+
+
+@pytest.mark.parametrize("welded", [True, False])
+def test_two_touching_boxes_in_one_mesh_with_walls_split_differently(tmp_path, welded):
+    """Two closed boxes in ONE mesh touching along x = 2, the common face split by one
+    diagonal on one side and the other on the other: a wall inside the body, left out
+    (findingsC F15); the same numbers as the boxes as two components."""
+    a = shapes.box(2, 2, 2)
+    bv, bf = shapes.box(2, 2, 2, origin=(2, 0, 0))
+    bf = _flip_diagonal(bv, bf, 2.0)
+    m = trimesh.util.concatenate([trimesh.Trimesh(*a, process=False),
+                                  trimesh.Trimesh(bv, bf, process=False)])
+    if welded:
+        m.merge_vertices()
+    p = tmp_path / "one.json"
+    p.write_text(json.dumps({"units": "m", "components": [
+        {"name": "hull", "role": "hull", "vertices": m.vertices.tolist(),
+         "faces": m.faces.tolist()}]}))
+    body = load(str(p))
+    assert any("removed 4 triangles of a wall inside the mesh" in n for n in body.notes)
+    whole = load(two_boxes(tmp_path, False))
+    for heel in (0.0, 20.0):
+        h = hydrostatics(body, draft=1.0, heel=heel)
+        h0 = hydrostatics(whole, draft=1.0, heel=heel)
+        for k in ("volume", "wetted_area", "waterplane_area", "it", "il", "lwl", "bwl"):
+            assert getattr(h, k) == pytest.approx(getattr(h0, k), rel=1e-12, abs=1e-12), k
+
+
+def test_every_object_of_an_obj_is_a_component(tmp_path):
+    """`o` lines make components, in the file's order (trimesh merged the objects of an
+    OBJ without materials into one mesh, and two boxes touching over a wall split by
+    other diagonals were refused as a shell inside another; findingsC F16)."""
+    lines = []
+    base = 1
+    for name, x0 in (("aft", 0.0), ("fwd", 5.0)):
+        lines.append("o %s" % name)
+        for z in (0, 3):
+            for x, y in ((x0, -2), (x0 + 5, -2), (x0 + 5, 2), (x0, 2)):
+                lines.append("v %g %g %g" % (x, y, z))
+        for q in ((1, 4, 3, 2), (5, 6, 7, 8), (1, 2, 6, 5), (2, 3, 7, 6), (3, 4, 8, 7),
+                  (4, 1, 5, 8)):
+            lines.append("f " + " ".join(str(i + base - 1) for i in q))
+        base += 8
+    p = tmp_path / "two.obj"
+    p.write_text("\n".join(lines) + "\n")
+    body = load(str(p))
+    assert [c.name for c in body.components] == ["aft", "fwd"]
+    ref = trimesh.load(str(p), process=False, split_objects=True)
+    for c in body.components:
+        assert c.volume() == pytest.approx(ref.geometry[c.name].volume, rel=1e-12)
+    h = hydrostatics(body, draft=1.0)
+    assert (h.volume, h.wetted_area) == pytest.approx((40.0, 68.0), rel=1e-12)
+
+
 def test_a_column_on_a_pontoon_does_not_count_its_footprint(tmp_path):
     pontoon = shapes.box(10, 6, 2, n=(5, 3, 1))
     column = shapes.box(2, 2, 4, origin=(4, 0, 2))
@@ -551,3 +617,23 @@ def test_closed_shells_meeting_along_an_edge_are_fine_under_water():
                   np.concatenate([f1, f2 + len(v1)]))
     assert any("closed shells meeting along edges" in n for n in c.notes)
     assert hydrostatics(Body([c]), draft=1.0).volume == pytest.approx(8.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("ext", ["stl", "obj", "json"])
+def test_mirror_is_refused_for_a_model_that_is_not_a_3dm(tmp_path, ext):
+    """--mirror was accepted and ignored for meshes and payloads (a half hull then failed
+    on its open edges): only the .3dm reader mirrors (findingsC F31)."""
+    from conftest import run_cli
+    v, f = shapes.box(10.0, 4.0, 3.0)
+    p = tmp_path / ("box." + ext)
+    if ext == "json":
+        p.write_text(json.dumps({"units": "m", "components": [
+            {"name": "hull", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
+    else:
+        trimesh.Trimesh(v, f, process=False).export(str(p))
+    r = run_cli("hydrostatics", p, "--draft", 1, "--mirror")
+    assert r.returncode == 2 and r.stdout == ""
+    assert r.stderr.strip() == ("trihydro: error: %s: --mirror mirrors the half hulls of a "
+                                ".3dm model only; mirror this %s in the CAD program (or give "
+                                "the whole hull)" % (p, ext.upper()))
+    assert run_cli("hydrostatics", p, "--draft", 1, "--no-mirror").returncode == 0
