@@ -215,3 +215,41 @@ def test_many_crossing_pairs_are_one_note():
     with pytest.raises(TrihydroError, match='components "A0" and "B0" pass through each '
                        'other under the waterline'):
         hydrostatics(body, draft=0.5)
+
+
+@pytest.mark.parametrize("S", [2, 3, 40, 700])
+def test_box_overlap_pairs_are_the_full_tests(S):
+    # The grid's candidates, tested on every axis: the pairs of the S x S test, in its
+    # order, with touching and degenerate boxes (rounded to a coarse grid) among them.
+    from trihydro.geometry.intersect import box_overlap_pairs
+    rng = np.random.default_rng(S)
+    for spread in (0.1, 1.0, 5.0):
+        lo = rng.random((S, 3)) * 10.0
+        hi = lo + rng.random((S, 3)) * spread
+        lo[::3], hi[::3] = lo[::3].round(1), np.maximum(hi[::3].round(1), lo[::3].round(1))
+        for eps in (0.0, 1e-9, 0.05):
+            ov = np.all((np.minimum(hi[:, None], hi[None]) - np.maximum(lo[:, None], lo[None]))
+                        > eps, axis=2)
+            a, b = np.nonzero(np.triu(ov, 1))
+            assert box_overlap_pairs(lo, hi, eps) == list(zip(a.tolist(), b.tolist()))
+
+
+def test_box_pairs_gives_each_meeting_pair_once_and_no_box_with_itself():
+    # The box at the low corner once had cells of index -1, whose keys were those of the
+    # last cells: it was paired with itself, and pairs came twice.
+    from trihydro.geometry.intersect import box_pairs
+    lo = np.array([[10.0, -4.0, 0.5], [20.0, -4.0, 0.5]])       # two tanks end to end
+    hi = np.array([[20.0, 4.0, 4.5], [30.0, 4.0, 4.5]])
+    got = np.concatenate([np.stack(p, axis=1) for p in box_pairs(lo, hi)])
+    assert got.tolist() == [[0, 1]]
+    rng = np.random.default_rng(5)
+    lo = rng.random((400, 3)) * 10.0
+    hi = lo + rng.random((400, 3)) * 1.5
+    lo[0], hi[0] = lo.min(axis=0), lo.min(axis=0) + 3.0
+    got = np.concatenate([np.stack(p, axis=1) for p in box_pairs(lo, hi)])
+    assert (got[:, 0] < got[:, 1]).all() and len(np.unique(got, axis=0)) == len(got)
+    eps = 1e-9 * float((hi.max(axis=0) - lo.min(axis=0)).max())
+    meet = np.all((np.maximum(lo[:, None], lo[None]) <= np.minimum(hi[:, None], hi[None]) + eps),
+                  axis=2)
+    a, b = np.nonzero(np.triu(meet, 1))
+    assert set(map(tuple, got.tolist())) == set(zip(a.tolist(), b.tolist()))

@@ -53,7 +53,9 @@ def box_pairs(lo, hi, faces=None, cell=None, chunk=2_000_000, max_big_work=50_00
         med = _median(ext)
         cell = med if med > 0 else size
         cell = max(cell, size / 4096.0)
-    origin = lo.min(axis=0)
+    # Below every box's low corner less eps, so that no cell index is negative (the keys
+    # of cells -1 and the last one along an axis would be one, pairing a box with itself).
+    origin = lo.min(axis=0) - 2.0 * eps
     while True:
         c0 = np.floor((lo - eps - origin) / cell).astype(np.int64)
         c1 = np.floor((hi + eps - origin) / cell).astype(np.int64)
@@ -136,6 +138,34 @@ def box_pairs(lo, hi, faces=None, cell=None, chunk=2_000_000, max_big_work=50_00
             i = b[bi]
             i, j = np.minimum(i, j), np.maximum(i, j)
             yield keep(i, j)
+
+
+def box_overlap_pairs(lo, hi, eps):
+    """Pairs (a < b) of boxes that overlap by more than ``eps`` along every axis, sorted.
+
+    The candidates come from :func:`box_pairs` (a uniform grid: the work is about that
+    of the boxes that meet, not S², where a soup of 6 365 one-triangle shells took 1.9 GB
+    and 8 s as a full S × S test), then the overlap is tested on every axis.
+
+    Parameters
+    ----------
+    lo, hi : ndarray, shape (S, 3)
+    eps : float
+
+    Returns
+    -------
+    list of (int, int)
+    """
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    if len(lo) < 2:
+        return []
+    out = []
+    for a, b in box_pairs(lo, hi):
+        ok = np.all((np.minimum(hi[a], hi[b]) - np.maximum(lo[a], lo[b])) > eps, axis=1)
+        out.append(np.stack([a[ok], b[ok]], axis=1))
+    pairs = np.concatenate(out) if out else np.zeros((0, 2), np.int64)
+    pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
+    return list(zip(pairs[:, 0].tolist(), pairs[:, 1].tolist()))
 
 
 def _median(x):

@@ -725,14 +725,3 @@ def overlapping_shells(vertices, faces, shell, pairs, max_work=20_000_000):
             if len(inside):
                 out.append((int(x), int(y), inside, sampled))
     return out
-
-
-def box_overlap_pairs(lo, hi, eps):
-    """Pairs (a < b) of boxes that overlap by more than ``eps`` along every axis."""
-    S = len(lo)
-    if S < 2:
-        return []
-    ov = np.all((np.minimum(hi[:, None], hi[None]) - np.maximum(lo[:, None], lo[None])) > eps,
-                axis=2)
-    a, b = np.nonzero(np.triu(ov, 1))
-    return list(zip(a.tolist(), b.tolist()))

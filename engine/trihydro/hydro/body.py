@@ -14,11 +14,11 @@ import numpy as np
 
 from ..errors import TrihydroError, note
 from ..geometry.moments import moment_prefix, prefix_rows
-from ..geometry.topology import (Edges, box_overlap_pairs, compact, face_normals,
-                                 face_volumes, orient, overlapping_shells, remove_coincident,
-                                 shell_boxes, signed_volume, weld, weld_close,
-                                 winding_numbers)
+from ..geometry.topology import (Edges, compact, face_normals, face_volumes, orient,
+                                 overlapping_shells, remove_coincident, shell_boxes,
+                                 signed_volume, weld, weld_close, winding_numbers)
 from ..geometry.contact import contact_patch, coplanar_overlaps
+from ..geometry.intersect import box_overlap_pairs
 from ..geometry.tree import TriangleTree, morton_codes
 from .roles import ROLES  # noqa: F401 -- the one tuple of roles
 from .dry import crossing_records, drop_walls, pair_notes, probe_weld

@@ -22,7 +22,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import TrihydroError, note
-from ..geometry.topology import box_overlap_pairs, winding_numbers
+from ..geometry.intersect import box_overlap_pairs
+from ..geometry.topology import winding_numbers
 
 #: Point-triangle pairs one test may take (:func:`ray_winding`, about 10 ns each; points
 #: are sampled below it, the extreme ones always in), so a space's check takes a few ms.
