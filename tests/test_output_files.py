@@ -246,3 +246,37 @@ def test_sigkill_mid_write_leaves_a_hidden_temporary_that_the_next_write_removes
     assert target.read_text() == "the new file\n"
     assert sorted(os.listdir(tmp_path)) == sorted([mine.name, "out.txt", "writer.py"])
     assert clean_stale(str(target)) == []
+
+
+def test_csv_text_that_a_spreadsheet_would_run_is_quoted_numbers_are_not(tmp_path, capsys):
+    """CSV injection (OWASP): a text field beginning with = + - @, tab or CR gets a leading
+    single quote, in every CSV writer; numbers (negative ones too), number-like text and
+    the lone "-" of a missing value do not."""
+    import csv
+    import io
+
+    from trihydro.batch.summary import _cell
+    from trihydro.io.export import write_csv, write_orca3d
+    from trihydro.io.output import csv_cell, format_csv
+    assert [csv_cell(v) for v in ("=1+2", "+x", "-x", "@SUM(1)", "\tA", "\rA")] == [
+        "'=1+2", "'+x", "'-x", "'@SUM(1)", "'\tA", "'\rA"]
+    assert [csv_cell(v) for v in (-1.5, -2, "-1.25", "+3e-4", "-", "a=b", "")] == [
+        -1.5, -2, "-1.25", "+3e-4", "-", "a=b", ""]
+    assert _cell("=cmd|' /C calc'!A0") == "'=cmd|' /C calc'!A0" and _cell(-0.5) == "-0.5"
+    text = format_csv([{"name": "=1+2", "gz": -0.25}], ["name", "gz"], {"gz": "m"})
+    assert list(csv.reader(io.StringIO(text))) == [["name", "gz [m]"], ["'=1+2", "-0.25"]]
+    gz = (type("R", (), {"points": []})(), 1.0, (0, 0, 0))
+    assert "'" not in write_csv([], gz=gz)
+    assert "Model,'=1+2\n" in write_orca3d([], gz=gz, title="=1+2")
+    assert format_csv([{"p": [-1.0, 2.0], "c": ["-x", "y"]}], ["p", "c"]).endswith(
+        "\n-1.0 2.0,'-x' 'y'\n")
+    model = os.path.join(ROOT, "samples", "trimaran.3dm")
+    cond = tmp_path / "inj.toml"
+    cond.write_text('[lightship]\nmass = 1400\ncog = [35.78, 0, 7.5]\n'
+                    '[items."=HYPERLINK(\\"http://x\\",\\"click\\")"]\nmass = 5\n'
+                    'cog = [30, -1, 8]\n[items."@SUM(1)"]\nmass = 1\ncog = [30, 0, 8]\n')
+    assert main(["loading", model, "--loading", str(cond), "--format", "csv"]) == 0
+    rows = list(csv.reader(io.StringIO(capsys.readouterr().out)))
+    names = {r[0]: r for r in rows[1:]}
+    assert "'=HYPERLINK(\"http://x\",\"click\")" in names and "'@SUM(1)" in names
+    assert names["'=HYPERLINK(\"http://x\",\"click\")"][7] == "-1.0"      # tcg: a number

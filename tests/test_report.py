@@ -320,3 +320,37 @@ def test_booklet_tables_print_the_fluids_the_equilibrium_used(booklet):
         load["lcg"], load["tcg"], load["kg"])
     assert eq["free-surface correction GG_v"] == load["ggv"]
     assert (c.summary["lcg"], c.summary["kg_v"]) == (load["lcg"], load["kg_v"])
+
+
+INJECT = ('[meta]\nname = "=1+2"\n[lightship]\nmass = 1400\ncog = [35.78, 0, 7.50]\n'
+          '[items."=HYPERLINK(\\"http://x\\",\\"click\\")"]\nmass = 5\ncog = [30, 0, 8]\n'
+          '[items."@SUM(1)"]\nmass = 1\ncog = [30, 0, 8]\n')
+
+
+def test_xlsx_text_beginning_with_an_equals_sign_is_text_not_a_formula(tmp_path, capsys):
+    """A condition named "=1+2" and items "=HYPERLINK(...)", "@SUM(1)" stay their literal
+    text in the workbook (openpyxl alone would write them as live formulas), and no cell
+    of any sheet is a formula; numbers stay numbers."""
+    import openpyxl
+    cond = tmp_path / "inj.toml"
+    cond.write_text(INJECT)
+    out = tmp_path / "inj.xlsx"
+    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:10",
+                 "--lkg-displacements", "1500", "-o", str(out)]) == 0
+    capsys.readouterr()
+    wb = openpyxl.load_workbook(str(out))
+    texts, numbers = [], 0
+    for ws in wb:
+        for row in ws.iter_rows():
+            for c in row:
+                assert c.data_type != "f", (ws.title, c.coordinate, c.value)
+                if isinstance(c.value, str):
+                    texts.append(c.value)
+                    assert c.data_type == "s"
+                elif isinstance(c.value, (int, float)):
+                    numbers += 1
+    assert "=1+2" in texts and '=HYPERLINK("http://x","click")' in texts
+    assert "@SUM(1)" in texts and "=1+2: righting levers (free trim)" in texts
+    assert numbers > 100
+    items = next(ws for ws in wb if ws.title.endswith("_items"))
+    assert items["A4"].value == '=HYPERLINK("http://x","click")' and items["A4"].quotePrefix

@@ -13,6 +13,7 @@ import math
 import os
 
 from ..errors import TrihydroError, require
+from ..io.output import csv_cell
 
 FIRST = ("case", "ok", "command", "seconds", "error")
 
@@ -126,4 +127,4 @@ def write(records, path, cases=None):
 def _cell(v):
     if isinstance(v, float):
         return repr(v) if math.isfinite(v) else ""
-    return v
+    return csv_cell(v)

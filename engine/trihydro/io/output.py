@@ -150,20 +150,47 @@ def format_table(rows, keys, units=None, title=None, labels=None):
     return "\n".join(lines) + "\n"
 
 
+#: First characters that make a spreadsheet read a CSV field as a formula (OWASP, CSV
+#: injection): a text field that begins with one is written with a leading "'".
+_FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+
+
+def csv_cell(v):
+    """A CSV field that a spreadsheet shows as written: a text field beginning with
+    = + - @, a tab or a carriage return gets a leading single quote (OWASP's advice).
+
+    Numbers are never changed, nor text that is a number ("-1.25" from a writer that
+    formats its own numbers), nor the lone "-" of a missing value: only text a
+    spreadsheet would run as a formula.
+    """
+    if not isinstance(v, str) or not v.startswith(_FORMULA_START) or v == "-":
+        return v
+    try:
+        float(v)
+        return v
+    except ValueError:
+        return "'" + v
+
+
 def format_csv(rows, keys, units=None):
     """CSV with a header of ``key [unit]`` names; nested values are flattened."""
     units = units or {}
     out = io.StringIO()
     w = csv.writer(out, lineterminator="\n")
-    w.writerow(["%s [%s]" % (k, units[k]) if units.get(k) else k for k in keys])
+    w.writerow([csv_cell("%s [%s]" % (k, units[k]) if units.get(k) else k) for k in keys])
     for r in rows:
         vals = []
         for k in keys:
             v = plain(snap(r.get(k), k))
             if isinstance(v, (list, tuple)):
+                # A list of numbers ("-1.0 2.0") is numbers; one with text is text.
+                text = any(isinstance(x, str) for x in v)
                 v = " ".join(repr(x) for x in v)
+                v = csv_cell(v) if text else v
             elif isinstance(v, dict):
                 v = json.dumps(v)
+            else:
+                v = csv_cell(v)
             vals.append("" if v is None else v)
         w.writerow(vals)
     return out.getvalue()

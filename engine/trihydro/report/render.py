@@ -111,6 +111,21 @@ def _sheet_name(title, used):
     return s
 
 
+def _append(ws, values):
+    """Append a row; every text cell is a string, never a formula.
+
+    openpyxl stores any text that begins with "=" as a live formula: a condition named
+    "=1+2" would show 3, an item "=HYPERLINK(...)" a link. A text cell is typed "s" and
+    quote-prefixed, so Excel shows (and keeps on editing) the literal text.
+    """
+    ws.append(values)
+    for cell in ws[ws.max_row]:
+        if isinstance(cell.value, str):
+            cell.data_type = "s"
+            if cell.value[:1] in ("=", "+", "-", "@"):
+                cell.quotePrefix = True
+
+
 def write_xlsx(booklet, path):
     """One sheet per table: a title row, a header row with units, numbers as numbers."""
     openpyxl = require("openpyxl", "the XLSX booklet")
@@ -122,12 +137,13 @@ def write_xlsx(booklet, path):
     for r in (("title", booklet.title), ("program", booklet.program), ("date", booklet.date),
               ("units", booklet.units), ("criteria", booklet.criteria),
               ("conditions", ", ".join(c.name for c in booklet.conditions))):
-        info.append(list(r))
+        _append(info, list(r))
     for t in booklet.tables():
         ws = wb.create_sheet(_sheet_name(t["id"], used))
-        ws.append([t["title"]])
+        _append(ws, [t["title"]])
         ws["A1"].font = Font(bold=True)
-        ws.append([label + (" [%s]" % unit if unit else "") for _, label, unit in t["columns"]])
+        _append(ws, [label + (" [%s]" % unit if unit else "")
+                     for _, label, unit in t["columns"]])
         for c in ws[2]:
             c.font = Font(bold=True)
         for row in t["rows"]:
@@ -137,10 +153,10 @@ def write_xlsx(booklet, path):
                 if isinstance(v, float) and not math.isfinite(v):
                     v = None
                 out.append(v)
-            ws.append(out)
+            _append(ws, out)
         if t.get("note"):
             ws.append([])
-            ws.append([t["note"]])
+            _append(ws, [t["note"]])
     d = os.path.dirname(os.path.abspath(path)) or "."
     fd, tmp = tempfile.mkstemp(prefix=".trihydro-", suffix=".xlsx", dir=d)
     os.close(fd)
