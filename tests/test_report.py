@@ -142,7 +142,10 @@ def test_xlsx_numbers_match_the_engine(booklet, files):
         # openpyxl writes 16 significant digits.
         assert isinstance(row[1], float)
         assert row[1] == pytest.approx(c.equilibrium.displacement, rel=1e-15)
-        assert row[head.index("GM_T corr. [m]")] == pytest.approx(c.equilibrium.gmt, rel=1e-15)
+        assert row[head.index("GM_T = KM_T − KG_v [m]")] == pytest.approx(
+            c.gz.summary["gm_upright"], rel=1e-15)
+        assert row[head.index("GM0 (GZ slope) [m]")] == pytest.approx(
+            c.gz.summary["gm0"], rel=1e-15)
     ws = wb["hydrostatics"]
     rows = list(ws.iter_rows(min_row=3, values_only=True))
     hs = upright_table(body, [r[0] for r in rows])
@@ -354,3 +357,42 @@ def test_xlsx_text_beginning_with_an_equals_sign_is_text_not_a_formula(tmp_path,
     assert numbers > 100
     items = next(ws for ws in wb if ws.title.endswith("_items"))
     assert items["A4"].value == '=HYPERLINK("http://x","click")' and items["A4"].quotePrefix
+
+
+def test_a_listed_condition_s_gms_are_each_named_and_agree_with_criteria(tmp_path, capsys):
+    """A condition listing 10.9 deg: the booklet prints GM_T upright = KM_T − KG_v (the
+    criteria JSON's gm_upright) and GM0, the GZ slope at the list that the criteria judge
+    (its gm0), each under its own name; not the equilibrium's GM along the heeled normal
+    (4.2042 m, which was printed as "GM_T corrected" beside a criteria GM0 of 3.9116 m)."""
+    import json
+
+    import openpyxl
+    from conftest import run_cli
+    cond = tmp_path / "list.toml"
+    cond.write_text('[meta]\nname = "listed"\n[lightship]\nmass = 1400\n'
+                    'cog = [35.78, -0.8, 7.5]\n')
+    out = tmp_path / "list.xlsx"
+    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:1",
+                 "--lkg-displacements", "1500", "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    r = run_cli("criteria", MODEL, "--loading", str(cond), "--format", "json")
+    assert r.returncode == 0, r.stderr
+    summ = json.loads(r.stdout)["summary"]
+    crit = {x["id"]: x for x in json.loads(r.stdout)["results"]}
+    assert summ["list_angle"] == pytest.approx(10.9425, abs=1e-4)
+    assert "GM_T upright %.4f m, GM0 %.4f m)" % (summ["gm_upright"], summ["gm0"]) in err
+    wb = openpyxl.load_workbook(str(out))
+    eq = {row[0]: row[1] for row in wb["c1_eq"].iter_rows(min_row=3, values_only=True)}
+    km, kgv = eq["KM_T upright (0° heel, this Δ)"], eq["KG_v = KG + GG_v"]
+    gm, gm0 = (eq["GM_T upright, corrected = KM_T − KG_v"],
+               eq["GM0 = slope of GZ at the equilibrium heel (criteria)"])
+    assert kgv == 7.5 and abs(km - kgv - gm) < 1e-8
+    assert gm == pytest.approx(summ["gm_upright"], rel=1e-15)
+    assert gm0 == pytest.approx(summ["gm0"], rel=1e-15) == crit["gm0"]["actual"]
+    assert round(gm, 4) == 6.7138 and round(gm0, 4) == 3.9116
+    ws = wb["summary"]
+    head, row = [c.value for c in ws[2]], [c.value for c in ws[3]]
+    assert row[head.index("GM_T = KM_T − KG_v [m]")] == gm
+    assert row[head.index("GM0 (GZ slope) [m]")] == gm0
+    assert row[head.index("KM_T upright [m]")] == km
+    assert 4.2042 not in [round(v, 4) for v in eq.values() if isinstance(v, float)]

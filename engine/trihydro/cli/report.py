@@ -65,9 +65,9 @@ def cmd_report(args):
                             progress=lambda total: progress(None, total=total, desc="booklet"))
     write_booklet(booklet, args.output)
     for c in booklet.conditions:
-        print("trihydro: %s: %s (Δ %.6g t, GM_T corr. %.4f m)" % (
-            c.name, c.summary["verdict"], c.summary["displacement"], c.summary["gm"]),
-            file=sys.stderr)
+        print("trihydro: %s: %s (Δ %.6g t, GM_T upright %.4f m, GM0 %.4f m)" % (
+            c.name, c.summary["verdict"], c.summary["displacement"], c.summary["gm"],
+            c.summary["gm0"]), file=sys.stderr)
     for d in booklet.damage:
         print("trihydro: %s, damage case %s: %s" % (d.condition, d.name, d.verdict),
               file=sys.stderr)

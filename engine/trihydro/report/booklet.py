@@ -173,6 +173,7 @@ def _check_weather_for_conditions(weather, n):
 
 def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     from ..loading.resolve import read_loading
+    from ..hydro.kernel import hydrostatics
     from ..stability.equilibrium import solve_equilibrium
     from ..stability.gz import gz_curve
     from ..stability.openings import immersion_angle
@@ -193,7 +194,7 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     res = run(heels)
     # The criteria as `trihydro criteria` judges them (the weather file's values, the
     # other side of a listed curve); the tables keep the curve at the booklet's heels.
-    _, results, _, wnotes = condition_criteria(body, res, run, heels, rules, opt.rho,
+    judged, results, _, wnotes = condition_criteria(body, res, run, heels, rules, opt.rho,
                                                weather=opt.weather,
                                                heels_from=opt.heels_from)
     c = Condition(name=name, source=os.path.basename(str(path)), loading=cond,
@@ -237,14 +238,21 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
          ("fsm", "FSM ρ·i_T", "t·m")], fs,
         note="GG_v = ΣFSM/Δ = %.4f m; KG_v = KG + GG_v = %.4f m" % (fl.ggv, fl.kg_v)))
     h = eq.hydrostatics
+    # The two GMs a naval architect reads, each under its own name: GM_T upright, KM_T −
+    # KG_v at 0° heel (the curve's upright point: this Δ, trim free), and GM0, the GZ
+    # slope at the equilibrium heel that the criteria judge. Listed, they differ; the
+    # equilibrium's own GM (along the heeled normal) is neither, so it is not printed.
+    up = res.upright
+    kmt_up = float(hydrostatics(body, plane=up.plane, rho=opt.rho, x_ref=x_ref).kmt)
+    gm_up, gm0 = float(up.gmt), float(judged.summary["gm0"])
     t_ap, t_fp = eq.plane.draft_at(x_ap), eq.plane.draft_at(x_fp)
     t_lcf = eq.plane.draft_at(float(h.cof[0]))
     summ = {"condition": name, "displacement": eq.displacement, "draft_mid": eq.draft,
             "draft_ap": t_ap, "draft_fp": t_fp, "draft_lcf": t_lcf,
             "trim_m": t_fp - t_ap, "trim": eq.trim, "list": eq.heel,
             "lcb": float(h.cob[0]), "lcg": float(fl.cog[0]), "lcf": float(h.cof[0]),
-            "tcg": float(fl.cog[1]), "mct": h.mct, "kmt": h.kmt, "kg": fl.kg,
-            "fs_correction": fl.ggv, "kg_v": fl.kg_v, "gm": eq.gmt,
+            "tcg": float(fl.cog[1]), "mct": h.mct, "kmt": kmt_up, "kg": fl.kg,
+            "fs_correction": fl.ggv, "kg_v": fl.kg_v, "gm": gm_up, "gm0": gm0,
             "gz_max": res.summary["gz_max"], "theta_max": res.summary["theta_max"],
             "theta_f": res.summary["theta_f"], "theta_d": res.summary["theta_d"],
             "verdict": {True: "pass", False: "FAIL", None: "incomplete"}[results.passed]}
@@ -261,9 +269,12 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
         {"quantity": "LCG / TCG / KG (fluids solid)",
          "value": _joined(fl.cog[0], fl.cog[1], fl.kg), "unit": "m"},
         {"quantity": "LCB / LCF", "value": _joined(h.cob[0], h.cof[0]), "unit": "m"},
-        {"quantity": "KM_T", "value": h.kmt, "unit": "m"},
+        {"quantity": "KM_T upright (0° heel, this Δ)", "value": kmt_up, "unit": "m"},
         {"quantity": "free-surface correction GG_v", "value": fl.ggv, "unit": "m"},
-        {"quantity": "GM_T corrected", "value": eq.gmt, "unit": "m"},
+        {"quantity": "KG_v = KG + GG_v", "value": fl.kg_v, "unit": "m"},
+        {"quantity": "GM_T upright, corrected = KM_T − KG_v", "value": gm_up, "unit": "m"},
+        {"quantity": "GM0 = slope of GZ at the equilibrium heel (criteria)", "value": gm0,
+         "unit": "m"},
         {"quantity": "MCT 1 cm", "value": h.mct, "unit": "t·m/cm"},
         {"quantity": "TPC", "value": h.tpc, "unit": "t/cm"},
     ]
@@ -488,8 +499,10 @@ def _build_booklet(body, loadings, opt, title, tick):
                     ("draft_fp", "T FP", "m"), ("draft_lcf", "T LCF", "m"),
                     ("trim_m", "trim (+ bow)", "m"), ("list", "list", "deg"),
                     ("lcg", "LCG", "m"), ("lcb", "LCB", "m"), ("lcf", "LCF", "m"),
-                    ("mct", "MCT", "t·m/cm"), ("kmt", "KM_T", "m"), ("kg", "KG", "m"),
-                    ("fs_correction", "FS corr.", "m"), ("gm", "GM_T corr.", "m"),
+                    ("mct", "MCT", "t·m/cm"), ("kmt", "KM_T upright", "m"),
+                    ("kg", "KG", "m"), ("fs_correction", "FS corr.", "m"),
+                    ("kg_v", "KG_v", "m"), ("gm", "GM_T = KM_T − KG_v", "m"),
+                    ("gm0", "GM0 (GZ slope)", "m"),
                     ("gz_max", "GZ max", "m"), ("theta_max", "at", "deg"),
                     ("verdict", "criteria", "")], [c.summary for c in conds])
     # Limiting KG.
