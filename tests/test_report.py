@@ -396,3 +396,35 @@ def test_a_listed_condition_s_gms_are_each_named_and_agree_with_criteria(tmp_pat
     assert row[head.index("GM0 (GZ slope) [m]")] == gm0
     assert row[head.index("KM_T upright [m]")] == km
     assert 4.2042 not in [round(v, 4) for v in eq.values() if isinstance(v, float)]
+
+
+def test_a_condition_listing_to_port_is_read_to_port_as_criteria_reads_it(tmp_path, capsys):
+    """The booklet computes a port-listed condition's curve on the side of the list, as
+    `trihydro criteria` does (to_list_side): its criteria equal the command's, and its GZ
+    table gives heel, GZ and KN to port as magnitudes (righting > 0), as the figure does."""
+    import json
+
+    import openpyxl
+    from conftest import run_cli
+    cond = tmp_path / "port.toml"
+    cond.write_text('[meta]\nname = "port"\n[lightship]\nmass = 1400\n'
+                    'cog = [35.78, 0.8, 7.5]\n')
+    out = tmp_path / "port.xlsx"
+    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:1",
+                 "--lkg-displacements", "1500", "-o", str(out)]) == 0
+    assert "the curve is computed on the side of the list" in capsys.readouterr().err
+    r = run_cli("criteria", MODEL, "--loading", str(cond), "--format", "json")
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert data["summary"]["list_side"] == "port"
+    want = {x["id"]: x["actual"] for x in data["results"]}
+    wb = openpyxl.load_workbook(str(out))
+    got = {row[0]: row[3] for row in wb["c1_criteria"].iter_rows(min_row=3, values_only=True)}
+    for k, v in want.items():
+        assert got[k] == (None if v is None else pytest.approx(v, rel=1e-12)), k
+    assert got["gz_30"] == pytest.approx(1.3888, abs=1e-4)
+    assert "heeled to port" in wb["c1_gz"]["A1"].value
+    rows = {row[0]: row for row in wb["c1_gz"].iter_rows(min_row=3, values_only=True)}
+    curve = dict(zip(data["curve"]["heel"], data["curve"]["gz"]))
+    assert rows[30][1] == pytest.approx(got["gz_30"], rel=1e-12) and rows[0][1] < 0
+    assert rows[30][1] == pytest.approx(-curve[-30.0], rel=1e-12)     # body axes: < 0

@@ -189,8 +189,10 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
                                                                  x_ref=x_ref)
 
     def run(hs):
+        # On the side of the list, as `trihydro criteria` computes it: a condition that
+        # lists to port has its figures, tables and criteria read to port.
         return gz_curve(body, load, hs, rho=opt.rho, downflooding=list(opt.downflooding),
-                        x_ref=x_ref)
+                        x_ref=x_ref, to_list_side=True)
     res = run(heels)
     # The criteria as `trihydro criteria` judges them (the weather file's values, the
     # other side of a listed curve); the tables keep the curve at the booklet's heels.
@@ -281,13 +283,18 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     c.tables.append(table(slug + "_eq", "%s: equilibrium (free floating)" % name,
                           [("quantity", "quantity", ""), ("value", "value", ""),
                            ("unit", "unit", "")], eqrows))
-    by = {p.heel: p for p in res.points}
-    gzrows = [{"heel": hh, "gz": by[hh].gz, "kn": by[hh].kn, "trim": by[hh].trim,
-               "draft": by[hh].draft, "dynamic": by[hh].dynamic,
+    # The standard heels on the side of the list, read as the criteria and the figure
+    # read it (side_curve): to port, heel, GZ, KN and area as magnitudes (righting > 0).
+    sd = res.side
+    by = {sd * p.heel: p for p in res.points}
+    gzrows = [{"heel": hh, "gz": sd * by[hh].gz, "kn": sd * by[hh].kn, "trim": by[hh].trim,
+               "draft": by[hh].draft, "dynamic": sd * by[hh].dynamic,
                "deck_edge": "immersed" if by[hh].deck_edge_immersed else "",
                "downflooding": " ".join(by[hh].downflooding)}
               for hh in STANDARD_HEELS if hh in by]
-    c.tables.append(table(slug + "_gz", "%s: righting levers (free trim)" % name,
+    c.tables.append(table(slug + "_gz", "%s: righting levers (free trim%s)" % (
+        name, "; heeled to port, the side of the list: heel, GZ, KN and area to port"
+        if sd < 0 else ""),
                           [("heel", "heel", "deg"), ("gz", "GZ", "m"), ("kn", "KN", "m"),
                            ("trim", "trim", "deg"), ("draft", "draft", "m"),
                            ("dynamic", "area from 0°", "m·rad"),
@@ -299,8 +306,8 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
                            ("unit", "unit", ""), ("margin", "margin", ""),
                            ("verdict", "verdict", "")], _criteria_rows(results)))
     # Downflooding angles per point.
-    pts = [p for p in res.curve_points if p.heel >= 0]
-    hp = np.array([p.heel for p in pts])
+    pts = [p for p in res.curve_points if sd * p.heel >= 0]
+    hp = np.array([sd * p.heel for p in pts])
     if opt.downflooding:
         fh = np.array([p.downflooding_heights for p in pts])
         for j, (n, _) in enumerate(opt.downflooding):

@@ -64,17 +64,19 @@ def kn_svg(kn):
 def gz_svgs(conds):
     """One GZ figure per condition, all on the same axes limits (IS Code Part B 2.1.3)."""
     plt = _plt()
-    hmax = max(max(p.heel for p in c.gz.curve_points) for c in conds)
-    gmin = min(min(p.gz for p in c.gz.curve_points) for c in conds)
-    gtop = max(max(p.gz for p in c.gz.curve_points) for c in conds)
+    # Each curve on the side of its list (heel and GZ times the side: to port, magnitudes),
+    # as the criteria read it.
+    sides = [c.gz.side_curve() for c in conds]
+    hmax = max(float(h.max()) for h, _ in sides)
+    gmin = min(float(g.min()) for _, g in sides)
+    gtop = max(float(g.max()) for _, g in sides)
     arms = [c.results.weather for c in conds if c.results.weather is not None]
     if arms:
         gtop = max(gtop, max(w.lw2 for w in arms))
     ylim = (min(0.0, gmin) - 0.05 * (gtop - min(0.0, gmin)), 1.12 * gtop)
     out = []
-    for c in conds:
-        h = np.array([p.heel for p in c.gz.curve_points if p.heel >= 0])
-        gz = np.array([p.gz for p in c.gz.curve_points if p.heel >= 0])
+    for c, (hs, gs) in zip(conds, sides):
+        h, gz = hs[hs >= 0], gs[hs >= 0]
         s = c.gz.summary
         fig, ax = plt.subplots(figsize=(10, 4.2))
         ax.axhline(0.0, color="k", lw=0.8)
@@ -106,7 +108,7 @@ def gz_svgs(conds):
         ax.set_xlim(0, hmax)
         ax.set_ylim(*ylim)
         ax.set_xticks(np.arange(0, hmax + 0.1, 10))
-        ax.set_xlabel("heel [deg]")
+        ax.set_xlabel("heel to port [deg]" if c.gz.side < 0 else "heel [deg]")
         ax.set_ylabel("GZ [m]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc="upper right")
