@@ -121,7 +121,7 @@ def test_the_criteria_notes_are_logged_once_not_per_trial_kg(barge, caplog):
     """The weather tables' range note of each trial KG is alike: logged once, at the
     answer (a booklet's limiting-KG table printed dozens of them)."""
     import logging
-    weather = os.path.join(ROOT, "engine", "trihydro", "data", "weather_example.toml")
+    weather = os.path.join(ROOT, "samples", "loading", "trimaran_weather.toml")
     opt = LimitingKGOptions(heels=tuple(float(h) for h in range(0, 61, 5)), tol=1e-3,
                             deck_edge=None, weather=weather)
     with caplog.at_level(logging.DEBUG, logger="trihydro"):
@@ -129,11 +129,28 @@ def test_the_criteria_notes_are_logged_once_not_per_trial_kg(barge, caplog):
     ranges = [r.getMessage() for r in caplog.records if "data range" in r.getMessage()]
     assert row.kg is not None and row.curves >= 4
     assert len(ranges) == 1 and "B/d = " in ranges[0], ranges
-    # The weather notes name the file, not "<weather>".
-    said = [r.getMessage() for r in caplog.records if "overrides" in r.getMessage()]
-    assert said and all(m.split("warning: ")[-1].startswith("weather_example.toml: [")
-                        for m in said), said
     assert not any("<weather>" in r.getMessage() for r in caplog.records)
+
+
+def test_a_weather_file_s_values_of_one_condition_are_refused(barge, capsys):
+    """The limiting KG is judged at every trial displacement and KG: a weather file's
+    [ship] draught, L_wl, B (applied at every trial before) or Δ, KG (silently replaced)
+    describe one loading condition and are an error naming the file and the keys, before
+    any work, through the command and the API alike."""
+    example = os.path.join(ROOT, "engine", "trihydro", "data", "weather_example.toml")
+    model = os.path.join(ROOT, "samples", "trimaran.3dm")
+    assert main(["limiting-kg", model, "--displacements", "1400", "--weather", example]) == 2
+    err = capsys.readouterr().err
+    assert err == ("trihydro: error: weather_example.toml: [ship] length_wl, breadth, "
+                   "draft, displacement, kg describe one loading condition, and the "
+                   "limiting KG is judged at every trial displacement and KG: remove them "
+                   "(each trial's own are taken from its hydrostatics)\n")
+    w = {"wind": {"area": 50.0, "lever": 3.0}, "ship": {"draft": 2.0}}
+    with pytest.raises(TrihydroError, match=r"^<weather>: \[ship\] draft describe one "):
+        limiting_kg(barge, [820.0], options=LimitingKGOptions(weather=w))
+    with pytest.raises(TrihydroError, match=r"^w.toml: \[ship\] gm describe one "):
+        limiting_kg_point(barge, 820.0, 0.0, None, LimitingKGOptions(
+            weather={"ship": {"gm": 1.0}}, weather_name="w.toml"))
 
 
 def test_tolerance_has_a_floor_and_the_bisection_ends(barge, tmp_path, capsys):

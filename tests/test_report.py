@@ -428,3 +428,33 @@ def test_a_condition_listing_to_port_is_read_to_port_as_criteria_reads_it(tmp_pa
     curve = dict(zip(data["curve"]["heel"], data["curve"]["gz"]))
     assert rows[30][1] == pytest.approx(got["gz_30"], rel=1e-12) and rows[0][1] < 0
     assert rows[30][1] == pytest.approx(-curve[-30.0], rel=1e-12)     # body axes: < 0
+
+
+def test_one_condition_booklet_s_limiting_kg_leaves_out_that_condition_s_values():
+    """A booklet of one condition judges it with the weather file's [ship] draught, L_wl,
+    B, Δ and KG (as `criteria`), but its limiting-KG chapter, judged at every trial
+    displacement, does not apply them there (`limiting-kg` refuses them): it leaves them
+    out, with a note naming the file and the keys."""
+    import trihydro
+    from trihydro.report.booklet import BookletOptions, build_booklet
+    from trihydro.stability.criteria.files import read_file
+    from trihydro.stability.limiting_kg import LimitingKGOptions, limiting_kg_point
+    example = os.path.join(ROOT, "engine", "trihydro", "data", "weather_example.toml")
+    body = trihydro.load(MODEL)
+    heels = tuple(float(h) for h in range(0, 91, 5))
+    opt = BookletOptions(heels=heels, weather=example, kn_masses=(1400.0,),
+                         lkg_displacements=(1500.0,), lkg_tol=0.05, drafts=(3.0, 3.3),
+                         figures=False)
+    bk = build_booklet(body, [CONDITIONS[1]], opt)
+    assert ("limiting KG: weather_example.toml: [ship] length_wl, breadth, draft, "
+            "displacement, kg describe the loading condition: the limiting-KG chapter "
+            "leaves them out (each trial displacement's own are taken from its "
+            "hydrostatics)") in bk.notes
+    ship = read_file(example)
+    for k in ("length_wl", "breadth", "draft", "displacement", "kg"):
+        del ship["ship"][k]
+    lkg = [t for t in bk.tables() if t["id"] == "limiting_kg"][0]["rows"][0]
+    hs = sorted(set(heels) | {0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0})
+    ref = limiting_kg_point(body, 1500.0, 0.0, None, LimitingKGOptions(
+        heels=tuple(hs), weather=ship, tol=0.05, x_ref=bk.conditions[0].equilibrium.x_ref))
+    assert lkg["kg"] == ref.kg and lkg["governing"] == ref.governing

@@ -121,9 +121,10 @@ def register(sub):
     p.add_argument("--criteria", default=None, metavar="FILE",
                    help="criteria file (.toml or .json); default the bundled 2008 IS Code")
     p.add_argument("--weather", default=None, metavar="FILE",
-                   help="weather-criterion inputs; its [ship] kg, gm and displacement are "
-                        "replaced by each trial's (without it the weather checks are left "
-                        "out of the verdict)")
+                   help="weather-criterion inputs: the ship's (wind, bilge, roll); each "
+                        "trial's displacement, KG, GM, draught, C_B, L_wl and B come from its "
+                        "hydrostatics, so a [ship] value of one condition is an error "
+                        "(without it the weather checks are left out of the verdict)")
     p.add_argument("--heel", default="0:90:1", metavar="START:STOP:STEP",
                    help="heels of each GZ curve (deg; default 0:90:1)")
     p.add_argument("--tol", type=number, default=1e-3, metavar="M",

@@ -34,7 +34,7 @@ from typing import Any, List, Optional
 import numpy as np
 
 from .. import __version__
-from ..errors import TrihydroError
+from ..errors import TrihydroError, note
 from ..constants import RHO_SEA
 
 STANDARD_HEELS = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0)
@@ -382,7 +382,8 @@ def _build_booklet(body, loadings, opt, title, tick):
     from ..hydro.tanks import Tank
     from ..stability.criteria import load_criteria
     from ..stability.kn import kn_curves
-    from ..stability.limiting_kg import LimitingKGOptions, LimitingKGResult, limiting_kg_point
+    from ..stability.limiting_kg import (LimitingKGOptions, LimitingKGResult,
+                                         limiting_kg_point, weather_condition_keys)
     from . import figures
     if not loadings:
         raise TrihydroError("report: give at least one loading condition (--loading FILE)")
@@ -515,9 +516,22 @@ def _build_booklet(body, loadings, opt, title, tick):
     # Limiting KG.
     lkg_d = list(opt.lkg_displacements) if opt.lkg_displacements else [
         _round_mass(v) for v in np.linspace(0.9 * min(disps), 1.1 * max(disps), 3)]
-    lopt = LimitingKGOptions(rho=opt.rho, heels=tuple(heels), weather=opt.weather,
+    # A booklet of one condition judges it with the weather file's values of that
+    # condition (as `criteria`); the limiting KG, judged at every trial displacement,
+    # leaves them out (`limiting-kg` refuses them), and says so.
+    lkg_weather, lkg_name, lkg_notes = opt.weather, None, []
+    if opt.weather is not None and opt.weather != "model":
+        data, lkg_name, keys = weather_condition_keys(opt.weather)
+        if keys:
+            for k in keys:
+                data["ship"].pop(k)
+            lkg_weather = data
+            note(lkg_notes, "%s: [ship] %s describe the loading condition: the limiting-KG "
+                 "chapter leaves them out (each trial displacement's own are taken from "
+                 "its hydrostatics)" % (lkg_name, ", ".join(keys)))
+    lopt = LimitingKGOptions(rho=opt.rho, heels=tuple(heels), weather=lkg_weather,
                              downflooding=tuple(opt.downflooding), tol=opt.lkg_tol,
-                             x_ref=x_ref)
+                             x_ref=x_ref, weather_name=lkg_name)
     lkg_rows = []
     for d in lkg_d:
         lkg_rows.append(limiting_kg_point(body, d, 0.0, rules, lopt))
@@ -599,6 +613,7 @@ def _build_booklet(body, loadings, opt, title, tick):
     notes = []
     for c in conds:
         notes.extend("%s: %s" % (c.name, n) for n in c.notes)
+    notes.extend("limiting KG: %s" % n for n in lkg_notes)
     return Booklet(title=title or "Stability booklet: %s" % model, model=model,
                    program="trihydro %s" % __version__, date=now, units=UNITS_LINE,
                    criteria=rules.source, sections=sections, conditions=conds, figures=figs,

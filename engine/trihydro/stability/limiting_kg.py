@@ -63,8 +63,9 @@ class LimitingKGOptions:
     heels : tuple of float
         Heels (deg) of each GZ curve (default 0:90:1, as ``trihydro criteria``).
     weather : mapping, path or None
-        Weather-criterion input; its ``[ship]`` kg, gm and displacement are replaced by
-        the trial's at every KG.
+        Weather-criterion input: the ship's (wind, bilge, roll); a ``[ship]`` value of one
+        loading condition (Δ, KG, GM, d, C_B, L_wl, B) is refused, as each trial's own
+        are taken from its hydrostatics (:func:`weather_without_load`).
     downflooding : tuple of (name, (3,))
         Downflooding points (θf).
     deck_edge : "auto", None or (N, 3) array
@@ -86,6 +87,8 @@ class LimitingKGOptions:
     kg_min: Optional[float] = None
     kg_max: Optional[float] = None
     x_ref: Optional[float] = None
+    #: The weather file's name in the notes when ``weather`` is a mapping read from one.
+    weather_name: Optional[str] = None
 
 
 @dataclass
@@ -138,20 +141,38 @@ def weather_ship_data(body, res, rho):
     return condition_weather(body, res, rho, windage=False)["defaults"]
 
 
-def weather_without_load(weather):
-    """The weather input as a mapping without the load-dependent [ship] keys."""
-    if weather is None:
-        return None
+def weather_condition_keys(weather, name=None):
+    """(the weather input as a mapping, its name, its ``[ship]`` keys of one loading
+    condition: :data:`~.criteria.weather.CONDITION_KEYS` it gives)."""
+    from .criteria.weather import CONDITION_KEYS
     if isinstance(weather, dict):
-        data = weather
+        data, name = weather, name or "<weather>"
     else:
         from .criteria.files import read_file
-        data = read_file(weather)
+        data, name = read_file(weather), Path(weather).name
     data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
     ship = data.get("ship")
-    if isinstance(ship, dict):
-        for k in WEATHER_LOAD_KEYS:
-            ship.pop(k, None)
+    return data, name, [k for k in CONDITION_KEYS if isinstance(ship, dict) and k in ship]
+
+
+def weather_without_load(weather, name=None):
+    """The weather input as a mapping, for trials at many displacements and KGs.
+
+    Raises
+    ------
+    TrihydroError
+        A ``[ship]`` value of one loading condition (Δ, KG, GM, d, C_B, L_wl, B): the
+        limiting KG is judged at every trial, each with its own from its hydrostatics
+        (one condition's draught at every displacement would be a wrong weather input).
+    """
+    if weather is None:
+        return None
+    data, name, keys = weather_condition_keys(weather, name)
+    if keys:
+        raise TrihydroError(
+            "%s: [ship] %s describe one loading condition, and the limiting KG is judged "
+            "at every trial displacement and KG: remove them (each trial's own are taken "
+            "from its hydrostatics)" % (name, ", ".join(keys)))
     return data
 
 
@@ -163,10 +184,11 @@ class _Trial:
         self.rules, self.opt = rules, options
         self.cob = upright_buoyancy(body, self.mass, self.trim, options.rho)
         self.tan = math.tan(math.radians(self.trim))
-        self.weather = weather_without_load(options.weather)
+        self.weather = weather_without_load(options.weather, options.weather_name)
         # The file's own name in the weather notes (the mapping read from it has none).
         w = options.weather
-        self.weather_name = None if w is None or isinstance(w, dict) else Path(w).name
+        self.weather_name = (options.weather_name if w is None or isinstance(w, dict)
+                             else Path(w).name)
         self.curves = 0
         self.notes = []
         self.ship = None             # weather ship data less kg/gm (from the first curve)
@@ -386,6 +408,7 @@ def limiting_kg(body, displacements, trims=(0.0,), criteria=None, options=None, 
     LimitingKGResult
     """
     opt = options or LimitingKGOptions()
+    weather_without_load(opt.weather, opt.weather_name)     # refused before any work
     rules = load_criteria(criteria)
     ds = [float(d) for d in np.atleast_1d(displacements)]
     ts = [float(x) for x in np.atleast_1d(trims)]
