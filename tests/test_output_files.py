@@ -280,3 +280,24 @@ def test_csv_text_that_a_spreadsheet_would_run_is_quoted_numbers_are_not(tmp_pat
     names = {r[0]: r for r in rows[1:]}
     assert "'=HYPERLINK(\"http://x\",\"click\")" in names and "'@SUM(1)" in names
     assert names["'=HYPERLINK(\"http://x\",\"click\")"][7] == "-1.0"      # tcg: a number
+
+
+def test_a_work_folder_left_by_sigkill_is_removed_by_the_next_write(tmp_path):
+    """temporary_folder (the PDF's Chromium work folder) is named as a temporary file is:
+    one left by a killed process goes with the next write of the same destination, one of a
+    live process stays; on an exception the folder is removed."""
+    from trihydro.fileio import temporary_folder
+    target = tmp_path / "b.pdf"
+    dead = tmp_path / ".b.pdf.999999999.abcdef.tmp"
+    (dead / "profile").mkdir(parents=True)
+    (dead / "profile" / "x").write_text("megabytes")
+    live = tmp_path / (".b.pdf.%d.abcdef.tmp" % os.getpid())
+    live.mkdir()
+    with pytest.raises(RuntimeError):
+        with temporary_folder(str(target)) as d:
+            assert os.path.isdir(d) and os.path.basename(d).startswith(
+                ".b.pdf.%d." % os.getpid())
+            raise RuntimeError("Chromium failed")
+    assert sorted(os.listdir(tmp_path)) == [live.name]
+    write_output(str(target), b"%PDF")
+    assert sorted(os.listdir(tmp_path)) == [live.name, "b.pdf"]

@@ -458,3 +458,63 @@ def test_one_condition_booklet_s_limiting_kg_leaves_out_that_condition_s_values(
     ref = limiting_kg_point(body, 1500.0, 0.0, None, LimitingKGOptions(
         heels=tuple(hs), weather=ship, tol=0.05, x_ref=bk.conditions[0].equilibrium.x_ref))
     assert lkg["kg"] == ref.kg and lkg["governing"] == ref.governing
+
+
+@pytest.mark.parametrize("sig", ["SIGTERM", "SIGINT"])
+def test_a_signal_while_chromium_prints_leaves_no_work_folder(tmp_path, sig):
+    """SIGTERM or SIGINT during the PDF stage: the old PDF stays, the hidden work folder
+    (Chromium's profile, megabytes) is removed, Chromium is ended, and no traceback (a
+    stand-in Chromium that never finishes holds the stage open)."""
+    import signal
+    import sys
+    import time
+    fake = tmp_path / "bin" / "chromium"
+    fake.parent.mkdir()
+    fake.write_text("#!/bin/sh\necho $$ > %s\nexec sleep 600\n" % (tmp_path / "child.pid"))
+    fake.chmod(0o755)
+    out = tmp_path / "out"
+    out.mkdir()
+    pdf = out / "b.pdf"
+    pdf.write_text("the old PDF\n")
+    env = dict(os.environ, PATH="%s:%s" % (fake.parent, os.environ.get("PATH", "")),
+               PYTHONPATH=os.path.join(ROOT, "engine"), TRIHYDRO_CACHE="off")
+    script = ("import signal, sys\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
+              "from trihydro.cli.main import main\nsys.exit(main(sys.argv[1:]))\n")
+    proc = subprocess.Popen([sys.executable, "-c", script, "report", MODEL, "--loading",
+                             CONDITIONS[0], "--heel", "0:90:10", "--lkg-displacements",
+                             "1500", "-o", str(pdf)], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    try:
+        deadline = time.time() + 120
+        while not (tmp_path / "child.pid").exists() and time.time() < deadline:
+            time.sleep(0.05)
+        work = [n for n in os.listdir(str(out)) if n != "b.pdf"]
+        child = int((tmp_path / "child.pid").read_text())
+        proc.send_signal(getattr(signal, sig))
+        proc.wait(30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    ended = _ended(child)
+    assert len(work) == 1 and work[0].startswith(".b.pdf.%d." % proc.pid), work
+    err = proc.stderr.read().decode()
+    assert proc.returncode != 0 and "Traceback" not in err.split("KeyboardInterrupt")[0]
+    if sig == "SIGTERM":
+        assert proc.returncode == 128 + signal.SIGTERM and "Traceback" not in err
+    assert os.listdir(str(out)) == ["b.pdf"] and pdf.read_text() == "the old PDF\n"
+    assert ended, "the Chromium stand-in outlived the report"
+
+
+def _ended(pid):
+    """Whether process ``pid`` ends within 5 s (else it is killed: no leftover)."""
+    import signal
+    import time
+    for _ in range(100):
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.05)
+    os.kill(pid, signal.SIGKILL)
+    return False

@@ -12,7 +12,8 @@ layer share it. The rules, for a destination ``path``:
   ``os.replace``: an interrupted write leaves the old file, never a half-written one. A
   new file gets the mode the umask gives (``0o666 & ~umask``); an existing file keeps its
   mode.
-- SIGINT and SIGTERM (and SIGHUP) mid-write remove the temporary before the process ends.
+- SIGINT and SIGTERM (and SIGHUP) mid-write remove the temporary before the process ends
+  (a writer's work folder too: :func:`temporary_folder`).
   SIGKILL cannot be caught: its temporary stays, hidden, and the next write to the same
   destination removes it (a temporary whose process id is no longer running; on POSIX
   only: on Windows such temporaries are left alone).
@@ -193,8 +194,12 @@ def clean_stale(real):
             continue
         pid = n[len(head):-4].split(".")[0]
         if pid.isdigit() and not _pid_alive(int(pid)):
+            p = os.path.join(folder, n)
             try:
-                os.unlink(os.path.join(folder, n))
+                if os.path.isdir(p) and not os.path.islink(p):
+                    shutil.rmtree(p)            # a writer's work folder (temporary_folder)
+                else:
+                    os.unlink(p)
                 removed.append(n)
             except OSError:
                 pass
@@ -286,6 +291,35 @@ def output_file(path, what="-o", binary=True):
         finally:
             if tmp is not None:
                 _remove(tmp)
+
+
+@contextlib.contextmanager
+def temporary_folder(path, what="-o"):
+    """Yield a hidden work folder beside the destination ``path``, for a writer that needs
+    several files before the output (Chromium's page, profile and PDF).
+
+    It is named as a temporary file is (``.NAME.PID.XXXXXX.tmp``) and removed on exit, on
+    an exception, and on SIGINT, SIGTERM and SIGHUP; one left by SIGKILL is removed by the
+    next write of the same destination (:func:`clean_stale`). The output itself is then
+    written with :func:`write_output`.
+    """
+    path = os.fspath(path)
+    kind, real = _kind(path)
+    with _signals_clean_up():
+        if kind == "file":
+            clean_stale(real)
+            folder, base = os.path.split(real)
+        else:                                   # standard output, a device: no folder
+            folder, base = None, "trihydro"
+        try:
+            tmp = tempfile.mkdtemp(prefix=".%s.%d." % (base, os.getpid()), suffix=".tmp",
+                                   dir=folder or None)
+        except OSError as exc:
+            raise _os_error(path, what, exc)
+        try:
+            yield tmp
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
 
 
 def _commit(tmp, kind, real):

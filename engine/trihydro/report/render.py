@@ -6,7 +6,6 @@ import math
 import os
 import shutil
 import subprocess
-import tempfile
 
 from ..errors import TrihydroError, require
 
@@ -76,9 +75,11 @@ def chromium_flags():
 def html_to_pdf(html, path, timeout=180):
     """Print HTML text to ``path`` with headless Chromium (atomic: a temporary file, then a
     rename)."""
+    from ..fileio import temporary_folder, write_output
     exe = chromium()
-    d = os.path.dirname(os.path.abspath(path)) or "."
-    with tempfile.TemporaryDirectory(prefix=".trihydro-pdf-", dir=d) as tmp:
+    # A hidden work folder beside the output, removed on SIGINT/SIGTERM/SIGHUP too (it
+    # holds Chromium's profile, megabytes); Chromium is ended with the process.
+    with temporary_folder(path) as tmp:
         src = os.path.join(tmp, "booklet.html")
         out = os.path.join(tmp, "booklet.pdf")
         with open(src, "w", encoding="utf-8") as f:
@@ -96,7 +97,8 @@ def html_to_pdf(html, path, timeout=180):
             tail = proc.stderr.decode("utf-8", "replace").strip().splitlines()[-3:]
             raise TrihydroError("report: Chromium wrote no PDF (exit %d): %s"
                                 % (proc.returncode, " | ".join(tail)))
-        os.replace(out, path)
+        with open(out, "rb") as fh:
+            write_output(path, fh.read())
 
 
 def _sheet_name(title, used):
@@ -157,16 +159,10 @@ def write_xlsx(booklet, path):
         if t.get("note"):
             ws.append([])
             _append(ws, [t["note"]])
-    d = os.path.dirname(os.path.abspath(path)) or "."
-    fd, tmp = tempfile.mkstemp(prefix=".trihydro-", suffix=".xlsx", dir=d)
-    os.close(fd)
-    try:
+    # Through the one writer (a hidden temporary removed on a signal, links followed).
+    from ..fileio import output_file
+    with output_file(path) as tmp:
         wb.save(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def write_booklet(booklet, path):
