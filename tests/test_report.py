@@ -518,3 +518,19 @@ def _ended(pid):
         time.sleep(0.05)
     os.kill(pid, signal.SIGKILL)
     return False
+
+
+def test_the_same_loading_file_twice_is_an_error_naming_it(tmp_path):
+    """Two identical conditions in one booklet are a mistake: an error naming the file
+    (through a link too), before any work."""
+    from conftest import run_cli as run
+    link = tmp_path / "again.toml"
+    link.symlink_to(CONDITIONS[0])
+    out = tmp_path / "b.xlsx"
+    for second in (CONDITIONS[0], str(link)):
+        r = run("report", MODEL, "--loading", CONDITIONS[0], "--loading", CONDITIONS[1],
+                "--loading", second, "-o", out)
+        assert r.returncode == 2 and r.stderr == (
+            "trihydro: error: report: --loading %s is given twice (as %s and %s): give each "
+            "loading condition once\n" % (second, CONDITIONS[0], second))
+    assert not out.exists()

@@ -171,6 +171,17 @@ def _check_weather_for_conditions(weather, n):
             "booklet of that one condition" % (name, ", ".join(keys), n))
 
 
+def _check_loadings_once(loadings):
+    """The same loading file given twice would be two identical conditions."""
+    from ..fileio import same_file
+    paths = [os.fspath(p) for p in loadings if isinstance(p, (str, os.PathLike))]
+    for i, p in enumerate(paths):
+        for q in paths[:i]:
+            if p == q or (os.path.exists(p) and os.path.exists(q) and same_file(p, q)):
+                raise TrihydroError("report: --loading %s is given twice (as %s and %s): "
+                                    "give each loading condition once" % (p, q, p))
+
+
 def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     from ..loading.resolve import read_loading
     from ..hydro.kernel import hydrostatics
@@ -387,6 +398,7 @@ def _build_booklet(body, loadings, opt, title, tick):
     from . import figures
     if not loadings:
         raise TrihydroError("report: give at least one loading condition (--loading FILE)")
+    _check_loadings_once(loadings)
     rules = load_criteria(opt.criteria)
     if opt.weather is not None and len(loadings) > 1:
         _check_weather_for_conditions(opt.weather, len(loadings))
