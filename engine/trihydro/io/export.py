@@ -110,7 +110,8 @@ def _csv(rows):
 def write_orca3d(rows, gz=None, title="trihydro"):
     """Orca3D-style CSV: the hydrostatics blocks (a column per attitude), or a stability
     table when a GZ result is given."""
-    out = [["Orca3D Hydrostatics & Stability (written by trihydro)"], ["Model", csv_cell(title)]]
+    out = [["Orca3D Hydrostatics & Stability (written by trihydro)"],
+           ["Model", csv_cell(title)]]
     if gz is not None:
         res, mass, cog = gz
         out.append(["Heel (deg)", "Trim (deg)", "Displacement (t)", "LCG (m)", "TCG (m)",
