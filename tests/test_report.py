@@ -142,7 +142,10 @@ def test_xlsx_numbers_match_the_engine(booklet, files):
         # openpyxl writes 16 significant digits.
         assert isinstance(row[1], float)
         assert row[1] == pytest.approx(c.equilibrium.displacement, rel=1e-15)
-        assert row[head.index("GM_T corr. [m]")] == pytest.approx(c.equilibrium.gmt, rel=1e-15)
+        assert row[head.index("GM_T = KM_T − KG_v [m]")] == pytest.approx(
+            c.gz.summary["gm_upright"], rel=1e-15)
+        assert row[head.index("GM0 (GZ slope) [m]")] == pytest.approx(
+            c.gz.summary["gm0"], rel=1e-15)
     ws = wb["hydrostatics"]
     rows = list(ws.iter_rows(min_row=3, values_only=True))
     hs = upright_table(body, [r[0] for r in rows])
@@ -320,3 +323,214 @@ def test_booklet_tables_print_the_fluids_the_equilibrium_used(booklet):
         load["lcg"], load["tcg"], load["kg"])
     assert eq["free-surface correction GG_v"] == load["ggv"]
     assert (c.summary["lcg"], c.summary["kg_v"]) == (load["lcg"], load["kg_v"])
+
+
+INJECT = ('[meta]\nname = "=1+2"\n[lightship]\nmass = 1400\ncog = [35.78, 0, 7.50]\n'
+          '[items."=HYPERLINK(\\"http://x\\",\\"click\\")"]\nmass = 5\ncog = [30, 0, 8]\n'
+          '[items."@SUM(1)"]\nmass = 1\ncog = [30, 0, 8]\n')
+
+
+def test_xlsx_text_beginning_with_an_equals_sign_is_text_not_a_formula(tmp_path, capsys):
+    """A condition named "=1+2" and items "=HYPERLINK(...)", "@SUM(1)" stay their literal
+    text in the workbook (openpyxl alone would write them as live formulas), and no cell
+    of any sheet is a formula; numbers stay numbers."""
+    import openpyxl
+    cond = tmp_path / "inj.toml"
+    cond.write_text(INJECT)
+    out = tmp_path / "inj.xlsx"
+    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:10",
+                 "--lkg-displacements", "1500", "-o", str(out)]) == 0
+    capsys.readouterr()
+    wb = openpyxl.load_workbook(str(out))
+    texts, numbers = [], 0
+    for ws in wb:
+        for row in ws.iter_rows():
+            for c in row:
+                assert c.data_type != "f", (ws.title, c.coordinate, c.value)
+                if isinstance(c.value, str):
+                    texts.append(c.value)
+                    assert c.data_type == "s"
+                elif isinstance(c.value, (int, float)):
+                    numbers += 1
+    assert "=1+2" in texts and '=HYPERLINK("http://x","click")' in texts
+    assert "@SUM(1)" in texts and "=1+2: righting levers (free trim)" in texts
+    assert numbers > 100
+    items = next(ws for ws in wb if ws.title.endswith("_items"))
+    assert items["A4"].value == '=HYPERLINK("http://x","click")' and items["A4"].quotePrefix
+
+
+def test_a_listed_condition_s_gms_are_each_named_and_agree_with_criteria(tmp_path, capsys):
+    """A condition listing 10.9 deg: the booklet prints GM_T upright = KM_T − KG_v (the
+    criteria JSON's gm_upright) and GM0, the GZ slope at the list that the criteria judge
+    (its gm0), each under its own name; not the equilibrium's GM along the heeled normal
+    (4.2042 m, which was printed as "GM_T corrected" beside a criteria GM0 of 3.9116 m)."""
+    import json
+
+    import openpyxl
+    from conftest import run_cli
+    cond = tmp_path / "list.toml"
+    cond.write_text('[meta]\nname = "listed"\n[lightship]\nmass = 1400\n'
+                    'cog = [35.78, -0.8, 7.5]\n')
+    out = tmp_path / "list.xlsx"
+    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:1",
+                 "--lkg-displacements", "1500", "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    r = run_cli("criteria", MODEL, "--loading", str(cond), "--format", "json")
+    assert r.returncode == 0, r.stderr
+    summ = json.loads(r.stdout)["summary"]
+    crit = {x["id"]: x for x in json.loads(r.stdout)["results"]}
+    assert summ["list_angle"] == pytest.approx(10.9425, abs=1e-4)
+    assert "GM_T upright %.4f m, GM0 %.4f m)" % (summ["gm_upright"], summ["gm0"]) in err
+    wb = openpyxl.load_workbook(str(out))
+    eq = {row[0]: row[1] for row in wb["c1_eq"].iter_rows(min_row=3, values_only=True)}
+    km, kgv = eq["KM_T upright (0° heel, this Δ)"], eq["KG_v = KG + GG_v"]
+    gm, gm0 = (eq["GM_T upright, corrected = KM_T − KG_v"],
+               eq["GM0 = slope of GZ at the equilibrium heel (criteria)"])
+    assert kgv == 7.5 and abs(km - kgv - gm) < 1e-8
+    assert gm == pytest.approx(summ["gm_upright"], rel=1e-15)
+    assert gm0 == pytest.approx(summ["gm0"], rel=1e-15) == crit["gm0"]["actual"]
+    assert round(gm, 4) == 6.7138 and round(gm0, 4) == 3.9116
+    ws = wb["summary"]
+    head, row = [c.value for c in ws[2]], [c.value for c in ws[3]]
+    assert row[head.index("GM_T = KM_T − KG_v [m]")] == gm
+    assert row[head.index("GM0 (GZ slope) [m]")] == gm0
+    assert row[head.index("KM_T upright [m]")] == km
+    assert 4.2042 not in [round(v, 4) for v in eq.values() if isinstance(v, float)]
+
+
+def test_a_condition_listing_to_port_is_read_to_port_as_criteria_reads_it(tmp_path, capsys):
+    """The booklet computes a port-listed condition's curve on the side of the list, as
+    `trihydro criteria` does (to_list_side): its criteria equal the command's, and its GZ
+    table gives heel, GZ and KN to port as magnitudes (righting > 0), as the figure does."""
+    import json
+
+    import openpyxl
+    from conftest import run_cli
+    cond = tmp_path / "port.toml"
+    cond.write_text('[meta]\nname = "port"\n[lightship]\nmass = 1400\n'
+                    'cog = [35.78, 0.8, 7.5]\n')
+    out = tmp_path / "port.xlsx"
+    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:1",
+                 "--lkg-displacements", "1500", "-o", str(out)]) == 0
+    assert "the curve is computed on the side of the list" in capsys.readouterr().err
+    r = run_cli("criteria", MODEL, "--loading", str(cond), "--format", "json")
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert data["summary"]["list_side"] == "port"
+    want = {x["id"]: x["actual"] for x in data["results"]}
+    wb = openpyxl.load_workbook(str(out))
+    got = {row[0]: row[3] for row in wb["c1_criteria"].iter_rows(min_row=3, values_only=True)}
+    for k, v in want.items():
+        assert got[k] == (None if v is None else pytest.approx(v, rel=1e-12)), k
+    assert got["gz_30"] == pytest.approx(1.3888, abs=1e-4)
+    assert "heeled to port" in wb["c1_gz"]["A1"].value
+    rows = {row[0]: row for row in wb["c1_gz"].iter_rows(min_row=3, values_only=True)}
+    curve = dict(zip(data["curve"]["heel"], data["curve"]["gz"]))
+    assert rows[30][1] == pytest.approx(got["gz_30"], rel=1e-12) and rows[0][1] < 0
+    assert rows[30][1] == pytest.approx(-curve[-30.0], rel=1e-12)     # body axes: < 0
+
+
+def test_one_condition_booklet_s_limiting_kg_leaves_out_that_condition_s_values():
+    """A booklet of one condition judges it with the weather file's [ship] draught, L_wl,
+    B, Δ and KG (as `criteria`), but its limiting-KG chapter, judged at every trial
+    displacement, does not apply them there (`limiting-kg` refuses them): it leaves them
+    out, with a note naming the file and the keys."""
+    import trihydro
+    from trihydro.report.booklet import BookletOptions, build_booklet
+    from trihydro.stability.criteria.files import read_file
+    from trihydro.stability.limiting_kg import LimitingKGOptions, limiting_kg_point
+    example = os.path.join(ROOT, "engine", "trihydro", "data", "weather_example.toml")
+    body = trihydro.load(MODEL)
+    heels = tuple(float(h) for h in range(0, 91, 5))
+    opt = BookletOptions(heels=heels, weather=example, kn_masses=(1400.0,),
+                         lkg_displacements=(1500.0,), lkg_tol=0.05, drafts=(3.0, 3.3),
+                         figures=False)
+    bk = build_booklet(body, [CONDITIONS[1]], opt)
+    assert ("limiting KG: weather_example.toml: [ship] length_wl, breadth, draft, "
+            "displacement, kg describe the loading condition: the limiting-KG chapter "
+            "leaves them out (each trial displacement's own are taken from its "
+            "hydrostatics)") in bk.notes
+    ship = read_file(example)
+    for k in ("length_wl", "breadth", "draft", "displacement", "kg"):
+        del ship["ship"][k]
+    lkg = [t for t in bk.tables() if t["id"] == "limiting_kg"][0]["rows"][0]
+    hs = sorted(set(heels) | {0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0})
+    ref = limiting_kg_point(body, 1500.0, 0.0, None, LimitingKGOptions(
+        heels=tuple(hs), weather=ship, tol=0.05, x_ref=bk.conditions[0].equilibrium.x_ref))
+    assert lkg["kg"] == ref.kg and lkg["governing"] == ref.governing
+
+
+@pytest.mark.parametrize("sig", ["SIGTERM", "SIGINT"])
+def test_a_signal_while_chromium_prints_leaves_no_work_folder(tmp_path, sig):
+    """SIGTERM or SIGINT during the PDF stage: the old PDF stays, the hidden work folder
+    (Chromium's profile, megabytes) is removed, Chromium is ended, and no traceback (a
+    stand-in Chromium that never finishes holds the stage open)."""
+    import signal
+    import sys
+    import time
+    fake = tmp_path / "bin" / "chromium"
+    fake.parent.mkdir()
+    fake.write_text("#!/bin/sh\necho $$ > %s\nexec sleep 600\n" % (tmp_path / "child.pid"))
+    fake.chmod(0o755)
+    out = tmp_path / "out"
+    out.mkdir()
+    pdf = out / "b.pdf"
+    pdf.write_text("the old PDF\n")
+    env = dict(os.environ, PATH="%s:%s" % (fake.parent, os.environ.get("PATH", "")),
+               PYTHONPATH=os.path.join(ROOT, "engine"), TRIHYDRO_CACHE="off")
+    script = ("import signal, sys\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
+              "from trihydro.cli.main import main\nsys.exit(main(sys.argv[1:]))\n")
+    proc = subprocess.Popen([sys.executable, "-c", script, "report", MODEL, "--loading",
+                             CONDITIONS[0], "--heel", "0:90:10", "--lkg-displacements",
+                             "1500", "-o", str(pdf)], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    try:
+        deadline = time.time() + 120
+        while not (tmp_path / "child.pid").exists() and time.time() < deadline:
+            time.sleep(0.05)
+        work = [n for n in os.listdir(str(out)) if n != "b.pdf"]
+        child = int((tmp_path / "child.pid").read_text())
+        proc.send_signal(getattr(signal, sig))
+        proc.wait(30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    ended = _ended(child)
+    assert len(work) == 1 and work[0].startswith(".b.pdf.%d." % proc.pid), work
+    err = proc.stderr.read().decode()
+    assert proc.returncode != 0 and "Traceback" not in err.split("KeyboardInterrupt")[0]
+    if sig == "SIGTERM":
+        assert proc.returncode == 128 + signal.SIGTERM and "Traceback" not in err
+    assert os.listdir(str(out)) == ["b.pdf"] and pdf.read_text() == "the old PDF\n"
+    assert ended, "the Chromium stand-in outlived the report"
+
+
+def _ended(pid):
+    """Whether process ``pid`` ends within 5 s (else it is killed: no leftover)."""
+    import signal
+    import time
+    for _ in range(100):
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.05)
+    os.kill(pid, signal.SIGKILL)
+    return False
+
+
+def test_the_same_loading_file_twice_is_an_error_naming_it(tmp_path):
+    """Two identical conditions in one booklet are a mistake: an error naming the file
+    (through a link too), before any work."""
+    from conftest import run_cli as run
+    link = tmp_path / "again.toml"
+    link.symlink_to(CONDITIONS[0])
+    out = tmp_path / "b.xlsx"
+    for second in (CONDITIONS[0], str(link)):
+        r = run("report", MODEL, "--loading", CONDITIONS[0], "--loading", CONDITIONS[1],
+                "--loading", second, "-o", out)
+        assert r.returncode == 2 and r.stderr == (
+            "trihydro: error: report: --loading %s is given twice (as %s and %s): give each "
+            "loading condition once\n" % (second, CONDITIONS[0], second))
+    assert not out.exists()

@@ -34,7 +34,7 @@ from typing import Any, List, Optional
 import numpy as np
 
 from .. import __version__
-from ..errors import TrihydroError
+from ..errors import TrihydroError, note
 from ..constants import RHO_SEA
 
 STANDARD_HEELS = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0)
@@ -171,8 +171,20 @@ def _check_weather_for_conditions(weather, n):
             "booklet of that one condition" % (name, ", ".join(keys), n))
 
 
+def _check_loadings_once(loadings):
+    """The same loading file given twice would be two identical conditions."""
+    from ..fileio import same_file
+    paths = [os.fspath(p) for p in loadings if isinstance(p, (str, os.PathLike))]
+    for i, p in enumerate(paths):
+        for q in paths[:i]:
+            if p == q or (os.path.exists(p) and os.path.exists(q) and same_file(p, q)):
+                raise TrihydroError("report: --loading %s is given twice (as %s and %s): "
+                                    "give each loading condition once" % (p, q, p))
+
+
 def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     from ..loading.resolve import read_loading
+    from ..hydro.kernel import hydrostatics
     from ..stability.equilibrium import solve_equilibrium
     from ..stability.gz import gz_curve
     from ..stability.openings import immersion_angle
@@ -188,12 +200,14 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
                                                                  x_ref=x_ref)
 
     def run(hs):
+        # On the side of the list, as `trihydro criteria` computes it: a condition that
+        # lists to port has its figures, tables and criteria read to port.
         return gz_curve(body, load, hs, rho=opt.rho, downflooding=list(opt.downflooding),
-                        x_ref=x_ref)
+                        x_ref=x_ref, to_list_side=True)
     res = run(heels)
     # The criteria as `trihydro criteria` judges them (the weather file's values, the
     # other side of a listed curve); the tables keep the curve at the booklet's heels.
-    _, results, _, wnotes = condition_criteria(body, res, run, heels, rules, opt.rho,
+    judged, results, _, wnotes = condition_criteria(body, res, run, heels, rules, opt.rho,
                                                weather=opt.weather,
                                                heels_from=opt.heels_from)
     c = Condition(name=name, source=os.path.basename(str(path)), loading=cond,
@@ -237,14 +251,21 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
          ("fsm", "FSM ρ·i_T", "t·m")], fs,
         note="GG_v = ΣFSM/Δ = %.4f m; KG_v = KG + GG_v = %.4f m" % (fl.ggv, fl.kg_v)))
     h = eq.hydrostatics
+    # The two GMs a naval architect reads, each under its own name: GM_T upright, KM_T −
+    # KG_v at 0° heel (the curve's upright point: this Δ, trim free), and GM0, the GZ
+    # slope at the equilibrium heel that the criteria judge. Listed, they differ; the
+    # equilibrium's own GM (along the heeled normal) is neither, so it is not printed.
+    up = res.upright
+    kmt_up = float(hydrostatics(body, plane=up.plane, rho=opt.rho, x_ref=x_ref).kmt)
+    gm_up, gm0 = float(up.gmt), float(judged.summary["gm0"])
     t_ap, t_fp = eq.plane.draft_at(x_ap), eq.plane.draft_at(x_fp)
     t_lcf = eq.plane.draft_at(float(h.cof[0]))
     summ = {"condition": name, "displacement": eq.displacement, "draft_mid": eq.draft,
             "draft_ap": t_ap, "draft_fp": t_fp, "draft_lcf": t_lcf,
             "trim_m": t_fp - t_ap, "trim": eq.trim, "list": eq.heel,
             "lcb": float(h.cob[0]), "lcg": float(fl.cog[0]), "lcf": float(h.cof[0]),
-            "tcg": float(fl.cog[1]), "mct": h.mct, "kmt": h.kmt, "kg": fl.kg,
-            "fs_correction": fl.ggv, "kg_v": fl.kg_v, "gm": eq.gmt,
+            "tcg": float(fl.cog[1]), "mct": h.mct, "kmt": kmt_up, "kg": fl.kg,
+            "fs_correction": fl.ggv, "kg_v": fl.kg_v, "gm": gm_up, "gm0": gm0,
             "gz_max": res.summary["gz_max"], "theta_max": res.summary["theta_max"],
             "theta_f": res.summary["theta_f"], "theta_d": res.summary["theta_d"],
             "verdict": {True: "pass", False: "FAIL", None: "incomplete"}[results.passed]}
@@ -261,22 +282,30 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
         {"quantity": "LCG / TCG / KG (fluids solid)",
          "value": _joined(fl.cog[0], fl.cog[1], fl.kg), "unit": "m"},
         {"quantity": "LCB / LCF", "value": _joined(h.cob[0], h.cof[0]), "unit": "m"},
-        {"quantity": "KM_T", "value": h.kmt, "unit": "m"},
+        {"quantity": "KM_T upright (0° heel, this Δ)", "value": kmt_up, "unit": "m"},
         {"quantity": "free-surface correction GG_v", "value": fl.ggv, "unit": "m"},
-        {"quantity": "GM_T corrected", "value": eq.gmt, "unit": "m"},
+        {"quantity": "KG_v = KG + GG_v", "value": fl.kg_v, "unit": "m"},
+        {"quantity": "GM_T upright, corrected = KM_T − KG_v", "value": gm_up, "unit": "m"},
+        {"quantity": "GM0 = slope of GZ at the equilibrium heel (criteria)", "value": gm0,
+         "unit": "m"},
         {"quantity": "MCT 1 cm", "value": h.mct, "unit": "t·m/cm"},
         {"quantity": "TPC", "value": h.tpc, "unit": "t/cm"},
     ]
     c.tables.append(table(slug + "_eq", "%s: equilibrium (free floating)" % name,
                           [("quantity", "quantity", ""), ("value", "value", ""),
                            ("unit", "unit", "")], eqrows))
-    by = {p.heel: p for p in res.points}
-    gzrows = [{"heel": hh, "gz": by[hh].gz, "kn": by[hh].kn, "trim": by[hh].trim,
-               "draft": by[hh].draft, "dynamic": by[hh].dynamic,
+    # The standard heels on the side of the list, read as the criteria and the figure
+    # read it (side_curve): to port, heel, GZ, KN and area as magnitudes (righting > 0).
+    sd = res.side
+    by = {sd * p.heel: p for p in res.points}
+    gzrows = [{"heel": hh, "gz": sd * by[hh].gz, "kn": sd * by[hh].kn, "trim": by[hh].trim,
+               "draft": by[hh].draft, "dynamic": sd * by[hh].dynamic,
                "deck_edge": "immersed" if by[hh].deck_edge_immersed else "",
                "downflooding": " ".join(by[hh].downflooding)}
               for hh in STANDARD_HEELS if hh in by]
-    c.tables.append(table(slug + "_gz", "%s: righting levers (free trim)" % name,
+    c.tables.append(table(slug + "_gz", "%s: righting levers (free trim%s)" % (
+        name, "; heeled to port, the side of the list: heel, GZ, KN and area to port"
+        if sd < 0 else ""),
                           [("heel", "heel", "deg"), ("gz", "GZ", "m"), ("kn", "KN", "m"),
                            ("trim", "trim", "deg"), ("draft", "draft", "m"),
                            ("dynamic", "area from 0°", "m·rad"),
@@ -288,8 +317,8 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
                            ("unit", "unit", ""), ("margin", "margin", ""),
                            ("verdict", "verdict", "")], _criteria_rows(results)))
     # Downflooding angles per point.
-    pts = [p for p in res.curve_points if p.heel >= 0]
-    hp = np.array([p.heel for p in pts])
+    pts = [p for p in res.curve_points if sd * p.heel >= 0]
+    hp = np.array([sd * p.heel for p in pts])
     if opt.downflooding:
         fh = np.array([p.downflooding_heights for p in pts])
         for j, (n, _) in enumerate(opt.downflooding):
@@ -364,10 +393,12 @@ def _build_booklet(body, loadings, opt, title, tick):
     from ..hydro.tanks import Tank
     from ..stability.criteria import load_criteria
     from ..stability.kn import kn_curves
-    from ..stability.limiting_kg import LimitingKGOptions, LimitingKGResult, limiting_kg_point
+    from ..stability.limiting_kg import (LimitingKGOptions, LimitingKGResult,
+                                         limiting_kg_point, weather_condition_keys)
     from . import figures
     if not loadings:
         raise TrihydroError("report: give at least one loading condition (--loading FILE)")
+    _check_loadings_once(loadings)
     rules = load_criteria(opt.criteria)
     if opt.weather is not None and len(loadings) > 1:
         _check_weather_for_conditions(opt.weather, len(loadings))
@@ -488,16 +519,31 @@ def _build_booklet(body, loadings, opt, title, tick):
                     ("draft_fp", "T FP", "m"), ("draft_lcf", "T LCF", "m"),
                     ("trim_m", "trim (+ bow)", "m"), ("list", "list", "deg"),
                     ("lcg", "LCG", "m"), ("lcb", "LCB", "m"), ("lcf", "LCF", "m"),
-                    ("mct", "MCT", "t·m/cm"), ("kmt", "KM_T", "m"), ("kg", "KG", "m"),
-                    ("fs_correction", "FS corr.", "m"), ("gm", "GM_T corr.", "m"),
+                    ("mct", "MCT", "t·m/cm"), ("kmt", "KM_T upright", "m"),
+                    ("kg", "KG", "m"), ("fs_correction", "FS corr.", "m"),
+                    ("kg_v", "KG_v", "m"), ("gm", "GM_T = KM_T − KG_v", "m"),
+                    ("gm0", "GM0 (GZ slope)", "m"),
                     ("gz_max", "GZ max", "m"), ("theta_max", "at", "deg"),
                     ("verdict", "criteria", "")], [c.summary for c in conds])
     # Limiting KG.
     lkg_d = list(opt.lkg_displacements) if opt.lkg_displacements else [
         _round_mass(v) for v in np.linspace(0.9 * min(disps), 1.1 * max(disps), 3)]
-    lopt = LimitingKGOptions(rho=opt.rho, heels=tuple(heels), weather=opt.weather,
+    # A booklet of one condition judges it with the weather file's values of that
+    # condition (as `criteria`); the limiting KG, judged at every trial displacement,
+    # leaves them out (`limiting-kg` refuses them), and says so.
+    lkg_weather, lkg_name, lkg_notes = opt.weather, None, []
+    if opt.weather is not None and opt.weather != "model":
+        data, lkg_name, keys = weather_condition_keys(opt.weather)
+        if keys:
+            for k in keys:
+                data["ship"].pop(k)
+            lkg_weather = data
+            note(lkg_notes, "%s: [ship] %s describe the loading condition: the limiting-KG "
+                 "chapter leaves them out (each trial displacement's own are taken from "
+                 "its hydrostatics)" % (lkg_name, ", ".join(keys)))
+    lopt = LimitingKGOptions(rho=opt.rho, heels=tuple(heels), weather=lkg_weather,
                              downflooding=tuple(opt.downflooding), tol=opt.lkg_tol,
-                             x_ref=x_ref)
+                             x_ref=x_ref, weather_name=lkg_name)
     lkg_rows = []
     for d in lkg_d:
         lkg_rows.append(limiting_kg_point(body, d, 0.0, rules, lopt))
@@ -579,6 +625,7 @@ def _build_booklet(body, loadings, opt, title, tick):
     notes = []
     for c in conds:
         notes.extend("%s: %s" % (c.name, n) for n in c.notes)
+    notes.extend("limiting KG: %s" % n for n in lkg_notes)
     return Booklet(title=title or "Stability booklet: %s" % model, model=model,
                    program="trihydro %s" % __version__, date=now, units=UNITS_LINE,
                    criteria=rules.source, sections=sections, conditions=conds, figures=figs,

@@ -6,7 +6,6 @@ import math
 import os
 import shutil
 import subprocess
-import tempfile
 
 from ..errors import TrihydroError, require
 
@@ -76,9 +75,11 @@ def chromium_flags():
 def html_to_pdf(html, path, timeout=180):
     """Print HTML text to ``path`` with headless Chromium (atomic: a temporary file, then a
     rename)."""
+    from ..fileio import temporary_folder, write_output
     exe = chromium()
-    d = os.path.dirname(os.path.abspath(path)) or "."
-    with tempfile.TemporaryDirectory(prefix=".trihydro-pdf-", dir=d) as tmp:
+    # A hidden work folder beside the output, removed on SIGINT/SIGTERM/SIGHUP too (it
+    # holds Chromium's profile, megabytes); Chromium is ended with the process.
+    with temporary_folder(path) as tmp:
         src = os.path.join(tmp, "booklet.html")
         out = os.path.join(tmp, "booklet.pdf")
         with open(src, "w", encoding="utf-8") as f:
@@ -96,7 +97,8 @@ def html_to_pdf(html, path, timeout=180):
             tail = proc.stderr.decode("utf-8", "replace").strip().splitlines()[-3:]
             raise TrihydroError("report: Chromium wrote no PDF (exit %d): %s"
                                 % (proc.returncode, " | ".join(tail)))
-        os.replace(out, path)
+        with open(out, "rb") as fh:
+            write_output(path, fh.read())
 
 
 def _sheet_name(title, used):
@@ -111,6 +113,21 @@ def _sheet_name(title, used):
     return s
 
 
+def _append(ws, values):
+    """Append a row; every text cell is a string, never a formula.
+
+    openpyxl stores any text that begins with "=" as a live formula: a condition named
+    "=1+2" would show 3, an item "=HYPERLINK(...)" a link. A text cell is typed "s" and
+    quote-prefixed, so Excel shows (and keeps on editing) the literal text.
+    """
+    ws.append(values)
+    for cell in ws[ws.max_row]:
+        if isinstance(cell.value, str):
+            cell.data_type = "s"
+            if cell.value[:1] in ("=", "+", "-", "@"):
+                cell.quotePrefix = True
+
+
 def write_xlsx(booklet, path):
     """One sheet per table: a title row, a header row with units, numbers as numbers."""
     openpyxl = require("openpyxl", "the XLSX booklet")
@@ -122,12 +139,13 @@ def write_xlsx(booklet, path):
     for r in (("title", booklet.title), ("program", booklet.program), ("date", booklet.date),
               ("units", booklet.units), ("criteria", booklet.criteria),
               ("conditions", ", ".join(c.name for c in booklet.conditions))):
-        info.append(list(r))
+        _append(info, list(r))
     for t in booklet.tables():
         ws = wb.create_sheet(_sheet_name(t["id"], used))
-        ws.append([t["title"]])
+        _append(ws, [t["title"]])
         ws["A1"].font = Font(bold=True)
-        ws.append([label + (" [%s]" % unit if unit else "") for _, label, unit in t["columns"]])
+        _append(ws, [label + (" [%s]" % unit if unit else "")
+                     for _, label, unit in t["columns"]])
         for c in ws[2]:
             c.font = Font(bold=True)
         for row in t["rows"]:
@@ -137,20 +155,14 @@ def write_xlsx(booklet, path):
                 if isinstance(v, float) and not math.isfinite(v):
                     v = None
                 out.append(v)
-            ws.append(out)
+            _append(ws, out)
         if t.get("note"):
             ws.append([])
-            ws.append([t["note"]])
-    d = os.path.dirname(os.path.abspath(path)) or "."
-    fd, tmp = tempfile.mkstemp(prefix=".trihydro-", suffix=".xlsx", dir=d)
-    os.close(fd)
-    try:
+            _append(ws, [t["note"]])
+    # Through the one writer (a hidden temporary removed on a signal, links followed).
+    from ..fileio import output_file
+    with output_file(path) as tmp:
         wb.save(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def write_booklet(booklet, path):
