@@ -236,6 +236,37 @@ def test_loading_cog_and_huge_numbers(tmp_path, box_stl, capsys):
     assert "far.toml: the centre of gravity of the condition" in msg and "mm?" in msg
 
 
+def test_each_loading_item_cog_is_held_to_the_rule(tmp_path, box_stl, capsys):
+    # A 0.5 t item in mm leaves the total within the grown box: the item is refused by
+    # its line; --allow-outside-cog makes it a note (findingsC F29).
+    ld = tmp_path / "item.toml"
+    ld.write_text("[lightship]\nmass = 300\ncog = [5, 0, 1]\n\n[items.crane]\nmass = 0.5\n"
+                  "cog = [5000, 0, 3000]\n")
+    for cmd in (["loading"], ["equilibrium"], ["gz", "--heel", "0,10"]):
+        msg = error_line(capsys, [cmd[0], box_stl, "--loading", str(ld)] + cmd[1:])
+        assert msg.startswith("trihydro: error: item.toml, line 7: [items.crane] the centre "
+                              "of gravity (5000, 0, 3000) m lies "), msg
+        assert "is it in mm? (in metres it would be (5, 0, 3))" in msg
+        assert msg.endswith("pass --allow-outside-cog if it is meant")
+    assert main(["loading", box_stl, "--loading", str(ld), "--allow-outside-cog"]) == 0
+    err = capsys.readouterr().err
+    assert "note: item.toml, line 7: [items.crane] the centre of gravity (5000, 0, 3000)" in err
+    # [[items]] entries are named; so is a light ship given by lcg, tcg, vcg.
+    js = tmp_path / "items.json"
+    js.write_text('{"lightship": {"mass": 300, "lcg": 5, "tcg": 0, "vcg": 1},\n'
+                  ' "items": [{"name": "crane", "mass": 0.5, "cog": [5, 0, 3]},\n'
+                  '           {"name": "hook", "mass": 0.1, "cog": [5, 0, 3000]}]}\n')
+    msg = error_line(capsys, ["loading", box_stl, "--loading", str(js)])
+    assert msg.startswith('trihydro: error: items.json: [items.#2] (item "hook") the centre '
+                          "of gravity (5, 0, 3000) m lies "), msg
+    ls = tmp_path / "ls.toml"
+    ls.write_text("[lightship]\nmass = 0.5\nlcg = 5\ntcg = 0\nvcg = 2000\n\n"
+                  "[items.cargo]\nmass = 300\ncog = [5, 0, 1]\n")
+    msg = error_line(capsys, ["loading", box_stl, "--loading", str(ls)])
+    assert msg.startswith("trihydro: error: ls.toml, line 1: [lightship] the centre of "
+                          "gravity (5, 0, 2000) m lies "), msg
+
+
 def test_nested_json_is_a_clean_error(tmp_path, box_stl, capsys):
     p = tmp_path / "deep.json"
     p.write_text("[" * 100000 + "]" * 100000)

@@ -127,6 +127,21 @@ def test_a_request_cog_far_outside_the_model_is_an_error_unless_allowed(payload)
     assert env["ok"] is False and env["error"].startswith("request 'equilibrium': cog")
 
 
+def test_a_request_loading_item_is_held_to_the_same_rule(payload):
+    # The total of 1400 t at (20, 0, 3) and 0.5 t in mm lies within the grown box.
+    loading = {"lightship": {"mass": 1400, "cog": [20, 0, 3]},
+               "items": {"crane": {"mass": 0.5, "cog": [20000, 0, 9000]}}}
+    env = handle({"command": "equilibrium", "loading": loading}, payload=payload)
+    assert env["ok"] is False
+    assert env["error"].startswith("request: [items.crane] the centre of gravity (20000, 0, "
+                                   "9000) m lies ")
+    assert env["error"].endswith('set "allow_outside_cog": true in the request if it is meant')
+    env = handle({"command": "equilibrium", "loading": loading, "allow_outside_cog": True},
+                 payload=payload)
+    assert env["ok"] is True
+    assert [n for n in env["notes"] if n.startswith("request: [items.crane] the centre")]
+
+
 def test_the_light_ship_of_the_document_is_held_to_the_same_rule(payload):
     pay = dict(payload, meta={"trihydro.lightship.mass": 1400,
                               "trihydro.lightship.cog": "20000,0,3000"})

@@ -212,6 +212,18 @@ def test_report_refuses_kg_per_m3_and_writing_over_an_input(tmp_path, capsys):
     assert "--lkg-tol 1e-300: below 1e-06 m, finer than any KG means" in err
 
 
+def test_report_checks_each_loading_item_cog(tmp_path, capsys):
+    """An item's CoG in mm, with a plausible total, names the item's line (F29)."""
+    it = tmp_path / "item.toml"
+    it.write_text("[lightship]\nmass = 1400\ncog = [36, 0, 5]\n\n[items.crane]\nmass = 1\n"
+                  "cog = [36000, 0, 12000]\n")
+    assert main(["report", MODEL, "--loading", str(it), "-o", str(tmp_path / "b.html")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("trihydro: error: item.toml, line 7: [items.crane] the centre of "
+                          "gravity (36000, 0, 12000) m lies "), err
+    assert "is it in mm? (in metres it would be (36, 0, 12))" in err
+
+
 def test_report_checks_each_condition_and_honours_heel(tmp_path, capsys):
     """A condition's CoG in mm and a 1 t light ship are errors that name the condition;
     --heel is the range the criteria are judged on (a curve to 10 deg is refused, as by

@@ -175,10 +175,8 @@ def resolve_loading(args, body):
         except TrihydroError as exc:
             raise TrihydroError("--fsm-trim %s: %s" % (args.fsm_trim, exc))
     loading = read_loading(args.loading).resolve(body, getattr(args, "fluids", None), nf, ft)
-    from ..stability.loads import check_cog
-    check_cog(body, loading.cog, "%s: the centre of gravity of the condition"
-              % loading.condition.source, allow=getattr(args, "allow_outside_cog", False),
-              notes=loading.notes)
+    loading.check_cogs("%s: the centre of gravity of the condition" % loading.condition.source,
+                       allow=getattr(args, "allow_outside_cog", False))
     for n in loading.notes:
         print("trihydro: note: %s" % n, file=sys.stderr)
     return loading

@@ -20,7 +20,7 @@ from ..hydro.calibration import max_free_surface_moment
 from ..hydro.tanks import Tank
 from .fluids import FluidShift, FreeSurfaceCorrection
 from .schema import (META_COG, META_MASS, METHODS, NOMINALLY_FULL, Item, TankFill, _Where,
-                     check_fsm_trim, parse_into, read_file)
+                     _key_text, check_fsm_trim, parse_into, read_file)
 
 
 
@@ -360,6 +360,10 @@ class Loading:
                                 + sum(t.mass for t in self.tanks if not t.free))
         self.fixed_moment = fm
 
+    def check_cogs(self, where, allow=False, notes=None, hint="pass --allow-outside-cog"):
+        """The far-outside rule on every centre of gravity: :func:`check_cogs`."""
+        check_cogs(self, where, allow, notes, hint)
+
     @property
     def kg(self):
         return float(self.cog[2])
@@ -464,6 +468,50 @@ class Loading:
         new.tanks.append(tf)
         return Loading(new, self.body, self.method, self.nominally_full, 0.0, self.fsm_trim,
                        self._tank_objects)
+
+
+def check_cogs(ld, where, allow=False, notes=None, hint="pass --allow-outside-cog"):
+    """Refuse a centre of gravity far outside the model (the rule of ``--cog``,
+    :func:`trihydro.stability.loads.check_cog`): the condition's total, then the
+    light ship's and each item's (a small item in mm leaves the total plausible).
+
+    Parameters
+    ----------
+    ld : Loading
+    where : str
+        What gave the total, for its message.
+    allow : bool
+        ``--allow-outside-cog``: notes instead of the error.
+    notes : list, optional
+        Where the notes go (default the loading's).
+    hint : str
+        How to allow it (the option, or the request key of the service).
+    """
+    from ..stability.loads import check_cog
+    notes = ld.notes if notes is None else notes
+    ls = ld.lightship
+    if ls.path is None:
+        parts = [("%s: the light ship's centre of gravity (document data %s)"
+                  % (ld.body.source or "model", META_COG), ls.cog)]
+    else:
+        parts = [(_item_where(ld, ls), ls.cog)]
+    parts += [(_item_where(ld, it), it.cog) for it in ld.items]
+    for w, g in [(where, ld.cog)] + parts:
+        check_cog(ld.body, g, w, allow=allow, notes=notes, hint=hint)
+
+
+def _item_where(ld, it):
+    """``file, line N: [items.NAME] the centre of gravity``, for messages."""
+    W = ld.condition._where
+    key = _key_text(it.path, show_value=False)
+    if isinstance(it.path[-1], int):
+        # [[items]]: the finder of lines would give the first entry's: #N and the name.
+        line = None
+        key += ' (item "%s")' % it.name
+    else:
+        line = W.line(it.path + ("cog",)) or W.line(it.path)
+    loc = W.name + (", line %d" % line if line else "")
+    return "%s: %s the centre of gravity" % (loc, key)
 
 
 def _check_spaces(ld, named):

@@ -176,12 +176,11 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     from ..stability.equilibrium import solve_equilibrium
     from ..stability.gz import gz_curve
     from ..stability.openings import immersion_angle
-    from ..stability.loads import check_cog
     from ..stability.windage import condition_criteria
     cond = read_loading(path).resolve(body)
     name = cond.condition.name or os.path.splitext(os.path.basename(str(path)))[0]
-    check_cog(body, cond.cog, "%s: the centre of gravity of the condition"
-              % cond.condition.source, allow=opt.allow_outside_cog, notes=cond.notes)
+    cond.check_cogs("%s: the centre of gravity of the condition" % cond.condition.source,
+                    allow=opt.allow_outside_cog)
     _check_floats(body, cond, name, opt.rho)
     load = cond.load(rho=opt.rho)
     eq = getattr(load, "equilibrium", None) or solve_equilibrium(body, load, rho=opt.rho,

@@ -235,8 +235,9 @@ def _load(body, req):
         else:
             lc = parse_loading(req["loading"], source="request")
             loading = lc.resolve(body, method=req.get("method"))
-        check_cog(body, loading.cog, "request %r: the centre of gravity of the condition %s"
-                  % (cmd, loading.condition.source), allow=allow, notes=notes, hint=hint)
+        loading.check_cogs("request %r: the centre of gravity of the condition %s"
+                           % (cmd, loading.condition.source), allow=allow, notes=notes,
+                           hint=hint)
         return loading.load(), loading
     mass = _number(req, "mass", positive=True)
     cog = _numbers(req, "cog", 3)
