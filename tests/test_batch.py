@@ -521,7 +521,8 @@ def test_nested_batch_bad_plots_and_too_many_workers_are_refused(tmp_path, capsy
         assert main(["batch", jobs] + extra) == 2
         err = capsys.readouterr().err
         assert 'case "a": a case cannot be a batch (give its cases in this jobs file)' in err
-        assert 'case "b": --plot b.bmp: unknown format \'bmp\'' in err
+        # (a plot is taken from the jobs file's folder, as every relative path)
+        assert 'case "b": --plot %s: unknown format \'bmp\'' % (tmp_path / "b.bmp") in err
         assert "Traceback" not in err
     one = write_jobs(tmp_path, '[[case]]\nname = "a"\ncommand = "gz"\nmodel = "%s"\n'
                                'mass = 2700\ncog = "50,0,4"\n' % WIGLEY, name="one.toml")
@@ -564,7 +565,9 @@ def test_cases_writing_one_file_are_refused_before_anything_runs(tmp_path, capsy
                       'command = "criteria"\nmass = 2700\ncog = "50,0,4"\ncriteria = "%s"\n'
                       % crit, name="in.toml")
     assert main(["batch", jobs, "-o", str(out)]) == 2
-    assert ('trihydro: error: 1 problem in the cases, nothing was run:\n  case "a": --plot '
+    # (case "b" would fail on that input too: its command's own checks run up front)
+    assert ('trihydro: error: 2 problems in the cases, nothing was run:\n  case "b": c.png: '
+            "unknown file type '.png' (use .toml or .json)\n  case \"a\": --plot "
             '%s is an input of case "b": refusing to write over an input\n' % crit
             ) == capsys.readouterr().err
     assert crit.read_text() == "not a picture\n" and not out.exists()
@@ -602,4 +605,69 @@ def test_a_report_case_writes_the_booklet_its_output_names(tmp_path, capsys):
     none = write_jobs(tmp_path, case % "n", name="none.toml")
     assert main(["batch", none, "--list"]) == 2
     assert ('case "n": the following arguments are required: -o/--output'
+            in capsys.readouterr().err)
+
+
+def test_option_conflicts_are_found_before_any_case_runs(tmp_path, capsys):
+    """The command's own checks before it loads its model (options that exclude each
+    other, a value it parses itself) are the batch's: --list says them, nothing runs."""
+    s = os.path.join(ROOT, "samples")
+    ld = tmp_path / "ls.toml"
+    ld.write_text("[lightship]\nmass = 2700\ncog = [50, 0, 4]\n")
+    head = '[defaults]\ncommand = "gz"\nmodel = "%s"\nheel = "0:60:30"\n' % WIGLEY
+    jobs = write_jobs(tmp_path, head
+                      + '[[case]]\nname = "ok"\nmass = 2700\ncog = "50,0,4"\n'
+                      + '[[case]]\nname = "z"\nmass = 2700\ncog = "50,0,4"\n'
+                        'loading = "ls.toml"\n'
+                      + '[[case]]\nname = "w"\nmass = 2700\ncog = "50,0,4"\n'
+                        'fixed_trim = "yes"\n'
+                      + '[[case]]\nname = "c"\ncommand = "criteria"\nmass = 2700\n'
+                        'cog = "50,0,4"\nfixed_trim = "no"\n'
+                      + '[[case]]\nname = "d"\ncommand = "damage"\nmodel = "%s"\n'
+                        'cases = "%s"\nmass = 2700\n'
+                        % (os.path.join(s, "damage_barge.json"),
+                           os.path.join(s, "damage", "barge_cases.toml")))
+    out = tmp_path / "r.jsonl"
+    for extra in (["--list"], ["-o", str(out)]):
+        assert main(["batch", jobs] + extra) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("trihydro: error: 4 problems in the cases"), err
+        assert ('case "z": --loading gives the mass and centre of gravity: leave out --mass'
+                in err)
+        assert ("case \"w\": --fixed-trim 'yes': expected a trim in degrees (or nothing, for "
+                "the equilibrium trim)") in err
+        assert "case \"c\": --fixed-trim 'no'" in err
+        assert 'case "d": damage: give both --mass and --cog (or --loading FILE)' in err
+        assert "Traceback" not in err and 'case "ok"' not in err
+    assert not out.exists()
+    # The same checks on the command line, before the model is read.
+    assert main(["gz", os.path.join(str(tmp_path), "none.stl"), "--mass", "1",
+                 "--cog", "1,0,1", "--fixed-trim", "yes"]) == 2
+    assert "--fixed-trim 'yes'" in capsys.readouterr().err
+
+
+def test_relative_outputs_are_taken_from_the_jobs_files_folder(tmp_path, monkeypatch,
+                                                               capsys):
+    """plot and output, as every relative path of a case, are relative to the jobs file,
+    and the collision checks hold on the paths so resolved."""
+    sub = tmp_path / "jobs"
+    sub.mkdir()
+    elsewhere = tmp_path / "cwd"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    head = '[defaults]\ncommand = "gz"\nmodel = "%s"\nheel = "0:60:30"\n' % WIGLEY
+    case = '[[case]]\nname = "%s"\nmass = 2700\ncog = "50,0,4"\nplot = "%s"\n'
+    jobs = write_jobs(sub, head + case % ("a", "a.png"))
+    assert main(["-q", "batch", jobs, "-o", str(tmp_path / "r.jsonl"), "--workers", "1"]) == 0
+    assert (sub / "a.png").is_file() and not (elsewhere / "a.png").exists()
+    # The batch's -o is the current folder's; a case's plot of that name, the jobs file's.
+    assert main(["-q", "batch", jobs, "-o", "a.png", "--workers", "1"]) == 0
+    assert (elsewhere / "a.png").read_text().startswith('{"case": "a"')
+    assert main(["batch", jobs, "--list", "-o", str(sub / "a.png")]) == 2
+    assert ('case "a": --plot %s is also the batch\'s -o' % (sub / "a.png")
+            in capsys.readouterr().err)
+    two = write_jobs(sub, head + case % ("a", "x.png") + case % ("b", str(sub / "x.png")),
+                     name="two.toml")
+    assert main(["batch", two, "--list"]) == 2
+    assert ('case "b": --plot %s is also the --plot of case "a"' % (sub / "x.png")
             in capsys.readouterr().err)

@@ -95,7 +95,12 @@ def cmd_damage(args):
         note(None, "--stages %s is for --method added-weight: ignored (the lost-buoyancy "
              "method solves the final stage only)" % args.stages)
     check_stages(args.stages)                      # before any work
-    body = load_model(args)
+    if args.loading is not None:
+        if args.mass is not None or args.cog is not None:
+            raise TrihydroError("--loading gives the mass and centre of gravity: leave out "
+                                "--mass/--cog")
+    elif (args.mass is None) != (args.cog is None):
+        raise TrihydroError("damage: give both --mass and --cog (or --loading FILE)")
     cf = read_cases(args.cases)
     if args.case:
         want = set(args.case)
@@ -104,16 +109,12 @@ def cmd_damage(args):
             raise TrihydroError("%s: no case named %s (cases: %s)" % (
                 cf.source, ", ".join(sorted(missing)), ", ".join(c.name for c in cf.cases)))
         cf.cases = [c for c in cf.cases if c.name in want]
+    body = load_model(args)
     for c in cf.cases:
         c.check(body)
     if args.loading is not None:
-        if args.mass is not None or args.cog is not None:
-            raise TrihydroError("--loading gives the mass and centre of gravity: leave out "
-                                "--mass/--cog")
         loading = resolve_loading(args, body)
     elif args.mass is not None or args.cog is not None:
-        if args.mass is None or args.cog is None:
-            raise TrihydroError("damage: give both --mass and --cog (or --loading FILE)")
         from ..stability.loads import check_cog
         g = parse_vector(args.cog, 3, "--cog")
         # As --loading's and the intact commands' --cog: a COG in mm is refused.

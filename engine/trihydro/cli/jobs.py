@@ -21,6 +21,8 @@ from ..errors import TrihydroError, captured
 RESERVED = ("format", "output")
 #: Options that are files written by the case, not read (never shipped).
 OUTPUT_FILES = ("output", "plot", "results")
+#: ... and folders it writes in (``compare --plot DIR``).
+OUTPUT_FOLDERS = ("plot_dir",)
 
 _PARSER = []
 #: The commands print to the process's standard output and log to its logger: cases that
@@ -136,10 +138,10 @@ def _must_be_file(action):
 
 def _value(case, action, v):
     """An option's value on the command line: a file's path taken from the jobs file's
-    folder, anything else as it is."""
-    if isinstance(v, str) and action.dest not in OUTPUT_FILES and (
-            _must_be_file(action) or os.path.isfile(_path(case, v))):
-        return _path(case, v)
+    folder (an input, or a file or folder the case writes), anything else as it is."""
+    if isinstance(v, str) and (action.dest in OUTPUT_FILES + OUTPUT_FOLDERS
+                               or _must_be_file(action) or os.path.isfile(_path(case, v))):
+        return v if v == "-" else _path(case, v)
     return _text(v)
 
 
@@ -179,14 +181,18 @@ def validate(cases, others=()):
             continue
         if not os.path.isfile(args.model):
             missing.setdefault(args.model, []).append(c.name)
+        ok = True
         try:
             from .common import check_outputs
             check_outputs(args)        # a --plot of an unknown format, an unwritable folder
         except TrihydroError as exc:
             errors.append('case "%s": %s' % (c.name, exc))
+            ok = False
         try:
             parsed.append((c, [args.model] + list(input_files(c).values()),
                            _outputs_of(args)))
+            if ok and os.path.isfile(args.model):
+                _dry_run(c)            # the command's own checks before it loads the model
         except TrihydroError as exc:
             errors.append('case "%s": %s' % (c.name, exc))
     for model, names in missing.items():
@@ -195,6 +201,30 @@ def validate(cases, others=()):
         errors.append("model %s: no such file (case%s %s)"
                       % (model, "" if len(names) == 1 else "s", shown))
     return errors + _collisions(parsed, others)
+
+
+class _ModelReached(BaseException):
+    """The dry run of a case got to its model: every check before it passed (not an
+    Exception, so that no handler of the command takes it for its own)."""
+
+
+class _NoModel:
+    """The body of a dry run: the first use of it (by ``load_model``) ends the run."""
+
+    def __getattr__(self, name):
+        raise _ModelReached()
+
+
+def _dry_run(case):
+    """Run the case's command up to its model: the checks it makes before any work (its
+    options together, their values, its input files) are the batch's, word for word."""
+    args = _parse(case, ["--format", "json"] if "format" in _actions(case.command) else [])
+    args._body = _NoModel()
+    with _LOCK, _as_run(args):
+        try:
+            args.func(args)
+        except _ModelReached:
+            pass
 
 
 def _outputs_of(args):
@@ -329,21 +359,13 @@ def _execute(case, body, files):
         else:
             setattr(args, dest, path)
     args._body = body
-    out, err = io.StringIO(), io.StringIO()
-    from .common import LIMITS
-    saved = dict(LIMITS)
-    # The case's own --max-points and --max-solves, as its command line would set them.
-    LIMITS.update(points=getattr(args, "max_points", None),
-                  solves=getattr(args, "max_solves", None))
-    with captured() as notes, contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+    with _as_run(args) as (notes, out, err):
         try:
             status = args.func(args)
         except TrihydroError as exc:
             return {"case": case.name, "ok": False, "command": case.command,
                     "error": str(exc), "notes": _collect(notes, err),
                     "seconds": time.perf_counter() - t0}
-        finally:
-            LIMITS.update(saved)
     text = out.getvalue()
     try:
         result = json.loads(text) if text.strip() else None
@@ -356,6 +378,24 @@ def _execute(case, body, files):
     if isinstance(status, int) and status:
         rec["status"] = status
     return rec
+
+
+@contextlib.contextmanager
+def _as_run(args):
+    """A command's run in this process: its limits, notes, standard output and error.
+    Yields ``(notes, out, err)``: the captured log records and two StringIO."""
+    from .common import LIMITS
+    out, err = io.StringIO(), io.StringIO()
+    saved = dict(LIMITS)
+    # The case's own --max-points and --max-solves, as its command line would set them.
+    LIMITS.update(points=getattr(args, "max_points", None),
+                  solves=getattr(args, "max_solves", None))
+    try:
+        with captured() as notes, contextlib.redirect_stdout(out), \
+                contextlib.redirect_stderr(err):
+            yield notes, out, err
+    finally:
+        LIMITS.update(saved)
 
 
 def _collect(notes, err):

@@ -224,6 +224,7 @@ def _summary_text(summary, origin=None):
 def cmd_gz(args):
     check_rho(args.rho)
     heels = parse_heels(args.heel)
+    _fixed_trim(args)                      # before any work, as the other options
     check_load_args(args)
     body = load_model(args)
     check_solves(len(heels), body, "gz: %d heels (one equilibrium solve each)" % len(heels))
@@ -369,6 +370,7 @@ def cmd_criteria(args):
     check_rho(args.rho)
     heels = parse_heels(args.heel)
     rules = load_criteria(args.criteria)
+    _fixed_trim(args)
     check_load_args(args)
     body = load_model(args)
     # The weather criterion may add as many heels again, on the windward side.
