@@ -88,6 +88,18 @@ def test_rhinomarine_reader(body):
     assert any("no LCG" in n for n in cmp.notes)
 
 
+def test_a_gz_table_without_tcg_is_noted(body, tmp_path):
+    """A missing TCG is taken as 0, as a missing LCG is found: each with a note (F9)."""
+    t = tmp_path / "g.csv"
+    t.write_text("heel [deg],gz [m],displacement [t],kg [m],lcg [m]\n0,0,1400,7.5,35.78\n"
+                 "10,0.7244,1400,7.5,35.78\n")
+    cmp = compare(body, [read_theirs(str(t))])
+    assert "g.csv, line 2: no TCG in their file: G put on the centre plane (TCG 0)" in cmp.notes
+    t.write_text("heel [deg],gz [m],displacement [t],kg [m],lcg [m],tcg [m]\n"
+                 "0,0,1400,7.5,35.78,0\n10,0.7244,1400,7.5,35.78,0\n")
+    assert not [n for n in compare(body, [read_theirs(str(t))]).notes if "TCG" in n]
+
+
 def test_ghs_reader(body):
     f = read_theirs(data("ghs_ra.txt"))
     assert f.program == "GHS" and not f.unmapped

@@ -369,7 +369,12 @@ def _gz_load(ctx, their, rec):
         lcg = float(b[0] - math.tan(math.radians(trim0)) * (c["kg"] - b[2]))
         ctx.note("%s: no LCG in their file: G put on the vertical through B at their trim "
                  "%.4g deg at 0 heel (LCG %.4f m)" % (rec.where, trim0, lcg))
-    cog = [lcg, c.get("tcg", 0.0), c["kg"]]
+    tcg = c.get("tcg")
+    if tcg is None:
+        # An asymmetric condition compared at TCG 0 would be compared at the wrong G.
+        ctx.note("%s: no TCG in their file: G put on the centre plane (TCG 0)" % rec.where)
+        tcg = 0.0
+    cog = [lcg, tcg, c["kg"]]
     from ..stability.loads import check_cog
     check_cog(ctx.body, cog, "%s: their condition's centre of gravity" % rec.where,
               allow=ctx.allow_outside_cog, notes=ctx.notes)
