@@ -154,6 +154,28 @@ def test_round_trip_within_1e9(layout, payload, tmp_path, capsys):
         assert ("gz" in qs) == ("--mass" in extra)
 
 
+def test_round_trip_of_our_own_hydrostatics_csv_is_exact(payload, tmp_path, capsys):
+    """compare reads `hydrostatics --format csv` (draft and draft_mid both there): every
+    quantity equal, wherever the draft was taken (F18)."""
+    for extra in (["--drafts", "2.5:4.1:0.8"], ["--draft", "3.3", "--heel", "5", "--trim",
+                                                 "0.5", "--x-ref", "40"],
+                  ["--waterplane", "40,1,3.3,0.01,0.05,1"]):
+        own = tmp_path / "own.csv"
+        assert main(["-q", "hydrostatics", payload, "--format", "csv", "-o", str(own)]
+                    + extra) == 0
+        js = tmp_path / "cmp.json"
+        assert main(["-q", "compare", payload, str(own), "--format", "json", "-o",
+                     str(js)]) == 0
+        obj = json.loads(js.read_text())
+        assert obj["passed"] and obj["files"][0]["unmapped"] == []
+        assert obj["files"][0]["program"] == "trihydro hydrostatics CSV"
+        assert len({r["attitude"] for r in obj["rows"]}) == (3 if "--drafts" in extra else 1)
+        assert {"displacement", "kmt", "lcb", "draft_ap", "mct"} <= {r["quantity"]
+                                                                     for r in obj["rows"]}
+        for r in obj["rows"]:
+            assert r["diff"] == 0.0, r
+
+
 def test_perturbed_value_fails_with_its_row(payload, tmp_path, capsys):
     text = open(data("maxsurf_condition.txt")).read()
     bad = tmp_path / "maxsurf_bad.txt"

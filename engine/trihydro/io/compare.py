@@ -272,6 +272,9 @@ def _plane_of(ctx, att):
     else:
         trim = 0.0
     k = normal_from_angles(heel, trim)
+    if "plane" in att:                          # trihydro's own CSV: its plane, exactly
+        p = np.asarray(att["plane"], float)
+        return Plane(p[:3], p[3:]), heel, trim
     if "origin_depth" in att:
         return Plane(float(att["origin_depth"]) * k, k), heel, trim
     x = att.get("x")
@@ -299,7 +302,9 @@ def _hydro(ctx, their, rec):
             rec.where, _describe(rec.attitude, heel, trim),
             "passes under" if lo >= 0 else "passes over"))
         return
-    h = hydrostatics(ctx.body, plane=plane, rho=ctx.rho, x_ref=ctx.x_ref)
+    # trihydro's own CSV: its reference station (its drafts and midship section there).
+    x_ref = rec.attitude.get("x", ctx.x_ref) if "plane" in rec.attitude else ctx.x_ref
+    h = hydrostatics(ctx.body, plane=plane, rho=ctx.rho, x_ref=x_ref)
     att = _describe(rec.attitude, heel, trim)
     x = rec.attitude.get("draft", rec.attitude.get("origin_depth", math.nan))
     xl = "draft [m]" if "draft" in rec.attitude else "sinkage [m]"

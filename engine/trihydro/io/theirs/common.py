@@ -204,7 +204,8 @@ class Record:
     """One attitude or one condition of their results, in trihydro's units and axes.
 
     kind : "hydrostatics" (``attitude`` gives the waterplane: ``draft`` at ``x`` (None:
-        the reference station) or ``origin_depth``, with ``heel`` and ``trim``), "gz"
+        the reference station) or ``origin_depth``, with ``heel`` and ``trim``; or
+        ``plane``, its point and normal, from trihydro's own CSV), "gz"
         (``condition``: ``displacement``, ``kg``, optional ``lcg``, ``tcg``, ``trim``;
         ``points`` of ``heel``, ``gz`` and more), or "kn" (``condition``:
         ``displacement``; ``points`` of ``heel``, ``kn``).

@@ -123,9 +123,53 @@ def read(path, their_units=None, mapping=None, decimal=None):
         raise TrihydroError(
             "%s: no header row maps to the quantities (first row: %s); give a mapping "
             "file with --mapping (docs/compare.md)" % (their.source, ", ".join(labels[:12])))
-    _, data = column_records(their, rows, hi, synonyms, units, dec)
+    own = _own_columns(rows[hi]) if not mapping else None
+    if own is not None:
+        # trihydro's own CSV: its row keys exactly (its draft_mid is not "draft mid", the
+        # reference station's), the rest of its columns known, not unmapped.
+        their.program, their.verified = "trihydro hydrostatics CSV", True
+        synonyms = {k: {norm_label(k)} for k in QUANTITIES}
+    ignore = {norm_label(split_unit(str(c))[0]) for c in rows[hi]} if own else ()
+    _, data = column_records(their, rows, hi, synonyms, units, dec, ignore=ignore)
     if not data:
         raise TrihydroError("%s: no data rows under the header on line %d"
                             % (their.source, hi + 1))
     records_from_columns(their, data, conv)
+    if own is not None and all(r.kind == "hydrostatics" for r in their.records):
+        for i, rec in enumerate(their.records):
+            # Its waterplane exactly, wherever its draft was taken (--x-ref, --waterplane).
+            plane = [float(rows[hi + 1 + i][j]) for j in own]
+            rec.attitude["plane"] = plane
+            x = _station(plane, rec.attitude.get("draft"))
+            if x is not None:
+                rec.attitude["x"] = x
     return their
+
+
+#: The columns of trihydro's own hydrostatics CSV that give its waterplane.
+OWN_PLANE = ("px", "py", "pz", "nx", "ny", "nz")
+
+
+def _station(plane, draft):
+    """The station x at which the plane's height at y = 0 is ``draft`` (the reference
+    station of the file, which also places its midship section), or None if every
+    station has it (no trim) and the plane's point is not at that draft."""
+    px, py, pz, nx, ny, nz = plane
+    if draft is None:
+        return None
+    if py == 0.0 and pz == draft:
+        return px                         # --draft: the plane through (x_ref, 0, T)
+    if nx == 0.0 or nz == 0.0:
+        return None
+    return px + (ny * py - nz * (draft - pz)) / nx
+
+
+def _own_columns(header):
+    """The indices of the waterplane's columns if ``header`` is trihydro's own hydrostatics
+    CSV (``draft [m]``, ``draft_mid [m]`` ... ``px, py, pz, nx, ny, nz``), else None."""
+    labels = [str(c).strip() for c in header]
+    if "draft [m]" not in labels or "draft_mid [m]" not in labels:
+        return None
+    if not all(labels.count(k) == 1 for k in OWN_PLANE):
+        return None
+    return [labels.index(k) for k in OWN_PLANE]
