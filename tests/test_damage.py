@@ -260,6 +260,22 @@ def test_unknown_compartment_lists_known():
         damage.solve(body, (MASS, (30, 0, KG)), {"name": "x", "compartments": ["X"]})
 
 
+def test_permeability_of_a_space_the_case_does_not_flood_is_an_error():
+    """An override that would do nothing is a typo in compartments (F15); one of a space
+    its cross-flooding group floods is kept."""
+    body = barge(comp("C1", "compartment", 25, 35, -5, 5), comp("C2", "compartment", 35, 45, -5, 5))
+    with pytest.raises(TrihydroError) as e:
+        damage.solve(body, (MASS, (30, 0, KG)), {"name": "a", "compartments": ["C1"],
+                                                 "permeability": {"C2": 0.5}})
+    assert str(e.value) == ('case: case "a": permeability of "C2": the case does not flood it '
+                            '(its compartments: "C1")')
+    r = damage.solve(body, (MASS, (30, 0, KG)), {"name": "x", "compartments": ["C1"],
+                                                 "permeability": {"C2": 0.5},
+                                                 "cross_flooding": [["C1", "C2"]]},
+                     heels=[0, 10])
+    assert r["flooded_spaces"] == ["C1", "C2"]
+
+
 def test_overlapping_compartments_named():
     body = barge(comp("A", "compartment", 20, 32, -5, 5), comp("B", "compartment", 30, 40, -5, 5))
     with pytest.raises(TrihydroError, match=r'compartments overlap: "A" and "B"'):

@@ -139,6 +139,20 @@ def test_error_negative_mass(tmp_path):
         parse_loading(cond(lightship__mass=0.0), "l.json")
 
 
+def test_document_light_ship_mass_must_be_finite():
+    from trihydro.loading.resolve import lightship_from_meta
+    body = synthetic_trimaran()
+    body.meta = {"trihydro.lightship.mass": 1e400, "trihydro.lightship.cog": "35.78,0,7.5"}
+    with pytest.raises(TrihydroError) as e:
+        lightship_from_meta(body)
+    assert str(e.value) == ("trimaran.json: document data trihydro.lightship.mass = inf: the "
+                            "light ship's mass must be finite")
+    body.meta["trihydro.lightship.mass"] = -3
+    with pytest.raises(TrihydroError, match="mass = -3: the light ship's mass must be "
+                                            "positive$"):
+        lightship_from_meta(body)
+
+
 def test_error_unknown_tank_lists_the_models_tanks(tmp_path, tri):
     p = write(tmp_path, "loading.toml", TOML.replace("WB1", "WB9").replace("1.4", "0.4"))
     lc = read_loading(p)

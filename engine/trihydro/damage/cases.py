@@ -101,6 +101,18 @@ class DamageCase:
             raise TrihydroError('%s: case "%s": unknown compartment(s) %s; the model %s has %s'
                                 % (self.source, self.name, ", ".join('"%s"' % n for n in bad),
                                    body.source or "", have))
+        # An override of a space the case never floods does nothing: a typo in compartments.
+        flooded = list(self.compartments)
+        for g in self.cross_flooding:
+            if any(n in flooded for n in g):
+                flooded += [n for n in g if n not in flooded]
+        flooded += [c.name for c in spaces_of(body) if c.extra.get("open_to_sea")]
+        idle = [n for n in self.permeability if n not in flooded]
+        if idle:
+            raise TrihydroError('%s: case "%s": permeability of %s: the case does not flood '
+                                "it (its compartments: %s)"
+                                % (self.source, self.name, ", ".join('"%s"' % n for n in idle),
+                                   ", ".join('"%s"' % n for n in self.compartments)))
 
 
 @dataclass

@@ -119,8 +119,9 @@ def lightship_from_meta(body):
         raise TrihydroError('%s: document data %s = %r: expected "x,y,z" (m)'
                             % (src, META_COG, meta[META_COG]))
     if not (mass > 0 and math.isfinite(mass)):
-        raise TrihydroError("%s: document data %s = %r: the light ship's mass must be positive"
-                            % (src, META_MASS, meta[META_MASS]))
+        raise TrihydroError("%s: document data %s = %r: the light ship's mass must be %s"
+                            % (src, META_MASS, meta[META_MASS],
+                               "positive" if not mass > 0 else "finite"))
     return Item("lightship", mass, cog, "lightship")
 
 
