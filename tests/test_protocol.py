@@ -219,3 +219,21 @@ def test_run_refuses_a_key_given_twice_in_the_request_or_the_payload(tmp_path, p
     env = json.loads(r.stdout)
     assert env["ok"] is False and 'duplicate key "units"' in env["error"]
     assert "run: the payload" in env["error"]
+
+
+def test_a_criteria_curve_out_of_order_is_refused_not_sorted(payload):
+    """heel must be strictly increasing (docs/criteria.md): 0, 40, 30 was sorted into
+    another curve (F20); a repeat and a step back say the same."""
+    for heel, msg in (([0, 40, 30, 90], "40 then 30 at entries 2 and 3"),
+                      ([0, 10, 10, 90], "10 then 10 at entries 2 and 3"),
+                      ([0, 10, 5, 90], "10 then 5 at entries 2 and 3")):
+        env = handle({"command": "criteria", "curve": {"heel": heel, "gz": [0, 1, 0.5, 0],
+                                                       "gm0": 1}}, payload=payload)
+        assert env["ok"] is False
+        assert env["error"] == ("request 'criteria': \"curve\" heel must be strictly "
+                                "increasing (deg, body axes): " + msg)
+    # A port-listed curve (side -1) is read on its side, increasing in body axes.
+    env = handle({"command": "criteria",
+                  "curve": {"heel": [-90, -30, -10, 0], "gz": [0, -0.5, -1, 0], "gm0": 1,
+                            "side": -1}}, payload=payload)
+    assert "strictly increasing" not in env.get("error", "")

@@ -416,6 +416,15 @@ def _criteria(req):
     heel, gz = _numbers(dict(c, command="criteria"), "heel"), \
         _numbers(dict(c, command="criteria"), "gz")
     side = -1 if c.get("side") == -1 else 1
+    if heel is not None:
+        # Heels in body axes, as a GZ result gives them: out of order is a mistake, not
+        # something to sort away (only the port side's reading is reordered here).
+        bad = [i for i in range(1, len(heel)) if not heel[i] > heel[i - 1]]
+        if bad:
+            i = bad[0]
+            raise TrihydroError("request 'criteria': \"curve\" heel must be strictly "
+                                "increasing (deg, body axes): %g then %g at entries %d and %d"
+                                % (heel[i - 1], heel[i], i, i + 1))
     if heel is not None and gz is not None and len(heel) == len(gz):
         pairs = sorted(zip((side * h for h in heel), (side * g for g in gz)))
         heel, gz = [h for h, _ in pairs], [g for _, g in pairs]
