@@ -94,7 +94,8 @@ def test_a_gz_table_without_tcg_is_noted(body, tmp_path):
     t.write_text("heel [deg],gz [m],displacement [t],kg [m],lcg [m]\n0,0,1400,7.5,35.78\n"
                  "10,0.7244,1400,7.5,35.78\n")
     cmp = compare(body, [read_theirs(str(t))])
-    assert "g.csv, line 2: no TCG in their file: G put on the centre plane (TCG 0)" in cmp.notes
+    assert ("g.csv, line 2: no TCG in their file: G put on the centre plane (TCG 0)"
+            in cmp.notes)
     t.write_text("heel [deg],gz [m],displacement [t],kg [m],lcg [m],tcg [m]\n"
                  "0,0,1400,7.5,35.78,0\n10,0.7244,1400,7.5,35.78,0\n")
     assert not [n for n in compare(body, [read_theirs(str(t))]).notes if "TCG" in n]

@@ -263,7 +263,8 @@ def test_unknown_compartment_lists_known():
 def test_permeability_of_a_space_the_case_does_not_flood_is_an_error():
     """An override that would do nothing is a typo in compartments (F15); one of a space
     its cross-flooding group floods is kept."""
-    body = barge(comp("C1", "compartment", 25, 35, -5, 5), comp("C2", "compartment", 35, 45, -5, 5))
+    body = barge(comp("C1", "compartment", 25, 35, -5, 5),
+                 comp("C2", "compartment", 35, 45, -5, 5))
     with pytest.raises(TrihydroError) as e:
         damage.solve(body, (MASS, (30, 0, KG)), {"name": "a", "compartments": ["C1"],
                                                  "permeability": {"C2": 0.5}})
