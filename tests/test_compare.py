@@ -88,6 +88,19 @@ def test_rhinomarine_reader(body):
     assert any("no LCG" in n for n in cmp.notes)
 
 
+def test_a_gz_table_without_tcg_is_noted(body, tmp_path):
+    """A missing TCG is taken as 0, as a missing LCG is found: each with a note (F9)."""
+    t = tmp_path / "g.csv"
+    t.write_text("heel [deg],gz [m],displacement [t],kg [m],lcg [m]\n0,0,1400,7.5,35.78\n"
+                 "10,0.7244,1400,7.5,35.78\n")
+    cmp = compare(body, [read_theirs(str(t))])
+    assert ("g.csv, line 2: no TCG in their file: G put on the centre plane (TCG 0)"
+            in cmp.notes)
+    t.write_text("heel [deg],gz [m],displacement [t],kg [m],lcg [m],tcg [m]\n"
+                 "0,0,1400,7.5,35.78,0\n10,0.7244,1400,7.5,35.78,0\n")
+    assert not [n for n in compare(body, [read_theirs(str(t))]).notes if "TCG" in n]
+
+
 def test_ghs_reader(body):
     f = read_theirs(data("ghs_ra.txt"))
     assert f.program == "GHS" and not f.unmapped
@@ -140,6 +153,28 @@ def test_round_trip_within_1e9(layout, payload, tmp_path, capsys):
             assert abs(r["diff"]) <= 1e-9 * max(1.0, abs(r["theirs"])), r
         qs = {r["quantity"] for r in obj["rows"]}
         assert ("gz" in qs) == ("--mass" in extra)
+
+
+def test_round_trip_of_our_own_hydrostatics_csv_is_exact(payload, tmp_path, capsys):
+    """compare reads `hydrostatics --format csv` (draft and draft_mid both there): every
+    quantity equal, wherever the draft was taken (F18)."""
+    for extra in (["--drafts", "2.5:4.1:0.8"], ["--draft", "3.3", "--heel", "5", "--trim",
+                                                 "0.5", "--x-ref", "40"],
+                  ["--waterplane", "40,1,3.3,0.01,0.05,1"]):
+        own = tmp_path / "own.csv"
+        assert main(["-q", "hydrostatics", payload, "--format", "csv", "-o", str(own)]
+                    + extra) == 0
+        js = tmp_path / "cmp.json"
+        assert main(["-q", "compare", payload, str(own), "--format", "json", "-o",
+                     str(js)]) == 0
+        obj = json.loads(js.read_text())
+        assert obj["passed"] and obj["files"][0]["unmapped"] == []
+        assert obj["files"][0]["program"] == "trihydro hydrostatics CSV"
+        assert len({r["attitude"] for r in obj["rows"]}) == (3 if "--drafts" in extra else 1)
+        assert {"displacement", "kmt", "lcb", "draft_ap", "mct"} <= {r["quantity"]
+                                                                     for r in obj["rows"]}
+        for r in obj["rows"]:
+            assert r["diff"] == 0.0, r
 
 
 def test_perturbed_value_fails_with_its_row(payload, tmp_path, capsys):

@@ -127,6 +127,21 @@ def test_a_request_cog_far_outside_the_model_is_an_error_unless_allowed(payload)
     assert env["ok"] is False and env["error"].startswith("request 'equilibrium': cog")
 
 
+def test_a_request_loading_item_is_held_to_the_same_rule(payload):
+    # The total of 1400 t at (20, 0, 3) and 0.5 t in mm lies within the grown box.
+    loading = {"lightship": {"mass": 1400, "cog": [20, 0, 3]},
+               "items": {"crane": {"mass": 0.5, "cog": [20000, 0, 9000]}}}
+    env = handle({"command": "equilibrium", "loading": loading}, payload=payload)
+    assert env["ok"] is False
+    assert env["error"].startswith("request: [items.crane] the centre of gravity (20000, 0, "
+                                   "9000) m lies ")
+    assert env["error"].endswith('set "allow_outside_cog": true in the request if it is meant')
+    env = handle({"command": "equilibrium", "loading": loading, "allow_outside_cog": True},
+                 payload=payload)
+    assert env["ok"] is True
+    assert [n for n in env["notes"] if n.startswith("request: [items.crane] the centre")]
+
+
 def test_the_light_ship_of_the_document_is_held_to_the_same_rule(payload):
     pay = dict(payload, meta={"trihydro.lightship.mass": 1400,
                               "trihydro.lightship.cog": "20000,0,3000"})
@@ -204,3 +219,21 @@ def test_run_refuses_a_key_given_twice_in_the_request_or_the_payload(tmp_path, p
     env = json.loads(r.stdout)
     assert env["ok"] is False and 'duplicate key "units"' in env["error"]
     assert "run: the payload" in env["error"]
+
+
+def test_a_criteria_curve_out_of_order_is_refused_not_sorted(payload):
+    """heel must be strictly increasing (docs/criteria.md): 0, 40, 30 was sorted into
+    another curve (F20); a repeat and a step back say the same."""
+    for heel, msg in (([0, 40, 30, 90], "40 then 30 at entries 2 and 3"),
+                      ([0, 10, 10, 90], "10 then 10 at entries 2 and 3"),
+                      ([0, 10, 5, 90], "10 then 5 at entries 2 and 3")):
+        env = handle({"command": "criteria", "curve": {"heel": heel, "gz": [0, 1, 0.5, 0],
+                                                       "gm0": 1}}, payload=payload)
+        assert env["ok"] is False
+        assert env["error"] == ("request 'criteria': \"curve\" heel must be strictly "
+                                "increasing (deg, body axes): " + msg)
+    # A port-listed curve (side -1) is read on its side, increasing in body axes.
+    env = handle({"command": "criteria",
+                  "curve": {"heel": [-90, -30, -10, 0], "gz": [0, -0.5, -1, 0], "gm0": 1,
+                            "side": -1}}, payload=payload)
+    assert "strictly increasing" not in env.get("error", "")
