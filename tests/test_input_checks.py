@@ -250,8 +250,8 @@ def test_each_loading_item_cog_is_held_to_the_rule(tmp_path, box_stl, capsys):
         assert msg.endswith("pass --allow-outside-cog if it is meant")
     assert main(["loading", box_stl, "--loading", str(ld), "--allow-outside-cog"]) == 0
     err = capsys.readouterr().err
-    assert ("note: item.toml, line 7: [items.crane] the centre of gravity (5000, 0, 3000)"
-            in err)
+    assert err.count("note: item.toml, line 7: [items.crane] the centre of gravity "
+                     "(5000, 0, 3000)") == 1, err                  # said once
     # [[items]] entries are named; so is a light ship given by lcg, tcg, vcg.
     js = tmp_path / "items.json"
     js.write_text('{"lightship": {"mass": 300, "lcg": 5, "tcg": 0, "vcg": 1},\n'

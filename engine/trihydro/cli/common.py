@@ -175,9 +175,10 @@ def resolve_loading(args, body):
         except TrihydroError as exc:
             raise TrihydroError("--fsm-trim %s: %s" % (args.fsm_trim, exc))
     loading = read_loading(args.loading).resolve(body, getattr(args, "fluids", None), nf, ft)
+    pending = list(loading.notes)           # the resolve's notes are kept, not logged
     loading.check_cogs("%s: the centre of gravity of the condition" % loading.condition.source,
-                       allow=getattr(args, "allow_outside_cog", False))
-    for n in loading.notes:
+                       allow=getattr(args, "allow_outside_cog", False))   # logs its own
+    for n in pending:
         print("trihydro: note: %s" % n, file=sys.stderr)
     return loading
 
