@@ -273,12 +273,16 @@ def test_free_trim_curve_costs_about_two_evaluations_a_heel():
     # the trim raises the volume's residual at second order (the rotation about F), far
     # above its 1e-9 tolerance; corrected once in offset it is taken, not halved (5
     # iterations without). The curve's 37 heels then cost about two evaluations each,
-    # the slope check's two solves one each; every point within the tolerances.
+    # the slope check's two solves one each; every point within the tolerances. The deck
+    # edge's immersion, refined on the curve, costs its own few solves on top.
     b = make_body(shapes.wigley(nx=60, nz=16))
-    r = gz_curve_mass(b, 2500.0, (46.0, 0.0, 4.5), np.arange(0.0, 90.1, 2.5))
+    r = gz_curve_mass(b, 2500.0, (46.0, 0.0, 4.5), np.arange(0.0, 90.1, 2.5),
+                      deck_edge=None)
     assert r.upright.trim == pytest.approx(-1.70657, abs=1e-4)
     assert r.upright.iterations <= 3
     assert r.summary["evaluations"] <= 2.35 * 37
+    with_deck = gz_curve_mass(b, 2500.0, (46.0, 0.0, 4.5), np.arange(0.0, 90.1, 2.5))
+    assert with_deck.summary["evaluations"] <= r.summary["evaluations"] + 10
     assert r.summary["gm0_slope"] == pytest.approx(r.summary["gm0"], rel=1e-3)
     for p in r.curve_points:
         assert p.residual["force"] <= TOL_FORCE and p.residual["moment"] <= TOL_LEVER * b.length
@@ -499,3 +503,76 @@ def test_deck_edge_beside_a_hull_part_standing_on_the_deck_is_kept():
     assert np.all(sheer[:, 2] == D) and set(np.abs(sheer[:, 1])) == {B / 2}
     # The sheer at every station of the hull, the house's as well.
     assert set(sheer[:, 0]) == set(np.unique(main[0][:, 0]))
+
+
+def _one_component(*meshes):
+    """Meshes joined into one vertex/face list (one component, as an STL export)."""
+    vs, fs, k = [], [], 0
+    for v, f in meshes:
+        vs.append(v)
+        fs.append(np.asarray(f) + k)
+        k += len(v)
+    return np.concatenate(vs), np.concatenate(fs)
+
+
+def _sections(vf, half_breadth):
+    """A box mesh with each vertex's y scaled to ``half_breadth(z)`` / (B / 2)."""
+    v, f = vf
+    v = v.copy()
+    v[:, 1] *= half_breadth(v[:, 2]) / 5.0
+    return v, f
+
+
+@pytest.mark.parametrize("case", ["coarse", "fine", "house", "house apart", "flare",
+                                  "tumblehome"])
+def test_deck_edge_is_the_sheer_line_whatever_the_mesh(case):
+    """The deck edge is the outboard-most point of the deck at each station: the same
+    however finely a wall-sided topside is meshed, not a deckhouse standing on the deck,
+    the deck's corners of a flared or a tumblehome section; θd is refined on the curve
+    (the same at any heel step) and, for the box, the exact atan((D − T)/(B/2))."""
+    from trihydro import Body, Component
+    L, B, D, T = 20.0, 10.0, 4.0, 3.0
+    box = shapes.box(L, B, D, n=(4, 2, 2))
+    house = shapes.box(L, 4.0, 2.0, origin=(0.0, 0.0, D), n=(3, 2, 1))
+    half = B / 2
+    if case == "fine":
+        box = shapes.box(L, B, D, n=(40, 30, 28))
+    elif case == "flare":
+        box, half = _sections(shapes.box(L, B, D, n=(4, 2, 6)), lambda z: 5.0 + 0.3 * z), 6.2
+    elif case == "tumblehome":
+        box, half = _sections(shapes.box(L, B, D, n=(4, 2, 8)),
+                              lambda z: 5.0 - 0.4 * np.maximum(z - 2.0, 0.0)), 4.2
+    if case == "house":
+        body = make_body(_one_component(box, house))
+    elif case == "house apart":
+        body = Body([Component("hull", "hull", *box), Component("house", "hull", *house)])
+    else:
+        body = make_body(box)
+    pts, owner = deck_edge_points(body)
+    sheer = pts[owner == 0]
+    assert np.all(sheer[:, 2] == D) and set(np.abs(sheer[:, 1])) == {half}
+    assert set(sheer[:, 0]) == set(np.unique(box[0][:, 0]))
+    corners = np.array([[x, s * half, D] for x in (0.0, L) for s in (-1, 1)])
+    for step in (5.0, 10.0):
+        heels = np.arange(0.0, 40.1, step)
+        # Floating at T: the section's area below T is 2 ∫ half(z) dz.
+        mass = RHO * L * {"flare": 32.7, "tumblehome": 29.6}.get(case, B * T)
+        r = gz_curve_mass(body, mass, (L / 2, 0.0, 2.0), heels)
+        given = gz_curve_mass(body, mass, (L / 2, 0.0, 2.0), heels, deck_edge=corners)
+        assert r.summary["theta_d"] == pytest.approx(given.summary["theta_d"], abs=1e-9)
+        if case not in ("flare", "tumblehome"):
+            td = math.degrees(math.atan((D - T) / (B / 2)))
+            assert r.summary["theta_d"] == pytest.approx(td, abs=1e-7)
+
+
+def test_a_point_as_deck_edge_and_as_opening_gives_one_angle():
+    """θd is refined on the curve as θf is: the same point as the deck edge and as a
+    downflooding point immerses at one angle, whatever the heel step."""
+    body = make_body(shapes.box(10.0, 4.0, 3.0))
+    corner = np.array([5.0, -2.0, 3.0])
+    exact = math.degrees(math.atan(9 / 8))        # the tester's closed form (findingsC F19)
+    for step in (5.0, 10.0, 15.0):
+        r = gz_curve_mass(body, 41.0, (5.0, 0.0, 1.0), np.arange(0.0, 60.1, step),
+                          downflooding=[("corner", corner)], deck_edge=[corner])
+        assert r.summary["theta_d"] == pytest.approx(r.summary["theta_f"], abs=1e-9)
+        assert r.summary["theta_d"] == pytest.approx(exact, abs=1e-7)

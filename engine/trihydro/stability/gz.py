@@ -579,7 +579,13 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                  "0 deg (a pontoon, or a deck already awash) and are left out of the "
                  "deck-edge immersion angle" % (int(wet.sum()), len(pts),
                                                 ", ".join('"%s"' % n for n in names)))
-        deck = pts[~wet]
+            # The dry deck stands for them (above a pontoon's top, the columns' or the
+            # deck box's sheer, outboard or not).
+            pts = deck_edge_points(body, plane=zero.state.plane)[0]
+            pts = pts[zero.state.plane.heights(pts) >= 0]
+        else:
+            pts = pts[~wet]
+        deck = pts
     elif deck_edge is not None:
         deck = np.asarray(deck_edge, dtype=float).reshape(-1, 3)
     pts_all = [_point(sw, h, sols[h], x_ref, deck, flood) for h in all_heels]
@@ -613,28 +619,33 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     pos = hs >= 0
     h_pos = hs[pos]
     pts_pos = [q for q, ok in zip(pts_s, pos) if ok]
-    theta_d = (immersion_angle(h_pos, [q.deck_edge_height for q in pts_pos])
+
+    def exact(angle, q):
+        # Where the point(s) q meet the waterplane, not the linear interpolation of their
+        # heights: a root of their least height on the curve itself (θf and θd alike).
+        if not angle:
+            return angle
+        i = int(np.searchsorted(h_pos, angle)) - 1
+        i = max(0, min(i, len(h_pos) - 2))
+        a, b = float(side * h_pos[i]), float(side * h_pos[i + 1])
+        q = np.asarray(q, dtype=float).reshape(-1, 3)
+        return abs(refine_zero(sw, a, sols[a], b, sols[b], theta,
+                               lambda r: float(r.state.plane.heights(q).min())))
+
+    theta_d = (exact(immersion_angle(h_pos, [q.deck_edge_height for q in pts_pos]), deck)
                if deck is not None and len(deck) else None)
     theta_f, theta_f_point, theta_f_other = None, None, None
     if flood:
         fh = np.array([q.downflooding_heights for q in pts_pos])
         angles = [immersion_angle(h_pos, fh[:, j]) for j in range(len(flood))]
-        finite = [(a, flood[j][0]) for j, a in enumerate(angles) if a is not None]
+        finite = [(a, j) for j, a in enumerate(angles) if a is not None]
         if finite:
-            theta_f, theta_f_point = min(finite)
+            theta_f, j = min(finite)
+            theta_f_point = flood[j][0]
             if theta_f == 0.0:
                 note(notes, "downflooding point %s is under water at 0 deg" % theta_f_point)
             else:
-                # Exactly where the point meets the waterplane, not the linear
-                # interpolation of its heights: a root of its height on the curve itself.
-                j = [n for n, _ in flood].index(theta_f_point)
-                i = int(np.searchsorted(h_pos, theta_f)) - 1
-                i = max(0, min(i, len(h_pos) - 2))
-                a, b = float(side * h_pos[i]), float(side * h_pos[i + 1])
-                q = np.asarray(flood[j][1], dtype=float).reshape(1, 3)
-                theta_f = abs(refine_zero(
-                    sw, a, sols[a], b, sols[b], theta,
-                    lambda r: float(r.state.plane.heights(q)[0])))
+                theta_f = exact(theta_f, flood[j][1])
         # The openings on the other side too: the first immersion going the other way.
         neg = hs <= 0
         if neg.sum() > 1:

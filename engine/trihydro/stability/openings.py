@@ -1,8 +1,9 @@
 """The deck edge and downflooding openings: points whose immersion limits a GZ curve.
 
 A point P is immersed when its height above the waterplane, s = (P − p)·k, is negative.
-The immersion angle between two computed heels is interpolated linearly in s. The deck
-edge is found by :func:`deck_edge_points` (rule in its docstring) or given by the user.
+:func:`immersion_angle` interpolates it linearly in s between two computed heels; the GZ
+curve then refines it on the curve itself. The deck edge is found by
+:func:`deck_edge_points` (rule in its docstring) or given by the user.
 
 Openings come from the model (:func:`model_downflooding`: a ``Downflooding`` layer of a
 .3dm) or from a points file (:func:`read_points`).
@@ -12,6 +13,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
 import os
 
 import numpy as np
@@ -20,25 +22,32 @@ from ..datafile import check_table
 from ..errors import TrihydroError
 
 
-def deck_edge_points(body, stations=200, tol=0.05):
+def deck_edge_points(body, stations=200, slope=45.0, plane=None):
     """Deck-edge (sheer line) points of each hull component, shape (N, 3).
 
-    Rule: hull components that touch (coincident faces facing each other, the body's
-    ``touching_parts``) are one hull: the group's length is cut into ``stations`` equal
-    bands along x. In each band, a component's vertices within ``tol`` × (the group's
-    height) of the band's highest vertex are the deck there; its two outermost vertices
-    (least and greatest y) are the deck edge at that station. A band whose highest vertex
-    lies more than that below the highest of the bands within two stations of it holds no
-    deck (only, say, points of a raked stem between two sheer samples) and is skipped. On
-    a flat or gently cambered deck these are the two sheer points of the section; for a
-    box, the four top corners. A deck whose camber or steps exceed ``tol`` of the depth
-    needs a user-given deck edge.
+    Rule: the deck edge is where the side shell meets the weather deck: at each station,
+    the outboard-most point of the deck. The *deck* is the faces that face up, within
+    ``slope`` degrees of horizontal (camber, sheer, a rounded gunwale to its 45° point; a
+    side, flared or with tumblehome, is steeper); in a band of a component that has none
+    (an open boat), the top rim of its open edges stands for it. Hull components that
+    touch (coincident faces facing each other, the body's ``touching_parts``) are one
+    hull: the group's length is cut into ``stations`` equal bands along x. In each band,
+    a component's deck vertex of least y and the one of greatest y (the higher of equally
+    outboard ones) are its deck edge there, unless the group's deck reaches further
+    outboard at that x (the section, at the vertex's x, of the deck faces that cross
+    it). So a deckhouse, a trunk or a coaming on the deck (inboard) is not the deck edge,
+    nor is a vertex of a finely meshed topside below the deck (it is on no deck face):
+    the sheer is the same however the hull is meshed. A box gives its four top corners.
 
     A vertex on the faces where two shells touch (:attr:`contact_patch`) is inside the
-    body, not on a deck: it is never a deck-edge point, and a band whose highest vertex
-    is such a point, higher than any other deck vertex of the band, holds no deck of
-    that component (the top of a bottom part under its topside, the joint of two parts
-    side by side). Splitting a hull into touching parts leaves its deck edge as it was.
+    body, not on a deck: it is never a deck-edge point (the top of a bottom part under
+    its topside, the joint of two parts side by side, the deck under a deckhouse), and a
+    deck face wholly on them reaches no further outboard. Splitting a hull into touching
+    parts leaves its deck edge as it was.
+
+    Given the waterplane ``plane`` (upright), the deck is only what is dry: a vertex under
+    water is no deck, nor a face wholly under water, so the dry deck above the tops of
+    pontoons (outboard of it, under water) is the deck edge.
 
     Returns
     -------
@@ -50,55 +59,104 @@ def deck_edge_points(body, stations=200, tol=0.05):
 
     hulls = body.hulls
     patch = getattr(body, "contact_patch", None)
-    size = float(np.ptp(body.vertices, axis=0).max()) or 1.0
+    eps = 1e-9 * (float(np.ptp(body.vertices, axis=0).max()) or 1.0)
+    cos_max = math.cos(math.radians(slope))
     pts, owner = [], []
     for group in touch_groups(len(hulls), getattr(body, "touching_parts", ())):
         gv = np.concatenate([hulls[i].vertices for i in group])
         x0, x1 = float(gv[:, 0].min()), float(gv[:, 0].max())
-        height = float(np.ptp(gv[:, 2])) or 1.0
         span = (x1 - x0) or 1.0
-        for i in group:
-            sel = _deck_edge(hulls[i].vertices, x0, span, height, stations, tol, patch,
-                             1e-9 * size, on_triangles)
-            pts.append(hulls[i].vertices[sel])
-            owner.append(np.full(len(sel), i))
+        found = [_deck_edge(hulls[i], x0, span, stations, cos_max, patch, eps,
+                            on_triangles, plane) for i in group]
+        tris = np.concatenate([t for _, t in found])
+        for i, (sel, _) in zip(group, found):
+            p = hulls[i].vertices[sel]
+            p = p[_outermost(p, tris, eps)]
+            pts.append(p)
+            owner.append(np.full(len(p), i))
     if not pts:
         return np.zeros((0, 3)), np.zeros(0, dtype=np.int64)
     order = np.argsort(np.concatenate(owner), kind="stable")
     return np.concatenate(pts)[order], np.concatenate(owner)[order]
 
 
-def _deck_edge(v, x0, span, height, stations, tol, patch, eps, on_triangles):
-    """Indices of one component's deck-edge vertices (see :func:`deck_edge_points`)."""
+def _deck_edge(comp, x0, span, stations, cos_max, patch, eps, on_triangles, plane):
+    """One component's deck-edge vertex candidates and its deck triangles (K, 3, 3)
+    (see :func:`deck_edge_points`)."""
+    v, f = comp.vertices, np.asarray(comp.faces, dtype=np.int64).reshape(-1, 3)
     band = np.clip(((v[:, 0] - x0) / span * stations).astype(np.int64), 0, stations - 1)
-    top = np.full(stations, -np.inf)
-    np.maximum.at(top, band, v[:, 2])
-    # A band that no deck vertex falls in (a raked stem between two sheer samples)
-    # would offer its stem points as "deck edge": keep only bands whose top is level
-    # with the highest top within two bands on either side.
-    pad = np.pad(top, 2, constant_values=-np.inf)
-    env = np.max(np.stack([pad[k:k + stations] for k in range(5)]), axis=0)
-    top[top < env - tol * height] = np.inf
-    idx = np.nonzero(v[:, 2] >= top[band] - tol * height)[0]
-    if patch is not None and len(idx):
-        covered = on_triangles(v[idx], patch, eps)
-        if covered.any():
-            # A band whose highest deck vertex is covered by another shell holds none.
-            free = np.full(stations, -np.inf)
-            np.maximum.at(free, band[idx[~covered]], v[idx[~covered], 2])
-            hid = np.full(stations, -np.inf)
-            np.maximum.at(hid, band[idx[covered]], v[idx[covered], 2])
-            idx = idx[~covered & (free[band[idx]] >= hid[band[idx]] - eps)]
-    if not len(idx):
-        return idx
-    b = band[idx]
-    y = v[idx, 1]
-    # Outermost deck vertex per band: sort by (band, y), take the first and last.
-    order = np.lexsort((y, b))
-    bs = b[order]
-    first = np.r_[True, bs[1:] != bs[:-1]]
-    last = np.r_[bs[1:] != bs[:-1], True]
-    return unique_sorted(np.concatenate([idx[order][first], idx[order][last]]))
+    n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+    up = (n[:, 2] > 0) & (n[:, 2] >= cos_max * np.linalg.norm(n, axis=1))
+    deck = unique_sorted(f[up])
+    covered = np.zeros(len(v), dtype=bool)
+    if patch is not None and len(deck):
+        covered[deck] = on_triangles(v[deck], patch, eps)
+    if plane is not None:
+        covered |= plane.heights(v) < 0
+    tris = v[f[up][~covered[f[up]].all(axis=1)]]
+    rim = getattr(comp, "open_edges", None)
+    if rim is not None and len(rim):
+        # An open rim stands for the deck only in the bands where there is none.
+        rim = unique_sorted(np.asarray(rim, dtype=np.int64))
+        rim = rim[~np.isin(band[rim], band[deck])]
+        if len(rim) and patch is not None:
+            covered[rim] = on_triangles(v[rim], patch, eps)
+        deck = unique_sorted(np.concatenate([deck, rim]))
+    deck = deck[~covered[deck]]
+    if not len(deck):
+        return deck, tris
+    b, y, z = band[deck], v[deck, 1], v[deck, 2]
+    out = []
+    for s in (1.0, -1.0):
+        # The outermost (least s·y) per band, the highest of those within eps of it.
+        edge = np.full(stations, np.inf)
+        np.minimum.at(edge, b, s * y)
+        ok = np.nonzero(s * y <= edge[b] + eps)[0]
+        order = ok[np.lexsort((z[ok], b[ok]))]
+        last = np.r_[b[order][1:] != b[order][:-1], True]
+        out.append(deck[order[last]])
+    return unique_sorted(np.concatenate(out)), tris
+
+
+def _outermost(p, tris, eps, chunk=2_000_000):
+    """Which points p (K, 3) no deck triangle reaches beyond (further from y = 0 on the
+    point's side) in the section x = p's x."""
+    from ..geometry.topology import _ranges
+
+    keep = np.ones(len(p), dtype=bool)
+    if not len(p) or not len(tris):
+        return keep
+    lo, hi = tris[:, :, 0].min(axis=1), tris[:, :, 0].max(axis=1)
+    order = np.argsort(lo, kind="stable")
+    lo, hi, tris = lo[order], hi[order], tris[order]
+    reach = np.maximum.accumulate(hi)
+    stop = np.searchsorted(lo, p[:, 0] + eps, side="right")
+    start = np.searchsorted(reach, p[:, 0] - eps, side="left")
+    n = np.maximum(stop - start, 0)
+    step = max(1, chunk // max(1, int(n.max())))
+    for k0 in range(0, len(p), step):
+        k1 = min(len(p), k0 + step)
+        ip = np.repeat(np.arange(k0, k1), n[k0:k1])
+        if not len(ip):
+            continue
+        jt = _ranges(start[k0:k1], start[k0:k1] + n[k0:k1])
+        x, s = p[ip, 0], np.where(p[ip, 1] < 0, -1.0, 1.0)
+        t = tris[jt]
+        far = np.full(len(ip), -np.inf)
+        for a, c in ((0, 1), (1, 2), (2, 0)):
+            xa, xc = t[:, a, 0], t[:, c, 0]
+            ya, yc = t[:, a, 1], t[:, c, 1]
+            dx = xc - xa
+            with np.errstate(divide="ignore", invalid="ignore"):
+                u = np.where(dx != 0, (x - xa) / dx, np.nan)
+            cross = (u >= 0) & (u <= 1)
+            far = np.maximum(far, np.where(cross, s * (ya + u * (yc - ya)), -np.inf))
+            # An edge lying in the section: both its ends.
+            flat = (dx == 0) & (np.abs(xa - x) <= eps)
+            far = np.maximum(far, np.where(flat, np.maximum(s * ya, s * yc), -np.inf))
+        beyond = far > s * p[ip, 1] + eps
+        np.logical_and.at(keep, ip, ~beyond)
+    return keep
 
 
 def read_points(path):
