@@ -576,3 +576,19 @@ def test_a_point_as_deck_edge_and_as_opening_gives_one_angle():
                           downflooding=[("corner", corner)], deck_edge=[corner])
         assert r.summary["theta_d"] == pytest.approx(r.summary["theta_f"], abs=1e-9)
         assert r.summary["theta_d"] == pytest.approx(exact, abs=1e-7)
+
+
+@pytest.mark.parametrize("heels", [np.arange(0.0, 90.1, 10.0), np.array([0.0, 10, 20, 30, 40]),
+                                   np.arange(-180.0, 180.1, 20.0)])
+def test_a_loll_between_coarse_heels_is_found(heels):
+    """The README's box lolls at ±21.8014 deg and vanishes at 28.17: GZ rises through zero
+    and falls again between two heels 10 deg apart. The list is searched between them,
+    as `equilibrium` does, not reported as a capsize (findingsC F23)."""
+    body = make_body(shapes.box(60.0, 10.0, 6.0))
+    fine = gz_curve_mass(body, 1230.0, (30.0, 0.0, 5.5), np.arange(0.0, 90.1, 5.0))
+    r = gz_curve_mass(body, 1230.0, (30.0, 0.0, 5.5), heels)
+    assert abs(fine.summary["list_angle"]) == pytest.approx(21.8014, abs=1e-4)
+    assert r.summary["list_angle"] == pytest.approx(fine.summary["list_angle"], abs=1e-9)
+    assert r.summary["gm0"] == pytest.approx(fine.summary["gm0"], rel=1e-9)
+    assert r.summary["gm0"] > 0 and r.summary["loll"]
+    assert not any("capsizes" in n for n in r.notes)

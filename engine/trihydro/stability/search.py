@@ -142,16 +142,35 @@ def refine(sw, a, ra, b, rb, theta, fn, tol=None):
     return float(t), r
 
 
-def list_heel(sw, sols, side, theta):
+def list_heel(sw, sols, side, theta, step=2.5):
     """The equilibrium heel on the side of the list: the first heel beyond 0 (on that side)
     where s·GZ rises through zero, on the sweep's own curve (:func:`refine`, to
-    |GZ| <= 1e-12 L). Returns (heel, solution) or None."""
+    |GZ| <= 1e-12 L). Returns (heel, solution) or None.
+
+    Where s·GZ rises through zero at none of the computed heels, the curve between them
+    is solved every ``step`` deg at most (as :func:`~trihydro.stability.equilibrium.
+    equilibrium` searches): a loll between two coarse heels, GZ up through zero and down
+    again before the next, is found whatever the heels asked for."""
     hs = sorted((h for h in sols if side * h >= 0.0), key=lambda h: side * h)
     f = [side * gz_of(sols[h]) for h in hs]
+
+    def fn(r):
+        return side * gz_of(r)
+
     for i in range(len(hs) - 1):
         if f[i] < 0.0 <= f[i + 1]:
-            break
-    else:
-        return None
-    return refine(sw, hs[i], sols[hs[i]], hs[i + 1], sols[hs[i + 1]], theta,
-                   lambda r: side * gz_of(r))
+            return refine(sw, hs[i], sols[hs[i]], hs[i + 1], sols[hs[i + 1]], theta, fn)
+    for i in range(len(hs) - 1):
+        n = int(math.ceil(abs(hs[i + 1] - hs[i]) / step - 1e-9))
+        a, ra, fa = hs[i], sols[hs[i]], f[i]
+        for k in range(1, n):
+            t = hs[i] + (hs[i + 1] - hs[i]) * k / n
+            try:
+                rt = solve_near(sw, t, ra, theta)
+            except ConvergenceError:
+                break
+            ft = fn(rt)
+            if fa < 0.0 <= ft:
+                return refine(sw, a, ra, t, rt, theta, fn)
+            a, ra, fa = t, rt, ft
+    return None
