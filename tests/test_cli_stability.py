@@ -524,3 +524,19 @@ def test_a_hull_split_into_touching_parts_has_the_whole_ones_criteria(tmp_path, 
                 assert y[k] is None, (x["id"], k)
             else:
                 assert y[k] == pytest.approx(x[k], rel=1e-9, abs=1e-12), (x["id"], k)
+
+
+@pytest.mark.parametrize("heels, coarse", [("0,30,40,90", "50 deg apart (40 to 90 deg)"),
+                                           ("0:90:10", "10 deg apart (0 to 10 deg)"),
+                                           ("0:90:5", None), ("0:180:5", None)])
+def test_criteria_on_a_coarse_heel_grid_get_a_note(box_stl, heels, coarse):
+    """Areas are trapezoids on the computed heels: a step over 5 deg (up to 90 deg) is
+    too coarse for the verdicts, and the run says so (findingsC F17)."""
+    r = run("criteria", box_stl, "--mass", "1230", "--cog", "30,0,3", "--heel", heels)
+    assert r.returncode == 0, r.stderr
+    said = [ln for ln in r.stderr.splitlines() if "criteria want a heel step" in ln]
+    if coarse is None:
+        assert not said
+    else:
+        assert len(said) == 1 and "the heels computed are up to " + coarse in said[0]
+        assert "criteria want a heel step of 5 deg or less" in said[0]

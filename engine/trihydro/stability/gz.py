@@ -299,6 +299,11 @@ class _Sweep:
             "tolerance %.3g m)" % (math.degrees(phi), gt, self.tol_l))
 
 
+#: The largest heel step (deg), up to 90 deg on the side of the list, that criteria's
+#: areas and angles read off the curve take without a note.
+MAX_CRITERIA_STEP = 5.0
+
+
 def _schedule(targets, max_gap):
     """Heels from 0 outward to each target (sorted away from 0), gaps ≤ max_gap."""
     path = []
@@ -619,6 +624,16 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     pos = hs >= 0
     h_pos = hs[pos]
     pts_pos = [q for q, ok in zip(pts_s, pos) if ok]
+    # The areas are trapezoids on the computed points and GZ max, θv are read off them: a
+    # step over 5 deg where criteria look (to 90 deg) is too coarse for their verdicts.
+    crit = h_pos[h_pos <= 90.0 + 1e-9]
+    if len(crit) >= 2 and float(np.diff(crit).max()) > MAX_CRITERIA_STEP:
+        k = int(np.argmax(np.diff(crit)))
+        note(notes, "the heels computed are up to %g deg apart (%g to %g deg): the areas "
+             "under GZ (trapezoids on the computed points), GZ max and the angles read off "
+             "the curve are only as fine as that; criteria want a heel step of %g deg or "
+             "less (e.g. heels 0:90:1)" % (crit[k + 1] - crit[k], side * crit[k],
+                                           side * crit[k + 1], MAX_CRITERIA_STEP))
 
     def exact(angle, q):
         # Where the point(s) q meet the waterplane, not the linear interpolation of their
