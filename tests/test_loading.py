@@ -530,3 +530,19 @@ def test_filling_a_tank_outside_the_hull_or_two_that_overlap_is_an_error():
                             'fluid there would count twice; fill only one of them')
     parse_loading(dict(base, tanks={"A": {"fill": 0.5, "density": 1.0}}), "l.json"
                   ).resolve(two)
+
+
+def test_fsm_at_the_equilibrium_trim_notes_only_the_kept_equilibrium(caplog):
+    """The fixed-point passes of fsm_trim = "equilibrium" each solve an equilibrium; only
+    the one kept says its notes (findingsC F30: a capsize noted at every pass's trim)."""
+    body = Body([Component("hull", "hull", *shapes.box(20, 8, 4, origin=(0, -4, 0))),
+                 Component("WB", "tank", *shapes.box(10, 6, 2, origin=(5, -3, 0.5)),
+                           density=1.025)])
+    d = {"lightship": {"mass": 300.0, "cog": [12.0, 0.0, 12.0]}, "tanks": {"WB": {"fill": 0.5}}}
+    caplog.clear()
+    with caplog.at_level("WARNING", logger="trihydro"):
+        load = parse_loading(d, "l.json").resolve(body).load("fsm")
+    said = [r.getMessage() for r in caplog.records if "is capsized" in r.getMessage()]
+    heel, trim = load.equilibrium.heel, load.equilibrium.trim
+    assert len(said) == 1
+    assert "heel %.4f deg, trim %.4f deg" % (heel, trim) in said[0]

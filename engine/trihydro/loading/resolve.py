@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from ..constants import MAX_DENSITY, RHO_SEA
-from ..errors import ConvergenceError, TrihydroError
+from ..errors import ConvergenceError, TrihydroError, captured, replay
 from ..geometry.plane import normal_from_angles
 from ..hydro.calibration import max_free_surface_moment
 from ..hydro.tanks import Tank
@@ -432,11 +432,21 @@ class Loading:
             return load
         for _ in range(max_pass):
             load = FreeSurfaceCorrection(ld)
-            eq = solve_equilibrium(self.body, load, rho=rho)
+            # Only the kept equilibrium's notes are said: each pass's solve would note its
+            # own (a capsize at each intermediate trim).
+            records = []
+            try:
+                with captured() as records:
+                    eq = solve_equilibrium(self.body, load, rho=rho)
+            except TrihydroError:
+                replay(records)
+                raise
             load.equilibrium = eq
             if abs(eq.trim - ld.trim) <= tol:
+                replay(records)
                 return load
             ld = ld.at_trim(eq.trim)
+        replay(records)
         raise ConvergenceError(
             "%s: the equilibrium trim of the free-surface correction did not settle in %d "
             "passes (last %.9g deg, before %.9g deg); set [fluids] fsm_trim = \"level\" or "
