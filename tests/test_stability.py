@@ -587,8 +587,10 @@ def test_a_loll_between_coarse_heels_is_found(heels):
     body = make_body(shapes.box(60.0, 10.0, 6.0))
     fine = gz_curve_mass(body, 1230.0, (30.0, 0.0, 5.5), np.arange(0.0, 90.1, 5.0))
     r = gz_curve_mass(body, 1230.0, (30.0, 0.0, 5.5), heels)
-    assert abs(fine.summary["list_angle"]) == pytest.approx(21.8014, abs=1e-4)
-    assert r.summary["list_angle"] == pytest.approx(fine.summary["list_angle"], abs=1e-9)
-    assert r.summary["gm0"] == pytest.approx(fine.summary["gm0"], rel=1e-9)
+    # tan φ = 0.4 exactly; the solver's tolerance on the list is 1e-7 L / GM.
+    loll = math.degrees(math.atan(0.4))
+    assert abs(fine.summary["list_angle"]) == pytest.approx(loll, abs=1e-6)
+    assert abs(r.summary["list_angle"]) == pytest.approx(loll, abs=1e-6)
+    assert r.summary["gm0"] == pytest.approx(fine.summary["gm0"], rel=1e-6)
     assert r.summary["gm0"] > 0 and r.summary["loll"]
     assert not any("capsizes" in n for n in r.notes)

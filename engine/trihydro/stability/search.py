@@ -117,15 +117,9 @@ def refine(sw, a, ra, b, rb, theta, fn, tol=None):
         return float(b), rb
     tol = 1e-12 * sw.body.length if tol is None else tol
     t, r, last = b, rb, 0
-    # Every trial starts from the cubic Hermite through the bracket's ends and their
-    # tangents: so near its own solution that one evaluation usually meets the tolerances.
-    fixed = theta is not None
-    hist = [(math.radians(x),) + sw.tangent(math.radians(x), q, fixed)
-            for x, q in sorted([(a, ra), (b, rb)], key=lambda e: e[0])]
     for _ in range(100):
         t = (a * fb - b * fa) / (fb - fa)
-        r = solve_near(sw, t, ra if abs(t - a) < abs(t - b) else rb, theta,
-                       hermite(hist, math.radians(t)))
+        r = solve_near(sw, t, ra if abs(t - a) < abs(t - b) else rb, theta)
         ft = fn(r)
         if abs(ft) <= tol or abs(b - a) <= 1e-13 * max(1.0, abs(t)):
             break
