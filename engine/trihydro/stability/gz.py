@@ -299,6 +299,11 @@ class _Sweep:
             "tolerance %.3g m)" % (math.degrees(phi), gt, self.tol_l))
 
 
+#: The largest heel step (deg), up to 90 deg on the side of the list, that criteria's
+#: areas and angles read off the curve take without a note.
+MAX_CRITERIA_STEP = 5.0
+
+
 def _schedule(targets, max_gap):
     """Heels from 0 outward to each target (sorted away from 0), gaps ≤ max_gap."""
     path = []
@@ -579,7 +584,13 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                  "0 deg (a pontoon, or a deck already awash) and are left out of the "
                  "deck-edge immersion angle" % (int(wet.sum()), len(pts),
                                                 ", ".join('"%s"' % n for n in names)))
-        deck = pts[~wet]
+            # The dry deck stands for them (above a pontoon's top, the columns' or the
+            # deck box's sheer, outboard or not).
+            pts = deck_edge_points(body, plane=zero.state.plane)[0]
+            pts = pts[zero.state.plane.heights(pts) >= 0]
+        else:
+            pts = pts[~wet]
+        deck = pts
     elif deck_edge is not None:
         deck = np.asarray(deck_edge, dtype=float).reshape(-1, 3)
     pts_all = [_point(sw, h, sols[h], x_ref, deck, flood) for h in all_heels]
@@ -613,28 +624,43 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     pos = hs >= 0
     h_pos = hs[pos]
     pts_pos = [q for q, ok in zip(pts_s, pos) if ok]
-    theta_d = (immersion_angle(h_pos, [q.deck_edge_height for q in pts_pos])
+    # The areas are trapezoids on the computed points and GZ max, θv are read off them: a
+    # step over 5 deg where criteria look (to 90 deg) is too coarse for their verdicts.
+    crit = h_pos[h_pos <= 90.0 + 1e-9]
+    if len(crit) >= 2 and float(np.diff(crit).max()) > MAX_CRITERIA_STEP:
+        k = int(np.argmax(np.diff(crit)))
+        note(notes, "the heels computed are up to %g deg apart (%g to %g deg): the areas "
+             "under GZ (trapezoids on the computed points), GZ max and the angles read off "
+             "the curve are only as fine as that; criteria want a heel step of %g deg or "
+             "less (e.g. heels 0:90:1)" % (crit[k + 1] - crit[k], side * crit[k],
+                                           side * crit[k + 1], MAX_CRITERIA_STEP))
+
+    def exact(angle, q):
+        # Where the point(s) q meet the waterplane, not the linear interpolation of their
+        # heights: a root of their least height on the curve itself (θf and θd alike).
+        if not angle:
+            return angle
+        i = int(np.searchsorted(h_pos, angle)) - 1
+        i = max(0, min(i, len(h_pos) - 2))
+        a, b = float(side * h_pos[i]), float(side * h_pos[i + 1])
+        q = np.asarray(q, dtype=float).reshape(-1, 3)
+        return abs(refine_zero(sw, a, sols[a], b, sols[b], theta,
+                               lambda r: float(r.state.plane.heights(q).min())))
+
+    theta_d = (exact(immersion_angle(h_pos, [q.deck_edge_height for q in pts_pos]), deck)
                if deck is not None and len(deck) else None)
     theta_f, theta_f_point, theta_f_other = None, None, None
     if flood:
         fh = np.array([q.downflooding_heights for q in pts_pos])
         angles = [immersion_angle(h_pos, fh[:, j]) for j in range(len(flood))]
-        finite = [(a, flood[j][0]) for j, a in enumerate(angles) if a is not None]
+        finite = [(a, j) for j, a in enumerate(angles) if a is not None]
         if finite:
-            theta_f, theta_f_point = min(finite)
+            theta_f, j = min(finite)
+            theta_f_point = flood[j][0]
             if theta_f == 0.0:
                 note(notes, "downflooding point %s is under water at 0 deg" % theta_f_point)
             else:
-                # Exactly where the point meets the waterplane, not the linear
-                # interpolation of its heights: a root of its height on the curve itself.
-                j = [n for n, _ in flood].index(theta_f_point)
-                i = int(np.searchsorted(h_pos, theta_f)) - 1
-                i = max(0, min(i, len(h_pos) - 2))
-                a, b = float(side * h_pos[i]), float(side * h_pos[i + 1])
-                q = np.asarray(flood[j][1], dtype=float).reshape(1, 3)
-                theta_f = abs(refine_zero(
-                    sw, a, sols[a], b, sols[b], theta,
-                    lambda r: float(r.state.plane.heights(q)[0])))
+                theta_f = exact(theta_f, flood[j][1])
         # The openings on the other side too: the first immersion going the other way.
         neg = hs <= 0
         if neg.sum() > 1:
