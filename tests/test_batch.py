@@ -586,8 +586,8 @@ def test_a_cases_own_limits_apply_in_the_worker():
 def test_a_report_case_writes_the_booklet_its_output_names(tmp_path, capsys):
     """A report has no JSON of its own: the case names its booklet (``output``), which is
     checked as the other files the cases write."""
-    model = os.path.join(ROOT, "samples", "trimaran.3dm")
-    loading = os.path.join(ROOT, "samples", "loading", "trimaran_departure.toml")
+    model = os.path.join(ROOT, "samples", "damage_barge.json")     # a payload: quick
+    loading = os.path.join(ROOT, "samples", "damage", "barge_loading.toml")
     case = ('[[case]]\nname = "%s"\ncommand = "report"\nmodel = "%s"\nloading = "%s"\n'
             'heel = "0:60:10"\n' % ("%s", model, loading))
     html = tmp_path / "r.html"

@@ -492,7 +492,7 @@ def _split_payload(path, v, f, plane_point, plane_normal, names):
 
 @pytest.mark.parametrize("cut", [((0, 0, 4.6), (0, 0, 1)), ((0, 0, 6.0), (0, 0, 1)),
                                  ((30.0, 0, 0), (1, 0, 0))])
-def test_a_hull_split_into_touching_parts_has_the_whole_ones_criteria(tmp_path, cut):
+def test_a_hull_split_into_touching_parts_has_the_whole_ones_criteria(tmp_path, capsys, cut):
     """The joint of a bottom and its topside (or of two parts side by side) is inside the
     body, not its deck edge: θd, the weather criterion's inputs (C_B among them) and
     every criterion's required and actual values are those of the whole hull."""
@@ -505,10 +505,9 @@ def test_a_hull_split_into_touching_parts_has_the_whole_ones_criteria(tmp_path, 
                            names=("bottom", "topside"))
     out = []
     for path in (str(whole), split):
-        r = run("criteria", path, "--mass", 1374.5, "--cog", "50,0,3.9", "--weather",
-                "--format", "json")
-        assert r.returncode == 0, r.stderr
-        out.append(json.loads(r.stdout))
+        assert main(["criteria", path, "--mass", "1374.5", "--cog", "50,0,3.9", "--weather",
+                     "--format", "json", "--no-cache"]) == 0
+        out.append(json.loads(capsys.readouterr().out))
     a, b = out
     assert a["summary"]["theta_d"] == pytest.approx(55.304, abs=1e-3)
     assert b["summary"]["theta_d"] == pytest.approx(a["summary"]["theta_d"], abs=1e-9)

@@ -379,18 +379,18 @@ def test_a_listed_condition_s_gms_are_each_named_and_agree_with_criteria(tmp_pat
     import json
 
     import openpyxl
-    from conftest import run_cli
     cond = tmp_path / "list.toml"
     cond.write_text('[meta]\nname = "listed"\n[lightship]\nmass = 1400\n'
                     'cog = [35.78, -0.8, 7.5]\n')
     out = tmp_path / "list.xlsx"
-    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:1",
+    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:5",
                  "--lkg-displacements", "1500", "-o", str(out)]) == 0
     err = capsys.readouterr().err
-    r = run_cli("criteria", MODEL, "--loading", str(cond), "--format", "json")
-    assert r.returncode == 0, r.stderr
-    summ = json.loads(r.stdout)["summary"]
-    crit = {x["id"]: x for x in json.loads(r.stdout)["results"]}
+    assert main(["criteria", MODEL, "--loading", str(cond), "--heel", "0:90:5", "--format",
+                 "json"]) == 0
+    stdout = capsys.readouterr().out
+    summ = json.loads(stdout)["summary"]
+    crit = {x["id"]: x for x in json.loads(stdout)["results"]}
     assert summ["list_angle"] == pytest.approx(10.9425, abs=1e-4)
     assert "GM_T upright %.4f m, GM0 %.4f m)" % (summ["gm_upright"], summ["gm0"]) in err
     wb = openpyxl.load_workbook(str(out))
@@ -417,17 +417,16 @@ def test_a_condition_listing_to_port_is_read_to_port_as_criteria_reads_it(tmp_pa
     import json
 
     import openpyxl
-    from conftest import run_cli
     cond = tmp_path / "port.toml"
     cond.write_text('[meta]\nname = "port"\n[lightship]\nmass = 1400\n'
                     'cog = [35.78, 0.8, 7.5]\n')
     out = tmp_path / "port.xlsx"
-    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:1",
+    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:5",
                  "--lkg-displacements", "1500", "-o", str(out)]) == 0
     assert "the curve is computed on the side of the list" in capsys.readouterr().err
-    r = run_cli("criteria", MODEL, "--loading", str(cond), "--format", "json")
-    assert r.returncode == 0, r.stderr
-    data = json.loads(r.stdout)
+    assert main(["criteria", MODEL, "--loading", str(cond), "--heel", "0:90:5", "--format",
+                 "json"]) == 0
+    data = json.loads(capsys.readouterr().out)
     assert data["summary"]["list_side"] == "port"
     want = {x["id"]: x["actual"] for x in data["results"]}
     wb = openpyxl.load_workbook(str(out))
@@ -492,9 +491,11 @@ def test_a_signal_while_chromium_prints_leaves_no_work_folder(tmp_path, sig):
                PYTHONPATH=os.path.join(ROOT, "engine"), TRIHYDRO_CACHE="off")
     script = ("import signal, sys\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
               "from trihydro.cli.main import main\nsys.exit(main(sys.argv[1:]))\n")
-    proc = subprocess.Popen([sys.executable, "-c", script, "report", MODEL, "--loading",
-                             CONDITIONS[0], "--heel", "0:90:10", "--lkg-displacements",
-                             "1500", "-o", str(pdf)], env=env, stdout=subprocess.PIPE,
+    barge = os.path.join(ROOT, "samples", "damage_barge.json")     # a payload: quick
+    ld = os.path.join(ROOT, "samples", "damage", "barge_loading.toml")
+    proc = subprocess.Popen([sys.executable, "-c", script, "report", barge, "--loading", ld,
+                             "--heel", "0:90:10", "--lkg-displacements", "5000", "-o",
+                             str(pdf)], env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE)
     try:
         deadline = time.time() + 120

@@ -283,34 +283,48 @@ def _fan(poly, cnt):
     return tri, owner
 
 
-def wet_areas(tris, h):
+def triangle_areas(tris):
+    """Areas of triangles, shape (..., K) for ``tris`` (..., K, 3, 3)."""
+    r = np.asarray(tris, float)
+    n = np.cross(r[..., 1, :] - r[..., 0, :], r[..., 2, :] - r[..., 0, :])
+    return 0.5 * np.sqrt((n * n).sum(axis=-1))
+
+
+def wet_areas(tris, h, area=None):
     """Area of the part below a plane of each triangle, exactly, from vertex heights.
 
     A vertex is wet when its height is < 0 (as in the clipping). With heights sorted
     h0 ≤ h1 ≤ h2: one wet vertex gives the fraction h0² / ((h0 − h1)(h0 − h2)) of the
-    area, two give 1 − h2² / ((h2 − h0)(h2 − h1)).
+    area, two give 1 − h2² / ((h2 − h0)(h2 − h1)). Only the triangles the plane cuts are
+    sorted (a patch is searched at every attitude of a solve).
 
     Parameters
     ----------
     tris : ndarray, shape (..., K, 3, 3)
     h : ndarray, shape (..., K, 3)
+    area : ndarray, shape (..., K), optional
+        :func:`triangle_areas` of ``tris``, when known.
 
     Returns
     -------
     ndarray, shape (..., K)
     """
-    r = np.asarray(tris, float)
-    n = np.cross(r[..., 1, :] - r[..., 0, :], r[..., 2, :] - r[..., 0, :])
-    area = 0.5 * np.sqrt((n * n).sum(axis=-1))
-    hs = np.sort(np.asarray(h, float), axis=-1)
-    h0, h1, h2 = hs[..., 0], hs[..., 1], hs[..., 2]
-    one = (h0 < 0) & (h1 >= 0)
-    two = (h1 < 0) & (h2 >= 0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        f1 = np.where(one, h0 * h0 / ((h0 - h1) * (h0 - h2)), 0.0)
-        f2 = np.where(two, 1.0 - h2 * h2 / ((h2 - h0) * (h2 - h1)), 0.0)
-    frac = np.where(h2 < 0, 1.0, np.where(one, f1, np.where(two, f2, 0.0)))
-    return area * frac
+    h = np.asarray(h, float)
+    area = np.broadcast_to(triangle_areas(tris) if area is None else area, h.shape[:-1])
+    h0, h1, h2 = h[..., 0], h[..., 1], h[..., 2]
+    lo = np.minimum(np.minimum(h0, h1), h2)
+    hi = np.maximum(np.maximum(h0, h1), h2)
+    out = np.where(hi < 0, area, 0.0)
+    cut = (lo < 0) & (hi >= 0)
+    if cut.any():
+        hs = np.sort(h[cut], axis=-1)
+        h0, h1, h2 = hs[:, 0], hs[:, 1], hs[:, 2]
+        one = h1 >= 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            frac = np.where(one, h0 * h0 / ((h0 - h1) * (h0 - h2)),
+                            1.0 - h2 * h2 / ((h2 - h0) * (h2 - h1)))
+        out[cut] = area[cut] * frac
+    return out
 
 
 def touch_groups(n, pairs):

@@ -28,7 +28,7 @@ from ..constants import G, RHO_SEA
 from ..errors import TrihydroError
 from ..geometry.moments import NCOL, moments_cm, to_plane_batch, weighted_moments_cm
 from ..geometry.plane import Plane
-from ..geometry.contact import wet_areas
+from ..geometry.contact import triangle_areas, wet_areas
 from ..geometry.tree import ranges_to_indices
 from .dry import check_open_edges, heights  # noqa: F401 -- re-exported
 from .hullparts import note_slivers, waterline_keep
@@ -386,8 +386,33 @@ def wet_moments(body, plane, known=None):
     if patch is not None:
         # Faces in contact: twice the wet part of their common patch is not wetted.
         mom = mom.copy()
-        mom[0] -= 2.0 * wet_areas(patch, heights(patch, plane)).sum()
+        mom[0] -= 2.0 * _patch_wet_area(body, patch, plane)
     return mom, seg, keys
+
+
+def _patch_areas(body):
+    """(areas, centroids, radii) of the body's contact patch triangles, made once: a
+    patch of two triangulations clipped against each other has many (53 000 on a Wigley
+    hull cut in two at z = 4.6)."""
+    got = body.__dict__.get("_patch_areas")
+    if got is None:
+        patch = body.contact_patch
+        c = patch.mean(axis=1)
+        r = np.sqrt(((patch - c[:, None]) ** 2).sum(axis=2)).max(axis=1)
+        got = body.__dict__["_patch_areas"] = (triangle_areas(patch), c, r)
+    return got
+
+
+def _patch_wet_area(body, patch, plane):
+    """The wet area of the contact patch under ``plane``: the triangles whose centroid is
+    deeper than their radius are wholly wet, those higher than it dry, and only the
+    others are cut (:func:`wet_areas`)."""
+    area, c, r = _patch_areas(body)
+    d = (c - plane.point) @ plane.normal
+    wet = d < -r
+    cut = np.flatnonzero(~wet & (d <= r))
+    part = patch[cut]
+    return float(area[wet].sum() + wet_areas(part, heights(part, plane), area[cut]).sum())
 
 
 def _wet_moments(body, plane, known=None):
@@ -739,7 +764,8 @@ def upright_table(body, drafts, rho=RHO_SEA, x_ref=None):
         for s0 in range(0, len(d), step):
             dd = d[s0:s0 + step]
             h = patch[None, :, :, 2] - dd[:, None, None]
-            mom[s0:s0 + step, 0] -= 2.0 * wet_areas(patch[None], h).sum(axis=1)
+            mom[s0:s0 + step, 0] -= 2.0 * wet_areas(patch[None], h,
+                                                     _patch_areas(body)[0]).sum(axis=1)
     sec = section_segments(body, np.array([x_ref, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
     am = submerged_section_areas(sec, d)
     k = np.array([0.0, 0.0, 1.0])
