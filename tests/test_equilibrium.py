@@ -222,6 +222,79 @@ def test_an_open_body_floats_up_to_its_lowest_open_edge():
                         6000.0)[1].volume == pytest.approx(6000.0, rel=TOL_FORCE)
 
 
+def _window_box():
+    """(vertices, faces) of the 10 x 4 x 3 m box (on a grid x 0, 4, 6, 10 and z 0 .. 3 by
+    1 m) with a 2 x 1 m window cut out of its starboard side y = -2 at x 4..6, z 1..2."""
+    xs, ys, zs = (0.0, 4.0, 6.0, 10.0), (-2.0, 2.0), (0.0, 1.0, 2.0, 3.0)
+    g, v, f = (xs, ys, zs), {}, []
+    for axis in range(3):
+        a, b = [i for i in range(3) if i != axis]
+        for val, sgn in ((g[axis][0], -1.0), (g[axis][-1], 1.0)):
+            for i in range(len(g[a]) - 1):
+                for j in range(len(g[b]) - 1):
+                    quad = []
+                    for ii, jj in ((i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)):
+                        q = [0.0, 0.0, 0.0]
+                        q[axis], q[a], q[b] = val, g[a][ii], g[b][jj]
+                        quad.append(v.setdefault(tuple(q), len(v)))
+                    c = np.mean([list(q) for q in v if v[q] in quad], axis=0)
+                    if axis == 1 and sgn < 0 and 4 < c[0] < 6 and 1 < c[2] < 2:
+                        continue                                  # the window
+                    t = [[quad[0], quad[1], quad[2]], [quad[0], quad[2], quad[3]]]
+                    # (a, b, axis) is right-handed for axis 0 and 2, not for 1.
+                    right = (sgn > 0) == (axis != 1)
+                    f.extend(t if right else [tt[::-1] for tt in t])
+    vv = np.zeros((len(v), 3))
+    for q, n in v.items():
+        vv[n] = q
+    return vv, np.array(f)
+
+
+def test_an_opening_dry_at_the_listed_equilibrium_is_no_error(tmp_path):
+    """G 0.3 m to port lists the window box to port, lifting its starboard window: 41.5 t
+    float at the wall-sided list tan(phi) (GM + BM tan^2(phi) / 2) = 0.3 (it was refused
+    upright, "40 m3 ... less than the 40.4878 m3"); upright the same mass, or G to
+    starboard, puts the window under water: refused as before. 41 t with G on the centre
+    line float upright, the sill on the waterplane (dry, as a point on the plane is)."""
+    body = make_body(_window_box())
+    assert len(body.open_edges) == 4
+    e = equilibrium(body, 41.5, (5.0, 0.3, 1.0))
+    T = 41.5 / RHO / 40.0
+    gm, bm = T / 2 + 16.0 / (12 * T) - 1.0, 16.0 / (12 * T)
+    t = math.tan(math.radians(-e.heel))
+    assert e.heel < -18 and t * (gm + bm * t * t / 2) == pytest.approx(0.3, abs=1e-6)
+    assert e.volume == pytest.approx(41.5 / RHO, rel=TOL_FORCE) and e.stable
+    up = equilibrium(body, 41.0, (5.0, 0.0, 1.0))
+    assert abs(up.heel) < 1e-9 and up.draft == pytest.approx(1.0, abs=1e-9)
+    for cog in ((5.0, 0.0, 1.0), (5.0, -0.3, 1.0)):
+        with pytest.raises(TrihydroError, match=r"^load: the body sinks to its open edges: "
+                           r"at heel 0\.0000 deg, trim 0\.0000 deg the water reaches the "
+                           r"lowest open edge with 40 m3 displaced, less than the 40\.4878 "
+                           r"m3 the load needs"):
+            equilibrium(body, 41.5, cog)
+    # The two volumes with the digits that tell them apart (it was "40 m3 ... the 40 m3").
+    with pytest.raises(TrihydroError, match=r"with 40 m3 displaced, less than the "
+                       r"40\.000001 m3 the load needs"):
+        solve_offset(Counter(body), np.array([0.0, 0.0, 1.0]), 40.000001)
+    # GZ judges each heel: upright the sill on the plane is dry (it was refused upright).
+    from trihydro.stability.gz import gz_curve_mass
+    g = gz_curve_mass(body, 41.0, (5.0, 0.3, 1.0), np.arange(-40.0, 0.1, 5.0))
+    assert g.summary["list_angle"] == pytest.approx(-18.3141, abs=1e-4)
+    import json
+    from conftest import run_cli as run
+    v, f = _window_box()
+    path = tmp_path / "window.json"
+    path.write_text(json.dumps({"components": [{"name": "hull", "role": "hull",
+                                                "vertices": v.tolist(),
+                                                "faces": f.tolist()}]}))
+    r = run("equilibrium", path, "--mass", "41", "--cog", "5,0.3,1")
+    assert r.returncode == 0, r.stderr
+    assert "-18.3141" in r.stdout
+    r = run("equilibrium", path, "--mass", "41.5", "--cog", "5,-0.3,1")
+    assert r.returncode == 2 and r.stderr.splitlines()[-1].startswith(
+        "trihydro: error: load: the body sinks to its open edges: at heel 0.0000 deg")
+
+
 def test_capsizes_to_upside_down():
     # G near the deck of a shallow-draft box: it is stable only floating upside down.
     L, B, D, T = 10.0, 4.0, 3.0, 0.9

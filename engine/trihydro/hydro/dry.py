@@ -173,12 +173,16 @@ def open_lid(body):
 
 
 def open_sink_message(body, what, volume, top, plane):
-    """The error of a load an open body cannot float with its open edges dry."""
+    """The error of a load an open body cannot float with its open edges dry (the two
+    volumes with as many digits as it takes to tell them apart, 6 to 12)."""
+    digits = next((d for d in range(6, 13) if "%.*g" % (d, top) != "%.*g" % (d, volume)),
+                  12)
     return ("%s: the body sinks to its open edges: at %s the water reaches the lowest "
-            "open edge with %.6g m3 displaced, less than the %.6g m3 the load needs; the "
+            "open edge with %.*g m3 displaced, %s than the %.*g m3 the load needs; the "
             "mesh of %s is open (open edges between z = %.4g and %.4g m), so its volume "
             "with the open part closed is unknown"
-            % (what, "heel %.4f deg, trim %.4f deg" % plane.angles(), top, volume,
+            % (what, "heel %.4f deg, trim %.4f deg" % plane.angles(), digits, top,
+               "less" if top < volume else "no more", digits, volume,
                body.source or "the model", *open_edge_z(body)))
 
 

@@ -66,7 +66,8 @@ from ..constants import RHO_SEA
 from ..hydro.dry import open_lid, open_sink_message, open_top
 from ..hydro.kernel import check_open_edges, hydrostatics, wet_state
 from ..hydro.references import draft_marks, perpendiculars
-from .records import Equilibrium, capsize_note, describe_load, is_capsized
+from .records import (Equilibrium, capsize_note, describe_load, is_capsized,
+                      equilibria_items, plain_angle as _plain)  # noqa: F401
 from .loads import FixedWeight
 from ..geometry.plane import Plane
 
@@ -147,9 +148,16 @@ def rotate_normal(k, frame, w):
     return out / np.linalg.norm(out)
 
 
-def check_mass(body, mass, rho, what="load", volume=None):
+class OpenSink(TrihydroError):
+    """At a normal, the water reaches an open edge before the volume wanted is displaced
+    (:func:`solve_offset`); the free-floating solver tries other attitudes."""
+
+
+def check_mass(body, mass, rho, what="load", volume=None, open_upright=True):
     """Raise unless 0 < mass < ρ·V_body (the body would sink); returns V_body (m³; of an
-    open body, the volume below its lowest open edge, upright: ``open_lid``)."""
+    open body, the volume below its lowest open edge, upright: ``open_lid``). Without
+    ``open_upright`` an open body is not refused for its upright volume (the solver judges
+    its open edges at the attitude it reaches)."""
     if not (isinstance(mass, (int, float, np.floating)) and math.isfinite(mass) and mass > 0):
         raise TrihydroError("%s: the mass must be a positive number of tonnes (got %r)"
                             % (what, mass))
@@ -158,7 +166,7 @@ def check_mass(body, mass, rho, what="load", volume=None):
     lid = open_lid(body)
     if lid is not None:
         vol = wet_state(body, lid, check=False).volume
-        if mass >= rho * vol * (1.0 - TOL_FORCE):
+        if open_upright and mass >= rho * vol * (1.0 - TOL_FORCE):
             raise TrihydroError(open_sink_message(body, what, mass / rho, vol, lid))
         return vol
     vol = body_volume(body) if volume is None else volume
@@ -204,6 +212,11 @@ def solve_offset(ev, k, volume, c=None, state=None, tol=TOL_FORCE, max_iter=200)
     """
     if c is None:
         c = 0.0
+    top = open_top(ev.body, k, ev.origin)
+    if top is not None and c > top:
+        # Above the lowest open edge the volume is unknown (a start that meets the volume
+        # there is no answer): start at the top, where it is known.
+        c, state = top, None
     st = state if state is not None else ev(ev.plane(c, k))
     tol_v = tol * volume
     br = None                         # bracket: f(a) < 0 < f(b)
@@ -213,12 +226,11 @@ def solve_offset(ev, k, volume, c=None, state=None, tol=TOL_FORCE, max_iter=200)
             return c, st
         if br is None:
             br = _Bracket(c, st, volume, ev.body_volume)
-            top = open_top(ev.body, k, ev.origin)
-            if top is not None and c < top:     # an open body: V is known up to the top
+            if top is not None and c <= top:    # an open body: V is known up to the top
                 lid = ev.plane(top, k)
-                vmax = ev(lid).volume
+                vmax = st.volume if c == top else ev(lid).volume
                 if vmax < volume - tol_v:
-                    raise TrihydroError(open_sink_message(ev.body, "load", volume, vmax, lid))
+                    raise OpenSink(open_sink_message(ev.body, "load", volume, vmax, lid))
                 br.b, br.fb, br.lazy_b = top, vmax - volume, False
         if f < 0:
             br.a, br.fa, br.lazy_a = c, f, False
@@ -430,14 +442,21 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
                                 "within [-90, 90] deg (got %r, %r)" % (heel0, trim0))
         k = normal_rad(math.radians(h0), math.radians(t0))
     mass, _ = load.gravity(ev.plane(0.0, k))
-    check_mass(body, float(mass), rho, volume=ev.body_volume)
+    check_mass(body, float(mass), rho, volume=ev.body_volume, open_upright=False)
     vt = float(mass) / rho
     L = body.length
     tol_l = tol_lever * L
     step_max = math.radians(max_step)
     notes = []
 
-    cur = _tilt_state(ev, load, rho, k, None, vt, tol_force)
+    try:
+        cur = _tilt_state(ev, load, rho, k, None, vt, tol_force)
+    except OpenSink:
+        # An open body that needs its openings under water at the start may float with
+        # them dry at another attitude: reach it through lighter loads first.
+        k = _open_start(body, load, rho, k, vt, ev, x_ref, tol_force, tol_lever, max_iter,
+                        max_step)
+        cur = _tilt_state(ev, load, rho, k, None, vt, tol_force)
     if abs(cur.mass - mass) > 1e-12 * mass:
         vt = cur.mass / rho
         cur = _tilt_state(ev, load, rho, k, cur.c, vt, tol_force, cur.st)
@@ -484,11 +503,16 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
         it += 1
         slope = float(cur.grad @ step)
         alpha = 1.0
-        best = None
+        best = sunk = None
         for _ in range(12):
             k_new = rotate_normal(cur.k, cur.st.frame, alpha * step)
             c_new = float((cur.st.cof - ev.origin) @ k_new)
-            trial = _tilt_state(ev, load, rho, k_new, c_new, cur.vt, tol_force)
+            try:
+                trial = _tilt_state(ev, load, rho, k_new, c_new, cur.vt, tol_force)
+            except OpenSink as exc:      # the open edges under water there: a shorter step
+                sunk = exc
+                alpha *= 0.5
+                continue
             if (trial.U <= cur.U + 1e-4 * alpha * min(slope, 0.0)
                     or trial.lever <= 0.5 * cur.lever or (kicked and trial.U < cur.U)):
                 best = trial
@@ -497,6 +521,8 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
         if best is None:
             if converged:
                 break                 # the kick found no lower energy: the point is a minimum
+            if sunk is not None:
+                raise sunk            # every step downhill puts the open edges under water
             raise ConvergenceError(
                 "equilibrium: the line search failed at %s: force residual %.3g, lever "
                 "residual %.3g m (tolerance %.3g m) after %d iterations"
@@ -551,6 +577,53 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
         energy=cur.U, notes=notes)
 
 
+class _Lighter:
+    """A load's centre of gravity under a smaller fixed mass (t): the stages of
+    :func:`_open_start`."""
+
+    def __init__(self, load, mass):
+        self.load, self.mass = load, mass
+
+    def gravity(self, plane):
+        return self.mass, self.load.gravity(plane)[1]
+
+
+#: Stages of :func:`_open_start` before it gives up.
+OPEN_STAGES = 20
+
+
+def _open_start(body, load, rho, k, vt, ev, x_ref, tol_force, tol_lever, max_iter,
+                max_step):
+    """A normal from which an open body displaces ``vt`` with its open edges dry.
+
+    At the normal k the water reaches an open edge with V_max(k) < vt displaced. The
+    load's G is floated with a slightly smaller volume, 0.999 V_max(k), which k can
+    hold; its equilibrium's normal is the next k, and so on, until V_max(k) ≥ vt. Where
+    V_max stops growing (the equilibrium keeps an open edge at the water however light)
+    the body sinks to its open edges at that attitude: :class:`OpenSink` says it there.
+    """
+    from ..errors import captured
+    last = 0.0
+    for _ in range(OPEN_STAGES):
+        lid = ev.plane(open_top(body, k, ev.origin), k)
+        vmax = ev(lid).volume
+        if vmax >= vt * (1.0 + tol_force):
+            return k
+        if not vmax > last * (1.0 + 1e-6):
+            break
+        last = vmax
+        try:
+            with captured():        # the stages' notes are not the answer's
+                e = solve_equilibrium(body, _Lighter(load, 0.999 * vmax * rho), rho,
+                                      normal0=k, x_ref=x_ref, tol_force=tol_force,
+                                      tol_lever=tol_lever, max_iter=max_iter,
+                                      max_step=max_step, search=False, _refining=True)
+        except (ConvergenceError, OpenSink):
+            break
+        k = np.asarray(e.plane.normal, dtype=float)
+    raise OpenSink(open_sink_message(body, "load", vt, vmax, lid))
+
+
 #: Heel step (deg) of the search for equilibria from an unstable start.
 SEARCH_STEP = 2.5
 
@@ -586,17 +659,22 @@ def heel_equilibria(body, load, rho=RHO_SEA, trim=0.0, step=SEARCH_STEP, tol_for
     hs = np.linspace(-180.0, 180.0, n + 1)
     f, c = [], None
     for h in hs:
-        g, c = _gz_fixed(ev, load, rho, h, th, vt, c, tol_force)
+        try:
+            g, c = _gz_fixed(ev, load, rho, h, th, vt, c, tol_force)
+        except OpenSink:              # an open body's openings under water: no GZ there
+            g = math.nan
         f.append(g)
     tol = 1e-12 * body.length
     f = [0.0 if abs(g) <= tol else g for g in f]
     out = []
     for i in range(n):
         a, b, fa, fb = hs[i], hs[i + 1], f[i], f[i + 1]
+        if math.isnan(fa) or math.isnan(fb):
+            continue
         if fa == 0.0:
             # A zero on a sample; ±180° is one attitude, with neighbours on both ends.
             before, after = (f[n - 1], f[1]) if i == 0 else (f[i - 1], fb)
-            if before != 0.0 and after != 0.0 and (before < 0.0) != (after < 0.0):
+            if before * after < 0.0:           # False for a NaN
                 out.append((180.0 if i == 0 else float(a), after > before))
             continue
         if fb == 0.0 or (fa > 0.0) == (fb > 0.0):
@@ -606,7 +684,11 @@ def heel_equilibria(body, load, rho=RHO_SEA, trim=0.0, step=SEARCH_STEP, tol_for
         t = a
         for _ in range(100):
             t = (a * fb - b * fa) / (fb - fa)
-            ft, cc = _gz_fixed(ev, load, rho, t, th, vt, cc, tol_force)
+            try:
+                ft, cc = _gz_fixed(ev, load, rho, t, th, vt, cc, tol_force)
+            except OpenSink:
+                t = math.nan
+                break
             if abs(ft) <= tol or b - a <= 1e-13 * max(1.0, abs(t)):
                 break
             if (ft > 0.0) == (fb > 0.0):
@@ -619,7 +701,8 @@ def heel_equilibria(body, load, rho=RHO_SEA, trim=0.0, step=SEARCH_STEP, tol_for
                 if last == 1:
                     fb *= 0.5
                 last = 1
-        out.append((float(t), bool(rising)))
+        if not math.isnan(t):
+            out.append((float(t), bool(rising)))
     return sorted(out)
 
 
@@ -676,21 +759,6 @@ def _from_unstable_start(body, load, rho, start, x_ref, tol_force, tol_lever, ma
     best.equilibria = eqs
     best.evaluations += ev.evaluations
     return best
-
-
-def equilibria_items(eqs):
-    """The equilibria of a heel search (``Equilibrium.equilibria``) as text, "heel ... deg,
-    trim ... deg (stable)", each attitude once: two zeros of the search may refine to
-    one."""
-    items = ["heel %.4f deg, trim %.4f deg (%s)" % (
-        _plain(e["heel"]), _plain(e["trim"]), "stable" if e["stable"] else "unstable")
-        for e in eqs]
-    return list(dict.fromkeys(items))
-
-
-def _plain(angle):
-    """An angle as printed to 4 decimals, without a negative zero ("-0.0000")."""
-    return round(float(angle), 4) + 0.0
 
 
 def _multi_start(body, load, rho, starts, x_ref, tol_force, tol_lever, max_iter, max_step):

@@ -498,7 +498,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     a_p, f_p, how = perpendiculars(body, ap, fp, say=False)   # the source says how
     sw.perp = (a_p, f_p)
     mass0, _ = load.gravity(sw.ev.plane(0.0, np.array([0.0, 0.0, 1.0])))
-    check_mass(body, float(mass0), rho, volume=sw.ev.body_volume)
+    check_mass(body, float(mass0), rho, volume=sw.ev.body_volume, open_upright=False)
     c_start = 0.0
     if fixed_trim is None:
         theta = None

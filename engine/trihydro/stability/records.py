@@ -275,3 +275,18 @@ def describe_load(load):
     if callable(d):
         return d()
     return {"method": type(load).__name__}
+
+
+def equilibria_items(eqs):
+    """The equilibria of a heel search (``Equilibrium.equilibria``) as text, "heel ... deg,
+    trim ... deg (stable)", each attitude once: two zeros of the search may refine to
+    one."""
+    items = ["heel %.4f deg, trim %.4f deg (%s)" % (
+        plain_angle(e["heel"]), plain_angle(e["trim"]),
+        "stable" if e["stable"] else "unstable") for e in eqs]
+    return list(dict.fromkeys(items))
+
+
+def plain_angle(angle):
+    """An angle as printed to 4 decimals, without a negative zero ("-0.0000")."""
+    return round(float(angle), 4) + 0.0
