@@ -576,6 +576,11 @@ def test_a_point_as_deck_edge_and_as_opening_gives_one_angle():
                           downflooding=[("corner", corner)], deck_edge=[corner])
         assert r.summary["theta_d"] == pytest.approx(r.summary["theta_f"], abs=1e-9)
         assert r.summary["theta_d"] == pytest.approx(exact, abs=1e-7)
+        # The port corner on the other side, refined as well (it was interpolated).
+        r = gz_curve_mass(body, 41.0, (5.0, 0.0, 1.0), np.arange(-60.0, 60.1, step),
+                          downflooding=[("corner", corner), ("port", corner * [1, -1, 1])])
+        other = r.summary["theta_f_other_side"]
+        assert other["point"] == "port" and other["angle"] == pytest.approx(-exact, abs=1e-7)
 
 
 @pytest.mark.parametrize("heels", [np.arange(0.0, 90.1, 10.0), np.array([0.0, 10, 20, 30, 40]),
@@ -594,3 +599,31 @@ def test_a_loll_between_coarse_heels_is_found(heels):
     assert r.summary["gm0"] == pytest.approx(fine.summary["gm0"], rel=1e-6)
     assert r.summary["gm0"] > 0 and r.summary["loll"]
     assert not any("capsizes" in n for n in r.notes)
+
+
+def _loll_box_theta_v():
+    """θv of the loll box (60 x 10 x 6 m, 1230 t, KG 5.5 m): beyond tan φ = 0.4 its bilge
+    is out, the section a triangle of legs a (side) and b (bottom), a b / 2 = 20 m2,
+    a = b tan φ, centroid b/3 in from the side and a/3 up; GZ = (5 − b/3) cos φ −
+    (5.5 − a/3) sin φ vanishes where t (5.5 − a/3) = 5 − b/3, t = tan φ (bisection)."""
+    def f(t):
+        return t * (5.5 - math.sqrt(40.0 * t) / 3.0) - (5.0 - math.sqrt(40.0 / t) / 3.0)
+    lo, hi = 0.41, 0.8
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if f(mid) > 0 else (mid, hi)
+    return math.degrees(math.atan(0.5 * (lo + hi)))
+
+
+@pytest.mark.parametrize("heels", [np.arange(0.0, 90.1, 10.0), np.arange(0.0, 90.1, 2.5),
+                                   np.array([0.0, 10, 20, 30, 40]),
+                                   np.arange(-180.0, 180.1, 20.0)])
+def test_theta_v_is_the_root_of_gz_on_its_falling_side(heels):
+    """θv of the loll box is the root of GZ on the curve, 28.1667 deg in closed form, on
+    any heel grid: it was interpolated (27.23 on 5 deg, 28.04 on 2.5, findingsC F23), and
+    null on 10 deg heels, where GZ max lies between the loll and the next heel."""
+    body = make_body(shapes.box(60.0, 10.0, 6.0))
+    r = gz_curve_mass(body, 1230.0, (30.0, 0.0, 5.5), heels)
+    assert r.summary["theta_v"] == pytest.approx(_loll_box_theta_v(), abs=1e-7)
+    assert r.curve().theta_v == r.summary["theta_v"]
+

@@ -57,7 +57,7 @@ from .loads import FixedWeight
 from .openings import check_points, deck_edge_points, immersion_angle, unique_sorted
 from .records import GZPoint, GZResult, describe_load
 from .search import (SLOPE_STEP, gz_of, hermite, list_heel, refine_zero, slope_at,
-                     upright_slope)
+                     upright_slope, vanishing_angle)
 
 DEG = math.pi / 180.0
 #: Trims are kept within ±89.9° (at ±90° the heel is undefined).
@@ -635,14 +635,15 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
              "less (e.g. heels 0:90:1)" % (crit[k + 1] - crit[k], side * crit[k],
                                            side * crit[k + 1], MAX_CRITERIA_STEP))
 
-    def exact(angle, q):
+    def exact(angle, q, s=side, hm=h_pos):
         # Where the point(s) q meet the waterplane, not the linear interpolation of their
-        # heights: a root of their least height on the curve itself (θf and θd alike).
+        # heights: a root of their least height on the curve itself (θf and θd alike), on
+        # the side s (heel magnitudes hm).
         if not angle:
             return angle
-        i = int(np.searchsorted(h_pos, angle)) - 1
-        i = max(0, min(i, len(h_pos) - 2))
-        a, b = float(side * h_pos[i]), float(side * h_pos[i + 1])
+        i = int(np.searchsorted(hm, angle)) - 1
+        i = max(0, min(i, len(hm) - 2))
+        a, b = float(s * hm[i]), float(s * hm[i + 1])
         q = np.asarray(q, dtype=float).reshape(-1, 3)
         return abs(refine_zero(sw, a, sols[a], b, sols[b], theta,
                                lambda r: float(r.state.plane.heights(q).min())))
@@ -666,11 +667,12 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
         if neg.sum() > 1:
             hn = -hs[neg][::-1]
             fn = np.array([q.downflooding_heights for q, ok in zip(pts_s, neg) if ok])[::-1]
-            other = [(immersion_angle(hn, fn[:, j]), flood[j][0]) for j in range(len(flood))]
-            other = [(a, n) for a, n in other if a is not None]
+            other = [(immersion_angle(hn, fn[:, j]), j) for j in range(len(flood))]
+            other = [(a, j) for a, j in other if a is not None]
             if other:
-                a, n = min(other)
-                theta_f_other = {"angle": -side * a, "point": n}
+                a, j = min(other)
+                a = exact(a, flood[j][1], -side, hn)
+                theta_f_other = {"angle": -side * a, "point": flood[j][0]}
     phi_e = float(list_angle) if list_angle is not None else 0.0
     ie = int(np.nonzero(h_all == phi_e)[0][0]) if phi_e in set(h_all.tolist()) else i0
     pe = pts_all[ie]
@@ -736,7 +738,8 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
         crv = GZCurve(hs, gs, gm0=gm0, theta_f=theta_f, theta_d=theta_d,
                       displacement=summary["displacement"])
         summary["gz_max"], summary["theta_max"] = gz_max(crv)
-        summary["theta_v"] = angle_of_vanishing_stability(crv)
+        summary["theta_v"] = vanishing_angle(sw, sols, side, theta,
+                                             angle_of_vanishing_stability(crv), phi_e)
         top = hs[-1]
 
         def area(b):

@@ -123,7 +123,8 @@ class GZResult:
         h, g = self.side_curve()
         return GZCurve(heel_deg=h, gz=g, gm0=s["gm0"], theta_f=s["theta_f"],
                        theta_d=s["theta_d"], displacement=s["displacement"],
-                       list_angle=abs(s.get("list_angle") or 0.0))
+                       list_angle=abs(s.get("list_angle") or 0.0),
+                       theta_v=s.get("theta_v"))
 
     def rows(self):
         """Table rows: heel, gz, kn, trim, draft, displacement, dynamic, flags, plane."""

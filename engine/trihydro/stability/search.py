@@ -3,7 +3,8 @@ trial heel (no interpolation of the curve).
 
 - :func:`list_heel`: the equilibrium heel of a listing ship (where s·GZ rises through 0);
 - :func:`refine_zero`: the heel where any function of the solution vanishes (a point's
-  immersion, by Illinois false position);
+  immersion, by Illinois false position); :func:`vanishing_angle` θv, the root of GZ on
+  its falling side;
 - :func:`slope_at`: the exact slope dGZ/dφ at a heel (central and one-sided differences
   over ``SLOPE_STEP`` degrees); :func:`upright_slope` the slope at 0° from the GM matrix;
 - :func:`hermite`: the cubic Hermite start (θ, c) between solved heels.
@@ -167,4 +168,41 @@ def list_heel(sw, sols, side, theta, step=2.5):
             if fa < 0.0 <= ft:
                 return refine(sw, a, ra, t, rt, theta, fn)
             a, ra, fa = t, rt, ft
+    return None
+
+
+def vanishing_angle(sw, sols, side, theta, linear, start=0.0):
+    """θv (deg, a magnitude) on the sweep's own curve: the root of s·GZ where it falls
+    through zero (:func:`refine`, to |GZ| <= 1e-12 L), or None.
+
+    ``linear`` is θv read off the computed heels (the first fall through zero after GZ
+    max, linearly interpolated); its bracket is refined. Where it is None but s·GZ is not
+    positive at the heel next beyond the equilibrium ``start`` (signed), GZ max and θv lie
+    between the two, hidden by the grid (a loll on coarse heels): the exact curve is
+    solved inside that step until s·GZ > 0, and θv refined from there."""
+    hs = sorted((h for h in sols if side * h >= 0.0), key=lambda h: side * h)
+    f = [side * gz_of(sols[h]) for h in hs]
+
+    def fn(r):
+        return side * gz_of(r)
+
+    for i in range(len(hs) - 1):
+        if (linear is not None and f[i] > 0.0 >= f[i + 1]
+                and side * hs[i] <= linear <= side * hs[i + 1]):
+            return abs(refine(sw, hs[i], sols[hs[i]], hs[i + 1], sols[hs[i + 1]], theta,
+                              fn)[0])
+    if linear is not None or start not in sols:
+        return None
+    j = hs.index(start)
+    if j + 1 >= len(hs) or f[j + 1] > 0.0 or f[j] > 0.0:
+        return None
+    a, b = hs[j], hs[j + 1]
+    for frac in (0.5, 0.25, 0.1, 0.01, 0.001):
+        t = a + (b - a) * frac
+        try:
+            rt = solve_near(sw, t, sols[a], theta)
+        except ConvergenceError:
+            return None
+        if fn(rt) > 0.0:
+            return abs(refine(sw, t, rt, b, sols[b], theta, fn)[0])
     return None

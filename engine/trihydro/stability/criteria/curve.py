@@ -55,6 +55,10 @@ class GZCurve:
     list_angle : float
         The equilibrium heel (deg, >= 0: the curve is given on the side of the list); the
         areas are measured from it when evaluated with ``areas_from="equilibrium"``.
+    theta_v : float, optional
+        The angle of vanishing stability (deg) when known exactly (a GZ sweep's root of
+        GZ, :func:`trihydro.stability.search.vanishing_angle`); ``None``: read off the
+        samples (:func:`angle_of_vanishing_stability`).
     """
 
     heel_deg: Any
@@ -64,6 +68,7 @@ class GZCurve:
     theta_d: Optional[float] = None
     displacement: Optional[float] = None
     list_angle: float = 0.0
+    theta_v: Optional[float] = None
 
     def __post_init__(self):
         h = np.asarray(self.heel_deg, dtype=float)
@@ -200,12 +205,16 @@ def angle_of_vanishing_stability(curve):
     GZ <= 0 after a positive one closes the range, the crossing being linearly
     interpolated, ``θv = φ_i + (φ_{i+1} − φ_i) GZ_i / (GZ_i − GZ_{i+1})``.
 
+    The curve's own ``theta_v``, when given (the exact root), is returned instead.
+
     Returns
     -------
     float or None
         θv (deg), or ``None`` when GZ stays positive to the end of the curve (or the
         maximum itself is not positive).
     """
+    if getattr(curve, "theta_v", None) is not None:
+        return float(curve.theta_v)
     gmax, tmax = gz_max(curve)
     if gmax <= 0.0:
         return None
