@@ -684,3 +684,36 @@ def test_damage_options_that_would_be_ignored(tmp_path):
     assert r.returncode == 2 and ("x.toml is a TOML file but --format is json: give one"
                                   in r.stderr)
     assert not t.exists()
+
+
+def test_semisub_deck_edge_is_the_intact_curves_rule():
+    """A semisub (pontoons 60 x 8 x 6 m at y = ±15, four 6 x 6 m columns to z = 26, a
+    deck box 60 x 38 x 4 m above): the pontoons' tops are under water intact, so the
+    deck edge is the deck box's sheer (z = 30), as the intact GZ curve takes it; the
+    damaged case judges the same points (its deck-edge height was the flooded pontoon
+    top's, -6 m, and the deck 'not dry'). θd equals the damaged curve's with the deck
+    box's corners given."""
+    from trihydro.stability.gz import gz_curve_mass
+    parts = [comp("pontoon%+d" % y, "hull", 0, 60, y - 4, y + 4, 0.0, 6.0)
+             for y in (-15, 15)]
+    parts += [comp("column%d%+d" % (x, y), "hull", x - 3, x + 3, y - 3, y + 3, 6.0, 26.0)
+              for x in (8, 52) for y in (-15, 15)]
+    parts.append(comp("deck", "hull", 0, 60, -19, 19, 26.0, 30.0))
+    parts.append(comp("K", "compartment", 5, 11, -18, -12, 6.0, 16.0, permeability=1.0))
+    body = Body(parts)
+    mass, cog = RHO * (5760 + 4 * 36 * 6.0), (30.0, 0.0, 6.0)     # T = 12 m intact
+    r = damage.solve(body, (mass, cog), {"name": "column", "compartments": ["K"]})
+    assert r["status"] == "floats" and r["gz"]["theta_d"] is not None
+    corners = np.array([[x, y, 30.0] for x in (0.0, 60.0) for y in (-19.0, 19.0)])
+    plane = Plane(r["equilibrium"]["waterplane"]["point"],
+                  r["equilibrium"]["waterplane"]["normal"])
+    assert r["deck_edge_height"] == pytest.approx(float(plane.heights(corners).min()),
+                                                  abs=1e-9)
+    assert r["deck_edge_height"] > 0
+    side = 1.0 if r["gz"]["side"] == "starboard" else -1.0
+    hs = side * np.array([q["heel"] for q in r["gz"]["points"]])
+    g = gz_curve_mass(r.body, mass, cog, hs, deck_edge=corners)
+    assert r["gz"]["theta_d"] == pytest.approx(g.summary["theta_d"], abs=1e-9)
+    intact = gz_curve_mass(body, mass, cog, np.arange(0.0, 60.1, 5.0))
+    given = gz_curve_mass(body, mass, cog, np.arange(0.0, 60.1, 5.0), deck_edge=corners)
+    assert intact.summary["theta_d"] == pytest.approx(given.summary["theta_d"], abs=1e-9)

@@ -40,7 +40,7 @@ from ..hydro.references import perpendiculars
 from ..jsonable import plain
 from ..stability.equilibrium import solve_equilibrium
 from ..stability.gz import gz_curve
-from ..stability.openings import check_points, deck_edge_points
+from ..stability.openings import check_points, dry_deck_edge
 from ..stability.records import is_capsized
 from ..stability.loads import FixedWeight
 from . import criteria as dcrit
@@ -369,9 +369,12 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
         hs = np.append(hs, te)
     hs = np.unique(hs)
     flood = [(o.name, o.point) for o in ops if o.progressive]
+    # The deck edge by the intact curve's rule (the tops of pontoons under water intact
+    # are no deck edge), judged on the damaged body: its deck going under is θd.
+    deck = dry_deck_edge(body, intact.plane)
     with _quiet_kinks():
         gz = gz_curve(dbody, load, side * hs, rho=rho, downflooding=flood or None,
-                      x_ref=x_ref, ap=x_ap, fp=x_fp)
+                      x_ref=x_ref, ap=x_ap, fp=x_fp, deck_edge=deck if len(deck) else None)
     res.gz = gz
     notes.extend(n for n in gz.notes if n not in notes and _KINK not in n)
     kink = any(_KINK in n for n in gz.notes)
@@ -401,9 +404,7 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
     theta_f = min([o["immersion_angle"] for o in prog if o["immersion_angle"] is not None],
                   default=None)
     at_e = min(gzp, key=lambda q: abs(q["heel"] - te))
-    # The deck edge at the damaged equilibrium itself (the GZ curve leaves out the points
-    # already under water at 0°, which after damage is the deck going under).
-    deck = deck_edge_points(body)[0]
+    # The deck edge at the damaged equilibrium itself.
     res["deck_edge_height"] = float(plane.heights(deck).min()) if len(deck) else None
     deck_dry = res["deck_edge_height"] is None or res["deck_edge_height"] >= 0
     res["gz"] = {"side": "starboard" if side > 0 else "port", "points": gzp,

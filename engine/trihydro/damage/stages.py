@@ -18,7 +18,7 @@ from ..errors import ConvergenceError, TrihydroError, note
 from ..hydro.tanks import Tank, TankGroup
 from ..stability.equilibrium import solve_equilibrium, virtual_rise
 from ..stability.gz import gz_curve
-from ..stability.openings import deck_edge_points
+from ..stability.openings import dry_deck_edge
 from ..stability.records import is_capsized
 from . import criteria as dcrit
 from .records import _KINK, TOL_LEVER, _equilibrium_dict, _quiet_kinks
@@ -170,6 +170,7 @@ def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap,
              zip(flooded, res["flooded"])]
     out = []
     prev = intact.plane.normal
+    deck = dry_deck_edge(body, intact.plane)        # the intact curve's rule (solve.py)
     for i in range(1, n + 1):
         f = i / n
         load = StageLoad(base, [(t, f * v) for t, v in tanks],
@@ -205,16 +206,17 @@ def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap,
             flood = ([(o.name, o.point) for o in judge["openings"] if o.progressive]
                      if judge is not None else [])
             row["gz"] = _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n,
-                                     x_ap, x_fp, flood)
+                                     x_ap, x_fp, flood, deck)
         if judge is not None:
-            _judge_stage(body, row, eq, judge)
+            _judge_stage(row, eq, judge, deck)
         out.append(row)
     return out
 
 
-def _judge_stage(body, row, eq, judge):
+def _judge_stage(row, eq, judge, deck):
     """One stage against the intermediate criteria, on its own GZ curve from its own
-    equilibrium heel (openings and the deck edge at the stage's waterplane)."""
+    equilibrium heel (openings and the deck edge ``deck`` (N, 3) at the stage's
+    waterplane)."""
     g = row.get("gz")
     if not g:
         row["passed"] = False
@@ -222,7 +224,6 @@ def _judge_stage(body, row, eq, judge):
         return
     prog = [o for o in judge["openings"] if o.progressive]
     under = [o.name for o in prog if float(eq.plane.heights(o.point)) < 0]
-    deck = deck_edge_points(body)[0]
     curve = {"heel": [q["heel"] for q in g["points"]], "gz": [q["gz"] for q in g["points"]],
              "theta_e": g["theta_e"], "theta_f": g.get("theta_f"), "theta_d": None,
              "gm": eq.gmt, "displacement": eq.displacement, "count": judge["count"],
@@ -236,9 +237,10 @@ def _judge_stage(body, row, eq, judge):
 
 
 def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp=None,
-                 flood=()):
+                 flood=(), deck=None):
     """An intermediate stage's GZ curve (fixed floodwater, free surfaces, free trim), with
-    θf of the openings ``flood`` ((name, (3,)), ...) to progressive flooding."""
+    θf of the openings ``flood`` ((name, (3,)), ...) to progressive flooding and θd of
+    the deck edge ``deck`` (N, 3)."""
     side = -1.0 if eq.heel < -1e-9 else 1.0
     te = abs(eq.heel) if abs(eq.heel) >= 1e-9 else 0.0
     hs = np.asarray(heels, float)
@@ -248,7 +250,8 @@ def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp
     try:
         with _quiet_kinks():
             g = gz_curve(body, load, side * hs, rho=rho, x_ref=x_ref, ap=x_ap, fp=x_fp,
-                         downflooding=list(flood) or None)
+                         downflooding=list(flood) or None,
+                         deck_edge=deck if deck is not None and len(deck) else None)
     except (ConvergenceError, TrihydroError) as exc:
         note(notes, "added weight, stage %d of %d: no GZ curve (%s)" % (i, n, exc))
         return None

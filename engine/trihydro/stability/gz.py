@@ -54,7 +54,7 @@ from ..constants import RHO_SEA
 from ..hydro.kernel import check_open_edges
 from ..hydro.references import draft_marks, perpendiculars
 from .loads import FixedWeight
-from .openings import check_points, deck_edge_points, immersion_angle, unique_sorted
+from .openings import check_points, dry_deck_edge, immersion_angle, unique_sorted
 from .records import GZPoint, GZResult, describe_load
 from .search import (SLOPE_STEP, gz_of, hermite, list_heel, refine_zero, slope_at,
                      upright_slope, vanishing_angle)
@@ -576,20 +576,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     if isinstance(deck_edge, str):
         if deck_edge != "auto":
             raise TrihydroError("GZ: deck_edge must be 'auto', None or an array of points")
-        pts, owner = deck_edge_points(body)
-        wet = zero.state.plane.heights(pts) < 0
-        if wet.any():
-            names = [body.hulls[i].name for i in unique_sorted(owner[wet])]
-            note(notes, "deck edge: %d of %d points (of component(s) %s) are under water at "
-                 "0 deg (a pontoon, or a deck already awash) and are left out of the "
-                 "deck-edge immersion angle" % (int(wet.sum()), len(pts),
-                                                ", ".join('"%s"' % n for n in names)))
-            # The dry deck stands for them (above a pontoon's top, the columns' or the
-            # deck box's sheer, outboard or not).
-            pts = deck_edge_points(body, plane=zero.state.plane)[0]
-            pts = pts[zero.state.plane.heights(pts) >= 0]
-        else:
-            pts = pts[~wet]
+        pts = dry_deck_edge(body, zero.state.plane, notes)
         deck = pts
     elif deck_edge is not None:
         deck = np.asarray(deck_edge, dtype=float).reshape(-1, 3)

@@ -19,7 +19,7 @@ import os
 import numpy as np
 
 from ..datafile import check_table
-from ..errors import TrihydroError
+from ..errors import TrihydroError, note
 
 
 def deck_edge_points(body, stations=200, slope=45.0, plane=None):
@@ -291,6 +291,27 @@ def model_downflooding(body):
                                 "\"point\": [x, y, z]}" % (body.source or "model", i))
         out.append((str(p.get("name") or "point %d" % i), xyz))
     return out
+
+
+def dry_deck_edge(body, plane, notes=None):
+    """The deck edge a GZ curve judges θd by, shape (N, 3): :func:`deck_edge_points`
+    less the points under water at the upright ``plane`` (the tops of pontoons, a deck
+    already awash), the dry deck above them standing for them (``plane=`` there); a note
+    into ``notes`` (if given) says which components' points were left out."""
+    pts, owner = deck_edge_points(body)
+    wet = plane.heights(pts) < 0
+    if not wet.any():
+        return pts
+    if notes is not None:
+        names = [body.hulls[i].name for i in unique_sorted(owner[wet])]
+        note(notes, "deck edge: %d of %d points (of component(s) %s) are under water at "
+             "0 deg (a pontoon, or a deck already awash) and are left out of the "
+             "deck-edge immersion angle" % (int(wet.sum()), len(pts),
+                                            ", ".join('"%s"' % n for n in names)))
+    # The dry deck stands for them (above a pontoon's top, the columns' or the deck
+    # box's sheer, outboard or not).
+    pts = deck_edge_points(body, plane=plane)[0]
+    return pts[plane.heights(pts) >= 0]
 
 
 def immersion_angle(heels, heights):
