@@ -394,13 +394,17 @@ def _patch_areas(body):
     """(areas, centroids, radii) of the body's contact patch triangles, made once: a
     patch of two triangulations clipped against each other has many (53 000 on a Wigley
     hull cut in two at z = 4.6)."""
-    got = body.__dict__.get("_patch_areas")
-    if got is None:
+    got = getattr(body, "_patch_areas", None)
+    if got is None or got[0] is not body.contact_patch:
         patch = body.contact_patch
         c = patch.mean(axis=1)
         r = np.sqrt(((patch - c[:, None]) ** 2).sum(axis=2)).max(axis=1)
-        got = body.__dict__["_patch_areas"] = (triangle_areas(patch), c, r)
-    return got
+        got = (patch, triangle_areas(patch), c, r)
+        try:
+            body._patch_areas = got
+        except AttributeError:          # a view of a body (damage's) made each time
+            pass
+    return got[1:]
 
 
 def _patch_wet_area(body, patch, plane):
