@@ -332,9 +332,10 @@ def test_plane_and_coefficient_messages_print_plain_numbers(tmp_path):
     r = run("hydrostatics", path, "--waterplane", "50,0,4,0,0,0")
     assert r.returncode == 2 and "np.float64" not in r.stderr
     assert "trihydro: error: waterplane: the normal (0, 0, 0) has no direction" in r.stderr
-    r = run("hydrostatics", path, "--draft", "4", "--x-ref", "-50", "--trim", "1")
+    # (At the aft end: --x-ref off the hulls, -50 here before, is refused.)
+    r = run("hydrostatics", path, "--draft", "4", "--x-ref", "0", "--trim", "1")
     assert r.returncode == 0, r.stderr
-    assert "boxes.json: cb = 1.436 > 1 at draft 4 m at x = -50 m: " in r.stderr
+    assert "boxes.json: cb = 1.218 > 1 at draft 4 m at x = 0 m: " in r.stderr
     assert "= 1 > 1" not in r.stderr
     # The midship section is the vertical station, whatever the trim: a box's C_M is 1
     # (it was 1/cos 1° = 1.00015 from a section square to the trimmed waterplane).

@@ -462,3 +462,55 @@ def test_round_off_snaps_on_the_size_but_angles_do_not():
             "heel": 0.0, "tcb": 0.0, "lcb": 50.0}
     finally:
         set_snap_scale(None)
+
+
+@pytest.mark.parametrize("cmd", [
+    ["hydrostatics", "{m}", "--draft", "1"],
+    ["equilibrium", "{m}", "--mass", "41", "--cog", "5,0,0.5"],
+    ["gz", "{m}", "--mass", "41", "--cog", "5,0,0.5", "--heel", "0,10"],
+    ["criteria", "{m}", "--mass", "41", "--cog", "5,0,0.5", "--heel", "0:90:5"],
+    ["kn", "{m}", "--mass", "41", "--heel", "0,10"],
+    ["export", "{m}", "--as", "csv", "--drafts", "1"]])
+@pytest.mark.parametrize("x, shown", [("100", "100"), ("-1", "-1"), ("1e308", "1e+308")])
+def test_x_ref_off_the_hulls_is_refused_by_every_command(box_stl, capsys, cmd, x, shown):
+    """A station off the hulls printed C_M 0 (x 100 on a 10 m box), lost BM_L's digits
+    (1e6) and, at 1e308, printed numpy's overflow warnings, blamed the waterplane and
+    gave gz a draft of -8e287 m: every command that takes --x-ref refuses it, by name."""
+    argv = [a.replace("{m}", box_stl) for a in cmd] + ["--x-ref", x]
+    line = error_line(capsys, argv)
+    assert line == ("trihydro: error: --x-ref %s: outside the hulls' length (x 0..10 m); it "
+                    "is the station of the drafts 'amidships' and of the midship section"
+                    % shown)
+    # On the hull's ends it is taken.
+    assert main([a.replace("{m}", box_stl) for a in cmd] + ["--x-ref", "10"]) == 0
+    assert "Warning" not in capsys.readouterr().err
+
+
+def test_a_waterplane_point_far_along_the_plane_is_the_same_plane(box_stl, capsys):
+    """``--waterplane 1e200,0,1,0,0,1`` is the plane z = 1: the waterline's moments about
+    that point overflowed (numpy warnings on stderr); it gives the row of 5,0,1."""
+    import json
+    rows = []
+    for point in ("5,0,1", "1e200,0,1", "-3e150,7e120,1"):
+        assert main(["hydrostatics", box_stl, "--waterplane", point + ",0,0,1",
+                     "--format", "json"]) == 0
+        out, err = capsys.readouterr()
+        assert "Warning" not in err, err
+        rows.append(json.loads(out)["rows"][0])
+    for r in rows[1:]:
+        for k in ("displacement", "lcb", "vcb", "bmt", "bml", "waterplane_area", "lcf"):
+            assert r[k] == pytest.approx(rows[0][k], rel=1e-12, abs=1e-12), k
+
+
+def test_numpy_warnings_end_the_run_as_one_error():
+    """A floating-point warning is never printed with its source lines (the run went on
+    past it): the command line, the batch worker and the engine raise it as an error."""
+    from trihydro.errors import numeric_warnings_as_errors
+    with pytest.raises(TrihydroError, match=r"^a computation left the range of floating-"
+                       r"point numbers \(overflow encountered in .*\): an input is far "
+                       r"beyond the model's scale, or in another unit; check"):
+        with numeric_warnings_as_errors():
+            np.array([1e308]) * 10.0
+    with numeric_warnings_as_errors():
+        with np.errstate(over="ignore"):       # silenced where it is handled: no error
+            assert np.isinf(np.array([1e308]) * 10.0)[0]

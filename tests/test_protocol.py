@@ -237,3 +237,14 @@ def test_a_criteria_curve_out_of_order_is_refused_not_sorted(payload):
                   "curve": {"heel": [-90, -30, -10, 0], "gz": [0, -0.5, -1, 0], "gm0": 1,
                             "side": -1}}, payload=payload)
     assert "strictly increasing" not in env.get("error", "")
+
+
+def test_engine_requests_check_x_ref(payload):
+    """The engine's x_ref by the rule of the command line's --x-ref: on the hulls."""
+    for cmd in ({"command": "hydrostatics", "drafts": [3.0]},
+                {"command": "gz", "mass": 1200, "cog": [20, 0, 2], "heels": [0, 10]}):
+        env = handle(dict(cmd, x_ref=1e308), payload=payload)
+        assert env == {"ok": False, "protocol": PROTOCOL, "error": (
+            "request %r: x_ref 1e+308: outside the hulls' length (x 0..40 m); it is the "
+            "station of the drafts 'amidships' and of the midship section" % cmd["command"])}
+        assert handle(dict(cmd, x_ref=2.5), payload=payload)["ok"] is True

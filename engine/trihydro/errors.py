@@ -29,6 +29,24 @@ def note(notes, message):
     log.warning(message)
 
 
+@contextlib.contextmanager
+def numeric_warnings_as_errors():
+    """numpy's floating-point warnings (overflow, invalid value, division by zero) end
+    the run as a :class:`TrihydroError` instead of being printed with source lines and
+    going on: a number computed past one is not to be trusted. Code that expects them
+    silences them where it handles the result (``np.errstate``)."""
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        try:
+            yield
+        except RuntimeWarning as exc:
+            raise TrihydroError("a computation left the range of floating-point numbers "
+                                "(%s): an input is far beyond the model's scale, or in "
+                                "another unit; check the values of the options and of the "
+                                "model" % exc)
+
+
 class _Mute(logging.Filter):
     def __init__(self, containing=None):
         logging.Filter.__init__(self)

@@ -189,7 +189,9 @@ def run_task(runner_name, case, digest, blob, files, marker=None):
     try:
         runner = importlib.import_module(runner_name)
         body = body_for(digest, blob)
-        record = runner.execute(Case.from_dict(case), body, materialise(files))
+        from ..errors import numeric_warnings_as_errors
+        with numeric_warnings_as_errors():       # never numpy's warnings on stderr
+            record = runner.execute(Case.from_dict(case), body, materialise(files))
     except TrihydroError as exc:
         record = {"case": case["name"], "ok": False, "command": case["command"],
                   "error": str(exc), "notes": []}

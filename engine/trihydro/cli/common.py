@@ -123,7 +123,7 @@ def check_positive(value, what):
 def load_model(args):
     """Load MODEL with the reading options (once per command: the body is kept on args),
     through the cache of loaded models (:mod:`trihydro.io.modelcache`) unless
-    ``--no-cache``."""
+    ``--no-cache``; a ``--x-ref`` off the hulls' length is refused here."""
     import numpy as np
     body = getattr(args, "_body", None)
     if body is None:
@@ -137,6 +137,9 @@ def load_model(args):
             from ..io.modelcache import cached_load
             body = cached_load(load, args.model, **opts)
         args._body = body
+    from ..hydro.references import check_x_ref
+    # Every command that takes --x-ref: the station must lie on the hulls' length.
+    check_x_ref(body, getattr(args, "x_ref", None))
     from ..io.output import set_snap_scale
     # Round-off below 1e-12 of the body's size is printed as 0 in every output.
     set_snap_scale(float(np.max(body.hi - body.lo)))

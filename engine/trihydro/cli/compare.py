@@ -73,8 +73,7 @@ def cmd_compare(args):
     given = args.loading or args.mass is not None or args.cog is not None
     if given:
         check_load_args(args)
-    body = load_model(args)
-    check_x_ref(body, args.x_ref)
+    body = load_model(args)          # checks --x-ref on the hulls' length
     load = load_from_args(args, body) if given else None
     cmp = compare(body, files, tol, rho=args.rho, x_ref=args.x_ref, loading=load,
                   allow_outside_cog=args.allow_outside_cog)
@@ -87,19 +86,6 @@ def cmd_compare(args):
     render(args, rows, ("quantity", "where", "attitude", "theirs", "ours", "diff", "band",
                         "ratio", "verdict"), {}, json_obj=obj, table_text=comparison_text(cmp))
     return 0 if cmp.passed else 1
-
-
-def check_x_ref(body, x, what="--x-ref"):
-    """The station of the drafts (and of the midship section of C_M) must lie on the
-    hulls' length: outside it C_M is 0 and C_P undefined, and far outside BML and MCT
-    lose their digits to cancellation."""
-    if x is None:
-        return
-    lo, hi = float(body.lo[0]), float(body.hi[0])        # the hulls' x extent
-    if not lo <= x <= hi:
-        raise TrihydroError("%s %g: outside the hulls' length (x %.6g..%.6g m); it is the "
-                            "station of the drafts 'amidships' and of the midship section"
-                            % (what, x, lo, hi))
 
 
 def check_finite_rows(rows, drafts, heel, trim):
@@ -138,8 +124,7 @@ def cmd_export(args):
                             ".txt), not %s" % (args.as_, args.output, ext))
     if args.cog is not None and args.mass is None:
         raise TrihydroError("export: --cog goes with --mass (the load of the GZ table)")
-    body = load_model(args)
-    check_x_ref(body, args.x_ref)
+    body = load_model(args)          # checks --x-ref on the hulls' length
     gz = None
     if args.loading or args.mass is not None:
         load = load_from_args(args, body)

@@ -139,7 +139,9 @@ def main(argv=None):
         check_outputs(args)
         from ..io.output import set_snap_scale
         set_snap_scale(None)   # until the command loads its model
-        status = args.func(args)
+        from ..errors import numeric_warnings_as_errors
+        with numeric_warnings_as_errors():       # never numpy's warnings on stderr
+            status = args.func(args)
     except TrihydroError as exc:
         print("trihydro: error: %s" % exc, file=sys.stderr)
         return 2

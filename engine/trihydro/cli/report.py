@@ -58,8 +58,6 @@ def cmd_report(args):
                      ("damage criteria file", args.damage_criteria)])
     check_rho(args.rho)
     body = load_model(args)
-    from .compare import check_x_ref
-    check_x_ref(body, args.x_ref)
     opt = options_from_args(args, body)
     booklet = build_booklet(body, args.loading, opt, title=args.title,
                             progress=lambda total: progress(None, total=total, desc="booklet"))

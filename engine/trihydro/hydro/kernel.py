@@ -565,6 +565,18 @@ def _core_one(mom, d, point, Q):
 _SYM = np.array([[0, 3, 4], [3, 1, 5], [4, 5, 2]])
 
 
+def _anchored(body, plane):
+    """The same plane through the point nearest the body's centre when its given point
+    lies far off (``--waterplane 1e200,0,1,0,0,1`` is the plane z = 1): the waterline's
+    moments are taken about the plane's point, and 1e200 squared overflows."""
+    c = 0.5 * (body.lo + body.hi)
+    size = float(np.max(body.hi - body.lo))
+    if float(np.max(np.abs(plane.point - c))) <= 100.0 * size:
+        return plane
+    k = plane.normal
+    return Plane(c - float(k @ (c - plane.point)) * k, k)
+
+
 def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, x_ref=None,
                  allow_submerged=False):
     """Hydrostatics of ``body`` at a draft/heel/trim or at a given waterplane.
@@ -594,6 +606,7 @@ def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, 
         if draft is None:
             raise TrihydroError("hydrostatics: give a draft or a waterplane")
         plane = Plane.from_draft(draft, heel, trim, x_ref)
+    plane = _anchored(body, plane)
     mom, seg, keys = wet_moments(body, plane)
     check_open_edges(body, plane)
     smin, smax = body.height_range(plane)

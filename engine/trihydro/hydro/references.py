@@ -24,8 +24,8 @@ import math
 
 from ..errors import TrihydroError, note
 
-__all__ = ["perpendiculars", "draft_marks", "MARK_KEYS", "X_ORIGINS", "X_KEYS", "x_origin",
-           "shift_rows"]
+__all__ = ["perpendiculars", "check_x_ref", "draft_marks", "MARK_KEYS", "X_ORIGINS",
+           "X_KEYS", "x_origin", "shift_rows"]
 
 MARK_KEYS = ("draft_ap", "draft_fp", "draft_mid", "draft_lcf", "trim_by_stern_m")
 #: Where the printed longitudinal positions are measured from.
@@ -132,6 +132,19 @@ def _design_waterline_ends(body):
             "design waterline (z = %.4g m)" % z if design is not None
             else "waterline at mid-depth (z = %.4g m; no trihydro.design_draft)" % z)
     return float(body.lo[0]), float(body.hi[0]), "hulls (no waterline at z = %.4g m)" % z
+
+
+def check_x_ref(body, x, what="--x-ref"):
+    """The station of the drafts (and of the midship section of C_M) must lie on the
+    hulls' length: outside it C_M is 0 and C_P undefined, and far outside BML and MCT
+    lose their digits to cancellation (and overflow beyond 1e150)."""
+    if x is None:
+        return
+    lo, hi = float(body.lo[0]), float(body.hi[0])        # the hulls' x extent
+    if not lo <= x <= hi:
+        raise TrihydroError("%s %g: outside the hulls' length (x %.6g..%.6g m); it is the "
+                            "station of the drafts 'amidships' and of the midship section"
+                            % (what, x, lo, hi))
 
 
 def draft_marks(plane, ap, fp, lcf=None):

@@ -607,29 +607,33 @@ def handle(request, payload=None, body=None):
     body : trihydro.hydro.body.Body, optional
     """
     try:
-        req = dict(check_request(request))
-        cmd = req["command"]
-        if cmd == "ping":
-            result = _ping(req)
-        elif cmd == "criteria" and "curve" in req:
-            result = _criteria(req)
-        else:
-            if body is None:
-                if payload is None:
-                    raise TrihydroError("request %r needs a model (the payload)" % cmd)
-                from ..hydro.payload import body_from_payload
-                body = body_from_payload(payload, source=str(payload.get("source") or
-                                                             "payload")
-                                         if isinstance(payload, dict) else "payload")
-            result = {"hydrostatics": _hydrostatics, "equilibrium": _equilibrium,
-                      "gz": _gz, "criteria": _criteria_condition, "tanks": _tanks,
-                      "tank": _tank,
-                      "damage": _damage}[cmd](body, req)
-        result["command"] = cmd
-        notes = (list(getattr(body, "notes", None) or []) + list(req.get("_notes") or [])
-                 + list(result.pop("notes", None) or []))
-        env = {"ok": True, "protocol": PROTOCOL, "engine": _version(), "result": result,
-               "notes": notes}
+        from ..errors import numeric_warnings_as_errors
+        with numeric_warnings_as_errors():       # never numpy's warnings on stderr
+            req = dict(check_request(request))
+            cmd = req["command"]
+            if cmd == "ping":
+                result = _ping(req)
+            elif cmd == "criteria" and "curve" in req:
+                result = _criteria(req)
+            else:
+                if body is None:
+                    if payload is None:
+                        raise TrihydroError("request %r needs a model (the payload)" % cmd)
+                    from ..hydro.payload import body_from_payload
+                    body = body_from_payload(payload, source=str(payload.get("source") or
+                                                                 "payload")
+                                             if isinstance(payload, dict) else "payload")
+                from ..hydro.references import check_x_ref
+                check_x_ref(body, _number(req, "x_ref"), "request %r: x_ref" % cmd)
+                result = {"hydrostatics": _hydrostatics, "equilibrium": _equilibrium,
+                          "gz": _gz, "criteria": _criteria_condition, "tanks": _tanks,
+                          "tank": _tank,
+                          "damage": _damage}[cmd](body, req)
+            result["command"] = cmd
+            notes = (list(getattr(body, "notes", None) or []) + list(req.get("_notes") or [])
+                     + list(result.pop("notes", None) or []))
+            env = {"ok": True, "protocol": PROTOCOL, "engine": _version(), "result": result,
+                   "notes": notes}
     except TrihydroError as exc:
         env = {"ok": False, "protocol": PROTOCOL, "error": str(exc)}
     from ..jsonable import plain
