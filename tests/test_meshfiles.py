@@ -249,6 +249,36 @@ def test_ascii_stl_laid_out_otherwise_reads_the_same(tmp_path, old, new):
     assert np.array_equal(va, vb) and np.array_equal(fa, fb)
 
 
+@pytest.mark.parametrize("how", ["upper", "mixed", "bom", "bom upper"])
+def test_ascii_stl_in_capitals_or_after_a_byte_order_mark_reads_the_same(tmp_path, how):
+    """SOLID / FACET NORMAL / VERTEX / ENDSOLID were "no vertex lines", a UTF-8 byte-order
+    mark before 'solid' (Windows tools) "not ASCII ... it looks truncated": the same mesh
+    as the plain file, also with two solids (their names kept as written)."""
+    text = _ascii_text("%.6g").replace(b"endsolid s", b"endsolid s\nsolid T")
+    text += _ascii_text("%.6g").split(b"\n", 1)[1].replace(b"endsolid s", b"endsolid T")
+    odd = text
+    if "upper" in how:
+        odd = odd.upper()
+    if "mixed" in how:
+        odd = odd.replace(b"vertex", b"Vertex").replace(b"facet", b"FACET")
+        odd = odd.replace(b"solid", b"Solid")
+    if "bom" in how:
+        odd = b"\xef\xbb\xbf" + odd
+    (tmp_path / "a.stl").write_bytes(text)
+    (tmp_path / "b.stl").write_bytes(odd)
+    a, b = read_stl(str(tmp_path / "a.stl")), read_stl(str(tmp_path / "b.stl"))
+    assert [p[0] for p in b] == (["S", "T"] if "upper" in how else ["s", "T"])
+    assert len(a) == len(b) == 2
+    for (_, va, fa), (_, vb, fb) in zip(a, b):
+        assert np.array_equal(va, vb) and np.array_equal(fa, fb)
+    # A capital file without its ENDSOLID is still called truncated.
+    (tmp_path / "c.stl").write_bytes(odd.replace(b"ENDSOLID S", b"").replace(b"ENDSOLID T",
+                                                                             b""))
+    if "upper" in how:
+        with pytest.raises(TrihydroError, match="truncated ASCII STL"):
+            read_stl(str(tmp_path / "c.stl"))
+
+
 def test_ascii_stl_careful_path_names_the_bad_line(tmp_path):
     v, f = shapes.box(2, 2, 2)
     text = trimesh.Trimesh(v, f, process=False).export(file_type="stl_ascii")
@@ -292,6 +322,12 @@ def test_inf_in_an_obj_is_an_error(tmp_path):
     ("obj", b"\x89\xff\xfe garbage \x00\x01" * 20, "not a valid OBJ file"),
     ("off", b"\x89\xff\xfe garbage \x00\x01" * 20, "not a valid OFF file"),
     ("off", b"OFF\n8 12 0\n0 0 0\n", "truncated OFF file"),
+    ("off", b"OFF\n# c\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "bad.off: the OFF header "
+     "announces 2 faces, but 1 face lines follow the 3 vertices \\(truncated, or a wrong "
+     "count\\)"),
+    ("off", b"OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n", "announces 1 faces, but "
+     "2 face lines"),
+    ("off", b"OFF\n3 x 0\n0 0 0\n1 0 0\n0 1 0\n", "not a valid OFF file \\(no face count after the vertex count\\)"),
     ("obj", b"", "empty or truncated file"),
 ])
 def test_garbage_and_truncated_files_give_a_clear_error(tmp_path, ext, data, msg):

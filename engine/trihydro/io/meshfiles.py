@@ -29,8 +29,13 @@ STL_RECORD = np.dtype([("normal", "<f4", (3,)), ("vertices", "<f4", (3, 3)),
                        ("attr", "<u2")])
 assert STL_RECORD.itemsize == 50
 
-_VERTEX = re.compile(rb"^[ \t]*vertex[ \t]+(\S+)[ \t]+(\S+)[ \t]+(\S+)", re.M)
-_FACET = re.compile(rb"^[ \t]*facet\b", re.M)
+# The careful path reads the keywords in any case (SOLID, FACET NORMAL, VERTEX, as some
+# exporters write them); the fast paths take the lower-case layout only.
+_VERTEX = re.compile(rb"^[ \t]*vertex[ \t]+(\S+)[ \t]+(\S+)[ \t]+(\S+)", re.M | re.I)
+_FACET = re.compile(rb"^[ \t]*facet\b", re.M | re.I)
+_ENDSOLID = re.compile(rb"endsolid", re.I)
+#: The UTF-8 byte-order mark that Windows tools put before an ASCII STL's 'solid'.
+_BOM = b"\xef\xbb\xbf"
 
 
 def read_stl(path):
@@ -62,6 +67,8 @@ def read_stl(path):
         n = int(np.frombuffer(data, "<u4", 1, 80)[0])
         if len(data) == 84 + 50 * n:
             return [(name,) + _binary(path, data, n)]
+    if data[:3] == _BOM:
+        data = data[3:]
     head = data[:1024].lstrip()
     if head[:5].lower() == b"solid" and b"\0" not in head:
         return _ascii(path, data, name)
@@ -105,6 +112,16 @@ def _binary(path, data, n):
     return _weld32(raw)
 
 
+def _find_endsolid(data, pos):
+    """Where the next ``endsolid`` starts (any case; -1 if none): the lower-case word by
+    ``bytes.find``, the regular expression only for a file without it."""
+    end = data.find(b"endsolid", pos)
+    if end < 0:
+        m = _ENDSOLID.search(data, pos)
+        end = m.start() if m is not None else -1
+    return end
+
+
 def _solids(data):
     """(start, name) of each ``solid`` block: the start of the file and after each endsolid."""
     out = []
@@ -114,7 +131,7 @@ def _solids(data):
         first = data[pos:nl if nl >= 0 else len(data)].strip()
         if first[:5].lower() == b"solid":
             out.append((pos, first[5:].decode("latin-1").strip()))
-        end = data.find(b"endsolid", pos)
+        end = _find_endsolid(data, pos)
         if end < 0:
             break
         nl = data.find(b"\n", end)
@@ -169,7 +186,7 @@ def _ascii(path, data, name):
         parts.append((label, v, f.reshape(-1, 3)))
     if not parts:
         raise TrihydroError("%s: empty or truncated file (no facets)" % path)
-    if data.rfind(b"endsolid") < 0:
+    if data.rfind(b"endsolid") < 0 and _ENDSOLID.search(data) is None:
         raise TrihydroError("%s: truncated ASCII STL (no 'endsolid' line)" % path)
     return parts
 
@@ -479,6 +496,7 @@ def _check_text_vertices(path, ext):
             raise TrihydroError("%s: truncated OFF file (%d vertices announced, %d numbers "
                                 "found)" % (path, nv, len(vals)))
         rows = [vals[i:i + 3] for i in range(0, 3 * nv, 3)] if nv else []
+        _check_off_faces(path, data, nv, body[1] if len(body) > 1 else b"")
     if not rows:
         return
     try:
@@ -487,3 +505,25 @@ def _check_text_vertices(path, ext):
         raise TrihydroError("%s: %r is not a number (in a vertex line)"
                             % (path, _first_bad_number(rows).decode("latin-1")))
     _check_finite(path, raw, "vertex", 1)
+
+
+def _check_off_faces(path, data, nv, nf_text):
+    """The faces an OFF's header announces against its face lines (one a face, after
+    the ``nv`` vertex lines): trimesh reads what is there, so 12 faces under a header of
+    13 passed silently. Checked only where the layout is a vertex to a line."""
+    try:
+        nf = int(nf_text)
+    except ValueError:
+        raise TrihydroError("%s: not a valid OFF file (no face count after the vertex "
+                            "count)" % path)
+    lines = [ln.split() for ln in re.sub(rb"#[^\n]*", b"", data).split(b"\n")]
+    lines = [ln for ln in lines if ln]
+    start = 1 if len(lines[0]) > 1 else 2         # the counts on the OFF line, or after it
+    verts = lines[start:start + nv]
+    if len(verts) < nv or any(len(ln) < 3 for ln in verts):
+        return                                    # not a vertex to a line: trimesh decides
+    held = len(lines) - start - nv
+    if held != nf:
+        raise TrihydroError("%s: the OFF header announces %d faces, but %d face lines "
+                            "follow the %d vertices (truncated, or a wrong count)"
+                            % (path, nf, held, nv))
