@@ -503,6 +503,40 @@ def test_cli_tank_shell_takes_an_inner_shell_out_as_a_tank(tmp_path, capsys):
     assert body.tanks[0].volume() == pytest.approx(12.0, abs=1e-12)
 
 
+def test_a_wrong_tank_shell_is_blamed_before_the_shell_it_left_out(tmp_path, capsys):
+    """With an inner shell to blame, a --tank-shell of no such shell or component (or
+    the same shell twice) repeated "give it a role (--tank-shell NAME=1)": each names
+    what is wrong, in a mesh file and in a JSON payload alike."""
+    import json
+    from trihydro.cli.main import main
+    p = hollow_stl(tmp_path)
+    js = tmp_path / "hollow.json"
+    from test_topology import hollow_box
+    v, f = hollow_box()
+    js.write_text(json.dumps({"units": "m", "components": [
+        {"name": "hull", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
+    for model, name in ((p, "hollow.stl"), (str(js), "hollow.json")):
+        comp = "hollow" if name.endswith("stl") else "hull"
+        for shells, msg in (
+                (["WB=7"], '%s: component "%s": no shell 7 (the mesh has 2 shells, 0..1)'
+                 % (name, comp)),
+                (["WB=nohull:1"], "%s: --tank-shell names component 'nohull'; the file "
+                 'holds "%s"' % (name, comp)),
+                (["WB=1", "WB=1"], "--tank-shell WB=1: shell 1 is given twice (also as "
+                 "--tank-shell WB=1); give each shell once"),
+                (["A=%s:1" % comp, "B=%s:1" % comp], '--tank-shell B=%s:1: shell 1 of "%s" '
+                 "is given twice (also as --tank-shell A=%s:1)" % (comp, comp, comp))):
+            argv = ["hydrostatics", model, "--draft", "2.9"]
+            for t in shells:
+                argv += ["--tank-shell", t]
+            assert main(argv) == 2, (model, shells)
+            err = capsys.readouterr().err
+            assert err.count("trihydro: error:") == 1 and "Give it a role" not in err, err
+            assert msg in err, err
+        assert main(["hydrostatics", model, "--draft", "2.9", "--tank-shell", "WB=1"]) == 0
+        capsys.readouterr()
+
+
 def test_a_hollow_stl_is_a_void(tmp_path):
     b = load(hollow_stl(tmp_path, inner_outward=False))
     assert b.volume() == pytest.approx(60.0, abs=1e-12)

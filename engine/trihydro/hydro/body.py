@@ -14,15 +14,16 @@ import numpy as np
 
 from ..errors import TrihydroError, note
 from ..geometry.moments import moment_prefix, prefix_rows
-from ..geometry.topology import (Edges, compact, face_normals, face_volumes, orient,
-                                 overlapping_shells, remove_coincident, shell_boxes,
-                                 signed_volume, weld, weld_close, winding_numbers)
+from ..geometry.topology import (Edges, compact, face_volumes, orient, overlapping_shells,
+                                 shell_boxes, signed_volume, weld, weld_close,
+                                 winding_numbers)
 from ..geometry.contact import contact_patch, coplanar_overlaps
 from ..geometry.intersect import box_overlap_pairs
 from ..geometry.tree import TriangleTree, morton_codes
 from .roles import ROLES  # noqa: F401 -- the one tuple of roles
 from .dry import crossing_records, drop_walls, pair_notes, probe_weld
 from .spaces import check_space_names, check_spaces
+from .cleanup import drop_bad_faces
 
 
 class Component:
@@ -254,6 +255,10 @@ class Component:
             note(self.notes, "%s: shell %d (%.6g m³, z = %.4g to %.4g m) lies inside shell %d "
                  "and is wound against it: it is kept as a void, its volume taken off"
                  % (where, i, abs(vols[i]), *_zrange(v, f[shell == i]), parent[i]))
+        for i in sorted(self.shell_roles):     # before a shell it did not name is blamed
+            if not 0 <= i < S:
+                raise TrihydroError("%s: no shell %d (the mesh has %d shells, 0..%d)"
+                                    % (where, i, S, S - 1))
         if bad:
             i = bad[0]
             raise TrihydroError(
@@ -267,9 +272,6 @@ class Component:
         if self.shell_roles:
             take = np.zeros(len(f), bool)
             for i, (role, name) in sorted(self.shell_roles.items()):
-                if not 0 <= i < S:
-                    raise TrihydroError("%s: no shell %d (the mesh has %d shells, 0..%d)"
-                                        % (where, i, S, S - 1))
                 sel = shell == i
                 take |= sel
                 vi, fi = compact(v, f[sel])
@@ -313,48 +315,6 @@ class Component:
     def __repr__(self):
         return "Component(%r, %r, %d vertices, %d faces)" % (
             self.name, self.role, len(self.vertices), len(self.faces))
-
-
-def drop_bad_faces(v, f, scale, where, notes):
-    """The faces (T', 3) less degenerate and coincident triangles, each kind counted in a
-    note of ``notes``.
-
-    Degenerate: two equal indices, or |n|² = (2 × area)² ≤ (1e-14 × ``scale``)⁴. Coincident
-    (:func:`trihydro.geometry.topology.remove_coincident`): the same triangle twice counts
-    twice in every integral, and a triangle and its reverse cancel in the volume but not in
-    the wetted area, so both go. ``where`` names the component in the messages.
-    """
-    # (2 × area / scale²)²: in units of the model's size, so that the fourth powers of
-    # coordinates up to MAX_COORDINATE do not overflow.
-    n = face_normals(v, f) / (scale * scale)
-    area2 = n[:, 0] ** 2 + n[:, 1] ** 2 + n[:, 2] ** 2
-    del n
-    degenerate = ((f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 0] == f[:, 2])
-                  | (area2 <= 1e-56))
-    if degenerate.any():
-        note(notes, "%s: dropped %d degenerate (zero-area) triangles of %d"
-             % (where, int(degenerate.sum()), len(f)))
-        f, area2 = f[~degenerate], area2[~degenerate]
-        if len(f) == 0:
-            raise TrihydroError("%s: every triangle is degenerate" % where)
-    keep, dups, pairs = remove_coincident(f)
-    if dups or pairs:
-        gone = float(0.5 * np.sqrt(area2[~keep]).sum()) * scale * scale
-        what = []
-        if dups:
-            what.append("%d repeated triangles (the same face given twice: a doubled "
-                        "shell or face)" % dups)
-        if pairs:
-            what.append("%d pairs of coincident triangles facing opposite ways (a "
-                        "zero-thickness fin, the wall between two parts that touch, or "
-                        "a shell given twice with opposite normals)" % pairs)
-        note(notes, "%s: removed %s, %.6g m² of surface in all; the volume, "
-             "waterplane and wetted area leave them out" % (where, " and ".join(what), gone))
-        f = f[keep]
-        if len(f) == 0:
-            raise TrihydroError("%s: every triangle cancels against a coincident one "
-                                "(the mesh encloses no volume)" % where)
-    return f
 
 
 def _fmt(p):

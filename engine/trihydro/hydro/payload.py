@@ -51,6 +51,8 @@ def body_from_payload(data, source="payload", tanks=None):
     comps = data.get("components")
     if not isinstance(comps, list) or not comps:
         raise TrihydroError("%s: \"components\" must be a non-empty list" % source)
+    check_role_components(roles, {c.get("name", "component%d" % i) for i, c in
+                                  enumerate(comps) if isinstance(c, dict)}, source)
     out = []
     for i, c in enumerate(comps):
         where = "%s: components[%d]" % (source, i)
@@ -112,9 +114,11 @@ def _is_numeral(text):
     return True
 
 
-def parse_shell_roles(tanks, where="--tank"):
-    """``["NAME=SHELL", "NAME=COMPONENT:SHELL", ...]`` as ``{component or None: {shell: ("tank", NAME)}}``."""
+def parse_shell_roles(tanks, where="--tank-shell"):
+    """``["NAME=SHELL", "NAME=COMPONENT:SHELL", ...]`` as ``{component or None: {shell:
+    ("tank", NAME)}}``; a shell given twice is an error (the second would win silently)."""
     out = {}
+    given = {}
     for item in tanks or ():
         name, eq, target = str(item).partition("=")
         comp, colon, idx = target.rpartition(":")
@@ -127,8 +131,23 @@ def parse_shell_roles(tanks, where="--tank"):
                                 "index of an inner shell (given in the error that names it)"
                                 % (where, item))
         key = comp.strip() if colon else None
+        if (key, shell) in given:
+            raise TrihydroError("%s %s: shell %d%s is given twice (also as %s %s); give "
+                                "each shell once" % (where, item, shell, ' of "%s"' % key
+                                                     if key is not None else "", where,
+                                                     given[key, shell]))
+        given[key, shell] = item
         out.setdefault(key, {})[shell] = ("tank", name.strip())
     return out
+
+
+def check_role_components(roles, known, where):
+    """Each component a ``--tank-shell NAME=COMPONENT:SHELL`` names must be in the
+    file: else its shell kept the generic "give it a role" error, the option ignored."""
+    for key in roles:
+        if key is not None and key not in known:
+            raise TrihydroError("%s: --tank-shell names component %r; the file holds %s"
+                                % (where, key, ", ".join('"%s"' % k for k in sorted(known))))
 
 
 def make_components(name, role, v, f, source, shell_roles, **kw):

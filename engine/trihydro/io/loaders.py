@@ -19,7 +19,7 @@ import os
 
 from ..errors import TrihydroError
 from ..hydro.payload import (_finish, make_components, roles_for,  # noqa: F401 -- shared
-                             body_from_payload, parse_shell_roles)
+                             body_from_payload, check_role_components, parse_shell_roles)
 from ..units import to_metres
 
 MESH_EXTENSIONS = (".stl", ".obj", ".ply", ".off")
@@ -87,10 +87,7 @@ def load_mesh(path, units=None, role="hull", tanks=None):
     parts = read_stl(path) if ext == ".stl" else read_with_trimesh(path)
     roles = parse_shell_roles(tanks)
     known = {p[0] for p in parts}
-    for key in roles:
-        if key is not None and key not in known:
-            raise TrihydroError("%s: --tank-shell names component %r; the file holds %s"
-                                % (path, key, ", ".join('"%s"' % k for k in sorted(known))))
+    check_role_components(roles, known, path)
     comps = []
     src = os.path.basename(path)
     for cname, v, f in parts:

@@ -233,13 +233,11 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
     flood = downflooding_points(model, None, scale)
     if flood:
         meta["downflooding"] = flood
-    from ..hydro.payload import make_components, parse_shell_roles, roles_for
+    from ..hydro.payload import (check_role_components, make_components,
+                                 parse_shell_roles, roles_for)
     roles = parse_shell_roles(tanks)
     known = {c.name for c in comps}
-    for key in roles:
-        if key is not None and key not in known:
-            raise TrihydroError("%s: --tank-shell names component %r; the file holds %s"
-                                % (src, key, ", ".join('"%s"' % k for k in sorted(known))))
+    check_role_components(roles, known, src)
     out = []
     for c in comps:
         m = c.mesh.scaled(scale)
