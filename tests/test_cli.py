@@ -381,6 +381,23 @@ def test_a_hull_broader_than_long_gets_a_note_on_its_axes(tmp_path):
     assert "along y" not in r.stderr
 
 
+def test_hulls_off_the_centreplane_get_a_note(tmp_path):
+    # A 4 m wide box at y = 48..52: its "draft" at 10 deg of heel is 9.8 m, read at y = 0
+    # (findingsC F24); a hull across y = 0, or with its side on it, gets no note.
+    off = _box_model(tmp_path, "off.json", 10, 4, 3, origin=(0, 50, 0))
+    r = run("gz", off, "--mass", "41", "--cog", "5,50,1", "--heel", "0,10")
+    assert r.returncode == 0, r.stderr
+    assert ("note: off.json: the hulls lie at y = 48 to 52 m, their middle 50 m (12.5 "
+            "breadths) off y = 0, the centreplane on which the drafts are read (heeled, a "
+            "draft there is not the hulls'); place the model on the centreplane (y = 0 "
+            "midway across the hulls) unless it is meant" in r.stderr), r.stderr
+    for name, origin in (("mid.json", (0, 0, 0)), ("side.json", (0, 2, 0)),
+                         ("lean.json", (0, 1.5, 0))):
+        r = run("hydrostatics", _box_model(tmp_path, name, 10, 4, 3, origin=origin),
+                "--draft", "1")
+        assert r.returncode == 0 and "centreplane" not in r.stderr, r.stderr
+
+
 @pytest.mark.parametrize("attitude,normal", [(("--heel", "90"), "(0, 1, 0)"),
                                              (("--heel", "-90"), "(0, -1, 0)"),
                                              (("--trim", "90"), "(-1, 0, 0)")])

@@ -253,3 +253,36 @@ def test_box_pairs_gives_each_meeting_pair_once_and_no_box_with_itself():
                   axis=2)
     a, b = np.nonzero(np.triu(meet, 1))
     assert set(map(tuple, got.tolist())) == set(zip(a.tolist(), b.tolist()))
+
+
+def test_a_model_far_from_the_origin_is_tested_as_near_it(monkeypatch):
+    """At y = 6.7e6 (map coordinates) the float32 boxes could not tell neighbouring
+    triangles apart: every pair of a cluster went to the narrow phase (a 1000-triangle
+    Wigley took 7.8 s to load instead of 0.03). Moved to the origin first, the same pairs
+    are tested and the same crossings found, in the model's coordinates."""
+    import trihydro.geometry.intersect as ix
+    tested = []
+    real = ix.crossings
+
+    def counting(tris, i, j, size):
+        tested.append(len(i))
+        return real(tris, i, j, size)
+
+    monkeypatch.setattr(ix, "crossings", counting)
+    shift = np.array([3e5, 6.7e6, 10.0])
+    w = shapes.wigley(20.0, 2.0, 1.5, depth=3.0, nx=40, nz=12)
+    counts = []
+    for d in (np.zeros(3), shift):
+        tested.clear()
+        assert find_intersections(*_merged((w[0] + d, w[1]))) == {}
+        counts.append(sum(tested))
+    assert counts[1] <= 1.1 * counts[0] + 10, counts
+    a, b = _plus()
+    near = find_intersections(*_merged(a, b))[(0, 1)]
+    far = find_intersections(*_merged((a[0] + shift, a[1]), (b[0] + shift, b[1])))
+    assert list(far) == [(0, 1)]
+    np.testing.assert_allclose(far[(0, 1)], near + shift, rtol=0, atol=1e-8)
+    touch = shapes.box(1, 1, 1, origin=(1, 1, 0))
+    box = shapes.box(1, 1, 1)
+    assert find_intersections(*_merged((box[0] + shift, box[1]),
+                                       (touch[0] + shift, touch[1]))) == {}

@@ -578,3 +578,31 @@ def test_the_midship_area_is_the_stations_at_every_attitude(normal):
     h = hydrostatics(body, plane=Plane(p, k), x_ref=5.0)
     exact = _clipped_rectangle_area(-2.0, 2.0, 0.0, 3.0, k[1], k[2], k @ p - 5.0 * k[0])
     assert h.midship_area == pytest.approx(exact, rel=1e-12, abs=1e-12)
+
+
+def test_a_model_far_off_the_centreplane_keeps_its_digits():
+    """A hull at y = 6.7e6 (UTM) under the plane through (x_ref, 0, T): the moments were
+    shifted 6.7e6 m and taken back by parallel axes, losing 2 % of BM_T. Taken about a
+    point near the body, every quantity is the centred hull's to 1e-9 (relative), on
+    every path: a given plane, the upright table and the solvers' wet state."""
+    from trihydro.hydro.kernel import wet_state
+    v, f = shapes.wigley(20.0, 2.0, 1.5, depth=3.0, nx=40, nz=12)
+    shift = np.array([0.0, 6.7e6, 0.0])
+    centred, far = make_body((v, f)), make_body((v + shift, f))
+    k = np.array([0.0, -math.sin(math.radians(10.0)), math.cos(math.radians(10.0))])
+    e = np.cross(k, [1.0, 0.0, 0.0])                    # in the plane, across
+    p = np.array([10.0, 0.0, 1.0])
+    p_far = p + shift - 6.7e6 * e / e[1]                # the same plane, point at y = 0
+    assert abs(p_far[1]) < 1e-6
+    pairs = [(hydrostatics(centred, plane=Plane(p, k)), hydrostatics(far, plane=Plane(p_far, k))),
+             (upright_table(centred, [1.0])[0], upright_table(far, [1.0])[0])]
+    for a, b in pairs:
+        for q in ("volume", "it", "il", "bmt", "bml", "kmt", "kml", "waterplane_area",
+                  "wetted_area", "lwl", "bwl", "mct"):
+            assert getattr(b, q) == pytest.approx(getattr(a, q), rel=1e-9), q
+        np.testing.assert_allclose(b.cob - shift, a.cob, rtol=0, atol=2e-9)
+        np.testing.assert_allclose(b.cof - shift, a.cof, rtol=0, atol=2e-9)
+    sa, sb = wet_state(centred, Plane(p, k)), wet_state(far, Plane(p_far, k))
+    for q in ("volume", "it", "il", "awp"):
+        assert getattr(sb, q) == pytest.approx(getattr(sa, q), rel=1e-9), q
+    np.testing.assert_allclose(sb.cob - shift, sa.cob, rtol=0, atol=2e-9)

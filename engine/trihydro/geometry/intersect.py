@@ -532,9 +532,16 @@ def find_intersections(tris, faces, label, shell=None, closed=None, m=64,
     # test is invariant under it, and float32 rounds x·2^-e as it rounds x), and neither
     # the float32 boxes and cones nor the products of the narrow phase (|n|² grows as the
     # fourth power of the coordinates) overflow, up to limits.MAX_COORDINATE and beyond.
-    big = float(np.abs(tris).max())
+    # A model far from the origin (map coordinates, y = 6.7e6) is first moved to it: the
+    # float32 boxes then resolve its triangles (they took 7.8 s instead of 0.03 s, every
+    # box overlapping its neighbours'). Not otherwise, so that the bits stay the file's.
+    lo3, hi3 = tris.reshape(-1, 3).min(axis=0), tris.reshape(-1, 3).max(axis=0)
+    centre = 0.5 * (lo3 + hi3)
+    if not np.abs(centre).max() > (hi3 - lo3).max():
+        centre = np.zeros(3)
+    big = float(np.abs(tris - centre).max())
     scale = math.ldexp(1.0, -math.frexp(big)[1]) if 0.0 < big < math.inf else 1.0
-    tris = tris * scale
+    tris = (tris - centre) * scale
     corners = tris.reshape(-1, 3)
     size = float((corners.max(axis=0) - corners.min(axis=0)).max()) or 1.0
     key = lab if shell is None else np.asarray(shell, np.int64) * (int(lab.max()) + 1) + lab
@@ -563,7 +570,8 @@ def find_intersections(tris, faces, label, shell=None, closed=None, m=64,
             gr_i.append(i[g])
             gr_j.append(j[g])
             gr_p.append(pg)
-    res = {k: np.unique(np.concatenate(p), axis=0) / scale for k, p in out.items()}
+    res = {k: np.unique(np.concatenate(p), axis=0) / scale + centre
+           for k, p in out.items()}
     if gr_i:
         gi, gj, gp = np.concatenate(gr_i), np.concatenate(gr_j), np.concatenate(gr_p)
         a, b = lab[gi], lab[gj]
@@ -581,7 +589,7 @@ def find_intersections(tris, faces, label, shell=None, closed=None, m=64,
             yes = quadrants_cross(union, gp[sel], _unit_normals(A), _unit_normals(B),
                                   1e-3 * edge)
             if yes.any():
-                res[k] = np.unique(gp[sel][yes], axis=0) / scale
+                res[k] = np.unique(gp[sel][yes], axis=0) / scale + centre
     return res
 
 

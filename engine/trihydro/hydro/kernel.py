@@ -306,6 +306,7 @@ def properties_batch(body, planes, mom, seg, keys, row, depth, rho, x_ref, secti
     list of Hydrostatics
     """
     D = len(planes)
+    planes = [anchored(body, pl) for pl in planes]
     points = np.array([pl.point for pl in planes])
     frames = np.array([pl.frame() for pl in planes])
     c = core_batch(body, points, frames, mom)
@@ -500,6 +501,19 @@ class WetState:
         return self._heights()[1] < 0
 
 
+def anchored(body, plane):
+    """The same plane through the point nearest the body's origin when its own point lies
+    farther off than the body's size. The moments are shifted from the body's origin to
+    the plane's point and I_T, I_L taken back to the centroid (parallel axes): a model
+    at y = 6.7e6 (UTM) under the plane through (x_ref, 0, T) lost 5e-4 of BM_T to that
+    cancellation, and ``--waterplane 1e200,0,1,0,0,1`` (the plane z = 1) overflowed."""
+    o = body.origin
+    if float(np.max(np.abs(plane.point - o))) <= float(np.max(body.hi - body.lo)):
+        return plane
+    k = plane.normal
+    return Plane(o - float(k @ (o - plane.point)) * k, k)
+
+
 def wet_state(body, plane, check=True):
     """:class:`WetState` of a solid at a plane: the solver's fast path.
 
@@ -515,8 +529,9 @@ def wet_state(body, plane, check=True):
     st.known_range = known[0] if known else None
     st.plane, st.frame, st.seg, st.keys = plane, Q, seg, keys
     st._body, st._range = body, None
+    pt = anchored(body, plane).point          # the moments about a point near the body
     (st.volume, st.cob, st.awp, st.cof, st.it, st.il,
-     st.ixy) = _core_one(mom, plane.point - body.origin, plane.point, Q)
+     st.ixy) = _core_one(mom, pt - body.origin, pt, Q)
     return st
 
 
@@ -565,18 +580,6 @@ def _core_one(mom, d, point, Q):
 _SYM = np.array([[0, 3, 4], [3, 1, 5], [4, 5, 2]])
 
 
-def _anchored(body, plane):
-    """The same plane through the point nearest the body's centre when its given point
-    lies far off (``--waterplane 1e200,0,1,0,0,1`` is the plane z = 1): the waterline's
-    moments are taken about the plane's point, and 1e200 squared overflows."""
-    c = 0.5 * (body.lo + body.hi)
-    size = float(np.max(body.hi - body.lo))
-    if float(np.max(np.abs(plane.point - c))) <= 100.0 * size:
-        return plane
-    k = plane.normal
-    return Plane(c - float(k @ (c - plane.point)) * k, k)
-
-
 def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, x_ref=None,
                  allow_submerged=False):
     """Hydrostatics of ``body`` at a draft/heel/trim or at a given waterplane.
@@ -606,7 +609,7 @@ def hydrostatics(body, draft=None, heel=0.0, trim=0.0, plane=None, rho=RHO_SEA, 
         if draft is None:
             raise TrihydroError("hydrostatics: give a draft or a waterplane")
         plane = Plane.from_draft(draft, heel, trim, x_ref)
-    plane = _anchored(body, plane)
+    plane = anchored(body, plane)
     mom, seg, keys = wet_moments(body, plane)
     check_open_edges(body, plane)
     smin, smax = body.height_range(plane)

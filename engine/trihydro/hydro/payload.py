@@ -189,8 +189,34 @@ def _finish(comps, path, meta=None, explicit_units=True):
     hint = suggest_unit(extent)
     if hint and not explicit_units:
         note(body.notes, "%s: %s" % (os.path.basename(path), hint))
-    _axis_note(body, os.path.basename(path))
+    shape_notes(body, os.path.basename(path))
     return body
+
+
+def shape_notes(body, name):
+    """The notes on how a model lies in the body axes: its length along y
+    (:func:`_axis_note`), its hulls off the centreplane (:func:`_centreplane_note`)."""
+    _axis_note(body, name)
+    _centreplane_note(body, name)
+
+
+def _centreplane_note(body, name):
+    """A note when y = 0 lies outside the hulls' y extent (a model placed off the
+    centreplane, or in map coordinates): the drafts are read at y = 0 (a 3 m deep box at
+    y = 50 has a "draft" of 9.8 m at 10 deg of heel). A hull whose side lies on y = 0
+    (round-off of 1e-9 of its breadth allowed) is taken as meant."""
+    hulls = body.hulls
+    if not hulls:
+        return
+    y = np.concatenate([np.asarray(c.vertices)[:, 1] for c in hulls])
+    lo, hi = float(y.min()), float(y.max())
+    mid, breadth = 0.5 * (lo + hi), hi - lo
+    if breadth > 0 and (lo > 1e-9 * breadth or hi < -1e-9 * breadth):
+        note(body.notes, "%s: the hulls lie at y = %.10g to %.10g m, their middle %.6g m "
+             "(%.3g breadths) off y = 0, the centreplane on which the drafts are read "
+             "(heeled, a draft there is not the hulls'); place the model on the centreplane "
+             "(y = 0 midway across the hulls) unless it is meant"
+             % (name, lo, hi, mid, abs(mid) / breadth))
 
 
 def _axis_note(body, name):

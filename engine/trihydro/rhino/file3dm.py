@@ -234,7 +234,7 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
     if flood:
         meta["downflooding"] = flood
     from ..hydro.payload import (check_role_components, make_components,
-                                 parse_shell_roles, roles_for)
+                                 parse_shell_roles, roles_for, shape_notes)
     roles = parse_shell_roles(tanks)
     known = {c.name for c in comps}
     check_role_components(roles, known, src)
@@ -252,7 +252,9 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
                                    roles_for(roles, c.name, len(comps), src),
                                    density=g.density, permeability=g.permeability,
                                    extra=extra, space=g.space))
-    return Body(out, source=src, meta=meta, notes=notes)
+    body = Body(out, source=src, meta=meta, notes=notes)
+    shape_notes(body, src)                # as a mesh file's: its length along y, off y = 0
+    return body
 
 
 def downflooding_points(model, layers=None, scale=None):
