@@ -301,3 +301,29 @@ def test_a_work_folder_left_by_sigkill_is_removed_by_the_next_write(tmp_path):
     assert sorted(os.listdir(tmp_path)) == [live.name]
     write_output(str(target), b"%PDF")
     assert sorted(os.listdir(tmp_path)) == [live.name, "b.pdf"]
+
+
+def test_a_table_written_with_o_keeps_every_note_of_the_run(tmp_path, capsys):
+    """README: a table written with -o FILE keeps the run's notes, as its record. Only
+    the notes of the table's own text were kept; the loader's (here: the hull off the
+    centreplane) went to standard error only. On standard output they are not repeated."""
+    import json
+    v, f = shapes.box(10.0, 4.0, 3.0, origin=(0, 50, 0))
+    model = tmp_path / "off.json"
+    model.write_text(json.dumps({"units": "m", "components": [
+        {"name": "hull", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
+    out = tmp_path / "hs.txt"
+    assert main(["hydrostatics", str(model), "--draft", "1", "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    said = "off.json: the hulls lie at y = 48 to 52 m"
+    assert "trihydro: note: " + said in err
+    lines = out.read_text().splitlines()
+    assert sum(ln.startswith("note: " + said) for ln in lines) == 1, lines
+    assert main(["hydrostatics", str(model), "--draft", "1"]) == 0
+    assert said not in capsys.readouterr().out
+    # CSV and JSON files keep their layouts (JSON's notes are its own "notes" keys).
+    for fmt in ("csv", "json"):
+        o = tmp_path / ("hs." + fmt)
+        assert main(["hydrostatics", str(model), "--draft", "1", "--format", fmt,
+                     "-o", str(o)]) == 0
+        assert "note: " + said not in o.read_text()

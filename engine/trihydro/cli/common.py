@@ -248,6 +248,18 @@ def emit(args, text):
         sys.stdout.write(_unsaid(text))
 
 
+def _run_notes(text):
+    """``note: ...`` lines of the notes the run said on standard error (the loader's, the
+    perpendiculars') that ``text`` does not hold: a table written with ``-o FILE`` keeps
+    every note of the run, as its record."""
+    import logging
+    have = set(text.splitlines())
+    said = []
+    for h in logging.getLogger("trihydro").handlers:
+        said.extend(getattr(h, "said", ()))
+    return notes_text([n for n in said if "note: " + n not in have])
+
+
 def _unsaid(text):
     """``text`` less its ``note: ...`` lines that the run already printed on standard
     error (``trihydro: note: ...``): on a terminal each note is said once. A table
@@ -274,10 +286,19 @@ def render(args, rows, keys, units, json_obj=None, title=None, table_text=None):
         flat = [flatten_plane(r) for r in rows]
         extra = [k for k in ("px", "py", "pz", "nx", "ny", "nz") if flat and k in flat[0]]
         text = format_csv(flat, list(keys) + extra, units)
-    elif table_text is not None:
-        text = table_text
     else:
-        text = format_table(rows, keys, units, title=title)
+        emit_table(args, table_text if table_text is not None
+                   else format_table(rows, keys, units, title=title))
+        return
+    emit(args, text)
+
+
+def emit_table(args, text):
+    """:func:`emit` for a table (``--format table``): written to ``-o FILE`` it keeps
+    every note of the run, the loader's too, as its record."""
+    from ..io.files import STDOUT
+    if args.output and args.output != STDOUT:
+        text += _run_notes(text)
     emit(args, text)
 
 

@@ -79,11 +79,13 @@ class _NoteHandler(logging.Handler):
     def __init__(self):
         logging.Handler.__init__(self)
         self.seen = set()
+        self.said = []          # in order, for the record of a table written with -o
 
     def emit(self, record):
         msg = record.getMessage()
         if msg not in self.seen:
             self.seen.add(msg)
+            self.said.append(msg)
             print("trihydro: note: %s" % msg, file=sys.stderr)
 
 

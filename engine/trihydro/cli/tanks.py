@@ -10,8 +10,9 @@ from ..io.output import format_table, to_json
 from .args import add_loading_arguments, add_model_arguments, add_output_arguments, \
     add_perpendicular_arguments, add_rho_argument, add_x_origin_argument, heel_angle, number, \
     trim_angle
-from .common import check_positive, check_rho, emit, load_model, method_text as _method_text, \
-    parse_numbers, parse_vector, progress, render, resolve_loading, write_plot
+from .common import check_positive, check_rho, emit, emit_table, load_model, \
+    method_text as _method_text, parse_numbers, parse_vector, progress, render, \
+    resolve_loading, write_plot
 
 
 # ---------------------------------------------------------------------------------------
@@ -112,7 +113,7 @@ def cmd_tank(args):
     else:
         text = "\n".join(format_table(shift_rows(rows, x0), keys, CALIBRATION_UNITS,
                                       title=head(t)) for t, rows in tables)
-        emit(args, text)
+        emit_table(args, text)
 
 
 def register_tank(sub):
@@ -201,7 +202,7 @@ def cmd_loading(args):
                      "(GM - GG_v)" % (args.rho, loading.method, eq["draft"], eq["heel"],
                                       eq["trim"], eq["km"], eq["kg"], eq["kg_v"], eq["gm"],
                                       eq["gm_eff"]))
-    emit(args, text + "\n".join(lines) + "\n")
+    emit_table(args, text + "\n".join(lines) + "\n")
 
 
 def register_loading(sub):
