@@ -594,7 +594,8 @@ def test_a_model_far_off_the_centreplane_keeps_its_digits():
     p = np.array([10.0, 0.0, 1.0])
     p_far = p + shift - 6.7e6 * e / e[1]                # the same plane, point at y = 0
     assert abs(p_far[1]) < 1e-6
-    pairs = [(hydrostatics(centred, plane=Plane(p, k)), hydrostatics(far, plane=Plane(p_far, k))),
+    pairs = [(hydrostatics(centred, plane=Plane(p, k)),
+              hydrostatics(far, plane=Plane(p_far, k))),
              (upright_table(centred, [1.0])[0], upright_table(far, [1.0])[0])]
     for a, b in pairs:
         for q in ("volume", "it", "il", "bmt", "bml", "kmt", "kml", "waterplane_area",

@@ -327,7 +327,8 @@ def test_inf_in_an_obj_is_an_error(tmp_path):
      "count\\)"),
     ("off", b"OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n", "announces 1 faces, but "
      "2 face lines"),
-    ("off", b"OFF\n3 x 0\n0 0 0\n1 0 0\n0 1 0\n", "not a valid OFF file \\(no face count after the vertex count\\)"),
+    ("off", b"OFF\n3 x 0\n0 0 0\n1 0 0\n0 1 0\n",
+     "not a valid OFF file \\(no face count after the vertex count\\)"),
     ("obj", b"", "empty or truncated file"),
 ])
 def test_garbage_and_truncated_files_give_a_clear_error(tmp_path, ext, data, msg):
