@@ -79,11 +79,13 @@ class _NoteHandler(logging.Handler):
     def __init__(self):
         logging.Handler.__init__(self)
         self.seen = set()
+        self.said = []          # in order, for the record of a table written with -o
 
     def emit(self, record):
         msg = record.getMessage()
         if msg not in self.seen:
             self.seen.add(msg)
+            self.said.append(msg)
             print("trihydro: note: %s" % msg, file=sys.stderr)
 
 
@@ -139,7 +141,9 @@ def main(argv=None):
         check_outputs(args)
         from ..io.output import set_snap_scale
         set_snap_scale(None)   # until the command loads its model
-        status = args.func(args)
+        from ..errors import numeric_warnings_as_errors
+        with numeric_warnings_as_errors():       # never numpy's warnings on stderr
+            status = args.func(args)
     except TrihydroError as exc:
         print("trihydro: error: %s" % exc, file=sys.stderr)
         return 2
