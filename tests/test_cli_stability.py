@@ -134,8 +134,9 @@ def test_the_solves_of_a_run_are_budgeted_before_the_first(box_stl, capsys):
             (["kn", box_stl, "--masses", "100:3700:0.1", "--heel", "0"],
              "kn: 36001 masses × 1 heels (one solve each): 36001 solves"),
             (["limiting-kg", box_stl, "--displacements", "1000:3000:5", "--heel", "0:60:1"],
-             "limiting-kg: 401 displacements × 1 trims × 61 heels (at least one GZ curve a "
-             "point): 24461 solves")):
+             "limiting-kg: 401 displacements × 1 trims × (up to 25 GZ curves × 61 heels + "
+             "1 upright; the curves of the KG search from 0 to 6 m to --tol 0.001): "
+             "611926 solves")):
         capsys.readouterr()
         assert main(argv) == 2, argv
         assert capsys.readouterr().err == (

@@ -188,3 +188,88 @@ def test_table_prints_the_notes_of_the_search_range(barge, tmp_path, capsys):
                  "-o", str(out)]) == 0
     assert ("note: limiting KG at 1230 t, trim 0 deg: the criteria fail even with G at "
             "KG = 20 m (gm0)\n") in out.read_text()
+
+
+def test_max_curves_bounds_the_search_whatever_the_verdicts(monkeypatch):
+    """The solves budget counts max_curves a point: no sequence of verdicts (the answer
+    far from the prediction, or verdicts at random, not monotone) makes more curves."""
+    import random
+    from types import SimpleNamespace
+    from trihydro.stability import limiting_kg as lk
+
+    class Result:
+        def __init__(self, passed):
+            self.id, self.passed, self.margin = "c", passed, -1.0
+
+    class Curve:
+        summary, notes = {"gm0": 1.0}, []
+
+    class Trial:
+        def __init__(self, body, displacement, trim, rules, options):
+            self.cob, self.curves, self.notes = [0.0, 0.0, fake["cob"]], 0, []
+
+        def lcg(self, kg):
+            return 0.0
+
+        def full(self, kg):
+            self.curves += 1
+            v = fake["full"](kg)
+            return v, [Result(v)], Curve()
+
+        def predicted(self, base, base_kg, kg):
+            return kg < fake["pred"]
+
+        def say(self, res, kg):
+            pass
+
+    monkeypatch.setattr(lk, "_Trial", Trial)
+    rnd = random.Random(1)
+    most = -99
+    for _ in range(3000):
+        lo = rnd.uniform(-5.0, 5.0)
+        hi = lo + 10 ** rnd.uniform(-2.5, 2.0)
+        tol = max(10 ** rnd.uniform(-6.0, -0.5), lk.MIN_TOL)
+        answer, coin = rnd.uniform(lo - 1, hi + 1), random.Random(rnd.random())
+        fake = {"cob": rnd.uniform(lo - 1, hi), "pred": rnd.uniform(lo - 1, hi + 1),
+                "full": (lambda kg, q=answer: kg < q) if rnd.random() < 0.3
+                else (lambda kg, c=coin: c.random() < 0.5)}
+        row = lk.limiting_kg_point(SimpleNamespace(hulls=[]), 100.0, 0.0, GM_ONLY,
+                                   LimitingKGOptions(tol=tol, kg_min=lo, kg_max=hi))
+        most = max(most, row.curves - lk.max_curves(lo, hi, tol))
+    # Within one curve (the round-off step) of the bound, never over it.
+    assert most == -1
+    assert lk.max_curves(0.0, 10.0, 1e-3) == 25 and lk.max_curves(0.0, 0.01, 1e-3) == 8
+
+
+def test_max_solves_counts_the_curves_of_the_kg_search(barge, tmp_path, capsys,
+                                                        monkeypatch):
+    """--max-solves counted one GZ curve a point while the KG search makes about 9 (up to
+    25 over 6 m to 1 mm): 182 allowed 1638 solves. The count is the search's most curves
+    × heels + the upright solve a point, refused before any solve; a run at the limit
+    makes no more."""
+    import trihydro.stability.gz as gz
+    from trihydro.stability import limiting_kg as lk
+    model = tmp_path / "box.json"
+    model.write_text(json.dumps(barge.to_payload()))
+    crit = tmp_path / "gm.json"
+    crit.write_text(json.dumps(GM_ONLY))
+    solves = []
+    real_gz, real_up = gz.gz_curve, lk.upright_buoyancy
+    monkeypatch.setattr(gz, "gz_curve", lambda body, load, heels, **kw: (
+        solves.append(len(heels)), real_gz(body, load, heels, **kw))[1])
+    monkeypatch.setattr(lk, "upright_buoyancy", lambda *a, **kw: (
+        solves.append(1), real_up(*a, **kw))[1])
+    argv = ["limiting-kg", str(model), "--displacements", "820,1230", "--criteria",
+            str(crit), "--heel", "0:30:5", "--no-deck-edge", "--format", "json"]
+    bound = 2 * (25 * 7 + 1)
+    assert main(argv + ["--max-solves", str(bound - 1)]) == 2
+    assert capsys.readouterr().err == (
+        "trihydro: error: limiting-kg: 2 displacements × 1 trims × (up to 25 GZ curves × 7 "
+        "heels + 1 upright; the curves of the KG search from 0 to 6 m to --tol 0.001): "
+        "352 solves on a model of 12 triangles, more than the limit of 351 (raise it with "
+        "--max-solves N)\n")
+    assert solves == []
+    assert main(argv + ["--max-solves", str(bound)]) == 0
+    curves = [r["curves"] for r in json.loads(capsys.readouterr().out)["rows"]]
+    assert sum(solves) <= bound and len(solves) == sum(curves) + 2
+    assert all(2 <= c <= 25 for c in curves), curves

@@ -71,10 +71,16 @@ def cmd_limiting_kg(args):
     opt = options_from_args(args, body)
     grid = [(d, t, rules, opt) for d in displacements for t in trims]
     from .common import check_solves
-    # At least one free-trim GZ curve a point (the bisection adds a few more).
-    check_solves(len(grid) * len(opt.heels), body, "limiting-kg: %d displacements × %d "
-                 "trims × %d heels (at least one GZ curve a point)"
-                 % (len(displacements), len(trims), len(opt.heels)))
+    from ..stability.limiting_kg import kg_search_range, max_curves
+    # The most curves the KG search can make a point (whatever the verdicts), each of
+    # its heels, and the upright solve of the point's centre of buoyancy.
+    kg_min, kg_max = kg_search_range(body, opt)
+    curves = max_curves(kg_min, kg_max, opt.tol)
+    check_solves(len(grid) * (curves * len(opt.heels) + 1), body,
+                 "limiting-kg: %d displacements × %d trims × (up to %d GZ curves × %d heels "
+                 "+ 1 upright; the curves of the KG search from %g to %g m to --tol %g)"
+                 % (len(displacements), len(trims), curves, len(opt.heels), kg_min, kg_max,
+                    opt.tol))
     from .batch import check_workers
     check_workers(args.workers)
     rows = sweep_map(args, _point, body, grid, desc="limiting KG")

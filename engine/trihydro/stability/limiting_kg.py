@@ -241,6 +241,48 @@ class _Trial:
 
 #: The finest KG resolution (m): below it the bisection would only chase round-off.
 MIN_TOL = 1e-6
+#: The first step (m) of the search for full curves either side of the predicted KG
+#: (doubled until one passes and one fails).
+BRACKET_STEP = 0.02
+
+
+def kg_search_range(body, options):
+    """(kg_min, kg_max) of the search: the options' or the baseline (0) and the top of
+    the hulls."""
+    kg_min = 0.0 if options.kg_min is None else float(options.kg_min)
+    kg_max = (float(max(c.vertices[:, 2].max() for c in body.hulls))
+              if options.kg_max is None else float(options.kg_max))
+    return kg_min, kg_max
+
+
+def _halvings(width, tol):
+    """Steps of :func:`_bisect` that bring a bracket of ``width`` to ``tol``."""
+    n = 0
+    while width > tol * (1.0 - 1e-9):       # generous with the round-off: a bound
+        width *= 0.5
+        n += 1
+    return n
+
+
+def max_curves(kg_min, kg_max, tol):
+    """The most full GZ curves :func:`limiting_kg_point` computes over [kg_min, kg_max]
+    to ``tol``, whatever the verdicts: an upper bound known before the first curve.
+
+    The first curve; the search either side of the prediction (one curve below, then
+    j + 1 above at offsets 2 cm (2^(j+1) - 1), the last of them before kg_max at
+    2 cm (2^j - 1) < kg_max - kg_min; or the same count below, failing first); the
+    bisection of the last bracket, at most 2 cm 2^max(j, 1) and the range wide; and one
+    more step for the round-off of the midpoints. Its worst case is about
+    2 log2(range / 2 cm) + log2(2 cm / tol) (25 over 10 m to 1 mm); a prediction near
+    the answer takes some 9.
+    """
+    r = float(kg_max) - float(kg_min)
+    if not r > 0:
+        return 1        # the point refuses the range at once
+    j = 0
+    while BRACKET_STEP * (2.0 ** (j + 1) - 1.0) < r * (1.0 + 1e-9):
+        j += 1
+    return j + 3 + _halvings(min(BRACKET_STEP * 2.0 ** max(j, 1), r), tol) + 1
 
 
 def _bisect(pred, lo, hi, tol):
@@ -288,9 +330,7 @@ def limiting_kg_point(body, displacement, trim=0.0, criteria=None, options=None)
                             % trim)
     rules = load_criteria(criteria)
     t = _Trial(body, displacement, trim, rules, opt)
-    top = float(max(c.vertices[:, 2].max() for c in body.hulls))
-    kg_min = 0.0 if opt.kg_min is None else float(opt.kg_min)
-    kg_max = top if opt.kg_max is None else float(opt.kg_max)
+    kg_min, kg_max = kg_search_range(body, opt)
     if not kg_max > kg_min:
         raise TrihydroError("limiting KG: kg_max %.6g must be above kg_min %.6g"
                             % (kg_max, kg_min))
@@ -314,7 +354,7 @@ def limiting_kg_point(body, displacement, trim=0.0, criteria=None, options=None)
     else:
         est = kg_min
     lo = hi = None
-    step = 0.02
+    step = BRACKET_STEP
     a = est - step
     while lo is None:
         a = max(a, kg_min)
@@ -337,7 +377,7 @@ def limiting_kg_point(body, displacement, trim=0.0, criteria=None, options=None)
             hi = a
             step *= 2
             a = est - step
-    step = 0.02
+    step = BRACKET_STEP
     b = max(est, lo) + step
     while hi is None:
         b = min(b, kg_max)
