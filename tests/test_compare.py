@@ -177,6 +177,63 @@ def test_round_trip_of_our_own_hydrostatics_csv_is_exact(payload, tmp_path, caps
             assert r["diff"] == 0.0, r
 
 
+def test_our_own_csv_says_its_origin_perpendiculars_station_and_density(payload, tmp_path,
+                                                                         capsys):
+    """A CSV of --x-origin ap printed LCB, LCF from the AP with nothing to say so, and its
+    AP/FP drafts were at its --ap/--fp: compare found them 10x out of band. The CSV adds
+    (after px ... nz, the columns before unchanged) x_origin, x_ap, x_fp, x_ref and rho,
+    and compare reads them: every option of hydrostatics compares equal, exactly."""
+    import csv
+    cases = (["--drafts", "2.5:4.1:0.8", "--x-origin", "ap", "--ap", "5"],
+             ["--drafts", "2.5:4.1:0.8", "--x-origin", "amidships", "--ap", "5", "--fp",
+              "45"],
+             ["--drafts", "2.5:4.1:0.8", "--trim", "1", "--ap", "5", "--fp", "45"],
+             ["--draft", "3.3", "--heel", "5", "--trim", "-0.5", "--x-ref", "40", "--ap",
+              "2", "--fp", "47", "--x-origin", "ap"],
+             ["--waterplane", "40,1,3.3,0.01,0.05,1", "--x-origin", "ap", "--ap", "3",
+              "--x-ref", "20"],
+             ["--drafts", "2.5,3.3", "--rho", "1.0", "--trim", "0.3", "--x-origin", "ap"])
+    for extra in cases:
+        own = tmp_path / "own.csv"
+        assert main(["-q", "hydrostatics", payload, "--format", "csv", "-o", str(own)]
+                    + extra) == 0
+        header = next(csv.reader(own.open()))
+        assert header[-11:] == ["px", "py", "pz", "nx", "ny", "nz", "x_origin [m]",
+                                "x_ap [m]", "x_fp [m]", "x_ref [m]", "rho [t/m3]"]
+        js = tmp_path / "cmp.json"
+        assert main(["-q", "compare", payload, str(own), "--format", "json", "-o",
+                     str(js)]) == 0, extra
+        obj = json.loads(js.read_text())
+        assert obj["passed"] and obj["files"][0]["unmapped"] == []
+        assert {"displacement", "lcb", "lcf", "draft_ap", "draft_fp", "mct"} <= {
+            r["quantity"] for r in obj["rows"]}
+        for r in obj["rows"]:
+            assert r["diff"] == 0.0, (extra, r)
+        shifted = [n for n in obj["notes"] if "its LCB and LCF are measured" in n]
+        assert len(shifted) == ("--ap" in extra and "--x-origin" in extra), obj["notes"]
+        if "--fp" in extra and "--x-ref" not in extra:
+            assert "drafts at AP/FP are taken at its perpendiculars x = 5 and 45 m (its " \
+                "x_ap, x_fp columns)" in obj["notes"]
+    assert shifted == []
+    assert ("own.csv: its rows are at rho = 1 t/m3 (its rho column), compared at that "
+            "density, not --rho 1.025") in obj["notes"]
+    # A CSV of before these columns: read as from the model origin, as it was.
+    own = tmp_path / "old.csv"
+    assert main(["-q", "hydrostatics", payload, "--drafts", "2.5,3.3", "--format", "csv",
+                 "-o", str(own)]) == 0
+    rows = list(csv.reader(own.open()))
+    own.write_text("".join(",".join(r[:-5]) + "\n" for r in rows))
+    assert main(["-q", "compare", payload, str(own), "--format", "json"]) == 0
+    assert all(r["diff"] == 0.0 for r in json.loads(capsys.readouterr().out)["rows"])
+    # A cell that is not a number: one line naming the row and the column.
+    rows[2][-4] = "x"
+    own.write_text("".join(",".join(r) + "\n" for r in rows))
+    assert main(["-q", "compare", payload, str(own)]) == 2
+    assert capsys.readouterr().err == (
+        "trihydro: error: old.csv, line 3: column x_ap is 'x', not a number (trihydro's own "
+        "hydrostatics CSV)\n")
+
+
 def test_perturbed_value_fails_with_its_row(payload, tmp_path, capsys):
     text = open(data("maxsurf_condition.txt")).read()
     bad = tmp_path / "maxsurf_bad.txt"

@@ -88,6 +88,8 @@ def cmd_hydrostatics(args):
     origin = x_origin(args.x_origin, ap, fp)
     if origin["name"] != "model":
         title += "; LCB, LCF %s" % origin_text(origin, how)
+    if args.format == "csv":
+        return _write_csv(args, shown, results, keys, units, origin, ap, fp)
     table = None
     if args.format == "table":
         table = format_table(shown, keys, units, title=title) + hull_table(rows)
@@ -97,6 +99,19 @@ def cmd_hydrostatics(args):
                      "x_origin": origin,
                      "perpendiculars": {"ap": ap, "fp": fp, "lpp": fp - ap, "source": how},
                      "units": {k: units[k] for k in keys if k in units}, "rows": rows})
+
+
+def _write_csv(args, shown, results, keys, units, origin, ap, fp):
+    """The CSV: the rows' columns, their waterplane (px ... nz), and what `compare` needs
+    to read it back exactly (:data:`~trihydro.io.theirs.generic.OWN_TAIL`): the body x of
+    the origin of its LCB and LCF, its AP and FP, its reference station, its density."""
+    from ..io.output import flatten_plane, format_csv
+    from ..io.theirs.generic import OWN_PLANE, OWN_TAIL
+    from .common import emit
+    flat = [flatten_plane(dict(r, x_origin=origin["x"], x_ap=ap, x_fp=fp, x_ref=h.x_ref,
+                               rho=args.rho)) for r, h in zip(shown, results)]
+    plane = [k for k in OWN_PLANE if flat and k in flat[0]]
+    emit(args, format_csv(flat, list(keys) + plane + list(OWN_TAIL), dict(units, **OWN_TAIL)))
 
 
 HULL_UNITS = {"draft": "m", "hull": "", "volume": "m3", "lwl": "m", "bwl": "m",

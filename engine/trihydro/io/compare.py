@@ -302,9 +302,17 @@ def _hydro(ctx, their, rec):
             rec.where, _describe(rec.attitude, heel, trim),
             "passes under" if lo >= 0 else "passes over"))
         return
-    # trihydro's own CSV: its reference station (its drafts and midship section there).
-    x_ref = rec.attitude.get("x", ctx.x_ref) if "plane" in rec.attitude else ctx.x_ref
-    h = hydrostatics(ctx.body, plane=plane, rho=ctx.rho, x_ref=x_ref)
+    # trihydro's own CSV: its reference station (its drafts and midship section there),
+    # its density, its perpendiculars and the origin of its LCB, LCF, as it records them.
+    own = "plane" in rec.attitude
+    x_ref = rec.attitude.get("x", ctx.x_ref) if own else ctx.x_ref
+    rho = rec.attitude.get("rho", ctx.rho)
+    if rho != ctx.rho:
+        ctx.note("%s: its rows are at rho = %g t/m3 (its rho column), compared at that "
+                 "density, not --rho %g" % (their.source, rho, ctx.rho))
+    x_ap, x_fp = rec.attitude.get("x_ap", ctx.x_ap), rec.attitude.get("x_fp", ctx.x_fp)
+    x0 = rec.attitude.get("x_origin", 0.0)
+    h = hydrostatics(ctx.body, plane=plane, rho=rho, x_ref=x_ref)
     att = _describe(rec.attitude, heel, trim)
     x = rec.attitude.get("draft", rec.attitude.get("origin_depth", math.nan))
     xl = "draft [m]" if "draft" in rec.attitude else "sinkage [m]"
@@ -316,8 +324,8 @@ def _hydro(ctx, their, rec):
     ours.update(lcb=cob[0], tcb=cob[1], vcb=cob[2], lcf=cof[0], tcf=cof[1], vcf=cof[2])
     ours["mt_above_wp"] = float((cob - cof) @ k) + h.bmt
     ours["ml_above_wp"] = float((cob - cof) @ k) + h.bml
-    ours["draft_ap"] = station_draft(plane, ctx.x_ap)
-    ours["draft_fp"] = station_draft(plane, ctx.x_fp)
+    ours["draft_ap"] = station_draft(plane, x_ap)
+    ours["draft_fp"] = station_draft(plane, x_fp)
     ours["draft_lcf"] = station_draft(plane, cof[0])
     kg = rec.values.get("kg")
     if kg is not None:
@@ -332,12 +340,21 @@ def _hydro(ctx, their, rec):
         R = attitude_rotation(heel, trim)
         b, f = R @ (cob - pivot) + pivot, R @ (cof - pivot) + pivot
         ours.update(lcb=b[0], tcb=b[1], vcb=b[2], lcf=f[0], tcf=f[1], vcf=f[2])
+    if x0 != 0.0:
+        # Ours put where its LCB, LCF are measured from (as its writer shifted them), so
+        # that the bands are those of the values as printed.
+        from ..hydro.references import X_KEYS
+        ours.update({q: ours[q] - x0 for q in X_KEYS if q in ours})
+        ctx.note("%s: its LCB and LCF are measured from model x = %.6g m (its x_origin "
+                 "column): ours are compared from there" % (their.source, x0))
     for q, v in rec.values.items():
         if q == "kg":
             continue
         if q in ("draft_ap", "draft_fp"):
-            ctx.note("drafts at AP/FP are taken at trihydro's perpendiculars x = %.4g and "
-                     "%.4g m (%s)" % (ctx.x_ap, ctx.x_fp, ctx.perp_source))
+            ctx.note("drafts at AP/FP are taken at %s x = %.4g and %.4g m (%s)" % (
+                ("its perpendiculars", x_ap, x_fp, "its x_ap, x_fp columns")
+                if "x_ap" in rec.attitude else
+                ("trihydro's perpendiculars", x_ap, x_fp, ctx.perp_source)))
         if q not in ours:
             ctx.note("%s: %s is not recomputed for a hydrostatics record" % (their.source, q))
             continue

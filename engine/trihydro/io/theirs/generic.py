@@ -136,14 +136,48 @@ def read(path, their_units=None, mapping=None, decimal=None):
                             % (their.source, hi + 1))
     records_from_columns(their, data, conv)
     if own is not None and all(r.kind == "hydrostatics" for r in their.records):
+        tail = _own_tail(rows[hi])
         for i, rec in enumerate(their.records):
+            row = rows[hi + 1 + i]
             # Its waterplane exactly, wherever its draft was taken (--x-ref, --waterplane).
-            plane = [float(rows[hi + 1 + i][j]) for j in own]
+            plane = [_own_cell(rec, row, j, k) for j, k in zip(own, OWN_PLANE)]
             rec.attitude["plane"] = plane
-            x = _station(plane, rec.attitude.get("draft"))
+            given = {k: _own_cell(rec, row, j, k) for k, j in tail.items()}
+            x = given.pop("x_ref", None)
+            if x is None:               # a CSV of before the x_ref column
+                x = _station(plane, rec.attitude.get("draft"))
             if x is not None:
                 rec.attitude["x"] = x
+            # Where its LCB, LCF are measured from, its AP and FP, its density.
+            rec.attitude.update(given)
     return their
+
+
+#: The columns of trihydro's own hydrostatics CSV after its waterplane's: the body x of
+#: the origin of its LCB and LCF (``--x-origin``), its perpendiculars (of the AP/FP
+#: drafts), its reference station and its water density. A CSV without them is read as
+#: from the model origin, at compare's own perpendiculars and ``--rho``.
+OWN_TAIL = {"x_origin": "m", "x_ap": "m", "x_fp": "m", "x_ref": "m", "rho": "t/m3"}
+
+
+def _own_tail(header):
+    labels = [str(c).strip() for c in header]
+    return {k: labels.index("%s [%s]" % (k, u)) for k, u in OWN_TAIL.items()
+            if labels.count("%s [%s]" % (k, u)) == 1}
+
+
+def _own_cell(rec, row, j, key):
+    """The number in column ``j`` of a row of trihydro's own CSV (its ``key``)."""
+    import math
+    try:
+        v = float(row[j])
+    except (IndexError, TypeError, ValueError):
+        v = math.nan
+    if not math.isfinite(v):
+        raise TrihydroError("%s: column %s is %r, not a number (trihydro's own "
+                            "hydrostatics CSV)" % (rec.where, key,
+                                                   row[j] if j < len(row) else ""))
+    return v
 
 
 #: The columns of trihydro's own hydrostatics CSV that give its waterplane.
