@@ -128,11 +128,11 @@ def test_the_solves_of_a_run_are_budgeted_before_the_first(box_stl, capsys):
     for argv, what in (
             (["gz", box_stl] + load + ["--heel", "0:90:0.001"],
              "gz: 90001 heels (one equilibrium solve each): 90001 solves"),
-            (["criteria", box_stl] + load + ["--heel", "0:90:0.005", "--weather"],
-             "criteria: 18001 heels (one equilibrium solve each, twice with --weather): "
-             "36002 solves"),
-            (["kn", box_stl, "--masses", "100:3700:0.1", "--heel", "0"],
-             "kn: 36001 masses × 1 heels (one solve each): 36001 solves"),
+            (["criteria", box_stl] + load + ["--heel", "0:90:0.002", "--weather"],
+             "criteria: 45001 heels (one equilibrium solve each, twice with --weather): "
+             "90002 solves"),
+            (["kn", box_stl, "--masses", "100:3700:0.05", "--heel", "0"],
+             "kn: 72001 masses × 1 heels (one solve each): 72001 solves"),
             (["limiting-kg", box_stl, "--displacements", "1000:3000:5", "--heel", "0:60:1"],
              "limiting-kg: 401 displacements × 1 trims × (up to 25 GZ curves × 61 heels + "
              "1 upright; the curves of the KG search from 0 to 6 m to --tol 0.001): "
@@ -140,7 +140,7 @@ def test_the_solves_of_a_run_are_budgeted_before_the_first(box_stl, capsys):
         capsys.readouterr()
         assert main(argv) == 2, argv
         assert capsys.readouterr().err == (
-            "trihydro: error: %s on a model of 12 triangles, more than the limit of 20000 "
+            "trihydro: error: %s on a model of 12 triangles, more than the limit of 50000 "
             "(raise it with --max-solves N)\n" % what)
     assert main(["gz", box_stl] + load + ["--heel", "0:60:30", "--max-solves", "2"]) == 2
     assert "3 solves on a model of 12 triangles, more than the limit of 2 (raise it with " \
@@ -148,14 +148,14 @@ def test_the_solves_of_a_run_are_budgeted_before_the_first(box_stl, capsys):
     assert main(["gz", box_stl] + load + ["--heel", "0:60:30", "--max-solves", "3",
                                           "--format", "json"]) == 0
     # A larger model gets fewer, as the square root of its triangles (a solve's cost).
-    assert solve_limit(12) == solve_limit(10000) == 20000
-    assert solve_limit(116000) == 5872 and solve_limit(10 ** 6) == 2000
+    assert solve_limit(12) == solve_limit(10000) == 50000
+    assert solve_limit(116000) == 14680 and solve_limit(10 ** 6) == 5000
     with pytest.raises(TrihydroError) as e:
-        check_solves(5873, 116000, "kn")
-    assert str(e.value) == ("kn: 5873 solves on a model of 116000 triangles, more than the "
-                            "limit of 5872 (20000 up to 10000 triangles, fewer on a larger "
+        check_solves(14681, 116000, "kn")
+    assert str(e.value) == ("kn: 14681 solves on a model of 116000 triangles, more than the "
+                            "limit of 14680 (50000 up to 10000 triangles, fewer on a larger "
                             "model; raise it with --max-solves N)")
-    check_solves(5872, 116000, "kn")
+    check_solves(14680, 116000, "kn")
 
 
 def test_criteria(wigley_stl, tmp_path):

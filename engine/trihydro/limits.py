@@ -28,9 +28,11 @@ MAX_STAGES = 200
 #: of a ballast sweep) a run may make on a model of up to SOLVE_TRIANGLES triangles; on a
 #: larger one the limit falls as the square root of its triangles, as a solve's cost grows
 #: (the tree finds the triangles a plane cuts; free-trim GZ of Wigley hulls: 1.2 ms a
-#: solve at 8k triangles, 2.7 at 82k, 10 at 0.8 M, 68 at 8 M): some 20 to 50 s of solves
-#: at most, where --max-points alone let a run take hours.
-MAX_SOLVES = 20000
+#: solve at 8k triangles, 2.7 at 82k, 10 at 0.8 M, 68 at 8 M): a minute or two of solves
+#: at most, where --max-points alone let a run take hours, and room for the worst case
+#: of a limiting-KG curve of several displacements (counted as its KG search's most
+#: curves, about three times those it makes).
+MAX_SOLVES = 50000
 SOLVE_TRIANGLES = 10000
 #: The most worker processes of a batch or a sweep (``--workers``): more would only
 #: exhaust the machine's processes and memory (each loads the model).
