@@ -490,8 +490,8 @@ def _split_payload(path, v, f, plane_point, plane_normal, names):
     return str(path)
 
 
-@pytest.mark.parametrize("cut", [((0, 0, 4.6), (0, 0, 1)), ((0, 0, 6.0), (0, 0, 1)),
-                                 ((30.0, 0, 0), (1, 0, 0))])
+@pytest.mark.parametrize("cut", [((0, 0, 2.0), (0, 0, 1)), ((0, 0, 4.6), (0, 0, 1)),
+                                 ((0, 0, 6.0), (0, 0, 1)), ((30.0, 0, 0), (1, 0, 0))])
 def test_a_hull_split_into_touching_parts_has_the_whole_ones_criteria(tmp_path, capsys, cut):
     """The joint of a bottom and its topside (or of two parts side by side) is inside the
     body, not its deck edge: θd, the weather criterion's inputs (C_B among them) and
@@ -516,6 +516,12 @@ def test_a_hull_split_into_touching_parts_has_the_whole_ones_criteria(tmp_path, 
     for k in ("block_coefficient", "length_wl", "breadth", "draft", "gm", "kg"):
         assert b["weather_defaults"][k] == pytest.approx(a["weather_defaults"][k],
                                                          rel=1e-9), k
+    # One hull in the water (the waterline at z = 4): the parts joined through a wet
+    # contact (cut at z = 2 or x = 30), the bottom alone below a dry one (z = 4.6, 6).
+    (ha,), (hb,) = a["weather_defaults"]["per_hull"], b["weather_defaults"]["per_hull"]
+    assert hb["name"] == ("bottom" if cut[0][2] > 4.0 else "bottom+topside")
+    for k in ("volume", "lwl", "bwl", "draft", "cb", "cm", "cp", "cwp"):
+        assert hb[k] == pytest.approx(ha[k], rel=1e-9), k
     assert len(a["results"]) == len(b["results"])
     for x, y in zip(a["results"], b["results"]):
         assert (y["id"], y["verdict"]) == (x["id"], x["verdict"])
@@ -559,6 +565,42 @@ def test_a_catamaran_meshed_as_one_component_has_the_two_components_criteria(tmp
                 assert y[k] is None, (x["id"], k)
             else:
                 assert y[k] == pytest.approx(x[k], rel=1e-9, abs=1e-12), (x["id"], k)
+
+
+def test_a_catamaran_with_its_dry_bridge_deck_has_the_bare_ones_criteria(tmp_path):
+    """A bridge deck touching both demihulls above the waterline joins no hulls: the
+    per-hull records, the weather criterion's C_B (the demihull's 1, not the envelope's
+    0.5), its roll angle's factors and the '2 hulls' note are the catamaran's without
+    the deck (findingsE F6)."""
+    port = shapes.box(10.0, 2.0, 3.0, origin=(0, -3.0, 0))
+    stbd = shapes.box(10.0, 2.0, 3.0, origin=(0, 3.0, 0))
+    deck = shapes.box(10.0, 8.0, 1.0, origin=(0, 0, 3.0), n=(2, 4, 1))
+    out = {}
+    for key, parts in {"bare": [("port", *port), ("stbd", *stbd)],
+                       "deck": [("port", *port), ("stbd", *stbd), ("deck", *deck)]}.items():
+        path = tmp_path / ("%s.json" % key)
+        path.write_text(json.dumps({"units": "m", "components": [
+            {"name": n, "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}
+            for n, v, f in parts]}))
+        r = run("criteria", path, "--mass", 41, "--cog", "5,0,1.5", "--weather",
+                "--format", "json")
+        assert r.returncode == 0, r.stderr
+        notes = [m for m in r.stderr.splitlines() if "hulls are in the water" in m]
+        out[key] = (json.loads(r.stdout), notes)
+    (a, na), (b, nb) = out["bare"], out["deck"]
+    assert len(na) == 1 and nb == na
+    wa, wb = a["weather_defaults"], b["weather_defaults"]
+    assert wb["block_coefficient"] == pytest.approx(1.0, rel=1e-12)
+    assert wb["block_coefficient_from"] == wa["block_coefficient_from"] == 'hull "port"'
+    assert [h["name"] for h in wb["per_hull"]] == ["port", "stbd"]
+    for h0, h1 in zip(wa["per_hull"], wb["per_hull"]):
+        for k in ("volume", "lwl", "bwl", "draft", "waterplane_area", "midship_area",
+                  "cb", "cm", "cp", "cwp"):
+            assert h1[k] == pytest.approx(h0[k], rel=1e-11), k
+    # The roll angle's factors are the hull's (the deck's windage is its own).
+    assert b["weather"]["X2"] == a["weather"]["X2"] == 1.0
+    for k in ("X1", "k", "r", "s", "phi1", "block_coefficient", "B_over_d", "OG"):
+        assert b["weather"][k] == pytest.approx(a["weather"][k], rel=1e-9), k
 
 
 @pytest.mark.parametrize("heels, coarse", [("0,30,40,90", "50 deg apart (40 to 90 deg)"),

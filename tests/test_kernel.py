@@ -223,15 +223,18 @@ def test_split_into_touching_components_changes_no_coefficient(axis):
         a = shapes.box(10.0, 4.0, 1.0, n=(2, 2, 1))
         b = shapes.box(10.0, 4.0, 2.0, origin=(0, 0, 1.0), n=(3, 1, 2))
     split = Body([Component("lower", "hull", *a), Component("upper", "hull", *b)])
-    planes = [Plane.from_draft(d, heel, trim, 5.0)
-              for d, heel, trim in ((1.0, 0, 0), (1.0, 5.0, 0), (2.0, 20.0, 3.0),
-                                    (0.5, 0, 0), (2.5, 0, 0))]
+    attitudes = ((1.0, 0, 0), (1.0, 5.0, 0), (2.0, 20.0, 3.0), (0.5, 0, 0), (2.5, 0, 0))
+    planes = [Plane.from_draft(d, heel, trim, 5.0) for d, heel, trim in attitudes]
     rows = []
     for body in (whole, split):
         res = [hydrostatics(body, plane=p, x_ref=5.0) for p in planes]
         rows.append(add_hull_coefficients(body, [h.as_row() for h in res], res))
-    for r0, r1 in zip(*rows):
-        assert len(r1["hulls"]) == 1 and r1["hulls"][0]["name"] == "lower+upper"
+    # The upper part joins where the contact (z = 1) is under water, not at or above it
+    # (level at draft 1 or 0.5: the upper part is dry, a hull of its own with no record).
+    joined = [axis == "x" or heel != 0 or d > 1.0 for d, heel, _ in attitudes]
+    for r0, r1, j in zip(*rows, joined):
+        assert len(r1["hulls"]) == 1
+        assert r1["hulls"][0]["name"] == ("lower+upper" if j else "lower")
         for k in ("cb", "cm", "cp", "cwp", "cb_criteria"):
             assert r1[k] == pytest.approx(r0[k], rel=1e-11), k
         for k in ("volume", "lwl", "bwl", "draft", "cb", "cm", "cp", "cwp"):
@@ -578,3 +581,42 @@ def test_the_midship_area_is_the_stations_at_every_attitude(normal):
     h = hydrostatics(body, plane=Plane(p, k), x_ref=5.0)
     exact = _clipped_rectangle_area(-2.0, 2.0, 0.0, 3.0, k[1], k[2], k @ p - 5.0 * k[0])
     assert h.midship_area == pytest.approx(exact, rel=1e-12, abs=1e-12)
+
+
+def _rows(body, attitudes, x_ref=5.0):
+    from trihydro.stability.coefficients import add_hull_coefficients
+    res = [hydrostatics(body, plane=Plane.from_draft(d, heel, trim, x_ref), x_ref=x_ref)
+           for d, heel, trim in attitudes]
+    return add_hull_coefficients(body, [h.as_row() for h in res], res)
+
+
+def test_a_dry_bridge_deck_joins_no_hulls():
+    """The hulls are the separate bodies in the water: a bridge deck touching both
+    demihulls above the waterline joins nothing, and (dry) has no record; every per-hull
+    record, the weather criterion's C_B and the notes are those of the catamaran without
+    it (findingsE F6). A plane that wets the contact joins them."""
+    port = shapes.box(10.0, 2.0, 3.0, origin=(0, -3.0, 0), n=(2, 1, 1))
+    stbd = shapes.box(10.0, 2.0, 3.0, origin=(0, 3.0, 0), n=(1, 2, 1))
+    deck = shapes.box(10.0, 8.0, 1.0, origin=(0, 0, 3.0), n=(3, 4, 1))
+    bare = Body([Component("port", "hull", *port), Component("stbd", "hull", *stbd)])
+    decked = Body([Component("port", "hull", *port), Component("stbd", "hull", *stbd),
+                   Component("deck", "hull", *deck)])
+    assert decked.touching_shells
+    attitudes = ((1.0, 0, 0), (1.0, 5.0, 0), (1.5, 10.0, 2.0), (2.5, 0, 0), (3.0, 0, 0))
+    r0s, r1s = _rows(bare, attitudes), _rows(decked, attitudes)
+    for r0, r1 in zip(r0s, r1s):
+        assert [h["name"] for h in r1["hulls"]] == ["port", "stbd"]
+        for h0, h1 in zip(r0["hulls"], r1["hulls"]):
+            for k in ("volume", "lwl", "bwl", "draft", "waterplane_area", "midship_area",
+                      "cb", "cm", "cp", "cwp"):
+                assert h1[k] == pytest.approx(h0[k], rel=1e-11), k
+        assert r1["cb_criteria"] == pytest.approx(r0["cb_criteria"], rel=1e-11)
+        assert r1["cb_criteria_from"] == r0["cb_criteria_from"] == 'hull "port"'
+        assert r1["coefficient_notes"][0].startswith("2 hulls in the water")
+    assert r1s[0]["cb_criteria"] == pytest.approx(1.0, rel=1e-12)
+    # At draft 3.5 the deck's underside is wet, the three are one hull; heeled 20 deg at
+    # draft 3 only its contact with the low demihull is.
+    wet = _rows(decked, [(3.5, 0, 0), (3.0, 20.0, 0)])
+    assert [h["name"] for h in wet[0]["hulls"]] == ["port+stbd+deck"]
+    assert [h["name"] for h in wet[1]["hulls"]] == ["port+deck", "stbd"]
+

@@ -65,9 +65,10 @@ def cmd_hydrostatics(args):
         for r, h in zip(rows, results):
             r["loops"] = [lp.tolist() for lp in h.loops()]
     # Coefficients per hull beside the overall ones, and the C_B the criteria take.
-    from ..stability.coefficients import add_hull_coefficients, hull_groups
+    from ..stability.coefficients import add_hull_coefficients
     add_hull_coefficients(body, rows, results, args.rho)
-    names = [n for n, _ in hull_groups(body)]
+    # The hulls depend on the plane (a contact joins only under water): every row's.
+    names = list(dict.fromkeys(x["name"] for r in rows for x in r["hulls"]))
     if args.plot:
         from ..plots.common import plot_hydrostatics
         write_plot(args, plot_hydrostatics(rows, title=body.source))

@@ -5,7 +5,10 @@ separate closed shells, and a hull built from joined solids is several component
 touch. :func:`hull_pieces` groups the closed shells of all hull components into hulls:
 shells that share a vertex (meeting along an edge), whose faces touch (coincident faces
 facing each other, :attr:`Body.touching_shells`), or one inside the other's box in one
-component (a void in its solid) are one hull; the others are hulls of their own.
+component (a void in its solid) are one hull; the others are hulls of their own. At a
+waterplane the hulls are the separate bodies in the water: a contact joins only where it
+is under water (a bottom and its topside cut below the waterline), not above it (a dry
+bridge deck on two demihulls).
 
 The waterline's length and breadth (L_WL, B_WL, and the default AP and FP) are those of
 the hull proper. A shell narrower (its y extent) than :data:`SLIVER` of the broadest
@@ -18,7 +21,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import note
-from ..geometry.contact import touch_groups
+from ..geometry.contact import contact_patch, touch_groups, triangle_areas, wet_areas
+from .dry import heights
 
 #: A shell whose breadth (y extent) is below this fraction of the broadest shell's is an
 #: appendage: its waterline sets neither L_WL nor B_WL nor the default AP/FP.
@@ -44,8 +48,63 @@ def vertex_shells(body):
     return vs
 
 
-def hull_pieces(body):
+def contact_patches(body):
+    """The contact patch of each pair of touching shells (:attr:`Body.touching_shells`),
+    made once: {(a, b): (patch (K, 3, 3), areas (K,))}."""
+    got = body.__dict__.get("_contact_patches")
+    if got is None:
+        got = {}
+        pairs = sorted(getattr(body, "touching_shells", ()))
+        whole = getattr(body, "contact_patch", None)
+        if len(pairs) == 1 and whole is not None:
+            # One pair: its patch is the body's (a Wigley cut in two: 53 000 triangles).
+            got[pairs[0]] = (whole, triangle_areas(whole))
+        elif pairs:
+            fshell = vertex_shells(body)[body.faces[:, 0]]
+            for a, b in pairs:
+                sel = np.flatnonzero((fshell == a) | (fshell == b))
+                patch = contact_patch(body.vertices, body.faces[sel], fshell[sel])[0]
+                if patch is not None:
+                    got[(a, b)] = (patch, triangle_areas(patch))
+        body.__dict__["_contact_patches"] = got
+    return got
+
+
+def _wet_contact(body, pair, plane):
+    """Whether the contact of two touching shells has wet area under ``plane``."""
+    got = contact_patches(body).get(pair)
+    if got is None:
+        return False
+    patch, area = got
+    wet = wet_areas(patch, heights(patch, plane), area).sum()
+    return bool(wet > 1e-9 * area.sum())
+
+
+def _shared_vertex_pairs(c, so, wet=None):
+    """Pairs (body numbering) of shells of component ``c`` (its first shell ``so``) that
+    share a vertex; with ``wet`` (bool per vertex), only a vertex under water."""
+    sh = c.shell
+    low = np.full(len(c.vertices), np.iinfo(np.int64).max)
+    np.minimum.at(low, c.faces.reshape(-1), np.repeat(sh, 3))
+    fs = np.repeat(sh, 3)
+    fv = c.faces.reshape(-1)
+    lv = low[fv]
+    on = fs != lv if wet is None else (fs != lv) & wet[fv]
+    return {(a + so, b + so) for a, b in set(zip(fs[on].tolist(), lv[on].tolist()))}
+
+
+def hull_pieces(body, plane=None):
     """The hulls of ``body`` as groups of (component index, its shells).
+
+    Parameters
+    ----------
+    body : Body
+    plane : Plane, optional
+        The condition's waterplane. Its hulls are the separate bodies in the water: two
+        shells are one hull only through a contact under it (a bottom and its topside
+        cut below the waterline, a bulb on its hull), not through one above it (a dry
+        bridge deck on two demihulls joins nothing); a void stays with its solid.
+        Without it, every contact joins.
 
     Returns
     -------
@@ -56,17 +115,15 @@ def hull_pieces(body):
     hulls = body.hulls
     offs = shell_offsets(body)
     pairs = set(getattr(body, "touching_shells", ()))
+    if plane is not None:
+        pairs = {p for p in pairs if _wet_contact(body, p, plane)}
     for c, so in zip(hulls, offs[:-1]):
         sh = getattr(c, "shell", None)
         if sh is None or int(sh.max()) == 0:
             continue
-        # Shells that share a vertex: each face's shell with its vertices' least shell.
-        low = np.full(len(c.vertices), np.iinfo(np.int64).max)
-        np.minimum.at(low, c.faces.reshape(-1), np.repeat(sh, 3))
-        fs = np.repeat(sh, 3)
-        lv = low[c.faces.reshape(-1)]
-        for a, b in set(zip(fs[fs != lv].tolist(), lv[fs != lv].tolist())):
-            pairs.add((a + so, b + so))
+        # Shells that share a vertex (meet along an edge), under water at the plane.
+        pairs |= _shared_vertex_pairs(
+            c, so, None if plane is None else heights(c.vertices, plane) < 0.0)
         # A shell inside another's box (a void in its solid) belongs to it.
         S = int(sh.max()) + 1
         r = c.vertices[c.faces]
@@ -163,8 +220,9 @@ def note_slivers(body, notes, slivers):
                                                               else ""), 100 * SLIVER))
 
 
-def hull_components(body):
-    """The hulls of ``body`` (:func:`hull_pieces`) as components.
+def hull_components(body, plane=None, pieces=None):
+    """The hulls of ``body`` (:func:`hull_pieces` at ``plane``, or ``pieces`` given) as
+    components.
 
     Returns
     -------
@@ -176,7 +234,7 @@ def hull_components(body):
     from ..geometry.topology import Edges, compact
     from .body import Component
     out = []
-    for group in hull_pieces(body):
+    for group in hull_pieces(body, plane) if pieces is None else pieces:
         names, comps = [], []
         for p, shells in group:
             c = body.hulls[p]

@@ -9,10 +9,12 @@ no hull. Per hull (one wet hull component at the condition's waterplane):
 
 with L_i, B_i the hull's own waterline length and breadth (along the plane's axes), T_i
 the depth of its deepest wet point below the waterplane and A_M,i its submerged section
-at its own mid-length. Hull components that touch (coincident faces facing each other:
-a bottom and its topside, a bulb on its hull) are one hull, named by their names joined
+at its own mid-length. Hull
+components that touch under water at the plane (coincident faces facing each other: a
+bottom and its topside, a bulb on its hull) are one hull, named by their names joined
 with "+" (:func:`hull_groups`), so that splitting a hull into touching parts changes no
-coefficient. A hull wholly under water (a pontoon) has no waterplane: its
+coefficient; a contact above the water (a dry bridge deck on two demihulls) joins
+nothing. A hull wholly under water (a pontoon) has no waterplane: its
 coefficients are None. The weather criterion (2008 IS Code 2.3) uses C_B in its X2
 table: for one wet hull the overall value, for several the main hull's (the largest
 displaced volume among the hulls that cross the waterplane), and says so.
@@ -38,10 +40,10 @@ HULL_KEYS = ("name", "volume", "lwl", "bwl", "draft", "waterplane_area", "midshi
              "cb", "cm", "cp", "cwp", "submerged")
 
 
-def hull_groups(body):
-    """The hulls of ``body``: its hull components, those that touch joined into one, and
-    the separate closed shells of one component (a catamaran meshed as one) apart
-    (:func:`trihydro.hydro.hullparts.hull_components`).
+def hull_groups(body, plane=None):
+    """The hulls of ``body``: its hull components, those that touch (under water at
+    ``plane``, if given) joined into one, and the separate closed shells of one component
+    (a catamaran meshed as one) apart (:func:`trihydro.hydro.hullparts.hull_components`).
 
     Returns
     -------
@@ -50,7 +52,7 @@ def hull_groups(body):
         order of the body's hull components.
     """
     from ..hydro.hullparts import hull_components
-    return hull_components(body)
+    return hull_components(body, plane)
 
 
 def _ratio(a, b):
@@ -97,14 +99,28 @@ def hull_coefficient_rows(body, planes, rho=RHO_SEA, results=None):
     body's own hydrostatics at ``planes``, serve a body of one hull whose reference
     station is its own mid-length (the default): nothing is computed twice.
     """
+    from ..hydro.hullparts import hull_components, hull_pieces
     planes = list(planes)
     out = [[] for _ in planes]
-    level = all(np.allclose(p.normal, (0.0, 0.0, 1.0), rtol=0.0, atol=0.0) for p in planes)
-    groups = hull_groups(body)
-    # A hull of several keeps its own T_i; its body's keel is not the model's (an ama).
-    with (muted(KEEL_NOTE) if len(groups) > 1 else contextlib.nullcontext()):
-        for name, comps in groups:
-            _hull_rows(body, planes, rho, results, groups, name, comps, level, out)
+    # The hulls depend on the plane (a contact joins only under water): the planes of
+    # one grouping are done together.
+    parts = {}
+    for i, p in enumerate(planes):
+        pieces = hull_pieces(body, p)
+        key = tuple(tuple((c, tuple(sh.tolist())) for c, sh in g) for g in pieces)
+        parts.setdefault(key, (pieces, []))[1].append(i)
+    for pieces, idx in parts.values():
+        groups = hull_components(body, pieces=pieces)
+        sub = [planes[i] for i in idx]
+        got = [[] for _ in idx]
+        level = all(np.allclose(p.normal, (0.0, 0.0, 1.0), rtol=0.0, atol=0.0) for p in sub)
+        res = None if results is None else [results[i] for i in idx]
+        # A hull of several keeps its own T_i; its body's keel is not the model's (an ama).
+        with (muted(KEEL_NOTE) if len(groups) > 1 else contextlib.nullcontext()):
+            for name, comps in groups:
+                _hull_rows(body, sub, rho, res, groups, name, comps, level, got)
+        for i, g in zip(idx, got):
+            out[i] = g
     return out
 
 
@@ -120,21 +136,22 @@ def _hull_rows(body, planes, rho, results, groups, name, comps, level, out):
     lo = np.array([s.min() for s in heights])
     hi = np.array([s.max() for s in heights])
     cut = np.nonzero((lo < 0.0) & (hi > 0.0))[0]
+    depth = -lo
     recs = {}
     if results is not None and len(groups) == 1 and all(
             float(h.x_ref) == float(xm) for h in results):
         for i in np.nonzero(lo < 0.0)[0]:
-            recs[int(i)] = _record(name, results[int(i)], -lo[i])
+            recs[int(i)] = _record(name, results[int(i)], depth[i])
     elif level and len(cut):
         z = np.array([planes[i].point[2] for i in cut])
         for i, h in zip(cut, upright_table(sub, z, rho=rho, x_ref=xm)):
-            recs[int(i)] = _record(name, h, -lo[i])
+            recs[int(i)] = _record(name, h, depth[i])
     for i in np.nonzero(lo < 0.0)[0]:
         i = int(i)
         if i not in recs:
             h = hydrostatics(sub, plane=planes[i], rho=rho, x_ref=xm,
                              allow_submerged=True)
-            recs[i] = _record(name, h, -lo[i])
+            recs[i] = _record(name, h, depth[i])
     for i, r in recs.items():
         out[i].append(r)
 
