@@ -620,3 +620,42 @@ def test_a_dry_bridge_deck_joins_no_hulls():
     assert [h["name"] for h in wet[0]["hulls"]] == ["port+stbd+deck"]
     assert [h["name"] for h in wet[1]["hulls"]] == ["port+deck", "stbd"]
 
+
+def test_each_hull_takes_its_draft_from_the_baseline_not_a_fin_tip():
+    """T_i of each hull is read from the baseline (z = 0) as the overall T: a keel fin
+    below it does not count (a demihull's C_B 1 on its draft, not 0.5 on the fin tip's),
+    on a single hull the per-hull record is the overall one, and an ama riding above
+    z = 0 keeps its own immersed depth (findingsE F5)."""
+    def fin(y):
+        return shapes.box(4.0, 0.1, 1.0, origin=(3.0, y, -1.0))
+    port = shapes.box(10.0, 2.0, 3.0, origin=(0, -3.0, 0))
+    stbd = shapes.box(10.0, 2.0, 3.0, origin=(0, 3.0, 0))
+    cat = Body([Component("p", "hull", *port), Component("pf", "hull", *fin(-3.0)),
+                Component("s", "hull", *stbd), Component("sf", "hull", *fin(3.0))])
+    bare = Body([Component("p", "hull", *port), Component("s", "hull", *stbd)])
+    attitudes = ((1.0, 0, 0), (1.5, 0, 0.5), (1.5, 5.0, 0))
+    for r0, r in zip(_rows(bare, attitudes), _rows(cat, attitudes)):
+        assert [h["name"] for h in r["hulls"]] == ["p+pf", "s+sf"]
+        for h0, h in zip(r0["hulls"], r["hulls"]):
+            assert h["draft"] == pytest.approx(h0["draft"], rel=1e-12)
+            assert h["cb"] == pytest.approx(h["volume"] / (h0["volume"] / h0["cb"]),
+                                            rel=1e-12)
+    r = _rows(cat, ((1.0, 0, 0),))[0]
+    assert r["hulls"][0]["draft"] == 1.0 and r["cb_criteria"] == pytest.approx(1.02)
+    one = Body([Component("hull", "hull", *port), Component("fin", "hull", *fin(-3.0))])
+    for r in _rows(one, ((1.0, 0, 0), (2.0, 0, 0))):
+        (h,) = r["hulls"]
+        assert h["name"] == "hull+fin" and h["draft"] == r["draft"]
+        for k in ("cb", "cm", "cwp"):
+            assert h[k] == pytest.approx(r[k], rel=1e-12), k
+    # A trimaran: the amas' keels at z = 0.6, above the main hull's at z = 0.
+    main = shapes.box(10.0, 4.0, 3.0)
+    tri = Body([Component("main", "hull", *main)]
+               + [Component(n, "hull", *shapes.box(8.0, 1.0, 2.0, origin=(1.0, y, 0.6)))
+                  for n, y in (("ap", -5.0), ("as", 5.0))])
+    r = _rows(tri, ((1.0, 0, 0),))[0]
+    assert [(h["name"], h["draft"]) for h in r["hulls"]] == [
+        ("main", 1.0), ("ap", pytest.approx(0.4, rel=1e-12)),
+        ("as", pytest.approx(0.4, rel=1e-12))]
+    assert [h["cb"] for h in r["hulls"]] == pytest.approx([1.0, 1.0, 1.0], rel=1e-12)
+

@@ -8,8 +8,9 @@ no hull. Per hull (one wet hull component at the condition's waterplane):
     C_M = A_M,i / (B_i T_i),     C_P = ∇_i / (A_M,i L_i) = C_B / C_M,
 
 with L_i, B_i the hull's own waterline length and breadth (along the plane's axes), T_i
-the depth of its deepest wet point below the waterplane and A_M,i its submerged section
-at its own mid-length. Hull
+the depth of its deepest wet point below the waterplane, a point below the baseline
+(:func:`~trihydro.hydro.form.keel_level`) taken as on it (a keel fin does not count, as
+in the overall T), and A_M,i its submerged section at its own mid-length. Hull
 components that touch under water at the plane (coincident faces facing each other: a
 bottom and its topside, a bulb on its hull) are one hull, named by their names joined
 with "+" (:func:`hull_groups`), so that splitting a hull into touching parts changes no
@@ -28,6 +29,7 @@ import numpy as np
 
 from ..errors import muted, note
 from ..hydro.body import Body
+from ..hydro.dry import heights
 from ..hydro.form import KEEL_NOTE, above_one, keel_level
 from ..hydro.kernel import RHO_SEA, hydrostatics, upright_table
 
@@ -136,7 +138,7 @@ def _hull_rows(body, planes, rho, results, groups, name, comps, level, out):
     lo = np.array([s.min() for s in heights])
     hi = np.array([s.max() for s in heights])
     cut = np.nonzero((lo < 0.0) & (hi > 0.0))[0]
-    depth = -lo
+    depth = _depths(body, planes, lo, verts)
     recs = {}
     if results is not None and len(groups) == 1 and all(
             float(h.x_ref) == float(xm) for h in results):
@@ -154,6 +156,26 @@ def _hull_rows(body, planes, rho, results, groups, name, comps, level, out):
             recs[i] = _record(name, h, depth[i])
     for i, r in recs.items():
         out[i].append(r)
+
+
+def _depths(body, planes, lo, verts):
+    """T_i of one hull at each plane: the depth of its deepest wet point, a point below
+    the baseline (:func:`keel_level`: z = 0, or the model's keel above it) taken up to
+    it, as the overall T is read from it: a fin, skeg or dome below the baseline does not
+    count, and an ama riding above it keeps its own depth. A plane that does not face up,
+    or that wets only what is below the baseline, takes the deepest wet point itself."""
+    out = -np.asarray(lo, float)
+    z0 = keel_level(body)
+    below = verts[:, 2] < z0
+    if not below.any():
+        return out
+    up = verts.copy()
+    up[below, 2] = z0
+    for i, p in enumerate(planes):
+        t = -float(heights(up, p).min())
+        if float(p.normal[2]) > 1e-9 and t > 0.0:
+            out[i] = min(out[i], t)
+    return out
 
 
 def _main_hull(hulls):
