@@ -659,3 +659,22 @@ def test_each_hull_takes_its_draft_from_the_baseline_not_a_fin_tip():
         ("as", pytest.approx(0.4, rel=1e-12))]
     assert [h["cb"] for h in r["hulls"]] == pytest.approx([1.0, 1.0, 1.0], rel=1e-12)
 
+
+def test_slender_amas_are_hulls_and_rudders_appendages():
+    """An appendage is thin and short: slender amas (4 % of the main hull's breadth, its
+    full length) set B_WL, and get no note; two rudder blades are left out, and their
+    note speaks of them in the plural (findingsE F11)."""
+    main = shapes.box(100.0, 16.0, 8.0)
+    amas = [Component(n, "hull", *shapes.box(100.0, 0.64, 4.0, origin=(0.0, y, 0.0)))
+            for n, y in (("ap", -12.0), ("as", 12.0))]
+    tri = Body([Component("main", "hull", *main)] + amas)
+    h = hydrostatics(tri, draft=2.0)
+    assert h.bwl == pytest.approx(24.64, rel=1e-12) and h.lwl == 100.0
+    assert not any("narrower" in m for m in h.notes)
+    rudders = [Component(n, "hull", *shapes.box(2.0, 0.3, 4.0, origin=(-2.0, y, 0.0)))
+               for n, y in (("rp", -4.0), ("rs", 4.0))]
+    h = hydrostatics(Body([Component("main", "hull", *main)] + amas + rudders), draft=2.0)
+    assert h.bwl == pytest.approx(24.64, rel=1e-12) and h.lwl == 100.0
+    assert any('component "rp" and component "rs" are narrower (their y extents) than 5 % '
+               "of the broadest hull: appendages (rudder blades, struts); their waterlines "
+               "are left out of L_WL and B_WL" in m for m in h.notes), h.notes

@@ -12,7 +12,8 @@ bridge deck on two demihulls).
 
 The waterline's length and breadth (L_WL, B_WL, and the default AP and FP) are those of
 the hull proper. A shell narrower (its y extent) than :data:`SLIVER` of the broadest
-shell is an appendage (a rudder blade, a skeg, a strut, a fin crossing the water):
+shell and shorter (x extent) than :data:`SHORT` of the longest is an appendage (a rudder
+blade, a skeg, a fin crossing the water; a slender outrigger or a SWATH strut is long):
 :func:`waterline_keep` leaves its waterline out of those extents (its volume, waterplane
 area and inertia still count). A plane that wets only appendages keeps them.
 """
@@ -24,9 +25,13 @@ from ..errors import note
 from ..geometry.contact import contact_patch, touch_groups, triangle_areas, wet_areas
 from .dry import heights
 
-#: A shell whose breadth (y extent) is below this fraction of the broadest shell's is an
-#: appendage: its waterline sets neither L_WL nor B_WL nor the default AP/FP.
+#: A shell whose breadth (y extent) is below this fraction of the broadest shell's, and
+#: whose length is below :data:`SHORT` of the longest's, is an appendage: its waterline
+#: sets neither L_WL nor B_WL nor the default AP/FP.
 SLIVER = 0.05
+#: An appendage is short too: a slender outrigger or a SWATH strut, as long as the hull,
+#: is a hull.
+SHORT = 0.25
 
 
 def shell_offsets(body):
@@ -146,18 +151,20 @@ def hull_pieces(body, plane=None):
 
 def sliver_shells(body):
     """Which shells (body numbering) are appendages: a breadth (y extent) below
-    :data:`SLIVER` of the broadest shell's (bool array, cached)."""
+    :data:`SLIVER` of the broadest shell's and a length (x extent) below :data:`SHORT`
+    of the longest's (bool array, cached)."""
     thin = body.__dict__.get("_sliver_shells")
     if thin is None:
         S = int(shell_offsets(body)[-1])
-        y = body.vertices[:, 1]
         vs = vertex_shells(body)
-        lo = np.full(S, np.inf)
-        hi = np.full(S, -np.inf)
-        np.minimum.at(lo, vs, y)
-        np.maximum.at(hi, vs, y)
-        b = np.where(hi >= lo, hi - lo, 0.0)
-        thin = b < SLIVER * b.max() if S > 1 else np.zeros(S, bool)
+        lo = np.full((S, 2), np.inf)
+        hi = np.full((S, 2), -np.inf)
+        np.minimum.at(lo, vs, body.vertices[:, :2])
+        np.maximum.at(hi, vs, body.vertices[:, :2])
+        ext = np.where(hi >= lo, hi - lo, 0.0)
+        lx, b = ext[:, 0], ext[:, 1]
+        thin = ((b < SLIVER * b.max()) & (lx < SHORT * lx.max()) if S > 1
+                else np.zeros(S, bool))
         body.__dict__["_sliver_shells"] = thin
     return thin
 
@@ -212,12 +219,17 @@ def note_slivers(body, notes, slivers):
     """The note on the appendages :func:`waterline_keep` left out of L_WL and B_WL
     (``slivers``: their shells), the same at every plane."""
     names = sorted({shell_name(body, s) for s in slivers})
-    note(notes, "%s: %s is narrower (its y extent) than %g %% of the broadest hull: an "
-         "appendage (a rudder blade, a strut); its waterline is left out of L_WL and B_WL "
-         "(so of MCT and the form coefficients) and of the default AP and FP, its volume "
-         "counts"
-         % (body.source or "model", " and ".join(names[:4]) + (" ..." if len(names) > 4
-                                                              else ""), 100 * SLIVER))
+    what = " and ".join(names[:4]) + (" ..." if len(names) > 4 else "")
+    if len(names) == 1:
+        note(notes, "%s: %s is narrower (its y extent) than %g %% of the broadest hull: an "
+             "appendage (a rudder blade, a strut); its waterline is left out of L_WL and "
+             "B_WL (so of MCT and the form coefficients) and of the default AP and FP, its "
+             "volume counts" % (body.source or "model", what, 100 * SLIVER))
+    else:
+        note(notes, "%s: %s are narrower (their y extents) than %g %% of the broadest hull: "
+             "appendages (rudder blades, struts); their waterlines are left out of L_WL and "
+             "B_WL (so of MCT and the form coefficients) and of the default AP and FP, their "
+             "volumes count" % (body.source or "model", what, 100 * SLIVER))
 
 
 def hull_components(body, plane=None, pieces=None):
