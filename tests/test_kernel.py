@@ -223,15 +223,18 @@ def test_split_into_touching_components_changes_no_coefficient(axis):
         a = shapes.box(10.0, 4.0, 1.0, n=(2, 2, 1))
         b = shapes.box(10.0, 4.0, 2.0, origin=(0, 0, 1.0), n=(3, 1, 2))
     split = Body([Component("lower", "hull", *a), Component("upper", "hull", *b)])
-    planes = [Plane.from_draft(d, heel, trim, 5.0)
-              for d, heel, trim in ((1.0, 0, 0), (1.0, 5.0, 0), (2.0, 20.0, 3.0),
-                                    (0.5, 0, 0), (2.5, 0, 0))]
+    attitudes = ((1.0, 0, 0), (1.0, 5.0, 0), (2.0, 20.0, 3.0), (0.5, 0, 0), (2.5, 0, 0))
+    planes = [Plane.from_draft(d, heel, trim, 5.0) for d, heel, trim in attitudes]
     rows = []
     for body in (whole, split):
         res = [hydrostatics(body, plane=p, x_ref=5.0) for p in planes]
         rows.append(add_hull_coefficients(body, [h.as_row() for h in res], res))
-    for r0, r1 in zip(*rows):
-        assert len(r1["hulls"]) == 1 and r1["hulls"][0]["name"] == "lower+upper"
+    # The upper part joins where the contact (z = 1) is under water, not at or above it
+    # (level at draft 1 or 0.5: the upper part is dry, a hull of its own with no record).
+    joined = [axis == "x" or heel != 0 or d > 1.0 for d, heel, _ in attitudes]
+    for r0, r1, j in zip(*rows, joined):
+        assert len(r1["hulls"]) == 1
+        assert r1["hulls"][0]["name"] == ("lower+upper" if j else "lower")
         for k in ("cb", "cm", "cp", "cwp", "cb_criteria"):
             assert r1[k] == pytest.approx(r0[k], rel=1e-11), k
         for k in ("volume", "lwl", "bwl", "draft", "cb", "cm", "cp", "cwp"):
@@ -607,3 +610,100 @@ def test_a_model_far_off_the_centreplane_keeps_its_digits():
     for q in ("volume", "it", "il", "awp"):
         assert getattr(sb, q) == pytest.approx(getattr(sa, q), rel=1e-9), q
     np.testing.assert_allclose(sb.cob - shift, sa.cob, rtol=0, atol=2e-9)
+
+
+def _rows(body, attitudes, x_ref=5.0):
+    from trihydro.stability.coefficients import add_hull_coefficients
+    res = [hydrostatics(body, plane=Plane.from_draft(d, heel, trim, x_ref), x_ref=x_ref)
+           for d, heel, trim in attitudes]
+    return add_hull_coefficients(body, [h.as_row() for h in res], res)
+
+
+def test_a_dry_bridge_deck_joins_no_hulls():
+    """The hulls are the separate bodies in the water: a bridge deck touching both
+    demihulls above the waterline joins nothing, and (dry) has no record; every per-hull
+    record, the weather criterion's C_B and the notes are those of the catamaran without
+    it (findingsE F6). A plane that wets the contact joins them."""
+    port = shapes.box(10.0, 2.0, 3.0, origin=(0, -3.0, 0), n=(2, 1, 1))
+    stbd = shapes.box(10.0, 2.0, 3.0, origin=(0, 3.0, 0), n=(1, 2, 1))
+    deck = shapes.box(10.0, 8.0, 1.0, origin=(0, 0, 3.0), n=(3, 4, 1))
+    bare = Body([Component("port", "hull", *port), Component("stbd", "hull", *stbd)])
+    decked = Body([Component("port", "hull", *port), Component("stbd", "hull", *stbd),
+                   Component("deck", "hull", *deck)])
+    assert decked.touching_shells
+    attitudes = ((1.0, 0, 0), (1.0, 5.0, 0), (1.5, 10.0, 2.0), (2.5, 0, 0), (3.0, 0, 0))
+    r0s, r1s = _rows(bare, attitudes), _rows(decked, attitudes)
+    for r0, r1 in zip(r0s, r1s):
+        assert [h["name"] for h in r1["hulls"]] == ["port", "stbd"]
+        for h0, h1 in zip(r0["hulls"], r1["hulls"]):
+            for k in ("volume", "lwl", "bwl", "draft", "waterplane_area", "midship_area",
+                      "cb", "cm", "cp", "cwp"):
+                assert h1[k] == pytest.approx(h0[k], rel=1e-11), k
+        assert r1["cb_criteria"] == pytest.approx(r0["cb_criteria"], rel=1e-11)
+        assert r1["cb_criteria_from"] == r0["cb_criteria_from"] == 'hull "port"'
+        assert r1["coefficient_notes"][0].startswith("2 hulls in the water")
+    assert r1s[0]["cb_criteria"] == pytest.approx(1.0, rel=1e-12)
+    # At draft 3.5 the deck's underside is wet, the three are one hull; heeled 20 deg at
+    # draft 3 only its contact with the low demihull is.
+    wet = _rows(decked, [(3.5, 0, 0), (3.0, 20.0, 0)])
+    assert [h["name"] for h in wet[0]["hulls"]] == ["port+stbd+deck"]
+    assert [h["name"] for h in wet[1]["hulls"]] == ["port+deck", "stbd"]
+
+
+def test_each_hull_takes_its_draft_from_the_baseline_not_a_fin_tip():
+    """T_i of each hull is read from the baseline (z = 0) as the overall T: a keel fin
+    below it does not count (a demihull's C_B 1 on its draft, not 0.5 on the fin tip's),
+    on a single hull the per-hull record is the overall one, and an ama riding above
+    z = 0 keeps its own immersed depth (findingsE F5)."""
+    def fin(y):
+        return shapes.box(4.0, 0.1, 1.0, origin=(3.0, y, -1.0))
+    port = shapes.box(10.0, 2.0, 3.0, origin=(0, -3.0, 0))
+    stbd = shapes.box(10.0, 2.0, 3.0, origin=(0, 3.0, 0))
+    cat = Body([Component("p", "hull", *port), Component("pf", "hull", *fin(-3.0)),
+                Component("s", "hull", *stbd), Component("sf", "hull", *fin(3.0))])
+    bare = Body([Component("p", "hull", *port), Component("s", "hull", *stbd)])
+    attitudes = ((1.0, 0, 0), (1.5, 0, 0.5), (1.5, 5.0, 0))
+    for r0, r in zip(_rows(bare, attitudes), _rows(cat, attitudes)):
+        assert [h["name"] for h in r["hulls"]] == ["p+pf", "s+sf"]
+        for h0, h in zip(r0["hulls"], r["hulls"]):
+            assert h["draft"] == pytest.approx(h0["draft"], rel=1e-12)
+            assert h["cb"] == pytest.approx(h["volume"] / (h0["volume"] / h0["cb"]),
+                                            rel=1e-12)
+    r = _rows(cat, ((1.0, 0, 0),))[0]
+    assert r["hulls"][0]["draft"] == 1.0 and r["cb_criteria"] == pytest.approx(1.02)
+    one = Body([Component("hull", "hull", *port), Component("fin", "hull", *fin(-3.0))])
+    for r in _rows(one, ((1.0, 0, 0), (2.0, 0, 0))):
+        (h,) = r["hulls"]
+        assert h["name"] == "hull+fin" and h["draft"] == r["draft"]
+        for k in ("cb", "cm", "cwp"):
+            assert h[k] == pytest.approx(r[k], rel=1e-12), k
+    # A trimaran: the amas' keels at z = 0.6, above the main hull's at z = 0.
+    main = shapes.box(10.0, 4.0, 3.0)
+    tri = Body([Component("main", "hull", *main)]
+               + [Component(n, "hull", *shapes.box(8.0, 1.0, 2.0, origin=(1.0, y, 0.6)))
+                  for n, y in (("ap", -5.0), ("as", 5.0))])
+    r = _rows(tri, ((1.0, 0, 0),))[0]
+    assert [(h["name"], h["draft"]) for h in r["hulls"]] == [
+        ("main", 1.0), ("ap", pytest.approx(0.4, rel=1e-12)),
+        ("as", pytest.approx(0.4, rel=1e-12))]
+    assert [h["cb"] for h in r["hulls"]] == pytest.approx([1.0, 1.0, 1.0], rel=1e-12)
+
+
+def test_slender_amas_are_hulls_and_rudders_appendages():
+    """An appendage is thin and short: slender amas (4 % of the main hull's breadth, its
+    full length) set B_WL, and get no note; two rudder blades are left out, and their
+    note speaks of them in the plural (findingsE F11)."""
+    main = shapes.box(100.0, 16.0, 8.0)
+    amas = [Component(n, "hull", *shapes.box(100.0, 0.64, 4.0, origin=(0.0, y, 0.0)))
+            for n, y in (("ap", -12.0), ("as", 12.0))]
+    tri = Body([Component("main", "hull", *main)] + amas)
+    h = hydrostatics(tri, draft=2.0)
+    assert h.bwl == pytest.approx(24.64, rel=1e-12) and h.lwl == 100.0
+    assert not any("narrower" in m for m in h.notes)
+    rudders = [Component(n, "hull", *shapes.box(2.0, 0.3, 4.0, origin=(-2.0, y, 0.0)))
+               for n, y in (("rp", -4.0), ("rs", 4.0))]
+    h = hydrostatics(Body([Component("main", "hull", *main)] + amas + rudders), draft=2.0)
+    assert h.bwl == pytest.approx(24.64, rel=1e-12) and h.lwl == 100.0
+    assert any('component "rp" and component "rs" are narrower (their y extents) than 5 % '
+               "of the broadest hull: appendages (rudder blades, struts); their waterlines "
+               "are left out of L_WL and B_WL" in m for m in h.notes), h.notes
