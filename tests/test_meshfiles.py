@@ -86,54 +86,6 @@ def _lines(text):
     return _ascii_lines(found) if found else None
 
 
-def _fast(text):
-    """The blanking path's corners (3F, 3) of one ASCII block, or None."""
-    from trihydro.io.meshfiles import _ascii_fast, _facets
-    found = _facets(text)
-    return _ascii_fast(found) if found else None
-
-
-@pytest.mark.parametrize("fmt,sep,indent,eol", [
-    ("%.6g", " ", " ", "\n"),            # some numbers with exponents (1e-07), most without
-    ("%.3f", " ", " ", "\n"),            # no exponent at all
-    ("%.6e", " ", "  ", "\n"),           # every number with one
-    ("%.17G", "\t", "\t", "\r\n"),       # upper-case exponents, tabs, CR LF
-    ("%r", " ", "", "\n"),               # no indent; repr (1e-07, -0.0)
-    ("%.0e", "  ", "", "\n"),            # 3e+00 and the like
-])
-def test_ascii_fast_path_reads_what_the_careful_path_reads(fmt, sep, indent, eol):
-    text = _ascii_text(fmt, sep, indent, eol)
-    fast = _fast(text)
-    assert fast is not None
-    ref = _careful(text)
-    assert fast.shape == ref.shape and np.array_equal(fast.view(np.uint64), ref.view(np.uint64))
-
-
-@pytest.mark.parametrize("old,new", [
-    (b"vertex 0.5", b"vertex 0.5a"),          # a letter glued to a number
-    (b"vertex 0.5", b"vertex nan"),           # not a finite number
-    (b"vertex 0.5", b"vertex e5"),            # an exponent with no number
-    (b"vertex 0.5", b"vertex 0.5e"),          # a number with no exponent
-    (b"vertex 0.5", b"vertex 0.5,"),          # punctuation
-    (b"outer loop", b"outer lop"),            # a keyword misspelt
-    (b"outer loop", b"inner loop"),
-    (b"vertex", b"vertx"),
-    (b"endloop", b"endloop endloop"),
-    (b"vertex 0.5", b"vertex 0.5 1"),         # a number too many
-])
-def test_ascii_fast_path_refuses_anything_else(old, new):
-    for fmt in ("%.6g", "%.3f", "%.6e"):
-        text = _ascii_text(fmt)
-        # Put the change in the middle (a number 0.5 is made there if none is).
-        mid = text.find(b"vertex", len(text) // 2)
-        line_end = text.find(b"\n", mid)
-        if old.startswith(b"vertex 0.5"):
-            text = text[:mid] + b"vertex 0.5 0.25 0.125" + text[line_end:]
-        i = text.find(old, mid if old.startswith(b"vertex") else text.rfind(old, 0, mid))
-        bad = text[:i] + new + text[i + len(old):]
-        assert _fast(bad) is None, (fmt, old, new)
-
-
 def _careful_welded(text):
     from trihydro.io.meshfiles import _weld64
     v, f = _weld64(_careful(text))
@@ -708,3 +660,64 @@ def test_mirror_is_refused_for_a_model_that_is_not_a_3dm(tmp_path, ext):
                                 ".3dm model only; mirror this %s in the CAD program (or give "
                                 "the whole hull)" % (p, ext.upper()))
     assert run_cli("hydrostatics", p, "--draft", 1, "--no-mirror").returncode == 0
+
+
+def _read_text(tmp_path, text, name="t.stl"):
+    p = tmp_path / name
+    p.write_bytes(text)
+    return read_stl(str(p))
+
+
+@pytest.mark.parametrize("change,message", [
+    # Four numbers: the careful path took the first three (9, 1, 2) in silence.
+    ((b"vertex 0.5 0.25 0.125", b"vertex 9 1 2 3"),
+     "line 4: a vertex line must hold the keyword and three numbers, on one line"),
+    # Two numbers and the third on the next line: numbers ran across lines.
+    ((b"vertex 0.5 0.25 0.125", b"vertex 9 1\n2"),
+     "line 4: a vertex line must hold the keyword and three numbers, on one line"),
+    # A normal of two numbers once lent the vertex line's fourth to the normal.
+    ((b"facet normal", b"facet normal 0 0\n  dummy"), None),
+    ((b"vertex 0.5 0.25 0.125", b"vertex 1_0 0 0"), "line 4: '1_0' is not a number"),
+    ((b"vertex 0.5 0.25 0.125", b"vertex 0x10 0 0"), "line 4: '0x10' is not a number"),
+    ((b"vertex 0.5 0.25 0.125", b"vertex 1e 0 0"), "line 4: '1e' is not a number"),
+])
+def test_ascii_stl_vertex_lines_are_the_keyword_and_three_numbers(tmp_path, change, message):
+    v, f = shapes.box(2, 2, 2)
+    text = trimesh.Trimesh(v, f, process=False).export(file_type="stl_ascii").encode()
+    lines = text.split(b"\n")
+    k = next(i for i, ln in enumerate(lines) if ln.strip().startswith(b"vertex"))
+    lines[k] = b"vertex 0.5 0.25 0.125"
+    assert k == 3
+    text = b"\n".join(lines)
+    old, new = change
+    if message is None:
+        # The normal's two numbers with a fourth vertex number: refused, not shifted.
+        text = text.replace(b"vertex 0.5 0.25 0.125", b"vertex 9 1 2 3", 1)
+        message = "a vertex line must hold the keyword and three numbers"
+        old, new = b"dummy", b""
+    text = text.replace(old, new, 1)
+    with pytest.raises(TrihydroError) as e:
+        _read_text(tmp_path, text)
+    assert message in str(e.value)
+
+
+def test_ascii_stl_bad_number_is_named_on_its_own_line(tmp_path):
+    # The line was found by searching for the token's text: '-' after a '-1', and an 'e'
+    # in "facet", named earlier lines.
+    text = (b"solid s\nfacet normal 0 0 1\nouter loop\nvertex -1 0 0\nvertex 0 - 0\n"
+            b"vertex 0 1 0\nendloop\nendfacet\nendsolid s\n")
+    with pytest.raises(TrihydroError, match=r"line 5: '-' is not a number"):
+        _read_text(tmp_path, text)
+    with pytest.raises(TrihydroError, match=r"line 6: 'e' is not a number"):
+        _read_text(tmp_path, text.replace(b"vertex 0 - 0", b"vertex 0 0 0")
+                   .replace(b"vertex 0 1 0", b"vertex 0 e 0"))
+
+
+def test_ascii_stl_facets_on_one_line_are_still_read(tmp_path):
+    text = _ascii_text("%.6g")
+    one = text.replace(b"\n  outer loop\n   vertex", b" outer loop vertex") \
+        .replace(b"\n   vertex", b" vertex").replace(b"\n  endloop\n endfacet", b" endloop endfacet")
+    assert one.count(b"\n") < text.count(b"\n") // 3
+    (_, va, fa), = _read_text(tmp_path, text, "a.stl")
+    (_, vb, fb), = _read_text(tmp_path, one, "b.stl")
+    assert np.array_equal(va, vb) and np.array_equal(fa, fb)

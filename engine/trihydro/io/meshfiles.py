@@ -8,9 +8,8 @@ STL is read without trimesh (and so without importing scipy): a binary STL is on
 ``np.frombuffer`` over its 50-byte records (the file mapped into memory, not copied); in an
 ASCII STL, each ``solid`` block becomes one part. A block written one keyword to a line
 has its ``vertex`` lines welded on their text and only the distinct ones parsed, by one
-``np.fromstring``; another well-formed block has its keywords blanked by one
-``bytes.translate`` and all its numbers parsed at once; any other is read by a regular
-expression over its ``vertex`` lines (which names a bad line).
+``np.fromstring``; any other is read by a regular expression over its ``vertex`` lines,
+each the keyword and exactly three numbers (a bad line is named).
 Triangle soups are welded on the bit patterns of their coordinates (float32 for binary,
 float64 for ASCII).
 """
@@ -31,7 +30,15 @@ assert STL_RECORD.itemsize == 50
 
 # The careful path reads the keywords in any case (SOLID, FACET NORMAL, VERTEX, as some
 # exporters write them); the fast paths take the lower-case layout only.
-_VERTEX = re.compile(rb"^[ \t]*vertex[ \t]+(\S+)[ \t]+(\S+)[ \t]+(\S+)", re.M | re.I)
+# A vertex: the keyword and exactly three words, then the end of its line or the next
+# keyword (a facet written on one line); every vertex keyword must begin one.
+_VERTEX = re.compile(rb"(?<!\S)vertex[ \t]+(\S+)[ \t]+(\S+)[ \t]+(\S+)"
+                     rb"(?=[ \t]*(?:\r?\n|\r|\Z)|[ \t]+(?:vertex|endloop)(?!\S))", re.I)
+_VERTEX_KEY = re.compile(rb"(?<!\S)vertex(?!\S)", re.I)
+#: A number as an STL writes it: decimal, with an optional exponent (nan and inf too, for
+#: the finite check to name); not 1_0, 0x10 or 1e, which float() would take or half take.
+_NUMBER = re.compile(rb"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf(?:inity)?|nan)",
+                     re.I)
 _FACET = re.compile(rb"^[ \t]*facet\b", re.M | re.I)
 _ENDSOLID = re.compile(rb"endsolid", re.I)
 #: The UTF-8 byte-order mark that Windows tools put before an ASCII STL's 'solid'.
@@ -155,13 +162,20 @@ def _ascii(path, data, name):
         if welded is not None:
             parts.append((label,) + welded)
             continue
-        raw = _ascii_fast(found) if found else None
-        if raw is not None:
-            _check_finite(path, raw, "triangle", 3)
-            v, f = _weld64(raw)
-            parts.append((label, v, f.reshape(-1, 3)))
-            continue
-        nums = _VERTEX.findall(block)
+        found = list(_VERTEX.finditer(block))
+        keys = [m.start() for m in _VERTEX_KEY.finditer(block)]
+        line0 = data[:pos].count(b"\n") + 1
+        if len(found) != len(keys):
+            at = sorted(set(keys) - {m.start() for m in found})[0]
+            raise TrihydroError("%s: line %d: a vertex line must hold the keyword and three "
+                                "numbers, on one line" % (path, line0 + block.count(b"\n", 0, at)))
+        for m in found:
+            for g in (1, 2, 3):
+                if not _NUMBER.fullmatch(m.group(g)):
+                    raise TrihydroError("%s: line %d: %r is not a number (in a vertex line)"
+                                        % (path, line0 + block.count(b"\n", 0, m.start(g)),
+                                           m.group(g).decode("latin-1")))
+        nums = [m.groups() for m in found]
         nfacet = len(_FACET.findall(block))
         if not nums:
             if len(starts) == 1:
@@ -173,13 +187,7 @@ def _ascii(path, data, name):
                 "%s: corrupt ASCII STL%s: %d vertex lines for %d facets (3 each); the file may "
                 "be truncated" % (path, ' (solid "%s")' % sname if sname else "", len(nums),
                                   nfacet))
-        try:
-            raw = np.array(nums, dtype=np.bytes_).astype(np.float64)
-        except ValueError:
-            bad = _first_bad_number(nums)
-            line = data[:pos].count(b"\n") + block[:block.find(bad)].count(b"\n") + 1
-            raise TrihydroError("%s: line %d: %r is not a number (in a vertex line)"
-                                % (path, line, bad.decode("latin-1")))
+        raw = np.array(nums, dtype=np.bytes_).astype(np.float64)
         _check_finite(path, raw, "triangle", 3)
         # ASCII numbers are decimal: weld on the float64 values as written.
         v, f = _weld64(raw)
@@ -194,27 +202,12 @@ def _ascii(path, data, name):
 #: Bytes that are not ASCII letters (deleted to leave the letters of a block).
 _NOT_LETTERS = bytes(c for c in range(256) if not chr(c).isascii() or not chr(c).isalpha())
 #: The letters of one facet with the e's left out ("facet normal", "outer loop", "vertex"
-#: three times, "endloop", "endfacet"), and how many e's those keywords hold.
+#: three times, "endloop", "endfacet").
 _FACET_LETTERS = b"factnormaloutrloopvrtxvrtxvrtxndloopndfact"
-_FACET_E = 11
-
-
-def _blanking(keep):
-    """A bytes.translate table: letters (but ``keep``) and whitespace to spaces."""
-    t = bytearray(range(256))
-    for c in range(256):
-        if (chr(c).isascii() and chr(c).isalpha() and bytes([c]) not in keep) \
-                or c in b"\t\n\r\v\f":
-            t[c] = 32
-    return bytes(t)
-
-
-_BLANK_ALL = _blanking(b"")
-_BLANK_BUT_E = _blanking(b"eE")
 
 
 def _facets(block):
-    """(body, number of facets, letters) of one ``solid`` block whose letters, the e's
+    """(body, number of facets) of one ``solid`` block whose letters, the e's
     left out, spell ``facet normal``, ``outer loop``, ``vertex`` three times, ``endloop``,
     ``endfacet`` for each facet, in that order (the body is the text between the solid
     line and ``endsolid``); else None."""
@@ -223,12 +216,11 @@ def _facets(block):
     if nl < 0 or stop < nl:
         return None
     body = block[nl + 1:stop]
-    letters = body.translate(None, _NOT_LETTERS)
-    plain = letters.translate(None, b"eE")
+    plain = body.translate(None, _NOT_LETTERS).translate(None, b"eE")
     nfacet = len(plain) // len(_FACET_LETTERS)
     if not nfacet or plain != _FACET_LETTERS * nfacet:
         return None
-    return body, nfacet, letters
+    return body, nfacet
 
 
 #: Bytes of a vertex line: its keyword, numbers and blanks.
@@ -253,9 +245,9 @@ def _ascii_lines(found):
     bad number; numpy 1 stops there with a warning, so a line ``0 0 0`` is parsed after
     the last, which a bad last number would leave unread). The facet normals are not
     read, as on the careful path. ``found`` is :func:`_facets` of the block. Anything
-    else returns None, for :func:`_ascii_fast`.
+    else returns None, for the careful path.
     """
-    body, nfacet = found[:2]
+    body, nfacet = found
     lines = body.split(b"\n")
     if len(lines) != 7 * nfacet + 1 or lines[-1].strip():
         return None
@@ -297,41 +289,6 @@ def _ascii_lines(found):
         return None                         # the careful path names the first
     v, fu = _weld64(nums)
     return v, fu[ids].reshape(-1, 3)
-
-
-def _ascii_fast(found):
-    """The vertices of one well-formed ``solid`` block, shape (3F, 3), or None.
-
-    The keywords are blanked and every number is parsed at once (``np.fromstring``, the
-    same values as the careful path). ``found`` is :func:`_facets` of the block: its
-    letters, the e's left out, spell ``facet normal``, ``outer loop``, ``vertex`` three
-    times, ``endloop``, ``endfacet`` for each facet, in that order. A few passes over the
-    bytes decide that nothing else is there: every other e must be an exponent (inside a
-    number, so not after a blank); and the numbers must be 12 per facet. Anything else
-    returns None, for the careful path.
-    """
-    body, nfacet, letters = found
-    n_exp = letters.count(b"e") - _FACET_E * nfacet      # lowercase e's of exponents
-    if n_exp < 0:
-        return None
-    if n_exp == 0 and b"E" not in letters:
-        text = body.translate(_BLANK_ALL)
-    else:
-        # Keyword e's follow a blank once the other letters are blanks; an exponent's
-        # follows a digit or a point.
-        text = body.translate(_BLANK_BUT_E).replace(b" e", b"  ")
-        if text.count(b"e") != n_exp:
-            return None
-    import warnings
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        try:
-            nums = np.fromstring(text, dtype=np.float64, sep=" ")
-        except ValueError:
-            return None
-    if len(nums) != 12 * nfacet:
-        return None
-    return nums.reshape(nfacet, 4, 3)[:, 1:].reshape(-1, 3)
 
 
 def _first_bad_number(nums):
