@@ -337,9 +337,11 @@ def test_booklet_tables_print_the_fluids_the_equilibrium_used(booklet):
     assert (c.summary["lcg"], c.summary["kg_v"]) == (load["lcg"], load["kg_v"])
 
 
-INJECT = ('[meta]\nname = "=1+2"\n[lightship]\nmass = 1400\ncog = [35.78, 0, 7.50]\n'
-          '[items."=HYPERLINK(\\"http://x\\",\\"click\\")"]\nmass = 5\ncog = [30, 0, 8]\n'
-          '[items."@SUM(1)"]\nmass = 1\ncog = [30, 0, 8]\n')
+INJECT = ('[meta]\nname = "=1+2"\n[lightship]\nmass = 4000\ncog = [40, 0, 4]\n'
+          '[items."=HYPERLINK(\\"http://x\\",\\"click\\")"]\nmass = 5\ncog = [30, 0, 6]\n'
+          '[items."@SUM(1)"]\nmass = 1\ncog = [30, 0, 6]\n')
+#: A quick model for the tests of the booklet's form (a payload, 80 x 16 x 8 m barge).
+BARGE = os.path.join(ROOT, "samples", "damage_barge.json")
 
 
 def test_xlsx_text_beginning_with_an_equals_sign_is_text_not_a_formula(tmp_path, capsys):
@@ -350,8 +352,8 @@ def test_xlsx_text_beginning_with_an_equals_sign_is_text_not_a_formula(tmp_path,
     cond = tmp_path / "inj.toml"
     cond.write_text(INJECT)
     out = tmp_path / "inj.xlsx"
-    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:10",
-                 "--lkg-displacements", "1500", "-o", str(out)]) == 0
+    assert main(["report", BARGE, "--loading", str(cond), "--heel", "0:90:10",
+                 "--lkg-displacements", "4500", "-o", str(out)]) == 0
     capsys.readouterr()
     wb = openpyxl.load_workbook(str(out))
     texts, numbers = [], 0
