@@ -57,7 +57,7 @@ def above_one(body, volume, c):
     The volume's round-off is about ε·size³ (moments about the model's middle), so at a
     vanishing draft (1e-9 m on a 10 m box, C_B = 1.00000008) it is not the hull's shape.
     """
-    size = float(np.ptp(body.vertices, axis=0).max()) or 1.0
+    size = float((body.hi - body.lo).max()) or 1.0          # the box, not the vertices
     tol = 1e-9 + 64.0 * np.finfo(float).eps * size ** 3 / max(abs(float(volume)), 1e-300)
     return c > 1.0 + tol
 
@@ -75,7 +75,7 @@ def note_coefficients(body, h, cb, cm):
     """Say why a form coefficient is above 1 (T is taken from z = 0, the baseline)."""
     what = ("cb = %s" % _above_one(cb)) if cb > 1 else ("cm = %s" % _above_one(cm))
     z0 = keel_level(body)
-    if body.lo[2] < -1e-9 * max(1.0, float(np.ptp(body.vertices[:, 2]))):
+    if body.lo[2] < -1e-9 * max(1.0, float(body.hi[2] - body.lo[2])):
         why = ("the coefficients take T from z = 0 (the baseline), and this model reaches "
                "z = %.4g m, below it: is z = 0 its keel? (move the model so that it is)"
                % body.lo[2])
