@@ -55,6 +55,25 @@ def deck_edge_points(body, stations=200, slope=45.0, plane=None):
     owner : ndarray of int, shape (N,)
         Index of the hull component (in ``body.hulls``) each point belongs to.
     """
+    # The search reads every face (their normals, the deck sections): made once a body,
+    # waterplane and rule, not once a GZ curve (a limiting-KG search draws dozens).
+    key = (stations, slope, None if plane is None else
+           (tuple(np.asarray(plane.point, float)), tuple(np.asarray(plane.normal, float))))
+    memo = getattr(body, "_deck_edges", None)
+    if memo is None:
+        memo = {}
+        try:
+            body._deck_edges = memo
+        except AttributeError:          # a view of a body (damage's): not kept
+            pass
+    if key not in memo:
+        memo[key] = _deck_edge_points(body, stations, slope, plane)
+    pts, owner = memo[key]
+    return pts.copy(), owner.copy()
+
+
+def _deck_edge_points(body, stations, slope, plane):
+    """:func:`deck_edge_points`, computed."""
     from ..geometry.contact import on_triangles, touch_groups
 
     hulls = body.hulls
