@@ -671,3 +671,24 @@ def test_relative_outputs_are_taken_from_the_jobs_files_folder(tmp_path, monkeyp
     assert main(["batch", two, "--list"]) == 2
     assert ('case "b": --plot %s is also the --plot of case "a"' % (sub / "x.png")
             in capsys.readouterr().err)
+
+
+def test_a_compare_case_names_their_file(tmp_path, capsys):
+    """compare's positional THEIRS is the case's ``theirs`` (a file or a list), read
+    from the jobs file's folder and checked before any case runs."""
+    model = os.path.join(ROOT, "samples", "barge.stl")
+    assert main(["-q", "export", model, "--as", "maxsurf", "--drafts", "1:3:1", "-o",
+                 str(tmp_path / "ours.txt")]) == 0
+    case = '[[case]]\nname = "%s"\ncommand = "compare"\nmodel = "%s"\ntheirs = "%s"\n'
+    jobs = write_jobs(tmp_path, case % ("c", model, "ours.txt"))
+    out = tmp_path / "res.jsonl"
+    assert main(["-q", "batch", jobs, "-o", str(out), "--workers", "1"]) == 0
+    rec, = [json.loads(x) for x in out.read_text().splitlines()]
+    assert rec["ok"] and rec["result"]["passed"] is True, rec
+    bad = write_jobs(tmp_path, case % ("m", model, "nothere.txt"), name="bad.toml")
+    assert main(["batch", bad, "--list"]) == 2
+    assert 'case "m": theirs nothere.txt: no such file' in capsys.readouterr().err
+    none = write_jobs(tmp_path, '[[case]]\nname = "n"\ncommand = "compare"\nmodel = "%s"\n'
+                      % model, name="none.toml")
+    assert main(["batch", none, "--list"]) == 2
+    assert 'case "n": no theirs (the THEIRS of compare)' in capsys.readouterr().err

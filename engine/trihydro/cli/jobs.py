@@ -90,6 +90,13 @@ def argv_of(case):
     if "model" not in opts:
         raise _ArgError("no model")
     argv = [case.command, _path(case, opts.pop("model"))]
+    for a in _positionals(actions):
+        # compare's THEIRS: a file, or a list of them, under the argument's own name.
+        if a.dest not in opts:
+            raise _ArgError("no %s (the %s of %s)" % (a.dest, a.metavar or a.dest.upper(),
+                                                       case.command))
+        value = opts.pop(a.dest)
+        argv += [_path(case, v) for v in (value if isinstance(value, list) else [value])]
     by_flag = {}
     for a in actions.values():
         for s in a.option_strings:
@@ -121,6 +128,12 @@ def argv_of(case):
             continue
         argv.append("%s=%s" % (flag, _value(case, action, value)))
     return argv
+
+
+def _positionals(actions):
+    """The command's positional arguments after its model (compare's ``theirs``)."""
+    return [a for a in actions.values() if not a.option_strings
+            and a.dest not in ("model", "help", "command")]
 
 
 def _product(actions, key):
@@ -301,6 +314,7 @@ def input_files(case):
     """
     actions = _actions(case.command)
     by_flag = {s: a for a in actions.values() for s in a.option_strings}
+    by_flag.update({"--" + a.dest.replace("_", "-"): a for a in _positionals(actions)})
     out = {}
     for key, value in case.options.items():
         a = by_flag.get("--" + str(key).replace("_", "-"))
@@ -313,8 +327,9 @@ def input_files(case):
             p = _path(case, v)
             if os.path.isfile(p):
                 out["%s#%d" % (a.dest, i)] = p
-            elif _must_be_file(a):
-                raise TrihydroError("--%s %s: no such file" % (a.dest.replace("_", "-"), v))
+            elif _must_be_file(a) or not a.option_strings:       # THEIRS: files
+                raise TrihydroError("%s%s %s: no such file" % (
+                    "--" if a.option_strings else "", a.dest.replace("_", "-"), v))
     return out
 
 
