@@ -61,6 +61,7 @@ import weakref
 
 import numpy as np
 
+from .rootfind import illinois
 from ..errors import ConvergenceError, TrihydroError, note
 from ..constants import RHO_SEA
 from ..hydro.dry import open_lid, open_sink_message, open_top
@@ -680,29 +681,14 @@ def heel_equilibria(body, load, rho=RHO_SEA, trim=0.0, step=SEARCH_STEP, tol_for
         if fb == 0.0 or (fa > 0.0) == (fb > 0.0):
             continue
         rising = fb > fa
-        cc, last = c, 0
-        t = a
-        for _ in range(100):
-            t = (a * fb - b * fa) / (fb - fa)
-            try:
-                ft, cc = _gz_fixed(ev, load, rho, t, th, vt, cc, tol_force)
-            except OpenSink:
-                t = math.nan
-                break
-            if abs(ft) <= tol or b - a <= 1e-13 * max(1.0, abs(t)):
-                break
-            if (ft > 0.0) == (fb > 0.0):
-                b, fb = t, ft
-                if last == -1:
-                    fa *= 0.5
-                last = -1
-            else:
-                a, fa = t, ft
-                if last == 1:
-                    fb *= 0.5
-                last = 1
-        if not math.isnan(t):
-            out.append((float(t), bool(rising)))
+        try:
+            t = illinois(lambda t, cc: _gz_fixed(ev, load, rho, t, th, vt, cc, tol_force),
+                         a, fa, c, b, fb, c, max_iter=100, chain=True,
+                         done=lambda t, f, a, b: abs(f) <= tol
+                         or b - a <= 1e-13 * max(1.0, abs(t)))[0]
+        except OpenSink:
+            continue
+        out.append((float(t), bool(rising)))
     return sorted(out)
 
 

@@ -56,6 +56,7 @@ from ..hydro.references import draft_marks, perpendiculars
 from .loads import FixedWeight
 from .openings import check_points, dry_deck_edge, immersion_angle, unique_sorted
 from .records import GZPoint, GZResult, describe_load
+from .rootfind import illinois
 from .search import (SLOPE_STEP, gz_of, hermite, list_heel, refine_zero, slope_at,
                      upright_slope, vanishing_angle)
 
@@ -275,25 +276,17 @@ class _Sweep:
                     % (math.degrees(phi), g, math.degrees(theta), ga, math.degrees(a), ga2,
                        math.degrees(a2)))
             a, ga, ca = a2, ga2, ca2
-        # Illinois false position on [a, b].
-        side = 0
-        for it in range(200):
-            t = (a * fb - b * ga) / (fb - ga)
-            cc, st, m, G, gt = at(t, ca if abs(t - a) < abs(t - b) else cbb)
-            if abs(gt) <= self.tol_l:
-                return HeelSolution(t, cc, st, m, G, its + it + 1)
-            if (gt > 0) == (fb > 0):
-                b, fb, cbb = t, gt, cc
-                if side == -1:
-                    ga *= 0.5
-                side = -1
-            else:
-                a, ga, ca = t, gt, cc
-                if side == 1:
-                    fb *= 0.5
-                side = 1
-            if abs(b - a) < 1e-15:
-                break
+        # Illinois false position on [a, b]; the state is the solution (c, st, m, G).
+
+        def trial(t, near):
+            cc, st, m, G, gt = at(t, near[0])
+            return gt, (cc, st, m, G)
+
+        t, gt, (cc, st, m, G), k, found = illinois(
+            trial, a, ga, (ca,), b, fb, (cbb,), max_iter=200, narrow=1e-15,
+            done=lambda t, f, a, b: abs(f) <= self.tol_l)
+        if found:
+            return HeelSolution(t, cc, st, m, G, its + k)
         raise ConvergenceError(
             "GZ at heel %.4f deg: the trim did not converge (trimming lever %.3g m, "
             "tolerance %.3g m)" % (math.degrees(phi), gt, self.tol_l))

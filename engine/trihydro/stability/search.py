@@ -18,6 +18,7 @@ import math
 
 from ..errors import ConvergenceError
 from .equilibrium import gm_matrix, virtual_rise
+from .rootfind import illinois
 
 DEG = math.pi / 180.0
 
@@ -117,23 +118,13 @@ def refine(sw, a, ra, b, rb, theta, fn, tol=None):
     if fb == 0.0:
         return float(b), rb
     tol = 1e-12 * sw.body.length if tol is None else tol
-    t, r, last = b, rb, 0
-    for _ in range(100):
-        t = (a * fb - b * fa) / (fb - fa)
-        r = solve_near(sw, t, ra if abs(t - a) < abs(t - b) else rb, theta)
-        ft = fn(r)
-        if abs(ft) <= tol or abs(b - a) <= 1e-13 * max(1.0, abs(t)):
-            break
-        if (ft > 0) == (fb > 0):
-            b, fb, rb = t, ft, r
-            if last == -1:
-                fa *= 0.5
-            last = -1
-        else:
-            a, fa, ra = t, ft, r
-            if last == 1:
-                fb *= 0.5
-            last = 1
+
+    def at(t, near):
+        r = solve_near(sw, t, near, theta)
+        return fn(r), r
+
+    t, _, r, _, _ = illinois(at, a, fa, ra, b, fb, rb, max_iter=100, done=lambda t, f, a, b:
+                             abs(f) <= tol or abs(b - a) <= 1e-13 * max(1.0, abs(t)))
     return float(t), r
 
 
