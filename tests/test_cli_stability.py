@@ -477,6 +477,18 @@ def test_the_equilibria_line_names_each_attitude_once(tmp_path):
     assert sum("trim 37.37" in it and "(stable)" in it for it in items) == 1
 
 
+def _same_results(a, b):
+    """Two criteria JSON outputs with the same criteria: ids, verdicts, required and
+    actual values (to 1e-9)."""
+    for x, y in zip(a["results"], b["results"]):
+        assert (y["id"], y["verdict"]) == (x["id"], x["verdict"])
+        for k in ("required", "actual"):
+            if x[k] is None:
+                assert y[k] is None, (x["id"], k)
+            else:
+                assert y[k] == pytest.approx(x[k], rel=1e-9, abs=1e-12), (x["id"], k)
+
+
 def _split_payload(path, v, f, plane_point, plane_normal, names):
     """A closed mesh cut by a plane into two closed, touching parts (trimesh's slice and
     cap), written as a payload of two hull components ``names`` (below, above)."""
@@ -524,13 +536,7 @@ def test_a_hull_split_into_touching_parts_has_the_whole_ones_criteria(tmp_path, 
     for k in ("volume", "lwl", "bwl", "draft", "cb", "cm", "cp", "cwp"):
         assert hb[k] == pytest.approx(ha[k], rel=1e-9), k
     assert len(a["results"]) == len(b["results"])
-    for x, y in zip(a["results"], b["results"]):
-        assert (y["id"], y["verdict"]) == (x["id"], x["verdict"])
-        for k in ("required", "actual"):
-            if x[k] is None:
-                assert y[k] is None, (x["id"], k)
-            else:
-                assert y[k] == pytest.approx(x[k], rel=1e-9, abs=1e-12), (x["id"], k)
+    _same_results(a, b)
 
 
 def test_a_catamaran_meshed_as_one_component_has_the_two_components_criteria(tmp_path):
@@ -559,13 +565,7 @@ def test_a_catamaran_meshed_as_one_component_has_the_two_components_criteria(tmp
         assert b["weather_defaults"][k] == pytest.approx(a["weather_defaults"][k],
                                                          rel=1e-12), k
     assert b["summary"]["theta_d"] == pytest.approx(a["summary"]["theta_d"], abs=1e-9)
-    for x, y in zip(a["results"], b["results"]):
-        assert (y["id"], y["verdict"]) == (x["id"], x["verdict"])
-        for k in ("required", "actual"):
-            if x[k] is None:
-                assert y[k] is None, (x["id"], k)
-            else:
-                assert y[k] == pytest.approx(x[k], rel=1e-9, abs=1e-12), (x["id"], k)
+    _same_results(a, b)
 
 
 def test_a_catamaran_with_its_dry_bridge_deck_has_the_bare_ones_criteria(tmp_path):
