@@ -29,7 +29,7 @@ STL_RECORD = np.dtype([("normal", "<f4", (3,)), ("vertices", "<f4", (3, 3)),
 assert STL_RECORD.itemsize == 50
 
 # The careful path reads the keywords in any case (SOLID, FACET NORMAL, VERTEX, as some
-# exporters write them); the fast paths take the lower-case layout only.
+# exporters write them); the line reader (_ascii_lines) takes the lower-case layout only.
 # A vertex: the keyword and exactly three words, then the end of its line or the next
 # keyword (a facet written on one line); every vertex keyword must begin one.
 _VERTEX = re.compile(rb"(?<!\S)vertex[ \t]+(\S+)[ \t]+(\S+)[ \t]+(\S+)"
