@@ -231,6 +231,34 @@ def test_criteria_and_s_factor():
     assert abs(rng["details"]["to"] - o["immersion_angle"]) <= 1e-9
 
 
+def test_angles_are_solved_on_the_exact_curve():
+    # θv and the openings' immersion angles are roots of the curve itself, as the intact
+    # θf is: heels 10 deg apart give what heels 1 deg apart give (interpolated between
+    # the heels, θv was 1.2 deg short at 10 deg and 0.005 deg at 1 deg).
+    body = barge(comp("C", "compartment", 8, 22, 0, 5, permeability=0.95))
+    vent = (15.0, 4.5, 6.5)
+    got = []
+    for step in (10, 1):
+        r = damage.solve(body, (MASS, (30.0, 0.0, 4.5)), {"name": "c", "compartments": ["C"]},
+                         openings=[("vent", vent)], heels=[float(h) for h in range(0, 91, step)],
+                         criteria="marpol")
+        g = r["gz"]
+        rng = next(c for c in r["criteria"] if c["id"] == "range")
+        got.append((g["theta_v"], g["range"], r["openings"][0]["immersion_angle"],
+                    rng["details"]["to"]))
+        assert abs(g["range"] - (g["theta_v"] - g["theta_e"])) <= 1e-12
+    (tv10, rng10, a10, to10), (tv1, rng1, a1, to1) = got
+    assert 46.0 < tv1 < 46.4 and abs(tv10 - tv1) <= 1e-6 and abs(rng10 - rng1) <= 1e-6
+    assert 38.3 < a1 < 38.6 and abs(a10 - a1) <= 1e-6
+    assert to10 == a10 and to1 == a1                  # the range ends at the vent
+    # At the vent's angle, the vent is on the waterplane of the damaged ship's curve.
+    r = damage.solve(body, (MASS, (30.0, 0.0, 4.5)), {"name": "c", "compartments": ["C"]},
+                     openings=[("vent", vent)], heels=[0.0, 30.0, a1])
+    p = next(q for q in r["gz"]["points"] if q["heel"] == a1)
+    h = Plane(p["waterplane"]["point"], p["waterplane"]["normal"]).heights(vent)
+    assert abs(float(h)) <= 1e-9
+
+
 def test_range_and_s_factor_primitives():
     h = [0, 10, 20, 30, 40]
     g = [-0.1, 0.1, 0.2, 0.1, -0.1]

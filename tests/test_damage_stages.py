@@ -72,6 +72,24 @@ def test_each_stage_is_judged_on_its_own_curve(solved):
                                                  r["s_factor"]["s_intermediate"])
 
 
+def test_stage_vanishing_angle_is_solved_on_the_exact_curve():
+    # Each stage's θv is the root of its own curve: heels 10 deg apart give what heels 1
+    # deg apart give (interpolated, it was 0.36 deg short), and its range criterion ends
+    # there.
+    got = []
+    for step in (10, 1):
+        r = damage.solve(BODY, (MASS, (30.0, 0.0, 4.5)), CASE, criteria=rules(),
+                         method="added-weight", stages=3,
+                         heels=[float(h) for h in range(0, 91, step)])
+        got.append([s["gz"]["theta_v"] for s in r["stages"]])
+        for s in r["stages"]:
+            crit = {c["id"]: c for c in s["criteria"]}
+            assert abs(crit["stage_range"]["actual"]
+                       - (s["gz"]["theta_v"] - s["gz"]["theta_e"])) <= 1e-9
+    assert all(54.0 < v < 56.5 for v in got[1])
+    assert np.allclose(got[0], got[1], atol=1e-6, rtol=0)
+
+
 def test_the_heel_limit_splits_the_stages(solved):
     heels = [abs(s["equilibrium"]["heel"]) for s in solved["stages"]]
     limit = 0.5 * (heels[1] + heels[2])

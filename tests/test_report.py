@@ -23,7 +23,8 @@ def booklet():
     from trihydro.report.booklet import BookletOptions, build_booklet
     body = trihydro.load(MODEL)
     opt = BookletOptions(heels=tuple(float(h) for h in range(0, 91, 3)), weather=WEATHER,
-                         downflooding=(("vent", (20.0, 4.0, 9.0)),),
+                         downflooding=(("vent", (20.0, 4.0, 9.0)),
+                                       ("hatch", (50.0, -8.0, 8.0))),
                          kn_masses=(1400.0, 1700.0), lkg_displacements=(1500.0,),
                          lkg_tol=0.02, drafts=(3.0, 3.3, 3.6, 3.9))
     bars = []
@@ -50,6 +51,16 @@ def test_the_progress_bar_counts_every_step_once(booklet):
     # Two conditions, one limiting-KG displacement, hydrostatics, KN, tanks, figures.
     bar, = booklet[1].test_bars
     assert bar.total == bar.n == 2 + 1 + 4 and bar.closed
+
+
+def test_each_openings_angle_is_the_curves_own(booklet):
+    # The downflooding table's angle of each opening is solved on the condition's curve,
+    # as θf is, not interpolated between its heels 3 deg apart (which differed from the
+    # θf of the criteria on the same page).
+    for c in booklet[1].conditions:
+        tf = c.gz.summary["theta_f"]
+        assert c.gz.summary["theta_f_point"] == "hatch" and 0.0 < tf < 90.0
+        assert c.flood_angles["hatch"] == tf and c.flood_angles["vent"] is None
 
 
 @pytest.fixture(scope="module")

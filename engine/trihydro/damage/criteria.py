@@ -68,11 +68,13 @@ _COMMON = ("id", "type", "description", "reference", "required", "required_by_co
 _BOUND = re.compile(r"^\s*(theta_e|theta_f|theta_v|theta_d)\s*(?:\+\s*([0-9.]+))?\s*$")
 
 
-def range_beyond_equilibrium(heel_deg, gz, theta_e):
+def range_beyond_equilibrium(heel_deg, gz, theta_e, exact=None):
     """θv and the range of positive righting levers beyond the equilibrium heel θe.
 
-    On the piecewise-linear curve (heel increasing, GZ > 0 righting): from θe, the first
-    heel after GZ has been positive where it falls to ≤ 0 (linearly interpolated) is θv.
+    On the computed curve (heel increasing, GZ > 0 righting): from θe, the first heel
+    after GZ has been positive where it falls to ≤ 0 is θv, linearly interpolated
+    between the two computed heels around it, or ``exact(a, b)`` of those heels (the
+    root on the exact curve: :func:`trihydro.stability.gz.vanishing_on_curve`).
 
     Returns
     -------
@@ -92,7 +94,10 @@ def range_beyond_equilibrium(heel_deg, gz, theta_e):
     if not len(down):
         return None, float(x[-1] - theta_e)
     i = i0 + int(down[0])
-    tv = float(x[i] + (x[i + 1] - x[i]) * y[i] / (y[i] - y[i + 1]))
+    if exact is not None and y[i + 1] < 0:
+        tv = float(exact(float(x[i]), float(x[i + 1])))
+    else:
+        tv = float(x[i] + (x[i + 1] - x[i]) * y[i] / (y[i] - y[i + 1]))
     return tv, tv - theta_e
 
 
@@ -148,7 +153,7 @@ def evaluate_stage(inter, curve):
     if inter.get("s_factor"):
         h, g = np.asarray(curve["heel"], float), np.asarray(curve["gz"], float)
         te = float(curve["theta_e"])
-        tv, _ = range_beyond_equilibrium(h, g, te)
+        tv, _ = range_beyond_equilibrium(h, g, te, curve.get("vanishing"))
         # The range ends where GZ vanishes or an opening to progressive flooding goes
         # under (θf), whichever comes first.
         end = min(float(h[-1]), math.inf if tv is None else tv,
@@ -306,7 +311,9 @@ def evaluate(rules, curve):
         (deg or None), ``gm`` (m), ``displacement`` (t), ``count`` (compartments
         flooded), ``openings_under`` (openings to progressive flooding under water at
         θe), ``deck_dry`` (bool: the deck edge is above water at θe),
-        ``heeling_moment`` (t·m or None) and ``heeling_from`` (what gave it).
+        ``heeling_moment`` (t·m or None) and ``heeling_from`` (what gave it); optional
+        ``vanishing``: θv solved on the exact curve between two computed heels,
+        ``vanishing(a, b)`` (:func:`range_beyond_equilibrium`'s ``exact``).
 
     Returns
     -------
@@ -314,7 +321,7 @@ def evaluate(rules, curve):
     """
     h, g = np.asarray(curve["heel"], float), np.asarray(curve["gz"], float)
     te = float(curve["theta_e"])
-    tv, rng = range_beyond_equilibrium(h, g, te)
+    tv, rng = range_beyond_equilibrium(h, g, te, curve.get("vanishing"))
     sym = {"theta_e": te, "theta_v": math.inf if tv is None else tv,
            "theta_f": math.inf if curve.get("theta_f") is None else curve["theta_f"],
            "theta_d": math.inf if curve.get("theta_d") is None else curve["theta_d"]}

@@ -32,14 +32,13 @@ import os
 import numpy as np
 
 from ..errors import ConvergenceError, TrihydroError, note
-from ..geometry.plane import Plane
 from ..constants import RHO_SEA
 from ..hydro.body import Body
 from ..hydro.kernel import wet_state
 from ..hydro.references import perpendiculars
 from ..jsonable import plain
 from ..stability.equilibrium import solve_equilibrium
-from ..stability.gz import gz_curve
+from ..stability.gz import gz_curve, immersion_on_curve, vanishing_on_curve
 from ..stability.openings import check_points, dry_deck_edge
 from ..stability.records import is_capsized
 from ..stability.loads import FixedWeight
@@ -390,16 +389,11 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
                     "deck_edge_immersed": p.deck_edge_immersed,
                     "downflooding": list(p.downflooding), "waterplane": p.plane.as_dict()})
     s = gz.summary
-    # Immersion angles of the openings (on the curve's side).
+    # Immersion angles of the openings (on the curve's side), solved on the exact curve
+    # as the intact θf is, not interpolated between the heels.
     hh = np.array([q["heel"] for q in gzp])
     for o in res["openings"]:
-        heights = np.array([float(Plane(q["waterplane"]["point"], q["waterplane"]["normal"])
-                                  .heights(o["point"])) for q in gzp])
-        wet = np.nonzero(heights < 0)[0]
-        if len(wet):
-            i = int(wet[0])
-            o["immersion_angle"] = (float(hh[0]) if i == 0 else float(
-                hh[i - 1] + (hh[i] - hh[i - 1]) * heights[i - 1] / (heights[i - 1] - heights[i])))
+        o["immersion_angle"] = immersion_on_curve(gz, o["point"], side)
     prog = [o for o in res["openings"] if o["progressive"]]
     theta_f = min([o["immersion_angle"] for o in prog if o["immersion_angle"] is not None],
                   default=None)
@@ -414,7 +408,10 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
                  "displacement": disp}
     te = float(at_e["heel"])
     res["gz"]["theta_e"] = te
-    tv, rng = dcrit.range_beyond_equilibrium(hh, [q["gz"] for q in gzp], te)
+    def vanishing(a, b):
+        return vanishing_on_curve(gz, a, b, side)
+
+    tv, rng = dcrit.range_beyond_equilibrium(hh, [q["gz"] for q in gzp], te, vanishing)
     res["gz"]["theta_v"] = tv
     res["gz"]["range"] = rng
     res["gz"]["area"] = (dcrit.area_under(hh, [q["gz"] for q in gzp], te, te + rng)
@@ -436,7 +433,7 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
                  "theta_f": theta_f, "theta_d": s.get("theta_d"), "gm": eq.gmt,
                  "displacement": disp, "count": len(case.compartments),
                  "openings_under": [o["name"] for o in prog if o["submerged"]],
-                 "deck_dry": deck_dry}
+                 "deck_dry": deck_dry, "vanishing": vanishing}
         if res.get("heeling") is not None:
             hm = res["heeling"]
             curve["heeling_moment"] = hm["moment"]

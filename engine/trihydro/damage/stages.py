@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import ConvergenceError, TrihydroError, note
 from ..hydro.tanks import Tank, TankGroup
 from ..stability.equilibrium import solve_equilibrium, virtual_rise
-from ..stability.gz import gz_curve
+from ..stability.gz import gz_curve, vanishing_on_curve
 from ..stability.openings import dry_deck_edge
 from ..stability.records import is_capsized
 from . import criteria as dcrit
@@ -228,7 +228,9 @@ def _judge_stage(row, eq, judge, deck):
              "theta_e": g["theta_e"], "theta_f": g.get("theta_f"), "theta_d": None,
              "gm": eq.gmt, "displacement": eq.displacement, "count": judge["count"],
              "openings_under": under,
-             "deck_dry": not len(deck) or float(eq.plane.heights(deck).min()) >= 0}
+             "deck_dry": not len(deck) or float(eq.plane.heights(deck).min()) >= 0,
+             # θv as _stage_curve solved it, in the bracket these same points give.
+             "vanishing": lambda a, b: g["theta_v"]}
     out, si = dcrit.evaluate_stage(judge["rules"], curve)
     row["criteria"] = dcrit.rows(out)
     row["passed"] = all(r.passed for r in out)
@@ -264,7 +266,8 @@ def _stage_curve(body, load, eq, heels, rho, x_ref, notes, i, n, x_ap=None, x_fp
             "trim": p.trim, "displacement": p.displacement} for p in pts]
     hh = [q["heel"] for q in out]
     at = min(range(len(hh)), key=lambda j: abs(hh[j] - te))
-    tv, rng = dcrit.range_beyond_equilibrium(hh, [q["gz"] for q in out], hh[at])
+    tv, rng = dcrit.range_beyond_equilibrium(
+        hh, [q["gz"] for q in out], hh[at], lambda a, b: vanishing_on_curve(g, a, b, side))
     return {"side": "starboard" if side > 0 else "port", "theta_e": hh[at], "theta_v": tv,
             "theta_f": g.summary.get("theta_f"), "range": rng, "points": out,
             "gm_slope": g.summary.get("gm0_slope"),

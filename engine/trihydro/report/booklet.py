@@ -186,8 +186,7 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     from ..loading.resolve import read_loading
     from ..hydro.kernel import hydrostatics
     from ..stability.equilibrium import solve_equilibrium
-    from ..stability.gz import gz_curve
-    from ..stability.openings import immersion_angle
+    from ..stability.gz import gz_curve, immersion_on_curve
     from ..stability.windage import condition_criteria
     cond = read_loading(path).resolve(body)
     name = cond.condition.name or os.path.splitext(os.path.basename(str(path)))[0]
@@ -315,13 +314,9 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
                            ("required", "required", ""), ("actual", "actual", ""),
                            ("unit", "unit", ""), ("margin", "margin", ""),
                            ("verdict", "verdict", "")], _criteria_rows(results)))
-    # Downflooding angles per point.
-    pts = [p for p in res.curve_points if sd * p.heel >= 0]
-    hp = np.array([sd * p.heel for p in pts])
-    if opt.downflooding:
-        fh = np.array([p.downflooding_heights for p in pts])
-        for j, (n, _) in enumerate(opt.downflooding):
-            c.flood_angles[n] = immersion_angle(hp, fh[:, j])
+    # Downflooding angles per point, solved on the exact curve as θf is.
+    for n, q in opt.downflooding or ():
+        c.flood_angles[n] = immersion_on_curve(res, q, sd)
     return c
 
 

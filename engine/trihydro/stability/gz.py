@@ -616,17 +616,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                                            side * crit[k + 1], MAX_CRITERIA_STEP))
 
     def exact(angle, q, s=side, hm=h_pos):
-        # Where the point(s) q meet the waterplane, not the linear interpolation of their
-        # heights: a root of their least height on the curve itself (θf and θd alike), on
-        # the side s (heel magnitudes hm).
-        if not angle:
-            return angle
-        i = int(np.searchsorted(hm, angle)) - 1
-        i = max(0, min(i, len(hm) - 2))
-        a, b = float(s * hm[i]), float(s * hm[i + 1])
-        q = np.asarray(q, dtype=float).reshape(-1, 3)
-        return abs(refine_zero(sw, a, sols[a], b, sols[b], theta,
-                               lambda r: float(r.state.plane.heights(q).min())))
+        return _exact_immersion(sw, sols, theta, s, hm, angle, q)
 
     theta_d = (exact(immersion_angle(h_pos, [q.deck_edge_height for q in pts_pos]), deck)
                if deck is not None and len(deck) else None)
@@ -740,7 +730,49 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                 summary[key + "_heel"] = -summary[key]
     return GZResult(points=[p for p in pts_all if p.heel in wanted], summary=summary,
                     load=describe_load(load), rho=float(rho), x_ref=x_ref, trim_mode=mode,
-                    notes=notes, curve_points=pts_all, upright=pz, side=side)
+                    notes=notes, curve_points=pts_all, upright=pz, side=side,
+                    sweep=(sw, sols, theta))
+
+
+def _exact_immersion(sw, sols, theta, s, hm, angle, q):
+    """Where the point(s) q (N, 3) meet the waterplane, not the linear interpolation of
+    their heights: a root of their least height on the curve itself (θf and θd alike),
+    on the side s (computed heel magnitudes hm, increasing), bracketed by the computed
+    heels around ``angle`` (the linear estimate; returned as it is when 0 or None)."""
+    if not angle:
+        return angle
+    i = int(np.searchsorted(hm, angle)) - 1
+    i = max(0, min(i, len(hm) - 2))
+    a, b = float(s * hm[i]), float(s * hm[i + 1])
+    q = np.asarray(q, dtype=float).reshape(-1, 3)
+    return abs(refine_zero(sw, a, sols[a], b, sols[b], theta,
+                           lambda r: float(r.state.plane.heights(q).min())))
+
+
+def immersion_on_curve(result, q, side):
+    """The first heel (deg, a magnitude) on ``side`` (+1 starboard, −1 port) at which the
+    point(s) ``q`` (N, 3) go under water, solved on the exact curve of ``result`` (a
+    :class:`GZResult` of :func:`gz_curve`), as θf and θd are: the computed heels bracket
+    the immersion (the least height s_i ≥ 0 > s_i+1), and Illinois false position on
+    s(φ), each trial an exact solve at its heel, finds the root. 0 when under water at
+    0°, None when never under water in the computed range."""
+    pts = sorted((p for p in result.curve_points if side * p.heel >= 0.0),
+                 key=lambda p: side * p.heel)
+    q = np.asarray(q, dtype=float).reshape(-1, 3)
+    hm = np.array([side * p.heel for p in pts])
+    lin = immersion_angle(hm, [float(p.plane.heights(q).min()) for p in pts])
+    sw, sols, theta = result.sweep
+    return _exact_immersion(sw, sols, theta, side, hm, lin, q)
+
+
+def vanishing_on_curve(result, a, b, side):
+    """The heel (deg, a magnitude) between the computed heel magnitudes a and b on
+    ``side`` where side·GZ falls through zero, solved on the exact curve of ``result``
+    (Illinois false position, each trial an exact solve; to |GZ| ≤ 1e-12 L)."""
+    sw, sols, theta = result.sweep
+    ha, hb = float(side * a), float(side * b)
+    return abs(refine_zero(sw, ha, sols[ha], hb, sols[hb], theta,
+                           lambda r: side * gz_of(r)))
 
 
 def gz_curve_mass(body, mass, cog, heels, rho=RHO_SEA, **kw):

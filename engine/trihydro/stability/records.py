@@ -84,6 +84,14 @@ class GZResult:
     curve_points: list = field(default_factory=list, repr=False)
     upright: object = field(default=None, repr=False)
     side: int = 1
+    #: (sweep, solutions by heel, trim) of the computation, for angles refined on the
+    #: exact curve after it (:func:`trihydro.stability.gz.refine_on_curve`); not pickled.
+    sweep: object = field(default=None, repr=False, compare=False)
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["sweep"] = None
+        return state
 
     @property
     def heel(self):
