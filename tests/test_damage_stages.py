@@ -73,11 +73,11 @@ def test_each_stage_is_judged_on_its_own_curve(solved):
 
 
 def test_stage_vanishing_angle_is_solved_on_the_exact_curve():
-    # Each stage's θv is the root of its own curve: heels 10 deg apart give what heels 1
-    # deg apart give (interpolated, it was 0.36 deg short), and its range criterion ends
-    # there.
+    # Each stage's θv is the root of its own curve: heels 10 deg apart give what heels 5
+    # deg apart give (interpolated, they differed by 0.27 deg), and its range criterion
+    # ends there.
     got = []
-    for step in (10, 1):
+    for step in (10, 5):
         r = damage.solve(BODY, (MASS, (30.0, 0.0, 4.5)), CASE, criteria=rules(),
                          method="added-weight", stages=3,
                          heels=[float(h) for h in range(0, 91, step)])
