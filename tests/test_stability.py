@@ -627,3 +627,54 @@ def test_theta_v_is_the_root_of_gz_on_its_falling_side(heels):
     assert r.summary["theta_v"] == pytest.approx(_loll_box_theta_v(), abs=1e-7)
     assert r.curve().theta_v == r.summary["theta_v"]
 
+
+
+def _open_boat():
+    # A 10 x 4 x 2 m box without its deck: an open boat, its rim at z = 2 m.
+    v, f = shapes.box(10, 4, 2, n=(2, 2, 2))
+    top = np.all(v[f][:, :, 2] == 2.0, axis=1)
+    return make_body((v, f[~top]), name="boat")
+
+
+def test_an_open_boat_s_curve_ends_where_its_rim_reaches_the_water():
+    body = _open_boat()
+    mass, kg = 30.0, 0.8
+    T = mass / RHO / 40.0
+    # Past the bilge (tan φ > T/2), the wet section is the triangle under the waterline
+    # through the rim corner (−2, 2): area 2/tan φ = 4T, so the rim meets the water at
+    # tan φ = 1/(2T); G at (5, 0, 0.8), B at the triangle's centroid.
+    phi = math.atan(1.0 / (2.0 * T))
+    t = math.tan(phi)
+    by, bz = -2.0 + (2.0 / t) / 3.0, 2.0 / 3.0
+    gz = (by - 0.0) * -math.cos(phi) + (bz - kg) * math.sin(phi)
+    with pytest.raises(TrihydroError, match="open edges are under the waterline"):
+        gz_curve_mass(body, mass, (5.0, 0.0, kg), np.arange(0.0, 61.0, 5.0))
+    res = gz_curve_mass(body, mass, (5.0, 0.0, kg), np.arange(-60.0, 61.0, 5.0),
+                        open_edges="end")
+    s = res.summary
+    assert abs(s["theta_f"] - math.degrees(phi)) <= 1e-9
+    assert s["theta_f_point"] == 'open edges of "boat"'
+    assert abs(s["theta_f_other_side"]["angle"] + math.degrees(phi)) <= 1e-9
+    h = res.heel
+    assert h[0] == -s["theta_f"] or abs(h[0] + s["theta_f"]) <= 1e-9
+    assert abs(h[-1] - s["theta_f"]) <= 1e-9 and np.all(np.abs(h[1:-1]) <= 30.0 + 1e-12)
+    assert abs(res.points[-1].gz - gz) <= 1e-9
+    assert res.points[-1].plane.heights(np.array([[5.0, -2.0, 2.0]]))[0] >= 0.0
+    assert any("the curve ends at that heel" in n and "heels 35 to 60 deg" in n
+               for n in res.notes)
+    # The areas stop at θf; the curve has no θv.
+    assert s["theta_v"] is None and s["area_40"] is None
+    assert abs(s["area_40_theta_f"] - s["area_theta_f"]) <= 1e-15
+
+
+def test_an_open_boat_listed_past_its_rim_is_still_an_error():
+    # G 0.5 m to starboard lists it 28 deg, past the rim's 15 deg: it floods at its list.
+    heels = np.arange(0.0, 61.0, 5.0)
+    with pytest.raises(TrihydroError, match="open edges are under the waterline"):
+        gz_curve_mass(_open_boat(), 60.0, (5.0, -0.5, 0.8), heels, open_edges="end")
+    # 1.5 m: no list within the heels (it capsizes); the curve still ends at the rim.
+    r = gz_curve_mass(_open_boat(), 60.0, (5.0, -1.5, 0.8), heels, open_edges="end")
+    assert r.summary["list_angle"] == 0.0 and r.summary["theta_f_point"] == 'open edges of "boat"'
+    # 0.2 m: lists 13 deg, and the curve ends at the rim, 15 deg.
+    r = gz_curve_mass(_open_boat(), 60.0, (5.0, -0.2, 0.8), heels, open_edges="end")
+    assert 12.9 < r.summary["list_angle"] < r.summary["theta_f"] == r.heel[-1] < 15.1

@@ -172,7 +172,8 @@ def _run_gz(args, body, load, heels):
     return gz_curve(body, load, heels, rho=args.rho, fixed_trim=_fixed_trim(args),
                     downflooding=_downflooding(args, body), deck_edge=_deck_edge(args),
                     x_ref=args.x_ref, progress=_progress("heels") if len(heels) > 5 else None,
-                    areas_from=args.areas_from, to_list_side=True, ap=args.ap, fp=args.fp)
+                    areas_from=args.areas_from, to_list_side=True, ap=args.ap, fp=args.fp,
+                    open_edges="end")
 
 
 SUMMARY_LINES = (

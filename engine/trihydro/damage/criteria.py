@@ -74,7 +74,7 @@ def range_beyond_equilibrium(heel_deg, gz, theta_e, exact=None):
     On the computed curve (heel increasing, GZ > 0 righting): from θe, the first heel
     after GZ has been positive where it falls to ≤ 0 is θv, linearly interpolated
     between the two computed heels around it, or ``exact(a, b)`` of those heels (the
-    root on the exact curve: :func:`trihydro.stability.gz.vanishing_on_curve`).
+    root on the exact curve: :func:`trihydro.stability.search.vanishing_on_curve`).
 
     Returns
     -------

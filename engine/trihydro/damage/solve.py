@@ -38,7 +38,8 @@ from ..hydro.kernel import wet_state
 from ..hydro.references import perpendiculars
 from ..jsonable import plain
 from ..stability.equilibrium import solve_equilibrium
-from ..stability.gz import gz_curve, immersion_on_curve, vanishing_on_curve
+from ..stability.gz import gz_curve
+from ..stability.search import immersion_on_curve, vanishing_on_curve
 from ..stability.openings import check_points, dry_deck_edge
 from ..stability.records import is_capsized
 from ..stability.loads import FixedWeight

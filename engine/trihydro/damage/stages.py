@@ -17,7 +17,8 @@ import numpy as np
 from ..errors import ConvergenceError, TrihydroError, note
 from ..hydro.tanks import Tank, TankGroup
 from ..stability.equilibrium import solve_equilibrium, virtual_rise
-from ..stability.gz import gz_curve, vanishing_on_curve
+from ..stability.gz import gz_curve
+from ..stability.search import vanishing_on_curve
 from ..stability.openings import dry_deck_edge
 from ..stability.records import is_capsized
 from . import criteria as dcrit

@@ -186,7 +186,8 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     from ..loading.resolve import read_loading
     from ..hydro.kernel import hydrostatics
     from ..stability.equilibrium import solve_equilibrium
-    from ..stability.gz import gz_curve, immersion_on_curve
+    from ..stability.gz import gz_curve
+    from ..stability.search import immersion_on_curve
     from ..stability.windage import condition_criteria
     cond = read_loading(path).resolve(body)
     name = cond.condition.name or os.path.splitext(os.path.basename(str(path)))[0]
@@ -201,7 +202,7 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
         # On the side of the list, as `trihydro criteria` computes it: a condition that
         # lists to port has its figures, tables and criteria read to port.
         return gz_curve(body, load, hs, rho=opt.rho, downflooding=list(opt.downflooding),
-                        x_ref=x_ref, to_list_side=True)
+                        x_ref=x_ref, to_list_side=True, open_edges="end")
     res = run(heels)
     # The criteria as `trihydro criteria` judges them (the weather file's values, the
     # other side of a listed curve); the tables keep the curve at the booklet's heels.

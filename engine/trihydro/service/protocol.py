@@ -322,7 +322,7 @@ def _gz(body, req):
     def run(hs):
         return gz_curve(body, load, hs, rho=rho, fixed_trim=fixed, downflooding=flood or None,
                         x_ref=_number(req, "x_ref"), areas_from=areas_from,
-                        to_list_side=True)
+                        to_list_side=True, open_edges="end")
 
     res = run(heels)
     more = None

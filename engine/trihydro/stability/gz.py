@@ -57,8 +57,8 @@ from .loads import FixedWeight
 from .openings import check_points, dry_deck_edge, immersion_angle, unique_sorted
 from .records import GZPoint, GZResult, describe_load
 from .rootfind import illinois
-from .search import (SLOPE_STEP, gz_of, hermite, list_heel, refine_zero, slope_at,
-                     upright_slope, vanishing_angle)
+from .search import (SLOPE_STEP, end_at_open_edges, exact_immersion, gz_of, hermite,
+                     list_heel, slope_at, upright_slope, vanishing_angle)
 
 DEG = math.pi / 180.0
 #: Trims are kept within ±89.9° (at ±90° the heel is undefined).
@@ -421,7 +421,7 @@ def _point(sw, heel, r, x_ref, deck, flood):
 def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
              deck_edge="auto", x_ref=None, tol_force=TOL_FORCE, tol_lever=TOL_LEVER,
              max_iter=30, max_gap=5.0, progress=None, areas_from="equilibrium",
-             to_list_side=False, ap=None, fp=None, gm_slope=True):
+             to_list_side=False, ap=None, fp=None, gm_slope=True, open_edges="error"):
     """GZ curve of ``body`` under ``load`` at the given heels, free or fixed trim.
 
     A body that lists (GZ(0) ≠ 0: G off the centreplane, or an asymmetric hull) or lolls
@@ -472,6 +472,13 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
         Compare GM with the exact slopes of the curve beside the equilibrium (two more
         solves; a note at a kink). The cross curves leave it out: G on the baseline has
         no GM to report, and no heel grid changes a KN value.
+    open_edges : {"error", "end"}
+        A hull with open edges (an open boat's rim) whose edges reach the water at some
+        heel: "error" refuses that heel (``TrihydroError``); "end" ends the curve there,
+        at the heel solved on the curve where the lowest open-edge vertex meets the water
+        (the heels beyond are not computed, with a note), and takes that heel as a
+        downflooding angle (θf, ``theta_f_point`` "open edges of ..."). Upright, or at
+        the list, open edges under water are an error either way.
 
     Returns
     -------
@@ -480,6 +487,9 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     if areas_from not in ("equilibrium", "zero"):
         raise TrihydroError("GZ: areas_from must be 'equilibrium' or 'zero' (got %r)"
                             % (areas_from,))
+    if open_edges not in ("error", "end"):
+        raise TrihydroError("GZ: open_edges must be 'error' or 'end' (got %r)"
+                            % (open_edges,))
     x_ref = body.x_mid if x_ref is None else float(x_ref)
     heels = validate_heels(heels)
     check_points(body, list(downflooding or []), "downflooding point")
@@ -563,6 +573,12 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                      "the upright is unstable (GM < 0), an angle of loll" if loll else
                      "the body lists", phi_e, "starboard down" if phi_e > 0 else "port down",
                      "it" if areas_from == "equilibrium" else "0 deg"))
+    rims = {}
+    if open_edges == "end":
+        rims = end_at_open_edges(sw, sols, theta, list_angle or 0.0, notes)
+        for t, _ in rims.values():
+            wanted.add(t)
+        all_heels = unique_sorted(np.array(sorted(sols)))
     flood = list(downflooding or [])
     # The deck edge, less the components whose deck is under water upright.
     deck = None
@@ -616,7 +632,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                                            side * crit[k + 1], MAX_CRITERIA_STEP))
 
     def exact(angle, q, s=side, hm=h_pos):
-        return _exact_immersion(sw, sols, theta, s, hm, angle, q)
+        return exact_immersion(sw, sols, theta, s, hm, angle, q)
 
     theta_d = (exact(immersion_angle(h_pos, [q.deck_edge_height for q in pts_pos]), deck)
                if deck is not None and len(deck) else None)
@@ -643,6 +659,12 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                 a, j = min(other)
                 a = exact(a, flood[j][1], -side, hn)
                 theta_f_other = {"angle": -side * a, "point": flood[j][0]}
+    for s_, (t, what) in rims.items():
+        # The rim going under is where the body floods: an opening like any other.
+        if s_ == side and (theta_f is None or abs(t) < theta_f):
+            theta_f, theta_f_point = abs(t), what
+        elif s_ != side and (theta_f_other is None or abs(t) < abs(theta_f_other["angle"])):
+            theta_f_other = {"angle": t, "point": what}
     phi_e = float(list_angle) if list_angle is not None else 0.0
     ie = int(np.nonzero(h_all == phi_e)[0][0]) if phi_e in set(h_all.tolist()) else i0
     pe = pts_all[ie]
@@ -732,47 +754,6 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                     load=describe_load(load), rho=float(rho), x_ref=x_ref, trim_mode=mode,
                     notes=notes, curve_points=pts_all, upright=pz, side=side,
                     sweep=(sw, sols, theta))
-
-
-def _exact_immersion(sw, sols, theta, s, hm, angle, q):
-    """Where the point(s) q (N, 3) meet the waterplane, not the linear interpolation of
-    their heights: a root of their least height on the curve itself (θf and θd alike),
-    on the side s (computed heel magnitudes hm, increasing), bracketed by the computed
-    heels around ``angle`` (the linear estimate; returned as it is when 0 or None)."""
-    if not angle:
-        return angle
-    i = int(np.searchsorted(hm, angle)) - 1
-    i = max(0, min(i, len(hm) - 2))
-    a, b = float(s * hm[i]), float(s * hm[i + 1])
-    q = np.asarray(q, dtype=float).reshape(-1, 3)
-    return abs(refine_zero(sw, a, sols[a], b, sols[b], theta,
-                           lambda r: float(r.state.plane.heights(q).min())))
-
-
-def immersion_on_curve(result, q, side):
-    """The first heel (deg, a magnitude) on ``side`` (+1 starboard, −1 port) at which the
-    point(s) ``q`` (N, 3) go under water, solved on the exact curve of ``result`` (a
-    :class:`GZResult` of :func:`gz_curve`), as θf and θd are: the computed heels bracket
-    the immersion (the least height s_i ≥ 0 > s_i+1), and Illinois false position on
-    s(φ), each trial an exact solve at its heel, finds the root. 0 when under water at
-    0°, None when never under water in the computed range."""
-    pts = sorted((p for p in result.curve_points if side * p.heel >= 0.0),
-                 key=lambda p: side * p.heel)
-    q = np.asarray(q, dtype=float).reshape(-1, 3)
-    hm = np.array([side * p.heel for p in pts])
-    lin = immersion_angle(hm, [float(p.plane.heights(q).min()) for p in pts])
-    sw, sols, theta = result.sweep
-    return _exact_immersion(sw, sols, theta, side, hm, lin, q)
-
-
-def vanishing_on_curve(result, a, b, side):
-    """The heel (deg, a magnitude) between the computed heel magnitudes a and b on
-    ``side`` where side·GZ falls through zero, solved on the exact curve of ``result``
-    (Illinois false position, each trial an exact solve; to |GZ| ≤ 1e-12 L)."""
-    sw, sols, theta = result.sweep
-    ha, hb = float(side * a), float(side * b)
-    return abs(refine_zero(sw, ha, sols[ha], hb, sols[hb], theta,
-                           lambda r: side * gz_of(r)))
 
 
 def gz_curve_mass(body, mass, cog, heels, rho=RHO_SEA, **kw):

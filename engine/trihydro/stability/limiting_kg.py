@@ -204,7 +204,7 @@ class _Trial:
             res = gz_curve(self.body, FixedWeight(self.mass, [self.lcg(kg), 0.0, kg]),
                            self.opt.heels, rho=self.opt.rho,
                            downflooding=list(self.opt.downflooding),
-                           deck_edge=self.deck, x_ref=self.opt.x_ref)
+                           deck_edge=self.deck, x_ref=self.opt.x_ref, open_edges="end")
         self.curves += 1
         if self.ship is None and self.weather is not None:
             self.ship = weather_ship_data(self.body, res, self.opt.rho)

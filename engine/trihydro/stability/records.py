@@ -85,7 +85,7 @@ class GZResult:
     upright: object = field(default=None, repr=False)
     side: int = 1
     #: (sweep, solutions by heel, trim) of the computation, for angles refined on the
-    #: exact curve after it (:func:`trihydro.stability.gz.refine_on_curve`); not pickled.
+    #: exact curve after it (:mod:`trihydro.stability.search`: ``immersion_on_curve`` ...); not pickled.
     sweep: object = field(default=None, repr=False, compare=False)
 
     def __getstate__(self):

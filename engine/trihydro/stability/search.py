@@ -7,7 +7,10 @@ trial heel (no interpolation of the curve).
   its falling side;
 - :func:`slope_at`: the exact slope dGZ/dφ at a heel (central and one-sided differences
   over ``SLOPE_STEP`` degrees); :func:`upright_slope` the slope at 0° from the GM matrix;
-- :func:`hermite`: the cubic Hermite start (θ, c) between solved heels.
+- :func:`hermite`: the cubic Hermite start (θ, c) between solved heels;
+- after the curve (a :class:`~trihydro.stability.records.GZResult` keeps its sweep):
+  :func:`immersion_on_curve` a point's immersion angle, :func:`vanishing_on_curve` θv in
+  a bracket; :func:`end_at_open_edges` ends a curve where an open boat's rim goes under.
 
 ``sw`` is the sweep of :func:`trihydro.stability.gz.gz_curve` (its ``solve``,
 ``tangent``, ``gml``, ``stable_trim``, ``load`` and ``body``).
@@ -16,8 +19,11 @@ from __future__ import annotations
 
 import math
 
-from ..errors import ConvergenceError
+import numpy as np
+
+from ..errors import ConvergenceError, note
 from .equilibrium import gm_matrix, virtual_rise
+from .openings import immersion_angle
 from .rootfind import illinois
 
 DEG = math.pi / 180.0
@@ -197,3 +203,100 @@ def vanishing_angle(sw, sols, side, theta, linear, start=0.0):
         if fn(rt) > 0.0:
             return abs(refine(sw, t, rt, b, sols[b], theta, fn)[0])
     return None
+
+
+def end_at_open_edges(sw, sols, theta, keep, notes):
+    """End each side of the curve at the heel where the hull's open edges reach the water.
+
+    On each side s (+1, −1), the first computed heel at which the lowest open-edge vertex
+    is under water and the one before it bracket the root of that vertex's height; it is
+    solved on the curve (:func:`trihydro.stability.search.refine`, to a height in
+    [0, 2·10⁻¹² L]: the rim on the water is dry, as a sill is), the heels beyond are
+    dropped from ``sols`` and the root added. Nothing is done (the points' own check
+    then refuses the heels) for an unwelded mesh, open edges under water at 0°, or
+    at the equilibrium ``keep`` (a list). Returns {s: (heel, what)}.
+    """
+    body = sw.body
+    oe = body.open_edges
+    hulls = getattr(body, "hulls", None) or []
+    if not len(oe) or any(getattr(c, "weld_gap", None) for c in hulls):
+        return {}
+    P = body.vertices[np.unique(oe)]
+    tol = 1e-12 * body.length
+    names = sorted({body.part_names[i] for i in body.open_edge_part.tolist()})
+    what = "open edges of %s" % ", ".join('"%s"' % n for n in names)
+
+    def low(r):
+        return float(r.state.plane.heights(P).min())
+
+    ends = {}
+    for s in (1, -1):
+        hs = sorted((h for h in sols if s * h >= 0.0), key=lambda h: s * h)
+        m = [low(sols[h]) for h in hs]
+        if m[0] < 0.0:
+            return {}
+        i = next((k for k, v in enumerate(m) if v < 0.0), None)
+        if i is None:
+            continue
+        if s * keep >= s * hs[i]:
+            return {}
+        a, b = hs[i - 1], hs[i]
+        t, r = a, sols[a]
+        if m[i - 1] > tol:
+            t, r = refine(sw, a, sols[a], b, sols[b], theta, lambda q: low(q) - tol, tol)
+            if low(r) < 0.0:                # the bracket ran out first: its dry end
+                t, r = a, sols[a]
+        gone = hs[i:]
+        for h in gone:
+            del sols[h]
+        sols[t] = r
+        ends[s] = (float(t), what)
+        z = body.vertices[np.unique(oe)][:, 2]
+        note(notes, "the %s (z = %.4g to %.4g m) reach the water at heel %.4f deg (%s "
+             "down): the body floods over them there, so the curve ends at that heel, "
+             "taken as a downflooding angle (not computed: %s)"
+             % (what, z.min(), z.max(), t, "starboard" if s > 0 else "port",
+                "heel %g deg" % gone[0] if len(gone) == 1 else
+                "heels %g to %g deg" % (gone[0], gone[-1])))
+    return ends
+
+
+def exact_immersion(sw, sols, theta, s, hm, angle, q):
+    """Where the point(s) q (N, 3) meet the waterplane, not the linear interpolation of
+    their heights: a root of their least height on the curve itself (θf and θd alike),
+    on the side s (computed heel magnitudes hm, increasing), bracketed by the computed
+    heels around ``angle`` (the linear estimate; returned as it is when 0 or None)."""
+    if not angle:
+        return angle
+    i = int(np.searchsorted(hm, angle)) - 1
+    i = max(0, min(i, len(hm) - 2))
+    a, b = float(s * hm[i]), float(s * hm[i + 1])
+    q = np.asarray(q, dtype=float).reshape(-1, 3)
+    return abs(refine_zero(sw, a, sols[a], b, sols[b], theta,
+                           lambda r: float(r.state.plane.heights(q).min())))
+
+
+def immersion_on_curve(result, q, side):
+    """The first heel (deg, a magnitude) on ``side`` (+1 starboard, −1 port) at which the
+    point(s) ``q`` (N, 3) go under water, solved on the exact curve of ``result`` (a
+    :class:`GZResult` of :func:`gz_curve`), as θf and θd are: the computed heels bracket
+    the immersion (the least height s_i ≥ 0 > s_i+1), and Illinois false position on
+    s(φ), each trial an exact solve at its heel, finds the root. 0 when under water at
+    0°, None when never under water in the computed range."""
+    pts = sorted((p for p in result.curve_points if side * p.heel >= 0.0),
+                 key=lambda p: side * p.heel)
+    q = np.asarray(q, dtype=float).reshape(-1, 3)
+    hm = np.array([side * p.heel for p in pts])
+    lin = immersion_angle(hm, [float(p.plane.heights(q).min()) for p in pts])
+    sw, sols, theta = result.sweep
+    return exact_immersion(sw, sols, theta, side, hm, lin, q)
+
+
+def vanishing_on_curve(result, a, b, side):
+    """The heel (deg, a magnitude) between the computed heel magnitudes a and b on
+    ``side`` where side·GZ falls through zero, solved on the exact curve of ``result``
+    (Illinois false position, each trial an exact solve; to |GZ| ≤ 1e-12 L)."""
+    sw, sols, theta = result.sweep
+    ha, hb = float(side * a), float(side * b)
+    return abs(refine_zero(sw, ha, sols[ha], hb, sols[hb], theta,
+                           lambda r: side * gz_of(r)))
