@@ -514,6 +514,40 @@ def test_weather_capsize_under_steady_wind():
     assert any("no steady-wind equilibrium" in n for n in res["weather_areas"].notes)
 
 
+def test_weather_condition_gm_not_positive_fails_the_criterion():
+    """A condition's GM <= 0 (a trial of a KG search above the metacentre) is no error
+    naming the weather file, which did not give it: no roll period, no φ1, so both checks
+    are not met with the reason in their notes; the file's own gm <= 0 stays an error."""
+    data = pl_weather_input()
+    data["ship"].pop("gm")
+    data.pop("roll")
+    curve = GZCurve(W_HEEL, W_GZ - 0.1 * np.sin(np.radians(W_HEEL)), gm0=-0.2,
+                    displacement=1000.0)
+    res = by_id(evaluate(None, curve, weather=data, weather_defaults={"gm": -0.2}))
+    for cid in ("weather_phi0", "weather_areas"):
+        assert res[cid].passed is False and res[cid].actual is None
+        assert any(n.startswith("GM = -0.2 m is not positive: no roll period")
+                   and n.endswith("the weather criterion is not met")
+                   for n in res[cid].notes), res[cid].notes
+    wr = res["weather_areas"].details
+    assert wr["phi0"] is None and wr["phi1"] is None and wr["T"] is None
+    assert wr["inputs"]["gm"] == {"value": -0.2, "source": "condition"}
+    data["ship"]["gm"] = -0.2
+    with pytest.raises(TrihydroError, match=r'^w\.toml: \[ship\] key "gm" must be positive, '
+                                            r'got -0\.2$'):
+        load_weather(data, {"gm": 1.0}, name="w.toml")
+    # The condition's other values are the engine's: not blamed on the file.
+    data["ship"].pop("gm")
+    with pytest.raises(TrihydroError, match=r"^weather criterion: the condition's draft is "
+                                            r"0, not positive$"):
+        load_weather({"wind": data["wind"]}, dict(data["ship"], gm=1.0, draft=0.0),
+                     name="w.toml")
+    with pytest.raises(TrihydroError, match=r"^weather criterion: block_coefficient \(from "
+                                            r"the condition\) must lie in \(0, 1\], got 1\.2$"):
+        load_weather({"wind": data["wind"]}, dict(data["ship"], gm=1.0,
+                                                  block_coefficient=1.2), name="w.toml")
+
+
 def test_weather_lw2_above_gz():
     # lw1 = 0.8 holds at φ0 = 22°, lw2 = 1.2 never reached: area b = 0.
     curve = GZCurve(W_HEEL, W_GZ, displacement=1000.0)

@@ -132,6 +132,24 @@ def test_the_criteria_notes_are_logged_once_not_per_trial_kg(barge, caplog):
     assert not any("<weather>" in r.getMessage() for r in caplog.records)
 
 
+def test_weather_at_trial_kgs_above_the_metacentre(barge, tmp_path, capsys):
+    """The KG search runs from the baseline to the deck, above KM: a trial (full or
+    predicted) with GM <= 0 fails the weather criterion and the search goes on; it was an
+    error blaming the weather file for a [ship] gm it does not have."""
+    w = tmp_path / "w1.toml"
+    w.write_text("[wind]\narea = 120.0\nlever = 3.0\n")
+    model = tmp_path / "box.json"
+    model.write_text(json.dumps(barge.to_payload()))
+    code = main(["limiting-kg", str(model), "--displacements", "1230", "--heel", "0:60:5",
+                 "--weather", str(w), "--format", "json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    row = json.loads(out)["rows"][0]
+    # T = 3 m: KM = 4.2778 m < D; area_0_30 governs as without --weather (4.0822 on 0:90:1).
+    assert row["governing"] == "area_0_30" and 4.0 < row["kg"] < 4.2
+    assert "must be positive" not in err
+
+
 def test_a_weather_file_s_values_of_one_condition_are_refused(barge, capsys):
     """The limiting KG is judged at every trial displacement and KG: a weather file's
     [ship] draught, L_wl, B (applied at every trial before) or Δ, KG (silently replaced)

@@ -301,8 +301,16 @@ def load_weather(source, defaults=None, wind=None, name=None):
     for key in ("length_wl", "breadth", "draft", "displacement", "gm", "kg"):
         if key not in merged:
             raise bad("[ship] ", f'missing key "{key}" (not given by the condition either)')
-        if key != "kg" and merged[key] <= 0.0:
+        if key == "kg" or merged[key] > 0.0:
+            continue
+        if sources[key] == given:
             raise bad("[ship] ", f'key "{key}" must be positive, got {merged[key]:g}')
+        if key != "gm":
+            # The engine's value, not the file's: the file is not to blame.
+            raise TrihydroError(f"weather criterion: the condition's {key} is "
+                                f"{merged[key]:g}, not positive")
+        # The condition's GM <= 0 (an unstable trial of a KG search): no roll period, and
+        # weather_criterion judges the criterion not met.
     # KG of a condition is G's height in body axes (the origin may lie above the keel);
     # a file's KG is above the keel, and r = 0.73 + 0.6 (KG − d)/d needs it positive.
     if "kg" in ship and not ship["kg"] > 0.0:
@@ -370,7 +378,12 @@ def load_weather(source, defaults=None, wind=None, name=None):
         where = ('key "block_coefficient"' if src == given else
                  "the estimate Δ/(ρ L B d) of block_coefficient" if src == "estimate" else
                  f"block_coefficient (from the {src})")
-        raise bad("[ship] ", f"{where} must lie in (0, 1], got {cb:g}")
+        if src == given or (src == "estimate" and any(
+                sources.get(k) == given for k in ("displacement", "length_wl", "breadth",
+                                                  "draft"))):
+            raise bad("[ship] ", f"{where} must lie in (0, 1], got {cb:g}")
+        # Every term from the condition: the engine's value, not the file's.
+        raise TrihydroError(f"weather criterion: {where} must lie in (0, 1], got {cb:g}")
     for key in ("angle", "k"):
         if key in roll:
             sources["roll_" + key] = given
@@ -390,7 +403,8 @@ def load_weather(source, defaults=None, wind=None, name=None):
 class WeatherResult:
     """Everything the weather criterion computed (deg, m, m·rad, s).
 
-    ``phi0`` is ``None`` when lw1 exceeds GZ on the whole positive branch. ``phi_a`` is
+    ``phi0`` is ``None`` when lw1 exceeds GZ on the whole positive branch, and with
+    ``phi1`` and every angle and area when GM <= 0 (not met). ``phi_a`` is
     the first intercept of lw2 with GZ, ``phi_c`` the second (``None`` if beyond the
     curve), ``phi2 = min(theta_f, 50°, phi_c)``. ``area_a`` and ``area_b`` are the
     areas of figure 2.3.1.
@@ -399,14 +413,14 @@ class WeatherResult:
     lw1: float
     lw2: float
     phi0: Optional[float]
-    phi1: float
+    phi1: Optional[float]
     phi2: Optional[float]
     phi_start: Optional[float]
     phi_a: Optional[float]
     phi_c: Optional[float]
     area_a: Optional[float]
     area_b: Optional[float]
-    factors: Dict[str, float]
+    factors: Dict[str, Optional[float]]
     notes: List[str] = field(default_factory=list)
     inputs: Dict[str, Any] = field(default_factory=dict)
     overrides: List[Dict[str, Any]] = field(default_factory=list)
@@ -464,6 +478,9 @@ def weather_criterion(curve, winput, gust_factor=GUST_FACTOR, phi2_max=PHI2_MAX)
        exact on the piecewise-linear curve; GZ at negative heel is the curve's own or
        the mirror ``GZ(−φ) = −GZ(φ)``. The criterion is ``b >= a``.
 
+    A condition's GM <= 0 gives no roll period, so no φ1: the criterion is not met (every
+    angle and area None, the reason in the notes).
+
     Outside the data range of the tables (2.3.5: B/d < 3.5, −0.3 <= KG/d − 1 <= 0.5,
     T < 20 s) the tables are held at their end values and a note says so.
 
@@ -490,6 +507,8 @@ def weather_criterion(curve, winput, gust_factor=GUST_FACTOR, phi2_max=PHI2_MAX)
     b_over_d = w.breadth / w.draft
     og = w.kg - w.draft
     c = roll_period_coefficient(w.breadth, w.draft, w.length_wl)
+    if w.gm <= 0.0:
+        return _unstable(w, lw1, lw2, b_over_d, og, c)
     period = roll_period(w.breadth, w.draft, w.length_wl, w.gm)
     x1, x2, s, r = factor_x1(b_over_d), factor_x2(w.block_coefficient), factor_s(period), \
         factor_r(w.kg, w.draft)
@@ -566,6 +585,28 @@ def weather_criterion(curve, winput, gust_factor=GUST_FACTOR, phi2_max=PHI2_MAX)
     return WeatherResult(lw1, lw2, phi0, phi1, phi2, phi_start, phi_a, phi_c,
                          float(area_a), float(area_b), factors, notes, inputs=_inputs(w),
                          overrides=list(w.overrides), windage=w.windage)
+
+
+def _unstable(w, lw1, lw2, b_over_d, og, c):
+    """The result for a condition's GM <= 0 (a load_weather default: a file's is refused),
+    a trial of a KG search above the metacentre: no roll period T = 2 C B / √GM, so no
+    φ1, and no stable equilibrium to heel from; the criterion is not met."""
+    notes = list(w.notes)
+    notes.append(f"GM = {w.gm:.4g} m is not positive: no roll period T = 2 C B / √GM, no "
+                 f"angle of roll φ1 and no steady-wind heel φ0 from a stable upright; the "
+                 f"weather criterion is not met")
+    for m in notes[len(w.notes):]:
+        note(None, m)
+    k = float(w.k) if w.k is not None else factor_k(w.bilge, w.bilge_keel_area,
+                                                     w.length_wl, w.breadth)
+    factors = {"X1": factor_x1(b_over_d), "X2": factor_x2(w.block_coefficient), "k": k,
+               "r": factor_r(w.kg, w.draft), "s": None, "T": None, "C": c, "OG": og,
+               "B_over_d": b_over_d, "block_coefficient": w.block_coefficient,
+               "wind_pressure": w.wind_pressure, "windage_area": w.windage_area,
+               "windage_lever": w.windage_lever}
+    return WeatherResult(lw1, lw2, None, None, None, None, None, None, None, None, factors,
+                         notes, inputs=_inputs(w), overrides=list(w.overrides),
+                         windage=w.windage)
 
 
 def _inputs(w):
