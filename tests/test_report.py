@@ -560,3 +560,52 @@ def test_the_same_loading_file_twice_is_an_error_naming_it(tmp_path):
             "trihydro: error: report: --loading %s is given twice (as %s and %s): give each "
             "loading condition once\n" % (second, CONDITIONS[0], second))
     assert not out.exists()
+
+
+def _box_booklet(tmp_path, tcg, figures=False, heels=range(0, 61, 5)):
+    """A booklet of one condition of a 40 × 10 × 6 m box at 1230 t (T = 3 m, KG 3.2 m,
+    GM 1.078 m): G at TCG ``tcg`` (> 0 lists it to port). Small and quick."""
+    import trihydro  # noqa: F401  (the engine on the path)
+    from conftest import make_body
+    from trihydro.geometry.shapes import box
+    from trihydro.report.booklet import BookletOptions, build_booklet
+    p = tmp_path / ("box%+g.toml" % tcg)
+    p.write_text('[meta]\nname = "A"\n[lightship]\nmass = 1230\ncog = [20.0, %r, 3.2]\n'
+                 % float(tcg))
+    opt = BookletOptions(heels=tuple(float(h) for h in heels), kn_masses=(1230.0,),
+                         lkg_displacements=(1230.0,), lkg_tol=0.05, drafts=(3.0,),
+                         figures=figures)
+    return build_booklet(make_body(box(40.0, 10.0, 6.0)), [str(p)], opt)
+
+
+def _gz_table(bk):
+    return next(t for t in bk.conditions[0].tables if t["id"].endswith("_gz"))
+
+
+def test_a_port_listed_condition_s_area_column_is_under_its_printed_gz(tmp_path):
+    """The GZ table of a condition listing to port prints heel, GZ and KN to port as
+    magnitudes; its "area from 0°" was the negative of the area under that GZ column
+    (+0.0241 m·rad to 30° printed -0.0241). It is the printed column's area, as `gz`
+    prints it, and the mirrored condition, listing to starboard, gives the same table."""
+    from trihydro.report.booklet import STANDARD_HEELS
+    port, stbd = (_box_booklet(tmp_path, t, heels=STANDARD_HEELS) for t in (0.3, -0.3))
+    assert port.conditions[0].gz.side < 0 < stbd.conditions[0].gz.side
+    tp, ts = _gz_table(port), _gz_table(stbd)
+    assert "heeled to port" in tp["title"]
+    h = np.array([r["heel"] for r in tp["rows"]])
+    gz = np.array([r["gz"] for r in tp["rows"]])
+    area = np.array([r["dynamic"] for r in tp["rows"]])
+    assert list(h) == [0, 5, 10, 15, 20, 25, 30, 40, 50, 60]
+    trap = np.concatenate(([0.0], np.cumsum(0.5 * (gz[1:] + gz[:-1]) * np.diff(h))))
+    # The curve has one heel more than the column, the list angle: its trapezoids differ
+    # from the column's by a little; on the curve's own points they are exact.
+    assert area == pytest.approx(np.radians(trap), abs=2e-4)
+    hc, gc = port.conditions[0].gz.side_curve()
+    exact = np.concatenate(([0.0], np.cumsum(0.5 * (gc[1:] + gc[:-1]) * np.diff(hc))))
+    assert area == pytest.approx(np.radians(np.interp(h, hc, exact)), abs=1e-12)
+    assert gz[0] < 0 < area[-1] and area[1] < 0         # the list's negative lobe first
+    assert round(area[6], 4) == 0.0241
+    assert [r["heel"] for r in ts["rows"]] == list(h)
+    for a, b in zip(tp["rows"], ts["rows"]):
+        for k in ("gz", "kn", "trim", "draft", "dynamic"):
+            assert a[k] == pytest.approx(b[k], rel=1e-12, abs=1e-12), (a["heel"], k)

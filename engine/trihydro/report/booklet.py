@@ -294,10 +294,12 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
                            ("unit", "unit", "")], eqrows))
     # The standard heels on the side of the list, read as the criteria and the figure
     # read it (side_curve): to port, heel, GZ, KN and area as magnitudes (righting > 0).
+    # The area is already the side curve's: with φ' = sφ and GZ' = s GZ,
+    # ∫_0^φ' GZ' dφ' = s² ∫_0^φ GZ dφ, so it takes no factor s.
     sd = res.side
     by = {sd * p.heel: p for p in res.points}
     gzrows = [{"heel": hh, "gz": sd * by[hh].gz, "kn": sd * by[hh].kn, "trim": by[hh].trim,
-               "draft": by[hh].draft, "dynamic": sd * by[hh].dynamic,
+               "draft": by[hh].draft, "dynamic": by[hh].dynamic,
                "deck_edge": "immersed" if by[hh].deck_edge_immersed else "",
                "downflooding": " ".join(by[hh].downflooding)}
               for hh in STANDARD_HEELS if hh in by]
