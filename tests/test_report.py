@@ -609,3 +609,31 @@ def test_a_port_listed_condition_s_area_column_is_under_its_printed_gz(tmp_path)
     for a, b in zip(tp["rows"], ts["rows"]):
         for k in ("gz", "kn", "trim", "draft", "dynamic"):
             assert a[k] == pytest.approx(b[k], rel=1e-12, abs=1e-12), (a["heel"], k)
+
+
+def test_a_listed_condition_s_gz_figure_draws_gm_and_the_areas_from_the_list(
+        tmp_path, monkeypatch):
+    """The booklet's GZ figure drew GM's tangent from 0° and shaded "area 0–30°" from 0°
+    (the negative lobe of the list in it); the criteria read both from the list angle φe,
+    as `gz --plot` draws them: the figure now uses that drawing."""
+    from trihydro.report import figures
+    bk = _box_booklet(tmp_path, 0.3, heels=range(0, 61, 1))
+    c = bk.conditions[0]
+    phe = abs(c.gz.summary["list_angle"])
+    crit = {r.id: r for r in c.results}
+    assert crit["area_0_30"].details["from_deg"] == phe > 14.0
+    drawn = []
+    monkeypatch.setattr(figures, "svg", lambda fig: drawn.append(fig) or "<svg/>")
+    assert figures.gz_svgs([c]) == ["<svg/>"]
+    ax = drawn[0].axes[0]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    tangent, = [ln for ln in ax.get_lines() if ln.get_label().startswith("GM = ")]
+    assert tangent.get_xdata()[0] == phe and abs(tangent.get_ydata()[0]) < 1e-9
+    assert tangent.get_label() == "GM = %.3f m at the list %.2f°" % (c.gz.summary["gm0"], phe)
+    want = "area %.4g-30° = %.4f m·rad" % (phe, crit["area_0_30"].actual)
+    assert want in labels, labels
+    green, = [col for col in ax.collections if col.get_label() == want]
+    xs = green.get_paths()[0].vertices[:, 0]
+    assert xs.min() == pytest.approx(phe, abs=1e-12) and xs.max() == pytest.approx(30.0)
+    import matplotlib.pyplot as plt
+    plt.close(drawn[0])

@@ -36,33 +36,9 @@ def plot_gz(result, criteria=None, title=None):
     ax.plot(h, gz, "-", color="C0", lw=2, label="GZ (%s trim)" % (
         "free" if result.trim_mode == "free" else "fixed"))
     ax.plot(h, gz, ".", color="C0", ms=3)
-    phe = abs(s.get("list_angle") or 0.0)
-    gm0 = s.get("gm0")
-    if gm0 is not None and math.isfinite(gm0):
-        # The tangent at the equilibrium heel (0° upright, the list otherwise).
-        g_e = float(np.interp(phe, h, gz))
-        # Up to one radian, or to where it leaves the curve's height (the axes stay the
-        # curve's, the slope stays GM), 5 % above GZmax: the band above, to 1.15 GZmax,
-        # holds the criteria's angle labels (see the end).
-        span = 57.2958
-        cap = 1.05 * max(float(np.max(gz)), 1e-9)
-        if gm0 > 0 and g_e + gm0 * span * DEG > cap:
-            span = (cap - g_e) / (gm0 * DEG)
-        x = np.array([phe, phe + max(span, 0.0)])
-        ax.plot(x, g_e + gm0 * (x - phe) * DEG, "--", color="0.5", lw=1,
-                label="GM = %.3f m%s" % (gm0, " at the list %.2f deg" % phe if phe else ""))
-    if phe:
-        ax.plot([phe], [0.0], "D", color="C1", ms=5, label="equilibrium heel %.2f deg" % phe)
+    gm_tangent(ax, h, gz, s)
+    criteria_areas(ax, h, gz, s)
     top = h.max()
-    a0 = phe if s.get("areas_from", "equilibrium") == "equilibrium" else 0.0
-    areas = [(a0, 30.0, "C2"), (30.0, 40.0 if s.get("theta_f") is None
-                                else min(40.0, s["theta_f"]), "C8")]
-    for a, b, col in areas:
-        if b > a and top >= b:
-            xs = np.linspace(a, b, 60)
-            ax.fill_between(xs, 0, np.interp(xs, h, gz), color=col, alpha=0.25,
-                            label="area %.4g-%g deg = %.4f m.rad"
-                                  % (a, b, _area(h, gz, a, b)))
     if s.get("gz_max") is not None:
         ax.plot([s["theta_max"]], [s["gz_max"]], "o", color="C3",
                 label="GZmax = %.3f m at %.1f deg" % (s["gz_max"], s["theta_max"]))
@@ -118,6 +94,57 @@ def plot_gz(result, criteria=None, title=None):
                  + (" — %s" % title if title else ""))
     layout(fig)
     return fig
+
+
+def gm_tangent(ax, h, gz, summary, deg=" deg"):
+    """GM's tangent at the equilibrium heel φe (0° upright, the list otherwise), where the
+    criteria read GM, and φe's mark: `gz --plot`'s and the booklet's.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    h, gz : ndarray
+        The curve on the side of the list (:meth:`GZResult.side_curve`).
+    summary : dict
+        The GZResult's summary (``list_angle``, ``gm0``).
+    deg : str
+        The unit of angles in the labels.
+    """
+    phe = abs(summary.get("list_angle") or 0.0)
+    gm0 = summary.get("gm0")
+    if gm0 is not None and math.isfinite(gm0):
+        g_e = float(np.interp(phe, h, gz))
+        # Up to one radian, or to where it leaves the curve's height (the axes stay the
+        # curve's, the slope stays GM), 5 % above GZmax: the band above, to 1.15 GZmax,
+        # holds the criteria's angle labels (see plot_gz's end).
+        span = 57.2958
+        cap = 1.05 * max(float(np.max(gz)), 1e-9)
+        if gm0 > 0 and g_e + gm0 * span * DEG > cap:
+            span = (cap - g_e) / (gm0 * DEG)
+        x = np.array([phe, phe + max(span, 0.0)])
+        ax.plot(x, g_e + gm0 * (x - phe) * DEG, "--", color="0.5", lw=1,
+                label="GM = %.3f m%s" % (gm0, " at the list %.2f%s" % (phe, deg) if phe
+                                         else ""))
+    if phe:
+        ax.plot([phe], [0.0], "D", color="C1", ms=5,
+                label="equilibrium heel %.2f%s" % (phe, deg))
+
+
+def criteria_areas(ax, h, gz, summary, deg=" deg", area_unit="m.rad"):
+    """The IS-Code areas shaded, as the criteria measure them: from φe (the list; 0°
+    upright or with ``areas_from`` "zero") to 30°, and 30° to min(40°, θf), each with
+    its area: `gz --plot`'s and the booklet's. Arguments as :func:`gm_tangent`'s."""
+    top = h.max()
+    a0 = (abs(summary.get("list_angle") or 0.0)
+          if summary.get("areas_from", "equilibrium") == "equilibrium" else 0.0)
+    areas = [(a0, 30.0, "C2"), (30.0, 40.0 if summary.get("theta_f") is None
+                                else min(40.0, summary["theta_f"]), "C8")]
+    for a, b, col in areas:
+        if b > a and top >= b:
+            xs = np.linspace(a, b, 60)
+            ax.fill_between(xs, 0, np.interp(xs, h, gz), color=col, alpha=0.25,
+                            label="area %.4g-%g%s = %.4f %s"
+                                  % (a, b, deg, _area(h, gz, a, b), area_unit))
 
 
 def _weather_marks(ax, h, gz, w):

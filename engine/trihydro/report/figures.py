@@ -3,12 +3,12 @@ needed to view or print them)."""
 from __future__ import annotations
 
 import io
-import math
 
 import numpy as np
 
 from ..plots.common import _plt as _pyplot
 from ..plots.common import layout
+from ..plots.stability import criteria_areas, gm_tangent
 
 
 def _plt():
@@ -81,17 +81,10 @@ def gz_svgs(conds):
         fig, ax = plt.subplots(figsize=(10, 4.2))
         ax.axhline(0.0, color="k", lw=0.8)
         ax.plot(h, gz, "-", color="C0", lw=2, label="GZ, free trim")
-        gm0 = s.get("gm0")
-        if gm0 is not None and math.isfinite(gm0):
-            x = np.array([0.0, 57.2958])
-            ax.plot(x, gm0 * np.radians(x), "--", color="0.5", lw=1,
-                    label="GM0 = %.3f m (at 57.3°)" % gm0)
-        for a, b, col in ((0.0, 30.0, "C2"), (30.0, 40.0 if s.get("theta_f") is None
-                                               else min(40.0, s["theta_f"]), "C8")):
-            if b > a and h.max() >= b:
-                xs = np.linspace(a, b, 60)
-                ax.fill_between(xs, 0, np.interp(xs, h, gz), color=col, alpha=0.25,
-                                label="area %g–%g°" % (a, b))
+        # GM's tangent and the areas from the list angle, as the criteria read them:
+        # `gz --plot`'s own drawing.
+        gm_tangent(ax, h, gz, s, deg="°")
+        criteria_areas(ax, h, gz, s, deg="°", area_unit="m·rad")
         w = c.results.weather
         if w is not None:
             ax.axhline(w.lw1, color="C3", lw=1.2, label="heeling arm lw1 = %.3f m" % w.lw1)
