@@ -1,6 +1,7 @@
 """The stability booklet of the trimaran's two sample conditions, checked as a person
 would: the HTML against its contents, rendered by headless Chromium (a screenshot), the
 PDF's pages (pdftoppm) and text (pdftotext), and the XLSX's numbers against the engine."""
+import math
 import os
 import shutil
 import subprocess
@@ -637,3 +638,27 @@ def test_a_listed_condition_s_gz_figure_draws_gm_and_the_areas_from_the_list(
     assert xs.min() == pytest.approx(phe, abs=1e-12) and xs.max() == pytest.approx(30.0)
     import matplotlib.pyplot as plt
     plt.close(drawn[0])
+
+
+def test_the_xlsx_booklet_writes_round_off_as_zero_as_every_output_does(tmp_path):
+    """The XLSX kept round-off such as a trim of -3e-17° (a KN of 3.4e-20 m) in full,
+    where the HTML, the tables and the JSON print 0 (values below 1e-12 of the body's
+    size, angles below 1e-12°): it is snapped the same way, and no -0.0 is written."""
+    import openpyxl
+    from trihydro.report.render import write_booklet
+    bk = _box_booklet(tmp_path, 0.3)
+    raw = {r["heel"]: r for r in _gz_table(bk)["rows"]}
+    assert 0.0 < abs(raw[10.0]["trim"]) < 1e-12          # the round-off is there
+    assert math.copysign(1.0, raw[0.0]["kn"]) < 0 == raw[0.0]["kn"]     # and a -0.0
+    out = tmp_path / "box.xlsx"
+    write_booklet(bk, str(out))
+    wb = openpyxl.load_workbook(str(out))
+    head = [c.value for c in wb["c1_gz"][2]]
+    rows = {r[0]: r for r in wb["c1_gz"].iter_rows(min_row=3, values_only=True)}
+    assert rows[10][head.index("trim [deg]")] == 0.0
+    assert math.copysign(1.0, rows[0][head.index("KN [m]")]) > 0
+    assert rows[60][head.index("GZ [m]")] == raw[60.0]["gz"]        # data in full
+    tiny = [(ws.title, c.coordinate, c.value) for ws in wb for row in ws.iter_rows()
+            for c in row if isinstance(c.value, float)
+            and (0.0 < abs(c.value) < 1e-12 or math.copysign(1.0, c.value) < 0 == c.value)]
+    assert tiny == []

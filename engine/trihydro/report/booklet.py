@@ -116,6 +116,9 @@ class Booklet:
     figures: dict
     notes: List[str] = field(default_factory=list)
     damage: List[Any] = field(default_factory=list)
+    #: The body's size (m): round-off below 1e-12 of it is written as 0, as in every
+    #: output (:func:`trihydro.io.output.snap`).
+    size: Optional[float] = None
 
     def tables(self):
         """Every table, in order (section tables, then each condition's or damage case's)."""
@@ -625,4 +628,5 @@ def _build_booklet(body, loadings, opt, title, tick):
     return Booklet(title=title or "Stability booklet: %s" % model, model=model,
                    program="trihydro %s" % __version__, date=now, units=UNITS_LINE,
                    criteria=rules.source, sections=sections, conditions=conds, figures=figs,
-                   notes=notes, damage=damage)
+                   notes=notes, damage=damage,
+                   size=float(np.max(body.hi - body.lo)))

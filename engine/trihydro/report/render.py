@@ -129,7 +129,11 @@ def _append(ws, values):
 
 
 def write_xlsx(booklet, path):
-    """One sheet per table: a title row, a header row with units, numbers as numbers."""
+    """One sheet per table: a title row, a header row with units, numbers as numbers.
+
+    The numbers are written in full, round-off below 1e-12 of the body's size snapped to
+    0 (and no -0.0), as every other output prints it (:func:`trihydro.io.output.snap`)."""
+    from ..io.output import snap
     openpyxl = require("openpyxl", "the XLSX booklet")
     Font = require("openpyxl.styles", "the XLSX booklet").Font
     wb = openpyxl.Workbook()
@@ -154,7 +158,7 @@ def write_xlsx(booklet, path):
                 v = row.get(key)
                 if isinstance(v, float) and not math.isfinite(v):
                     v = None
-                out.append(v)
+                out.append(snap(v, key, booklet.size))
             _append(ws, out)
         if t.get("note"):
             ws.append([])
