@@ -543,7 +543,8 @@ def test_weather_condition_gm_not_positive_fails_the_criterion():
         load_weather({"wind": data["wind"]}, dict(data["ship"], gm=1.0, draft=0.0),
                      name="w.toml")
     with pytest.raises(TrihydroError, match=r"^weather criterion: block_coefficient \(from "
-                                            r"the condition\) must lie in \(0, 1\], got 1\.2$"):
+                                            r"the condition\) must lie in \(0, 1\], "
+                                            r"got 1\.2$"):
         load_weather({"wind": data["wind"]}, dict(data["ship"], gm=1.0,
                                                   block_coefficient=1.2), name="w.toml")
 
