@@ -1,6 +1,7 @@
 """The stability booklet of the trimaran's two sample conditions, checked as a person
 would: the HTML against its contents, rendered by headless Chromium (a screenshot), the
 PDF's pages (pdftoppm) and text (pdftotext), and the XLSX's numbers against the engine."""
+import math
 import os
 import shutil
 import subprocess
@@ -560,3 +561,104 @@ def test_the_same_loading_file_twice_is_an_error_naming_it(tmp_path):
             "trihydro: error: report: --loading %s is given twice (as %s and %s): give each "
             "loading condition once\n" % (second, CONDITIONS[0], second))
     assert not out.exists()
+
+
+def _box_booklet(tmp_path, tcg, figures=False, heels=range(0, 61, 5)):
+    """A booklet of one condition of a 40 × 10 × 6 m box at 1230 t (T = 3 m, KG 3.2 m,
+    GM 1.078 m): G at TCG ``tcg`` (> 0 lists it to port). Small and quick."""
+    import trihydro  # noqa: F401  (the engine on the path)
+    from conftest import make_body
+    from trihydro.geometry.shapes import box
+    from trihydro.report.booklet import BookletOptions, build_booklet
+    p = tmp_path / ("box%+g.toml" % tcg)
+    p.write_text('[meta]\nname = "A"\n[lightship]\nmass = 1230\ncog = [20.0, %r, 3.2]\n'
+                 % float(tcg))
+    opt = BookletOptions(heels=tuple(float(h) for h in heels), kn_masses=(1230.0,),
+                         lkg_displacements=(1230.0,), lkg_tol=0.05, drafts=(3.0,),
+                         figures=figures)
+    return build_booklet(make_body(box(40.0, 10.0, 6.0)), [str(p)], opt)
+
+
+def _gz_table(bk):
+    return next(t for t in bk.conditions[0].tables if t["id"].endswith("_gz"))
+
+
+def test_a_port_listed_condition_s_area_column_is_under_its_printed_gz(tmp_path):
+    """The GZ table of a condition listing to port prints heel, GZ and KN to port as
+    magnitudes; its "area from 0°" was the negative of the area under that GZ column
+    (+0.0241 m·rad to 30° printed -0.0241). It is the printed column's area, as `gz`
+    prints it, and the mirrored condition, listing to starboard, gives the same table."""
+    from trihydro.report.booklet import STANDARD_HEELS
+    port, stbd = (_box_booklet(tmp_path, t, heels=STANDARD_HEELS) for t in (0.3, -0.3))
+    assert port.conditions[0].gz.side < 0 < stbd.conditions[0].gz.side
+    tp, ts = _gz_table(port), _gz_table(stbd)
+    assert "heeled to port" in tp["title"]
+    h = np.array([r["heel"] for r in tp["rows"]])
+    gz = np.array([r["gz"] for r in tp["rows"]])
+    area = np.array([r["dynamic"] for r in tp["rows"]])
+    assert list(h) == [0, 5, 10, 15, 20, 25, 30, 40, 50, 60]
+    trap = np.concatenate(([0.0], np.cumsum(0.5 * (gz[1:] + gz[:-1]) * np.diff(h))))
+    # The curve has one heel more than the column, the list angle: its trapezoids differ
+    # from the column's by a little; on the curve's own points they are exact.
+    assert area == pytest.approx(np.radians(trap), abs=2e-4)
+    hc, gc = port.conditions[0].gz.side_curve()
+    exact = np.concatenate(([0.0], np.cumsum(0.5 * (gc[1:] + gc[:-1]) * np.diff(hc))))
+    assert area == pytest.approx(np.radians(np.interp(h, hc, exact)), abs=1e-12)
+    assert gz[0] < 0 < area[-1] and area[1] < 0         # the list's negative lobe first
+    assert round(area[6], 4) == 0.0241
+    assert [r["heel"] for r in ts["rows"]] == list(h)
+    for a, b in zip(tp["rows"], ts["rows"]):
+        for k in ("gz", "kn", "trim", "draft", "dynamic"):
+            assert a[k] == pytest.approx(b[k], rel=1e-12, abs=1e-12), (a["heel"], k)
+
+
+def test_a_listed_condition_s_gz_figure_draws_gm_and_the_areas_from_the_list(
+        tmp_path, monkeypatch):
+    """The booklet's GZ figure drew GM's tangent from 0° and shaded "area 0–30°" from 0°
+    (the negative lobe of the list in it); the criteria read both from the list angle φe,
+    as `gz --plot` draws them: the figure now uses that drawing."""
+    from trihydro.report import figures
+    bk = _box_booklet(tmp_path, 0.3, heels=range(0, 61, 1))
+    c = bk.conditions[0]
+    phe = abs(c.gz.summary["list_angle"])
+    crit = {r.id: r for r in c.results}
+    assert crit["area_0_30"].details["from_deg"] == phe > 14.0
+    drawn = []
+    monkeypatch.setattr(figures, "svg", lambda fig: drawn.append(fig) or "<svg/>")
+    assert figures.gz_svgs([c]) == ["<svg/>"]
+    ax = drawn[0].axes[0]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    tangent, = [ln for ln in ax.get_lines() if ln.get_label().startswith("GM = ")]
+    assert tangent.get_xdata()[0] == phe and abs(tangent.get_ydata()[0]) < 1e-9
+    assert tangent.get_label() == "GM = %.3f m at the list %.2f°" % (c.gz.summary["gm0"], phe)
+    want = "area %.4g-30° = %.4f m·rad" % (phe, crit["area_0_30"].actual)
+    assert want in labels, labels
+    green, = [col for col in ax.collections if col.get_label() == want]
+    xs = green.get_paths()[0].vertices[:, 0]
+    assert xs.min() == pytest.approx(phe, abs=1e-12) and xs.max() == pytest.approx(30.0)
+    import matplotlib.pyplot as plt
+    plt.close(drawn[0])
+
+
+def test_the_xlsx_booklet_writes_round_off_as_zero_as_every_output_does(tmp_path):
+    """The XLSX kept round-off such as a trim of -3e-17° (a KN of 3.4e-20 m) in full,
+    where the HTML, the tables and the JSON print 0 (values below 1e-12 of the body's
+    size, angles below 1e-12°): it is snapped the same way, and no -0.0 is written."""
+    import openpyxl
+    from trihydro.report.render import write_booklet
+    bk = _box_booklet(tmp_path, 0.3)
+    raw = {r["heel"]: r for r in _gz_table(bk)["rows"]}
+    assert 0.0 < abs(raw[10.0]["trim"]) < 1e-12          # the round-off is there
+    assert math.copysign(1.0, raw[0.0]["kn"]) < 0 == raw[0.0]["kn"]     # and a -0.0
+    out = tmp_path / "box.xlsx"
+    write_booklet(bk, str(out))
+    wb = openpyxl.load_workbook(str(out))
+    head = [c.value for c in wb["c1_gz"][2]]
+    rows = {r[0]: r for r in wb["c1_gz"].iter_rows(min_row=3, values_only=True)}
+    assert rows[10][head.index("trim [deg]")] == 0.0
+    assert math.copysign(1.0, rows[0][head.index("KN [m]")]) > 0
+    assert rows[60][head.index("GZ [m]")] == raw[60.0]["gz"]        # data in full
+    tiny = [(ws.title, c.coordinate, c.value) for ws in wb for row in ws.iter_rows()
+            for c in row if isinstance(c.value, float)
+            and (0.0 < abs(c.value) < 1e-12 or math.copysign(1.0, c.value) < 0 == c.value)]
+    assert tiny == []
