@@ -678,3 +678,24 @@ def test_an_open_boat_listed_past_its_rim_is_still_an_error():
     # 0.2 m: lists 13 deg, and the curve ends at the rim, 15 deg.
     r = gz_curve_mass(_open_boat(), 60.0, (5.0, -0.2, 0.8), heels, open_edges="end")
     assert 12.9 < r.summary["list_angle"] < r.summary["theta_f"] == r.heel[-1] < 15.1
+
+
+def test_an_open_boat_that_floods_before_30_deg_fails_the_checks_beyond():
+    # At 40 t the rim goes under at atan(1/(2T)) = 27.1 deg: the IS Code's checks at 30
+    # deg are not met (it floods first), not "extend the heels".
+    T = 40.0 / RHO / 40.0
+    res = gz_curve_mass(_open_boat(), 40.0, (5.0, 0.0, 0.8), np.arange(0.0, 91.0, 1.0),
+                        open_edges="end")
+    assert abs(res.summary["theta_f"] - math.degrees(math.atan(1.0 / (2.0 * T)))) <= 1e-9
+    assert res.summary["floods_at_end"] is True
+    out = {r.id: r for r in evaluate(None, res.curve())}
+    for cid in ("area_0_30", "gz_30"):
+        assert out[cid].passed is False and out[cid].actual is None
+        assert "where the body floods over its open edges" in out[cid].notes[0]
+    assert out["area_0_40"].passed is True and out["gm0"].passed is True
+    # A curve that merely stops short still asks for the heels.
+    short = gz_curve_mass(_open_boat(), 40.0, (5.0, 0.0, 0.8), np.arange(0.0, 21.0, 1.0),
+                          open_edges="end")
+    assert short.summary["floods_at_end"] is False
+    with pytest.raises(TrihydroError, match="extend the heels"):
+        evaluate(None, short.curve())

@@ -724,7 +724,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                "theta_d": theta_d, "displacement": sw.rho * zero.state.volume,
                "mass": float(zero.mass), "cog": [float(x) for x in zero.cog],
                "kg": float(zero.cog[2]), "trim_mode": mode, "trim_0": math.degrees(zero.theta),
-               "evaluations": sw.ev.evaluations}
+               "evaluations": sw.ev.evaluations, "floods_at_end": side in rims}
     a0 = abs(phi_e) if areas_from == "equilibrium" else 0.0
     if len(hs) >= 2 and hs[0] <= 0.0 < hs[-1]:
         crv = GZCurve(hs, gs, gm0=gm0, theta_f=theta_f, theta_d=theta_d,

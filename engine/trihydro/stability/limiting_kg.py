@@ -235,7 +235,8 @@ class _Trial:
         d = kg - base_kg
         gz = c.gz - d * np.sin(np.radians(c.heel_deg))
         shifted = GZCurve(c.heel_deg, gz, gm0=None if c.gm0 is None else c.gm0 - d,
-                          theta_f=c.theta_f, theta_d=c.theta_d, displacement=c.displacement)
+                          theta_f=c.theta_f, theta_d=c.theta_d, displacement=c.displacement,
+                          floods_at_end=c.floods_at_end)
         return self._judge(shifted, kg)[0]
 
 

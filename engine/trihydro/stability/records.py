@@ -132,7 +132,7 @@ class GZResult:
         return GZCurve(heel_deg=h, gz=g, gm0=s["gm0"], theta_f=s["theta_f"],
                        theta_d=s["theta_d"], displacement=s["displacement"],
                        list_angle=abs(s.get("list_angle") or 0.0),
-                       theta_v=s.get("theta_v"))
+                       theta_v=s.get("theta_v"), floods_at_end=bool(s.get("floods_at_end")))
 
     def rows(self):
         """Table rows: heel, gz, kn, trim, draft, displacement, dynamic, flags, plane."""

@@ -59,6 +59,10 @@ class GZCurve:
         The angle of vanishing stability (deg) when known exactly (a GZ sweep's root of
         GZ, :func:`trihydro.stability.search.vanishing_angle`); ``None``: read off the
         samples (:func:`angle_of_vanishing_stability`).
+    floods_at_end : bool
+        The curve ends where the body floods (an open boat's rim reaching the water, at
+        θf): a check that needs a heel beyond its end fails, instead of asking for more
+        heels.
     """
 
     heel_deg: Any
@@ -69,6 +73,7 @@ class GZCurve:
     displacement: Optional[float] = None
     list_angle: float = 0.0
     theta_v: Optional[float] = None
+    floods_at_end: bool = False
 
     def __post_init__(self):
         h = np.asarray(self.heel_deg, dtype=float)

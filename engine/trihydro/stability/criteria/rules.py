@@ -458,6 +458,8 @@ def _eval_gz_at(crit, ctx):
         return _result(crit, p["required"], gz, {"angle_deg": a, "at_deg": a})
     end = float(c.heel_deg[-1])
     upto = ctx.bound(p["upto"]) if "upto" in p else end
+    if end < a and c.floods_at_end:
+        raise CurveRangeError(a, float(c.heel_deg[0]), end)     # judged: not met
     upto = min(upto, end)
     if upto < a:
         raise _Skip(f"not evaluated: upto {upto:g}° is below the angle {a:g}°")
@@ -586,6 +588,20 @@ def evaluate(rules, curve, weather=None, weather_defaults=None, areas_from="equi
             res = CriterionResult(crit.id, crit.description, crit.reference, req, None,
                                   crit.unit, None, None, crit.compare, {}, [str(why)])
         except CurveRangeError as exc:
+            if exc.angle > exc.hi and curve.floods_at_end:
+                # An open boat's curve ends where it floods over its rim: it never heels
+                # to that angle upright in the water, so the check is not met.
+                req = crit.params.get("required")
+                try:
+                    req = ctx.bound(req) if isinstance(req, tuple) else req
+                except _Skip:
+                    req = None
+                out.append(CriterionResult(
+                    crit.id, crit.description, crit.reference, req, None, crit.unit, None,
+                    False, crit.compare, {}, [f"the curve ends at {exc.hi:g}°, where the "
+                                              f"body floods over its open edges (θf): it "
+                                              f"does not reach {exc.angle:g}°"]))
+                continue
             # The heels asked for are at fault, not the criteria file.
             end = (f"stops at {exc.hi:g}°" if exc.angle > exc.hi else
                    f"starts at {exc.lo:g}°")
