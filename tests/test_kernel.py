@@ -707,3 +707,23 @@ def test_slender_amas_are_hulls_and_rudders_appendages():
     assert any('component "rp" and component "rs" are narrower (their y extents) than 5 % '
                "of the broadest hull: appendages (rudder blades, struts); their waterlines "
                "are left out of L_WL and B_WL" in m for m in h.notes), h.notes
+
+
+def test_one_hull_s_records_at_another_station_are_its_own():
+    """A body of one hull whose table is taken at a station other than its mid-length
+    reuses the table (only the midship area is the hull's own station's): the records
+    are those computed afresh at its mid-length, bit for bit."""
+    from trihydro.stability.coefficients import hull_coefficient_rows
+    v, f = shapes.wigley(length=10.0, breadth=1.0, draft=0.8, depth=1.2, nx=24, nz=8)
+    body = make_body((v, f))
+    drafts = [0.2, 0.5, 0.8, 1.0]
+    for x_ref in (3.0, body.x_mid):
+        res = upright_table(body, drafts, x_ref=x_ref)
+        planes = [Plane.from_draft(d, 0.0, 0.0, x_ref) for d in drafts]
+        assert hull_coefficient_rows(body, planes, results=res) == \
+            hull_coefficient_rows(body, planes)
+    # The midship area is the mid-length station's, not the table's station's.
+    rec = hull_coefficient_rows(body, planes[1:2], results=upright_table(body, [0.5],
+                                                                         x_ref=3.0))
+    assert rec[0][0]["midship_area"] == hydrostatics(body, draft=0.5,
+                                                     x_ref=body.x_mid).midship_area

@@ -32,6 +32,7 @@ from ..hydro.body import Body
 from ..hydro.dry import heights
 from ..hydro.form import KEEL_NOTE, above_one, keel_level
 from ..hydro.kernel import RHO_SEA, hydrostatics, upright_table
+from ..hydro.sections import section_segments, submerged_section_areas
 
 __all__ = ["hull_groups", "hull_coefficients", "hull_coefficient_rows",
            "criteria_block_coefficient",
@@ -61,9 +62,11 @@ def _ratio(a, b):
     return float(a / b) if b > 0 else None
 
 
-def _record(name, h, depth):
-    """One hull's record from its own hydrostatics ``h`` and its depth T_i (m)."""
-    lwl, bwl, am = float(h.lwl), float(h.bwl), float(h.midship_area)
+def _record(name, h, depth, am=None):
+    """One hull's record from its own hydrostatics ``h`` and its depth T_i (m);
+    ``am`` its midship area, if not ``h``'s."""
+    lwl, bwl = float(h.lwl), float(h.bwl)
+    am = float(h.midship_area if am is None else am)
     wet = h.waterplane_area > 0 and lwl > 0 and bwl > 0
     v = float(h.volume)
     return {"name": name, "volume": v, "lwl": lwl, "bwl": bwl, "draft": float(depth),
@@ -144,6 +147,14 @@ def _hull_rows(body, planes, rho, results, groups, name, comps, level, out):
             float(h.x_ref) == float(xm) for h in results):
         for i in np.nonzero(lo < 0.0)[0]:
             recs[int(i)] = _record(name, results[int(i)], depth[i])
+    elif results is not None and len(groups) == 1 and level:
+        # The body's own table at another station: only the midship area is the
+        # station's; it is taken at the hull's mid-length as upright_table takes it.
+        wet = np.nonzero(lo < 0.0)[0]
+        sec = section_segments(sub, np.array([xm, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
+        am = submerged_section_areas(sec, np.array([planes[i].point[2] for i in wet]))
+        for i, a in zip(wet, am):
+            recs[int(i)] = _record(name, results[int(i)], depth[i], a)
     elif level and len(cut):
         z = np.array([planes[i].point[2] for i in cut])
         for i, h in zip(cut, upright_table(sub, z, rho=rho, x_ref=xm)):
