@@ -251,7 +251,7 @@ def end_at_open_edges(sw, sols, theta, keep, notes):
             del sols[h]
         sols[t] = r
         ends[s] = (float(t), what)
-        z = body.vertices[np.unique(oe)][:, 2]
+        z = P[:, 2]
         note(notes, "the %s (z = %.4g to %.4g m) reach the water at heel %.4f deg (%s "
              "down): the body floods over them there, so the curve ends at that heel, "
              "taken as a downflooding angle (not computed: %s)"
