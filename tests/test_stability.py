@@ -654,6 +654,7 @@ def test_an_open_boat_s_curve_ends_where_its_rim_reaches_the_water():
     s = res.summary
     assert abs(s["theta_f"] - math.degrees(phi)) <= 1e-9
     assert s["theta_f_point"] == 'open edges of "boat"'
+    assert s["theta_d"] == s["theta_f"]              # its rim is its deck edge
     assert abs(s["theta_f_other_side"]["angle"] + math.degrees(phi)) <= 1e-9
     h = res.heel
     assert h[0] == -s["theta_f"] or abs(h[0] + s["theta_f"]) <= 1e-9

@@ -636,6 +636,9 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
 
     theta_d = (exact(immersion_angle(h_pos, [q.deck_edge_height for q in pts_pos]), deck)
                if deck is not None and len(deck) else None)
+    if theta_d is None and side in rims and deck is not None and len(deck) \
+            and pts_pos[-1].deck_edge_height <= 2e-12 * L:
+        theta_d = abs(rims[side][0])        # an open boat's rim is its deck edge
     theta_f, theta_f_point, theta_f_other = None, None, None
     if flood:
         fh = np.array([q.downflooding_heights for q in pts_pos])
