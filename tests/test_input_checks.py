@@ -327,6 +327,10 @@ _TV = shapes.box(2.0, 2.0, 1.0, origin=(4.0, 0.0, 0.5))[0].tolist()
     ({"vertices": _TV[:1] + [[1e308, 0, 1]] + _TV[2:]},
      "vertices[1][0] = 1e+308: larger than 1e+50: not a coordinate"),
     ({"role": 7}, "role 7: expected a name (hull, tank, compartment, windage, ignore)"),
+    # true is no vertex index nor coordinate (numpy would take it for 1).
+    ({"faces": [[0, 1, True]] + _TF}, "faces[0][2] = True: expected an integer vertex index"),
+    ({"vertices": _TV[:1] + [[4, False, 0.5]] + _TV[2:]},
+     "vertices[1][1] = False: expected a number"),
 ])
 def test_payload_values_name_the_place(tmp_path, capsys, tank, expect):
     import json
@@ -350,7 +354,8 @@ def test_engine_requests_are_checked():
     from trihydro.service.protocol import _number, _numbers
     with pytest.raises(TrihydroError, match="not plausible; densities are in t/m³"):
         _number({"command": "gz", "rho": 1025}, "rho")
-    with pytest.raises(TrihydroError, match="200000 values, more than the limit of 100000$"):
+    with pytest.raises(TrihydroError, match='200000 values, more than the limit of 100000 '
+                       r'\(raise it with "max_points": N\)$'):
         _numbers({"command": "gz", "heels": [0.0] * 200000}, "heels")
     with pytest.raises(TrihydroError, match=r"rho = 1000.*\.\.\. is not a number"):
         _number({"command": "gz", "rho": 10 ** 400}, "rho")
@@ -514,3 +519,12 @@ def test_numpy_warnings_end_the_run_as_one_error():
     with numeric_warnings_as_errors():
         with np.errstate(over="ignore"):       # silenced where it is handled: no error
             assert np.isinf(np.array([1e308]) * 10.0)[0]
+
+
+def test_payload_meta_must_be_an_object():
+    from trihydro.hydro.payload import body_from_payload
+    p = _payload()
+    p["meta"] = [1, 2]
+    with pytest.raises(TrihydroError, match=r'^payload: "meta" must be an object of document '
+                                            r"data \(got \[1, 2\]\)$"):
+        body_from_payload(p)

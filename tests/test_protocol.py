@@ -248,3 +248,175 @@ def test_engine_requests_check_x_ref(payload):
             "request %r: x_ref 1e+308: outside the hulls' length (x 0..40 m); it is the "
             "station of the drafts 'amidships' and of the midship section" % cmd["command"])}
         assert handle(dict(cmd, x_ref=2.5), payload=payload)["ok"] is True
+
+
+# -- request fields are typed and known (findings G3, G4, G5, G6) ------------------------
+
+_GZ = {"command": "gz", "mass": 1400, "cog": [20, 0, 3], "heels": [0, 10],
+       "criteria": "none"}
+_CURVE = {"heel": [0, 10, 20], "gz": [0, 0.2, 0.4]}
+
+
+@pytest.mark.parametrize("request_, expect", [
+    # A string is no list: never read character by character.
+    ({"command": "hydrostatics", "drafts": "12"},
+     "request 'hydrostatics': drafts must be a list of numbers (got the string \"12\")"),
+    ({"command": "equilibrium", "mass": 1400, "cog": "501"},
+     "request 'equilibrium': cog must be [x, y, z] (3 numbers) (got the string \"501\")"),
+    (dict(_GZ, downflooding=[{"name": "v", "point": "123"}]),
+     "request 'gz': downflooding[0].point must be [x, y, z] (3 numbers) (got the string "
+     "\"123\")"),
+    # true is no number, nor a string of digits.
+    ({"command": "equilibrium", "mass": True, "cog": [20, 0, 3]},
+     "request 'equilibrium': mass must be a positive number (got true)"),
+    ({"command": "equilibrium", "mass": "1400", "cog": [20, 0, 3]},
+     "request 'equilibrium': mass must be a positive number (got the string \"1400\")"),
+    ({"command": "hydrostatics", "drafts": [1, True]},
+     "request 'hydrostatics': drafts[1] must be a number (got true)"),
+    ({"command": "hydrostatics", "drafts": [2], "heel": True},
+     "request 'hydrostatics': heel must be a number (got true)"),
+    ({"command": "hydrostatics", "drafts": [2], "loops": "false"},
+     "request 'hydrostatics': loops must be true or false (got the string \"false\")"),
+    ({"command": "tank", "fill": True}, "request 'tank': fill must be a number (got true)"),
+    # A boolean is a JSON boolean: the string "false" is not "not progressive".
+    ({"command": "damage", "mass": 1400, "cog": [20, 0, 3],
+      "cases": [{"name": "a", "compartments": ["x"]}],
+      "openings": [{"point": [1, 2, 3], "progressive": "false"}]},
+     "request 'damage': openings[0].progressive must be true or false (got the string "
+     "\"false\")"),
+    ({"command": "equilibrium", "mass": 1400, "cog": [20, 0, 3],
+      "allow_outside_cog": "yes"},
+     "request 'equilibrium': allow_outside_cog must be true or false (got the string "
+     "\"yes\")"),
+    # What raised ValueError / TypeError out of handle() (G5).
+    (dict(_GZ, downflooding=[{"name": "v", "point": [1, 2]}]),
+     "request 'gz': downflooding[0].point must be [x, y, z] (3 numbers; got 2: [1, 2])"),
+    (dict(_GZ, downflooding=[{"name": "v", "point": [1, 2, 3, 4]}]),
+     "request 'gz': downflooding[0].point must be [x, y, z] (3 numbers; got 4: "),
+    (dict(_GZ, downflooding=[[1, 2, 3]]),
+     "request 'gz': downflooding[0] must be an object (got [1, 2, 3])"),
+    (dict(_GZ, criteria=123), "request 'gz': criteria must be a string or an object "
+                              "(got 123)"),
+    ({"command": "criteria", "curve": dict(_CURVE, gm0="abc")},
+     "request 'criteria': curve.gm0 must be a number (got the string \"abc\")"),
+    ({"command": "criteria", "curve": dict(_CURVE, theta_f="x")},
+     "request 'criteria': curve.theta_f must be a number (got the string \"x\")"),
+    ({"command": "criteria", "curve": dict(_CURVE, side="-1")},
+     "request 'criteria': curve.side must be 1 or -1 (the side of the list; got \"-1\")"),
+    ({"command": "criteria", "curve": _CURVE, "weather": "model",
+      "weather_defaults": {"displacement": "x"}},
+     "request 'criteria': weather_defaults.displacement must be a number (got the string "
+     "\"x\")"),
+    # An unknown key is refused, with the near one (G6); an empty list is not the default.
+    ({"command": "hydrostatics", "draft": [1.5]},
+     "request 'hydrostatics': unknown key \"draft\" (did you mean \"drafts\"?) (known: "
+     "command, protocol, drafts, rho, x_ref, heel, trim, loops, max_points)"),
+    (dict(_GZ, downflodding=[]), "request 'gz': unknown key \"downflodding\" (did you mean "
+                                 "\"downflooding\"?)"),
+    (dict(_GZ, fixedtrim=5), "request 'gz': unknown key \"fixedtrim\" (did you mean "
+                             "\"fixed_trim\"?)"),
+    ({"command": "criteria", "curve": dict(_CURVE, gmo=1.0)},
+     "request 'criteria': curve: unknown key \"gmo\" (did you mean \"gm0\"?)"),
+    (dict(_GZ, downflooding=[{"nmae": "v", "point": [1, 2, 3]}]),
+     "request 'gz': downflooding[0]: unknown key \"nmae\" (did you mean \"name\"?)"),
+    ({"command": "ping", "verbose": True},
+     "request 'ping': unknown key \"verbose\" (known: command, protocol)"),
+    (dict(_GZ, heels=[]), "request 'gz': heels is an empty list: give at least one value, "
+                          "or leave the key out for the default"),
+])
+def test_request_fields_are_typed_and_known(payload, request_, expect):
+    env = handle(request_, payload=payload)
+    assert env["ok"] is False
+    assert env["error"].startswith(expect), env["error"]
+    assert "\n" not in env["error"]
+
+
+def test_trihydro_run_answers_a_bad_field_or_a_file_that_is_not_text(tmp_path, capsys,
+                                                                     payload):
+    pay = tmp_path / "p.json"
+    pay.write_text(json.dumps(payload))
+    req = tmp_path / "r.json"
+    req.write_text(json.dumps(dict(_GZ, downflooding=[{"name": "v", "point": [1, 2]}])))
+    main(["run", "--payload", str(pay), "--request", "@" + str(req)])
+    env = json.loads(capsys.readouterr().out)
+    assert env["ok"] is False and env["error"].startswith(
+        "request 'gz': downflooding[0].point must be [x, y, z]")
+    # A .3dm (binary) given for the payload or the request: the envelope says so.
+    binary = tmp_path / "m.3dm"
+    binary.write_bytes(b"3D Geometry File Format \xdf\xff\x00")
+    main(["run", "--payload", str(binary), "--request", '{"command": "hydrostatics"}'])
+    env = json.loads(capsys.readouterr().out)
+    assert env["ok"] is False and env["error"].startswith(
+        "run: the payload %s is not UTF-8 text (" % binary)
+    main(["run", "--request", "@" + str(binary)])
+    env = json.loads(capsys.readouterr().out)
+    assert env["ok"] is False and env["error"].startswith(
+        "run: the request @%s is not UTF-8 text (" % binary)
+
+
+def test_an_unexpected_exception_is_an_error_that_says_it_is_internal(payload,
+                                                                      monkeypatch):
+    from trihydro.service import protocol
+
+    def broken(body, req):
+        raise ZeroDivisionError("float division by zero")
+
+    monkeypatch.setattr(protocol, "_equilibrium", broken)
+    env = handle({"command": "equilibrium", "mass": 1400, "cog": [20, 0, 3]},
+                 payload=payload)
+    assert env["ok"] is False and env["internal"] is True
+    assert env["error"].startswith("internal error (ZeroDivisionError: float division by "
+                                   "zero at tests/test_protocol.py:")
+    assert env["error"].endswith("a bug in trihydro, not in the request; please report "
+                                 "it with the request and the model")
+
+
+def test_good_requests_still_run(payload):
+    env = handle(dict(_GZ, downflooding=[{"name": "v", "point": [20, -5, 5.5]}],
+                      heels=list(range(0, 61, 5)), allow_outside_cog=False,
+                      fixed_trim=None), payload=payload)
+    assert env["ok"] is True and env["result"]["summary"]["theta_f_point"] == "v"
+    env = handle({"command": "damage", "mass": 1400, "cog": [20, 0, 3],
+                  "cases": [{"name": "a", "compartments": ["x"]}],
+                  "openings": [{"point": [1, 2, 3], "progressive": False}]},
+                 payload=payload)
+    # The opening is read; the case then fails on the model (no compartment "x").
+    assert env["ok"] is False and 'unknown compartment(s) "x"' in env["error"]
+
+
+# -- the solves budget of the CLI (finding G13) -----------------------------------------
+
+def test_requests_are_held_to_the_solves_budget(payload):
+    heels = [i * 0.0009 for i in range(99990)]
+    env = handle(dict(_GZ, heels=heels), payload=payload)
+    assert env["ok"] is False
+    assert env["error"] == ("request 'gz': 99990 heels (one equilibrium solve each): 99990 "
+                            "solves on a model of 12 triangles, more than the limit of "
+                            "50000 (raise it with \"max_solves\": N)")
+    env = handle(dict(_GZ, heels=heels[:30000], criteria=None), payload=payload)
+    assert env["ok"] is False and env["error"].startswith(
+        "request 'gz': 30000 heels (one equilibrium solve each, twice for the weather "
+        "criterion): 60000 solves")
+    env = handle(dict(_GZ, heels=[0.0] * 200000), payload=payload)
+    assert env["ok"] is False and env["error"] == (
+        "request 'gz': heels: 200000 values, more than the limit of 100000 (raise it with "
+        "\"max_points\": N)")
+    env = handle(dict(_GZ, heels=[0, 10, 20], max_solves=2), payload=payload)
+    assert env["ok"] is False and "3 solves on a model of 12 triangles, more than the " \
+        "limit of 2" in env["error"]
+    assert handle(dict(_GZ, heels=[0, 10, 20], max_solves=3), payload=payload)["ok"]
+    assert handle(dict(_GZ, max_solves=0), payload=payload)["error"] == (
+        "request 'gz': max_solves must be a whole number of 1 or more (got 0)")
+    cases = [{"name": "c%d" % i, "compartments": ["x"]} for i in range(5000)]
+    env = handle({"command": "damage", "mass": 1400, "cog": [20, 0, 3], "cases": cases},
+                 payload=payload)
+    assert env["ok"] is False and env["error"] == (
+        "request 'damage': 5000 cases × 26 solves (the heels of the residual curve, the "
+        "equilibrium): 130000 solves on a model of 12 triangles, more than the limit of "
+        "50000 (raise it with \"max_solves\": N)")
+    env = handle({"command": "damage", "mass": 1400, "cog": [20, 0, 3], "cases": cases[:2],
+                  "method": "added-weight", "stages": 10, "heels": [0, 5], "max_solves": 20},
+                 payload=payload)
+    assert env["ok"] is False and env["error"].startswith(
+        "request 'damage': 2 cases × 13 solves (the heels of the residual curve, the "
+        "equilibrium, the stages): 26 solves")

@@ -172,6 +172,9 @@ def cmd_run(args):
         request = parse_request(text, "run")
     except OSError as exc:
         return fail("run: cannot read the request %r (%s)" % (args.request[:80], exc))
+    except UnicodeDecodeError as exc:
+        return fail("run: the request %s is not UTF-8 text (%s): a request is JSON"
+                    % (args.request[:80], exc))
     except TrihydroError as exc:
         return fail(str(exc))
     payload = None
@@ -181,6 +184,10 @@ def cmd_run(args):
                 payload = parse_json(fh.read(), "run: the payload %s" % args.payload)
         except OSError as exc:
             return fail("run: cannot read the payload %s (%s)" % (args.payload, exc))
+        except UnicodeDecodeError as exc:
+            return fail("run: the payload %s is not UTF-8 text (%s): a payload is JSON "
+                        "(a .3dm is read by the other commands, not by run)"
+                        % (args.payload, exc))
         except TrihydroError as exc:
             return fail(str(exc))
     sys.stdout.write(to_json(handle(request, payload=payload)))

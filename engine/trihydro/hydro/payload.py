@@ -45,6 +45,9 @@ def body_from_payload(data, source="payload", tanks=None):
         raise TrihydroError("%s: the payload must be a JSON object with \"units\" and "
                             "\"components\"" % source)
     check_table(data, source, PAYLOAD_KEYS)
+    if data.get("meta") is not None and not isinstance(data["meta"], dict):
+        raise TrihydroError("%s: \"meta\" must be an object of document data (got %s)"
+                            % (source, json.dumps(data["meta"])[:60]))
     units = data.get("units", "m")
     scale = to_metres(units, source)
     roles = parse_shell_roles(tanks)

@@ -23,6 +23,15 @@ def _is_real(x):
     return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)
 
 
+def _has_bool(rows):
+    """Whether a list of rows holds a boolean: numpy takes ``true`` for 1 in an array
+    of numbers (a vertex index, a coordinate), JSON means no number by it."""
+    if not isinstance(rows, (list, tuple)):
+        return False
+    return any(x is True or x is False for r in rows if isinstance(r, (list, tuple))
+               for x in r)
+
+
 def _first_bad_row(rows, name, n, ok):
     """(message) of the first entry of ``rows`` that is not ``n`` values passing ``ok``."""
     if not isinstance(rows, (list, tuple, np.ndarray)):
@@ -64,9 +73,10 @@ def vertex_array(data, where):
         # Strings would be parsed by dtype=float ("0" -> 0.0): numbers only, checked on
         # the array's dtype (no Python loop over a big mesh).
         a = np.asarray(data)
-        if a.dtype.kind not in "iuf" and not (
+        if (a.dtype.kind not in "iuf" and not (
                 a.dtype.kind == "O" and _first_bad_row(data, "vertices", 3,
-                                                       _coordinate_problem) is None):
+                                                       _coordinate_problem) is None)) \
+                or _has_bool(data):
             raise TypeError("not numbers")
         v = a.astype(float)
         ok = v.ndim == 2 and v.shape[1] == 3 and np.all(np.isfinite(v)) and (
@@ -99,7 +109,7 @@ def face_array(data, n_vertices, where):
     f = None
     try:
         a = np.asarray(data)
-        if a.ndim == 2 and a.shape[1] == 3 and a.dtype.kind in "iuf":
+        if a.ndim == 2 and a.shape[1] == 3 and a.dtype.kind in "iuf" and not _has_bool(data):
             if a.dtype.kind == "f":
                 if np.all(np.isfinite(a)) and np.all(a == np.round(a)) and (
                         a.size == 0 or np.abs(a).max() < 2 ** 53):

@@ -42,6 +42,7 @@ import sys
 
 from ..constants import RHO_SEA
 from ..errors import TrihydroError
+from .requests import budget, check_fields, check_value, shown
 
 PROTOCOL = 1
 COMMANDS = ("ping", "hydrostatics", "equilibrium", "gz", "tanks", "tank", "criteria",
@@ -60,14 +61,20 @@ def _short(v, width=60):
 
 
 def _number(req, key, default=None, positive=False, required=False):
-    v = req.get(key, default)
+    v = req.get(key)
+    if v is None:
+        v = default
     if v is None:
         if required:
             raise TrihydroError("request %r: missing %r" % (req.get("command"), key))
         return None
+    # A number is a JSON number: true is not 1, nor the string "41" 41 t.
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise TrihydroError("request %r: %s = %s is not a number"
+                            % (req.get("command"), key, shown(v)))
     try:
         f = float(v)
-    except (TypeError, ValueError, OverflowError):
+    except OverflowError:
         raise TrihydroError("request %r: %s = %s is not a number"
                             % (req.get("command"), key, _short(v)))
     if not math.isfinite(f) or (positive and not f > 0):
@@ -79,18 +86,21 @@ def _number(req, key, default=None, positive=False, required=False):
     return f
 
 
-def _numbers(req, key, n=None):
+def _numbers(req, key, n=None, limit=None):
+    """The list of numbers ``req[key]`` (None when not given): a list, never a string
+    read character by character, of ``n`` numbers when given, else at most ``limit``
+    (default :data:`trihydro.limits.MAX_POINTS`, the request's ``max_points``)."""
     v = req.get(key)
     if v is None:
         return None
     if n is None and isinstance(v, (list, tuple)):
         from ..limits import check_count
-        check_count(len(v), "request %r: %s" % (req.get("command"), key), option=None)
-    try:
-        out = [float(x) for x in v]
-    except (TypeError, ValueError, OverflowError):
-        raise TrihydroError("request %r: %s must be a list of numbers (got %r)"
-                            % (req.get("command"), key, v))
+        check_count(len(v), "request %r: %s" % (req.get("command"), key),
+                    limit=budget(req, "max_points") if limit is None else limit,
+                    option='"max_points":')
+    check_value(list(v) if isinstance(v, tuple) else v, "point" if n == 3 else "numbers",
+                "request %r" % req.get("command"), key)
+    out = [float(x) for x in v]
     if (n is not None and len(out) != n) or not all(math.isfinite(x) for x in out):
         raise TrihydroError("request %r: %s must be %s finite numbers (got %r)"
                             % (req.get("command"), key, n or "a list of", v))
@@ -306,17 +316,18 @@ def _gz(body, req):
     load, loading = _load(body, req)
     rho = _number(req, "rho", RHO_SEA, positive=True)
     heels = _numbers(req, "heels") or list(DEFAULT_HEELS)
+    weather = req.get("criteria") != "none" and req.get("weather", "model") not in (None,
+                                                                                   "none")
+    _check_solves(body, req, len(heels) * (2 if weather else 1), "%d heels (one "
+                  "equilibrium solve each%s)" % (len(heels), ", twice for the weather "
+                                                 "criterion" if weather else ""))
     flood = []
     if req.get("downflooding") is None:
         from ..stability.openings import model_downflooding
         flood = model_downflooding(body)
-    for i, p in enumerate(req.get("downflooding") or []):
-        try:
-            flood.append((str(p.get("name", "point %d" % (i + 1))),
-                          [float(x) for x in p["point"]]))
-        except (AttributeError, KeyError, TypeError, ValueError):
-            raise TrihydroError("request 'gz': downflooding[%d] must be {\"name\", "
-                                "\"point\": [x, y, z]}" % i)
+    for i, p in enumerate(req.get("downflooding") or []):    # checked by check_fields
+        flood.append((p["name"] if p.get("name") is not None else "point %d" % (i + 1),
+                      [float(x) for x in p["point"]]))
     fixed = req.get("fixed_trim")
     areas_from = req.get("areas_from", "equilibrium")
     def run(hs):
@@ -326,7 +337,7 @@ def _gz(body, req):
 
     res = run(heels)
     more = None
-    if req.get("criteria") != "none" and req.get("weather", "model") not in (None, "none"):
+    if weather:
         # The weather criterion rolls back to windward: a listed curve needs its other side.
         from ..stability.windage import curve_for_weather
         res, more = curve_for_weather(run, res, heels)
@@ -557,21 +568,29 @@ def _damage(body, req):
                                 "\"compartments\": [...]}] or \"cases_file\"")
         cases = [DamageCase.from_dict(c, "request 'damage': cases[%d]" % i)
                  for i, c in enumerate(raw)]
-    for i, o in enumerate(req.get("openings") or []):
-        try:
-            openings.append(Opening(str(o.get("name", "opening %d" % (i + 1))),
-                                    np.asarray(o["point"], float).reshape(3),
-                                    bool(o.get("progressive", True))))
-        except (AttributeError, KeyError, TypeError, ValueError):
-            raise TrihydroError("request 'damage': openings[%d] must be {\"name\", "
-                                "\"point\": [x, y, z]}" % i)
+    for i, o in enumerate(req.get("openings") or []):     # checked by check_fields
+        openings.append(Opening(o["name"] if o.get("name") is not None
+                                else "opening %d" % (i + 1),
+                                np.asarray(o["point"], float).reshape(3),
+                                o.get("progressive") is not False))
     heels = _numbers(req, "heels")
+    from ..damage.solve import HEELS
+    from ..limits import check_count
+    method = req.get("method") or "lost-buoyancy"
+    stages = int(_number(req, "stages", 5))
+    check_count(len(cases), "request 'damage': cases", limit=budget(req, "max_points"),
+                option='"max_points":')
+    per_case = len(heels or HEELS) + 1 + (stages if method == "added-weight" else 0)
+    _check_solves(body, req, len(cases) * per_case, "%d cases × %d solves (the heels of the "
+                  "residual curve, the equilibrium%s)" % (
+                      len(cases), per_case, ", the stages" if method == "added-weight"
+                      else ""), cmd="damage")
     comps = {c.name: c for c in spaces_of(body)}
     out = []
     for c in cases:
         r = solve(body, loading if loading is not None else load, c,
-                  criteria=req.get("criteria"), method=req.get("method") or "lost-buoyancy",
-                  stages=int(_number(req, "stages", 5)), heels=heels, openings=openings,
+                  criteria=req.get("criteria"), method=method,
+                  stages=stages, heels=heels, openings=openings,
                   rho=rho)
         d = to_json(r)
         eq = d.get("equilibrium")
@@ -589,6 +608,14 @@ def _damage(body, req):
     for d in out:
         d.pop("intact", None)
     return {"intact": intact, "cases": out, "bbox": _bbox(body)}
+
+
+def _check_solves(body, req, solves, what, cmd="gz"):
+    """The CLI's solves budget (``--max-solves``) on a request, before the first solve:
+    the request's ``max_solves`` raises it."""
+    from ..limits import check_solves
+    check_solves(solves, len(body.tris), "request %r: %s" % (cmd, what),
+                 limit=budget(req, "max_solves"), option='"max_solves":')
 
 
 def _ping(req):
@@ -610,6 +637,7 @@ def handle(request, payload=None, body=None):
         from ..errors import numeric_warnings_as_errors
         with numeric_warnings_as_errors():       # never numpy's warnings on stderr
             req = dict(check_request(request))
+            check_fields(req)
             cmd = req["command"]
             if cmd == "ping":
                 result = _ping(req)
@@ -636,8 +664,31 @@ def handle(request, payload=None, body=None):
                    "notes": notes}
     except TrihydroError as exc:
         env = {"ok": False, "protocol": PROTOCOL, "error": str(exc)}
+    except RecursionError:
+        env = {"ok": False, "protocol": PROTOCOL, "error": "the request or the payload is "
+               "nested too deeply to be one"}
+    except MemoryError:
+        env = {"ok": False, "protocol": PROTOCOL, "error": "out of memory (a request or a "
+               "model too large for this machine; see max_points and max_solves)"}
+    except Exception as exc:   # noqa: BLE001 -- a bug: said to be one, never a silent result
+        env = {"ok": False, "protocol": PROTOCOL, "internal": True,
+               "error": internal_error(exc)}
     from ..jsonable import plain
     return plain(env)
+
+
+def internal_error(exc):
+    """The message of an exception that is no user mistake (a bug in trihydro): what it
+    was and where it was raised, to be reported (as the batch reports its own)."""
+    import traceback
+    frames = traceback.extract_tb(exc.__traceback__)
+    at = ""
+    if frames:
+        f = frames[-1]
+        at = " at %s:%s" % ("/".join(f.filename.replace("\\", "/").split("/")[-2:]),
+                            f.lineno)
+    return ("internal error (%s: %s%s): a bug in trihydro, not in the request; please "
+            "report it with the request and the model" % (type(exc).__name__, exc, at))
 
 
 def unwrap(envelope, where="engine"):
