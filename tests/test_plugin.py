@@ -345,6 +345,55 @@ def test_settings_point_the_plugin_at_an_engine_it_cannot_find(box, tmp_path):
             "/opt/trihydro/engine"
 
 
+def test_an_engine_python_that_cannot_be_run_is_one_message(box, tmp_path, monkeypatch):
+    """A folder or a file that is not executable as the engine's Python (finding G11):
+    TriHydroSettings refuses it; one already stored fails each command with one line
+    (also TriHydroReport's own run of the engine), never an OSError traceback."""
+    folder = tmp_path / "venv"
+    folder.mkdir()
+    notexec = tmp_path / "python.txt"
+    notexec.write_text("not a program")
+    with rhino_host() as Rhino:
+        doc = _fresh_doc(Rhino, box["m"])
+        for bad, why in ((folder, "a folder"), (notexec, "not executable")):
+            assert run_command(Rhino, "TriHydroSettings", [],
+                               [None, None, "subprocess", str(bad)]) == "Failure"
+            assert Rhino.RhinoApp.lines[-1] == (
+                "TriHydroSettings: the Python %r is not a program that can be run (%s): give "
+                "the path of the python executable of an environment with trihydro"
+                % (str(bad), why))
+        with open(os.environ["TRIHYDRO_RHINO_SETTINGS"], "w") as fh:
+            json.dump({"transport": "subprocess", "python": str(folder)}, fh)
+        assert run_command(Rhino, "TriHydroHydrostatics", [[]], ["1"]) == "Failure"
+        assert Rhino.RhinoApp.lines[-1].startswith(
+            "TriHydroHydrostatics: the engine's Python %r cannot be run (" % str(folder))
+        assert Rhino.RhinoApp.lines[-1].endswith(
+            ": it is a folder); set TriHydroSettings (Python) to the python executable of "
+            "an environment with trihydro installed")
+        # The report runs `trihydro report` itself in the engine's Python when Rhino's
+        # has no numpy.
+        import trihydro_rhino.engine
+        monkeypatch.setattr(trihydro_rhino.engine, "light", lambda: True)
+        cond = tmp_path / "cond.toml"
+        cond.write_text('[lightship]\nmass = 1000.0\ncog = [20.0, 0.0, 3.0]\n')
+        with open(os.environ["TRIHYDRO_RHINO_SETTINGS"], "w") as fh:
+            json.dump({"transport": "subprocess", "python": str(notexec)}, fh)
+        assert run_command(Rhino, "TriHydroReport", [[]],
+                           [str(cond), str(tmp_path / "b.html")]) == "Failure"
+        assert Rhino.RhinoApp.lines[-1].startswith(
+            "TriHydroReport: the engine's Python %r cannot be run (" % str(notexec))
+        assert Rhino.RhinoApp.lines[-1].endswith(": not an executable program); set "
+                                                 "TriHydroSettings (Python) to the python "
+                                                 "executable of an environment with trihydro "
+                                                 "installed")
+        with open(os.environ["TRIHYDRO_RHINO_SETTINGS"], "w") as fh:
+            json.dump({"transport": "subprocess", "python": str(tmp_path / "none")}, fh)
+        assert run_command(Rhino, "TriHydroReport", [[]],
+                           [str(cond), str(tmp_path / "b.html")]) == "Failure"
+        assert "TriHydroReport: the engine's Python %r was not found" % str(
+            tmp_path / "none") in Rhino.RhinoApp.lines[-1]
+
+
 def test_user_mistakes_are_one_line_on_the_command_line(box):
     with rhino_host() as Rhino:
         doc = _fresh_doc(Rhino, box["noship"])
@@ -463,6 +512,18 @@ def test_transport_choice():
     missing = transport.SubprocessTransport(python="/no/such/python")
     with pytest.raises(transport.TrihydroError, match="was not found"):
         missing.run({"command": "ping"})
+
+
+def test_an_engine_python_that_is_a_folder_or_not_executable_is_refused(tmp_path):
+    notexec = tmp_path / "python"
+    notexec.write_text("#!/bin/sh\n")
+    for python, why in ((tmp_path, "it is a folder"), (notexec, "not an executable program")):
+        with pytest.raises(transport.TrihydroError) as exc:
+            transport.SubprocessTransport(python=str(python)).run({"command": "ping"})
+        msg = str(exc.value)
+        assert msg.startswith("the engine's Python %r cannot be run (" % str(python))
+        assert msg.endswith(": %s); set TriHydroSettings (Python) to the python executable "
+                            "of an environment with trihydro installed" % why)
 
 
 BLOCK_NUMPY = r"""

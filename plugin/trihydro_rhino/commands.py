@@ -7,6 +7,8 @@ the drawing). Lengths are typed and shown in document units; masses in tonnes. U
 mistakes are one line on the command line, never a traceback.
 """
 import math
+import os
+import shutil
 from typing import Any, Dict
 
 from . import ui
@@ -418,7 +420,6 @@ def _report(doc, settings):
     configured one."""
     import json
     import os
-    import subprocess
     import sys
     import tempfile
     from .engine import light
@@ -448,10 +449,10 @@ def _report(doc, settings):
             from trihydro.cli.main import main
             rc = main(argv)
         else:
+            # The transport's own guard: a bad Python or a slow booklet is one message.
+            from trihydro.service.transport import run_engine
             python = settings.python or sys.executable
-            proc = subprocess.run([python, "-m", "trihydro.cli"] + argv,
-                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                  universal_newlines=True, timeout=settings.timeout)
+            proc = run_engine([python, "-m", "trihydro.cli"] + argv, settings.timeout)
             rc = proc.returncode
             for ln in proc.stderr.splitlines()[-5:]:
                 ui.message(ln)
@@ -481,6 +482,12 @@ def _settings(doc, settings):
     if mode not in TRANSPORTS:
         raise SettingsError("unknown transport %r (use auto, in-process or subprocess)" % mode)
     python = ui.get_text("Python for the subprocess engine (Enter: keep)", settings.python)
+    if python and not shutil.which(python):
+        # Else every command later ends in the operating system's refusal to run it.
+        raise SettingsError("the Python %r is not a program that can be run (%s): give the "
+                            "path of the python executable of an environment with trihydro"
+                            % (python, "a folder" if os.path.isdir(python) else
+                               "not executable" if os.path.exists(python) else "not found"))
     path = ui.get_text("Folder holding the trihydro package, if Rhino's Python has none "
                        "(Enter: keep)", settings.engine_path)
     settings.rho, settings.resolution, settings.transport = rho, res, mode

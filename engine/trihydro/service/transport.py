@@ -104,17 +104,8 @@ class SubprocessTransport:
                 with open(pay_path, "w", encoding="utf-8") as fh:
                     json.dump(payload, fh)
                 argv += ["--payload", pay_path]
-            try:
-                proc = subprocess.run(argv, capture_output=True, text=True,
-                                      timeout=self.timeout, env=self.env,
-                                      creationflags=getattr(subprocess, "CREATE_NO_WINDOW", 0))
-            except FileNotFoundError:
-                raise TrihydroError("the engine's Python %r was not found; set it with "
-                                    "TriHydroSettings (Python) or install trihydro there"
-                                    % self.command[0])
-            except subprocess.TimeoutExpired:
-                raise TrihydroError("the engine (%s) took more than %g s and was stopped"
-                                    % (" ".join(self.command), self.timeout))
+            proc = run_engine(argv, self.timeout, env=self.env,
+                              shown=" ".join(self.command))
         finally:
             for name in ("request.json", "payload.json"):
                 try:
@@ -136,6 +127,30 @@ class SubprocessTransport:
 
     def run(self, request, payload=None, body=None):
         return unwrap(self.envelope(request, payload, body), self.name)
+
+
+def run_engine(argv, timeout, env=None, shown=None):
+    """``subprocess.run(argv)`` of the engine's Python, its output captured as text; a
+    Python that is missing, a folder or not executable, and a run beyond ``timeout``
+    seconds, are each a TrihydroError that says so (never an OSError out of a plugin
+    command). ``shown`` is the command as the timeout's message gives it."""
+    try:
+        return subprocess.run(argv, capture_output=True, text=True, timeout=timeout,
+                              env=env, creationflags=getattr(subprocess, "CREATE_NO_WINDOW",
+                                                             0))
+    except FileNotFoundError:
+        raise TrihydroError("the engine's Python %r was not found; set it with "
+                            "TriHydroSettings (Python) or install trihydro there" % argv[0])
+    except OSError as exc:
+        raise TrihydroError("the engine's Python %r cannot be run (%s: %s); set "
+                            "TriHydroSettings (Python) to the python executable of an "
+                            "environment with trihydro installed"
+                            % (argv[0], exc.strerror or type(exc).__name__,
+                               "it is a folder" if os.path.isdir(argv[0]) else
+                               "not an executable program"))
+    except subprocess.TimeoutExpired:
+        raise TrihydroError("the engine (%s) took more than %g s and was stopped"
+                            % (shown or " ".join(argv), timeout))
 
 
 def payload_of(body):
