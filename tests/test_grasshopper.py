@@ -356,6 +356,15 @@ def test_batch_writes_a_study_that_trihydro_batch_runs(box_body, tmp_path):
     comp = load("TH_Batch")
     comp.RunScript([b], ["bad name"], None, None, "gz", [], str(tmp_path), True)
     assert warnings(comp) and "use letters" in warnings(comp)[0]
+    # Names equal but for case would be one payload file on Windows and macOS: refused
+    # before any file is written.
+    comp = load("TH_Batch")
+    out = tmp_path / "cased"
+    comp.RunScript([b, b], ["Hull_A", "hull_a"], None, None, "gz", [], str(out), True)
+    assert warnings(comp) == ["variant names 'Hull_A' and 'hull_a' differ only in case: "
+                              "their payload files would be one file on Windows and macOS; "
+                              "give names that differ in more than case"]
+    assert not os.listdir(out)
 
 
 def test_tank_matches_the_engine(box_body):

@@ -307,15 +307,24 @@ def write_variants(folder, variants, command="gz", options=None):
         os.makedirs(folder, exist_ok=True)
     except OSError as exc:
         raise TrihydroError("%s: cannot make the folder (%s)" % (folder, exc.strerror)) from None
-    cases, seen = [], set()
-    for name, payload, params in variants:
+    seen = {}
+    for name, _, _ in variants:
         name = str(name)
         if name in seen:
             raise TrihydroError("variant names must be unique; %r is repeated" % name)
-        seen.add(name)
+        if name.casefold() in seen.values():
+            # One file on NTFS and APFS: the second payload would replace the first.
+            other = [k for k, v in seen.items() if v == name.casefold()][0]
+            raise TrihydroError("variant names %r and %r differ only in case: their payload "
+                                "files would be one file on Windows and macOS; give names "
+                                "that differ in more than case" % (other, name))
+        seen[name] = name.casefold()
         if not re.fullmatch(r"[\w.+-]+", name):
             raise TrihydroError("variant name %r: use letters, digits and . _ + - (it names "
                                 "a file)" % name)
+    cases = []
+    for name, payload, params in variants:
+        name = str(name)
         fname = name + ".json"
         write_output(os.path.join(folder, fname), json.dumps(payload, allow_nan=False))
         opts = dict(options or {})
