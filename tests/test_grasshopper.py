@@ -424,6 +424,15 @@ def test_engine_mistakes_reach_the_component_as_warnings(box_body):
         ("TH_Equilibrium", (body, 900.0, None, None), "give both the mass"),
         ("TH_Tank", (body, "WB1", 1.5, None, None, None), "out of range 0..1"),
         ("TH_Tank", (body, "WB9", 0.5, None, None, None), "no component named"),
+        # A density of 0 is no "unconnected, sea water": refused as a negative one.
+        ("TH_Hydrostatics", (body, [1.0], 0.0), "rho = 0.0 must be a positive number"),
+        ("TH_Hydrostatics", (body, [1.0], -1.0), "rho = -1.0 must be a positive number"),
+        ("TH_Equilibrium", (body, 900.0, Rhino.Geometry.Point3d(20, 0, 2), 0.0),
+         "rho = 0.0 must be a positive number"),
+        ("TH_GZ", (body, 900.0, Rhino.Geometry.Point3d(20, 0, 2), None, None, 0.0, None, None),
+         "rho = 0.0 must be a positive number"),
+        ("TH_Damage", (body, ["WB1"], None, None, 900.0, Rhino.Geometry.Point3d(20, 0, 2),
+                       None, 0.0), "rho = 0.0 must be a positive number"),
     ]
     for name, args, message in cases:
         comp = load(name)

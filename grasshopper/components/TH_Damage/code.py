@@ -79,7 +79,7 @@ class THDamage(Grasshopper.Kernel.GH_ScriptInstance):
             req.update(rc.load_request(u, mass, cog))
         if criteria:
             req["criteria"] = str(criteria)
-        req["rho"] = rho or RHO_SEA
+        req["rho"] = RHO_SEA if rho is None else rho
         res = transport.InProcessTransport().run(req, body=body.body)
         rec = draw.RecordingDocument(u)
         draw.draw_damage(rec, res)

@@ -46,7 +46,9 @@ class THEquilibrium(Grasshopper.Kernel.GH_ScriptInstance):
         if not isinstance(body, rc.RhinoBody):
             raise TrihydroError("connect a body from TH Body")
         u = body.units
-        req = dict(rc.load_request(u, mass, cog), command="equilibrium", rho=rho or RHO_SEA)
+        # Unconnected is sea water; 0 is refused by the engine, as a negative density is.
+        req = dict(rc.load_request(u, mass, cog), command="equilibrium",
+                   rho=RHO_SEA if rho is None else rho)
         res = transport.InProcessTransport().run(req, body=body.body)
         G = Rhino.Geometry
         k = 1.0 / u.metres_per_unit

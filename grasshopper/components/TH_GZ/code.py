@@ -61,10 +61,12 @@ class THGZ(Grasshopper.Kernel.GH_ScriptInstance):
         if not isinstance(body, rc.RhinoBody):
             raise TrihydroError("connect a body from TH Body")
         u = body.units
+        # Unconnected is sea water; 0 is refused by the engine, as a negative density is.
+        rho = RHO_SEA if rho is None else rho
         if loading:
-            req = dict(command="gz", rho=rho or RHO_SEA, loading_file=str(loading))
+            req = dict(command="gz", rho=rho, loading_file=str(loading))
         else:
-            req = dict(rc.load_request(u, mass, cog), command="gz", rho=rho or RHO_SEA)
+            req = dict(rc.load_request(u, mass, cog), command="gz", rho=rho)
         if weather:
             req["weather"] = str(weather)
         hs = rc.as_list(heels)

@@ -46,7 +46,7 @@ class THHydrostatics(Grasshopper.Kernel.GH_ScriptInstance):
         ds = rc.as_list(drafts)
         if not ds:
             raise TrihydroError("give one or more drafts (%s)" % u.unit)
-        req = {"command": "hydrostatics", "rho": rho or RHO_SEA,
+        req = {"command": "hydrostatics", "rho": RHO_SEA if rho is None else rho,
                "drafts": [float(d) * u.metres_per_unit for d in ds]}
         res = transport.InProcessTransport().run(req, body=body.body)
         rows, eu = res["rows"], res["units"]
