@@ -692,3 +692,21 @@ def test_a_compare_case_names_their_file(tmp_path, capsys):
                       % model, name="none.toml")
     assert main(["batch", none, "--list"]) == 2
     assert 'case "n": no theirs (the THEIRS of compare)' in capsys.readouterr().err
+
+
+def test_a_table_as_an_option_value_is_refused_before_any_run(tmp_path, capsys):
+    """``draft = {a = 1}`` has no command-line form: --list names the case and the key
+    (it listed ``--draft={'a': 1}``, refused only when run)."""
+    jobs = write_jobs(tmp_path, '[[case]]\nname = "t"\ncommand = "hydrostatics"\n'
+                                'model = "%s"\ndraft = {a = 1}\n'
+                                '[[case]]\nname = "n"\ncommand = "hydrostatics"\n'
+                                'model = "%s"\ndraft = [[1, 2]]\n' % (WIGLEY, WIGLEY))
+    out = tmp_path / "r.jsonl"
+    for extra in (["--list"], ["-o", str(out)]):
+        assert main(["batch", jobs] + extra) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("trihydro: error: 2 problems in the cases"), err
+        assert ('case "t": option \'draft\' = {"a": 1}: a table is no option value (give a '
+                "number, a string, true or false, or a list of numbers or strings)") in err
+        assert 'case "n": option \'draft\' = [[1, 2]]: a list in a list is no option' in err
+    assert not out.exists()

@@ -96,6 +96,7 @@ def argv_of(case):
             raise _ArgError("no %s (the %s of %s)" % (a.dest, a.metavar or a.dest.upper(),
                                                        case.command))
         value = opts.pop(a.dest)
+        _scalar_or_list(a.dest, value)
         argv += [_path(case, v) for v in (value if isinstance(value, list) else [value])]
     by_flag = {}
     for a in actions.values():
@@ -110,6 +111,7 @@ def argv_of(case):
         action = by_flag.get(flag)
         if action is None:
             raise _ArgError("unknown option %r for %s" % (key, case.command))
+        _scalar_or_list(key, value)
         if isinstance(value, bool):
             if action.nargs == 0:
                 if value:
@@ -128,6 +130,17 @@ def argv_of(case):
             continue
         argv.append("%s=%s" % (flag, _value(case, action, value)))
     return argv
+
+
+def _scalar_or_list(key, value):
+    """Refuse a TOML/JSON table as an option's value (or an item of its list): it has no
+    command-line form (its Python text, ``{'a': 1}``, would reach the command)."""
+    for v in (value if isinstance(value, list) else [value]):
+        if isinstance(v, (dict, list)) and (v is not value or isinstance(v, dict)):
+            raise _ArgError("option %r = %s: a %s is no option value (give a number, a "
+                            "string, true or false, or a list of numbers or strings)"
+                            % (key, json.dumps(value)[:60],
+                               "table" if isinstance(v, dict) else "list in a list"))
 
 
 def _positionals(actions):
