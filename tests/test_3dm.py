@@ -417,3 +417,98 @@ def test_tank_shell_gives_an_inner_shell_of_a_3dm_mesh_the_tank_role(tmp_path):
                 "--tank-shell", "inner=1")
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["rows"][0]["volume"] == pytest.approx(6 * 4 * 2.9, abs=1e-9)
+
+
+def _block_model(placements, nested=False):
+    """A 10 x 4 x 3 box hull on layer Hull and a block "ama" (a box at y 5..9 in the
+    definition) placed at each y shift in ``placements``; ``nested``: the placed block
+    holds the ama block (shifted 1 m up) instead."""
+    m = model()
+    h = io.ensure_layer(m, "Hull")
+    add(m, box((0, -2, 0), (10, 2, 3)), "Hull", "Box")
+
+    def attrs(name):
+        a = r3.ObjectAttributes()
+        a.LayerIndex = h
+        a.Name = name
+        return a
+    idx = m.InstanceDefinitions.Add("ama", "", "", "", r3.Point3d(0, 0, 0),
+                                    (box((0, 5, 0), (10, 9, 3)),), (attrs("Ama"),))
+    idef = m.InstanceDefinitions.FindIndex(idx)
+    if nested:
+        inner = r3.InstanceReference(idef.Id, r3.Transform.Translation(0, 0, 1))
+        idx = m.InstanceDefinitions.Add("outer", "", "", "", r3.Point3d(0, 0, 0), (inner,),
+                                        (attrs("Outer"),))
+        idef = m.InstanceDefinitions.FindIndex(idx)
+    for dy in placements:
+        m.Objects.AddInstanceObject(
+            r3.InstanceReference(idef.Id, r3.Transform.Translation(0, dy, 0)),
+            attrs("Ama inst"))
+    return m
+
+
+def test_block_instances_float_as_drawn_and_definitions_never_count(tmp_path):
+    from conftest import run_cli as run
+    from trihydro.hydro.kernel import hydrostatics
+    # Two amas placed at y 10..14 and -14..-10: V 120 at draft 1, TCB 0 (the definition's
+    # own geometry at y 5..9 was counted and the instances skipped: V 80, TCB 3.5).
+    p = save(_block_model([5.0, -19.0]), tmp_path, "two.3dm")
+    body = io.load_3dm(p)
+    assert sorted(c.name for c in body.components) == ["Ama #1", "Ama #2", "Box"]
+    h = hydrostatics(body, draft=1.0)
+    assert h.volume == pytest.approx(120.0, rel=1e-9)
+    assert abs(h.tcb) < 1e-9
+    r = run("hydrostatics", p, "--draft", "1", "--format", "json")
+    assert r.returncode == 0, r.stderr
+    row = json.loads(r.stdout)["rows"][0]
+    assert row["volume"] == pytest.approx(120.0) and abs(row["tcb"]) < 1e-9
+    # A block defined and never placed adds nothing.
+    body = io.load_3dm(save(_block_model([]), tmp_path, "none.3dm"))
+    assert [c.name for c in body.components] == ["Box"]
+    assert hydrostatics(body, draft=1.0).volume == pytest.approx(40.0, rel=1e-9)
+    # Nested: the outer block's transform after the inner one's (z + 1, then y - 19).
+    body = io.load_3dm(save(_block_model([-19.0], nested=True), tmp_path, "nest.3dm"))
+    ama = next(c for c in body.components if c.name == "Ama")
+    lo, hi = ama.vertices.min(axis=0), ama.vertices.max(axis=0)
+    assert lo.tolist() == pytest.approx([0, -14, 1]) and hi.tolist() == pytest.approx(
+        [10, -10, 4])
+
+
+def test_hidden_objects_and_off_layers_are_left_out_with_a_note(tmp_path):
+    from trihydro.hydro.kernel import hydrostatics
+    # As RhinoCommon's doc.Objects (the plugin's document) leaves them out.
+    m = model()
+    add(m, box((0, -2, 0), (10, 2, 3)), "Hull", "Box")
+    add(m, box((0, -2, 0), (30, 2, 3)), "Hull old", "Old")
+    m.Layers[io.find_layer(m, "Hull old")].Visible = False
+    add(m, box((0, -2, 3), (10, 2, 6)), "Hull", "Box")
+    hid = m.Objects.FindId(add(m, box((20, -2, 0), (30, 2, 3)), "Hull", "Ghost"))
+    hid.Attributes.Visible = False
+    io.ensure_layer(m, "Parent::Hull child")
+    add(m, box((40, -2, 0), (50, 2, 3)), "Parent::Hull child", "Child")
+    m.Layers[io.find_layer(m, "Parent")].Visible = False
+    p = save(m, tmp_path)
+    body = io.load_3dm(p)
+    assert [c.name for c in body.components] == ["Box"]
+    assert hydrostatics(body, draft=1.0).volume == pytest.approx(40.0, rel=1e-9)
+    said = [n for n in body.notes if "left out" in n]
+    assert len(said) == 1, body.notes
+    assert ('3 hidden objects or objects on layers that are off were left out' in said[0]
+            and '"Old" (layer "Hull old" off)' in said[0]
+            and '"Ghost" (layer "Hull", hidden)' in said[0]
+            and '"Child" (layer "Parent::Hull child" off)' in said[0]), said
+
+
+def test_downflooding_points_hidden_or_in_clouds_get_a_note(tmp_path):
+    m = model()
+    add(m, box((0, -2, 0), (10, 2, 3)), "Hull", "Box")
+    add(m, r3.Point(r3.Point3d(5, 0, 4)), "Downflooding", "vent")
+    add(m, r3.Point(r3.Point3d(5, 0, 3.1)), "Downflooding old", "old vent")
+    m.Layers[io.find_layer(m, "Downflooding old")].Visible = False
+    add(m, r3.PointCloud([r3.Point3d(1, 0, 3.5)]), "Downflooding", "cloud")
+    body = io.load_3dm(save(m, tmp_path))
+    assert [d["name"] for d in body.meta["downflooding"]] == ["vent"]
+    assert any('m.3dm: 1 downflooding points that are hidden or on layers that are off '
+               'were left out' in n and '"old vent"' in n for n in body.notes), body.notes
+    assert any('1 point clouds on a Downflooding layer were not used: "cloud"' in n
+               for n in body.notes), body.notes

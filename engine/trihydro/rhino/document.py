@@ -27,11 +27,12 @@ from dataclasses import dataclass, field
 from typing import List, Optional
 
 from ..errors import TrihydroError, note
-from . import rules
+from . import blocks, rules
 from .convert import count, geometry_kind, mesh_from_rhino, point_from_rhino
 
 #: The geometry kinds that can be (part of) a component.
-SOLID_KINDS = ("brep", "extrusion", "mesh", "surface", "subd")
+SOLID_KINDS = blocks.SOLID_KINDS
+layer_path, _object_id = blocks.layer_path, blocks.object_id
 
 
 # ---------------------------------------------------------------------------------------
@@ -159,23 +160,6 @@ class SampledComponent:
 # ---------------------------------------------------------------------------------------
 # 1. Objects -> items
 
-def _object_id(obj):
-    """The object's id (RhinoCommon: RhinoObject.Id; rhino3dm: Attributes.Id)."""
-    oid = getattr(obj, "Id", None)           # RhinoCommon: RhinoObject.Id
-    if oid is None:
-        oid = obj.Attributes.Id              # rhino3dm: File3dmObject.Attributes.Id
-    return str(oid)
-
-
-def layer_path(doc, index):
-    """Full path of the layer ``index`` of a File3dm or RhinoDoc ("" when none)."""
-    try:
-        ly = doc.Layers[index]
-    except (IndexError, TypeError):
-        return ""
-    return ly.FullPath or ly.Name or ""
-
-
 def read_objects(doc, geometry, picked=None, source="Rhino"):
     """The items of a document: its solid objects with their roles.
 
@@ -196,24 +180,48 @@ def read_objects(doc, geometry, picked=None, source="Rhino"):
     Collection
     """
     picked = {str(i) for i in (picked or ())}
-    items, held, unassigned, subd = [], [], [], []
-    notes = []
+    items, held, unassigned, subd, hidden = [], [], [], [], []
+    notes, chains, tagged = [], {}, []
+    off = blocks.off_layers(doc)
     for obj in doc.Objects:
         geom, attrs = obj.Geometry, obj.Attributes
+        if blocks.is_definition_object(attrs):
+            continue            # a block's template: only its placed instances count
+        inst = blocks.is_instance(geom)
         kind = geometry_kind(geom, geometry)
-        if kind not in SOLID_KINDS:
+        if kind not in SOLID_KINDS and not inst:
             continue
         layer = layer_path(doc, attrs.LayerIndex)
         oid = _object_id(obj)
         label = rules.object_label(attrs.Name, geom, oid)
+        if blocks.is_hidden(attrs) or attrs.LayerIndex in off:
+            hidden.append('"%s" (layer "%s"%s)' % (label, layer, ", hidden"
+                                                   if blocks.is_hidden(attrs) else " off"))
+            continue
         ut = rules.merge_user_text(rules.user_strings(attrs), rules.user_strings(geom))
         where = '%s: object "%s" on layer "%s"' % (source, label, layer)
         role, how = rules.role_and_reason(layer, ut, where)
         if picked and role != "ignore" and not rules.is_drawing_layer(layer):
             if oid in picked:
                 role, how = role or "hull", how if role else "selection"
-            elif role not in ("tank", "compartment"):
+            elif role not in ("tank", "compartment") and not inst:
                 continue
+        if inst:
+            if role == "ignore":
+                continue
+            outer = (role, how, layer, rules.component_name(ut, attrs.Name, "", ""))
+            for leaf, xfs, block in blocks.expand(doc, geom, where):
+                got = blocks.leaf(doc, geometry, source, leaf, xfs, block, outer, label,
+                                  bool(picked) and oid not in picked, off,
+                                  (held, unassigned, hidden))
+                if got is not None:
+                    items.append(_item(*got[:6], oid, got[6]))
+                    key = (got[1], got[3], got[2])          # (role, layer, name)
+                    ids = chains.setdefault(key, [])
+                    if oid not in ids:
+                        ids.append(oid)
+                    tagged.append((items[-1], key, oid))
+            continue
         held.append('"%s" (%s on layer "%s", %s)' % (
             label, type(geom).__name__, layer,
             ("role %s from %s" % (role, how)) if role else "no role"))
@@ -225,12 +233,15 @@ def read_objects(doc, geometry, picked=None, source="Rhino"):
         if kind == "subd":
             subd.append(label)
             continue
-        items.append(Item(geometry=geom, role=role,
-                          name=rules.component_name(ut, attrs.Name, layer, label),
-                          layer=layer, label=label, density=ut.get(rules.KEY_DENSITY),
-                          permeability=ut.get(rules.KEY_PERMEABILITY), id=oid, kind=kind,
-                          space=ut.get(rules.KEY_SPACE), cargo=ut.get(rules.KEY_CARGO),
-                          open_to_sea=ut.get(rules.KEY_OPEN_TO_SEA)))
+        items.append(_item(geom, role, rules.component_name(ut, attrs.Name, layer, label),
+                           layer, label, ut, oid, kind))
+    for it, key, oid in tagged:         # one component per placed instance of a block
+        if len(chains[key]) > 1:
+            it.name = "%s #%d" % (it.name, chains[key].index(oid) + 1)
+    if hidden:
+        note(notes, "%s: %d hidden objects or objects on layers that are off were left out, "
+                    "as Rhino leaves them out of the model it shows: %s (show them, or turn "
+                    "their layers on, to count them)" % (source, len(hidden), ", ".join(hidden)))
     if subd:
         note(notes, "%s: %d SubD objects skipped (%s): the sampler cannot evaluate SubD "
                     "surfaces; convert them in Rhino with ToNURBS or Mesh"
@@ -240,6 +251,14 @@ def read_objects(doc, geometry, picked=None, source="Rhino"):
                     "trihydro.role = hull|tank|ignore, or put them on a layer named Hull... "
                     "or Tank...)" % (source, len(unassigned), ", ".join(unassigned)))
     return Collection(items, notes, held)
+
+
+def _item(geom, role, name, layer, label, ut, oid, kind):
+    """An :class:`Item` of an object with its user text ``ut``."""
+    return Item(geometry=geom, role=role, name=name, layer=layer, label=label,
+                density=ut.get(rules.KEY_DENSITY), permeability=ut.get(rules.KEY_PERMEABILITY),
+                id=oid, kind=kind, space=ut.get(rules.KEY_SPACE), cargo=ut.get(rules.KEY_CARGO),
+                open_to_sea=ut.get(rules.KEY_OPEN_TO_SEA))
 
 
 def require_hull(collection, source="Rhino"):

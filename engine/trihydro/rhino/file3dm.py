@@ -6,7 +6,10 @@ Reading: :func:`load_3dm` turns a Rhino file into a :class:`~trihydro.hydro.body
   extrusions (through ``ToBrep``) and meshes are read; NURBS are sampled by
   :mod:`trihydro.nurbs.sampler`. SubD objects cannot be evaluated by rhino3dm: they are listed in
   the notes and skipped (convert them with ``ToNURBS`` or ``Mesh`` in Rhino). Curves,
-  points, annotations and block instances are not bodies and are skipped silently.
+  points and annotations are not bodies and are skipped silently. Block instances are
+  expanded as Rhino shows them, block definitions' own geometry never counts, and hidden
+  objects and objects on layers that are off are left out with a note
+  (:mod:`trihydro.rhino.blocks`).
 - **Units.** The model's unit system (``File3dm.Settings.ModelUnitSystem``) is converted to
   metres. A custom or unset unit system is an error. A model whose size in metres looks
   wrong (a ship drawn in millimetres in a metre document) gets a note naming the likely unit.
@@ -55,7 +58,7 @@ import os
 import numpy as np
 
 from ..hydro.body import Body
-from ..errors import TrihydroError, require
+from ..errors import TrihydroError, note, require
 from ..units import RHINO_METRES, RHINO_UNIT_SYSTEMS
 from ..nurbs import sampler as _sampler
 from . import document as _document
@@ -230,7 +233,7 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
     unit = unit_name(model)
     meta["units"] = unit
     meta["metres_per_unit"] = scale
-    flood = downflooding_points(model, None, scale)
+    flood = downflooding_points(model, None, scale, src, notes)
     if flood:
         meta["downflooding"] = flood
     from ..hydro.payload import (check_role_components, make_components,
@@ -257,11 +260,14 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
     return body
 
 
-def downflooding_points(model, layers=None, scale=None):
+def downflooding_points(model, layers=None, scale=None, source="model", notes=None):
     """Point objects on a ``Downflooding`` layer (any level; not under ``TriHydro``), in
     metres: ``[{"name", "point": [x, y, z]}]``, unnamed points numbered. The one rule
     for openings in a .3dm: :func:`load_3dm` puts them in ``Body.meta["downflooding"]``,
-    which ``gz``, ``criteria``, ``draw`` and the plugin all read.
+    which ``gz``, ``criteria``, ``draw`` and the plugin all read. As for the hull
+    (:mod:`trihydro.rhino.blocks`), hidden points, points on a layer that is off and
+    block definitions' points are left out (the plugin's document does not list them),
+    with a note; so are point clouds (give each opening as a point object).
 
     Parameters
     ----------
@@ -270,19 +276,45 @@ def downflooding_points(model, layers=None, scale=None):
         :func:`layer_paths` of the model.
     scale : float, optional
         Metres per model unit (default from the model).
+    source : str
+        Names the file in notes.
+    notes : list, optional
+        Notes are appended here.
 
     Returns
     -------
     list of dict
     """
     r3 = _rhino3dm()
+    from .blocks import is_definition_object, is_hidden, off_layers
     from .convert import downflooding_request
     from .rules import is_downflooding_layer
     layers = layer_paths(model) if layers is None else layers
     scale = metres_per_unit(model, "") if scale is None else scale
-    found = [((o.Attributes.Name or "").strip() or None, o.Geometry.Location)
-             for o in model.Objects if isinstance(o.Geometry, r3.Point)
-             and is_downflooding_layer(layers.get(o.Attributes.LayerIndex, ""))]
+    off = off_layers(model)
+    found, left, clouds = [], [], []
+    for o in model.Objects:
+        a = o.Attributes
+        layer = layers.get(a.LayerIndex, "")
+        if not is_downflooding_layer(layer) or is_definition_object(a):
+            continue
+        name = (a.Name or "").strip() or None
+        if isinstance(o.Geometry, r3.PointCloud):
+            clouds.append('"%s" (layer "%s")' % (name or "unnamed", layer))
+        elif not isinstance(o.Geometry, r3.Point):
+            continue
+        elif is_hidden(a) or a.LayerIndex in off:
+            left.append('"%s" (layer "%s"%s)' % (name or "unnamed", layer,
+                                                ", hidden" if is_hidden(a) else " off"))
+        else:
+            found.append((name, o.Geometry.Location))
+    if left:
+        note(notes, "%s: %d downflooding points that are hidden or on layers that are off "
+                    "were left out, as Rhino leaves them out: %s (show them to use them)"
+             % (source, len(left), ", ".join(left)))
+    if clouds:
+        note(notes, "%s: %d point clouds on a Downflooding layer were not used: %s (give "
+                    "each opening as a point object)" % (source, len(clouds), ", ".join(clouds)))
     return downflooding_request(found, scale)
 
 
