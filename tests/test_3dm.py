@@ -512,3 +512,32 @@ def test_downflooding_points_hidden_or_in_clouds_get_a_note(tmp_path):
                'were left out' in n and '"old vent"' in n for n in body.notes), body.notes
     assert any('1 point clouds on a Downflooding layer were not used: "cloud"' in n
                for n in body.notes), body.notes
+
+
+def test_the_document_resolution_is_read_by_every_loader(tmp_path):
+    from conftest import run_cli as run
+    m = model()
+    add(m, r3.Sphere(r3.Point3d(0, 0, 2.5), 2.5).ToBrep(), "Hull", "Ball")
+    plain = save(m, tmp_path, "plain.3dm")
+    m.Strings["trihydro.resolution"] = "coarse"
+    coarse = save(m, tmp_path, "coarse.3dm")
+
+    def volume(*argv):
+        r = run("hydrostatics", *argv, "--draft", "2.5", "--format", "json")
+        assert r.returncode == 0, r.stderr
+        return json.loads(r.stdout)["rows"][0]["volume"], r.stderr
+    v_doc, err = volume(coarse)
+    assert v_doc == volume(plain, "--resolution", "coarse")[0] != volume(plain)[0]
+    assert "overrides" not in err
+    v, err = volume(coarse, "--resolution", "default")
+    assert v == volume(plain)[0]
+    assert ("trihydro: note: --resolution overrides the document text trihydro.resolution "
+            "= coarse of coarse.3dm") in err
+    # --max-triangles alone keeps the document's sampling.
+    assert volume(coarse, "--max-triangles", "4000000")[0] == v_doc
+    m.Strings["trihydro.resolution"] = "grainy"
+    r = run("hydrostatics", save(m, tmp_path, "bad.3dm"), "--draft", "1")
+    assert r.returncode == 2
+    assert r.stderr.startswith("trihydro: error: bad.3dm: document user text "
+                               "trihydro.resolution = 'grainy': resolution: cannot read"), \
+        r.stderr

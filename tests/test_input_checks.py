@@ -514,3 +514,38 @@ def test_numpy_warnings_end_the_run_as_one_error():
     with numeric_warnings_as_errors():
         with np.errstate(over="ignore"):       # silenced where it is handled: no error
             assert np.isinf(np.array([1e308]) * 10.0)[0]
+
+
+@pytest.mark.parametrize("command", [
+    ["hydrostatics", "--draft", "1"], ["equilibrium", "--mass", "30", "--cog", "5,0,1"],
+    ["gz", "--mass", "30", "--cog", "5,0,1", "--heel", "0:10:5"],
+    ["kn", "--mass", "30", "--heel", "0:10:5"]])
+@pytest.mark.parametrize("text, expect", [
+    ("0", "box.3dm: document user text trihydro.rho = 0.0 must be a positive number"),
+    ("abc", "box.3dm: document user text trihydro.rho = 'abc': expected the water density"),
+    ("1025", "box.3dm: document user text trihydro.rho = 1025.0: density 1025 t/m³ is not "
+             "plausible"),
+])
+def test_every_command_checks_the_document_density(tmp_path, capsys, command, text, expect):
+    # The document's trihydro.rho was read by draw only; hydrostatics & co ignored it.
+    path = _box_3dm(tmp_path / "box.3dm", text)
+    msg = error_line(capsys, [command[0], path] + command[1:])
+    assert expect in msg and "--rho" not in msg, msg
+
+
+def test_every_command_reads_the_document_density(tmp_path, capsys):
+    import json
+    path = _box_3dm(tmp_path / "box.3dm", "1.0")
+    assert main(["hydrostatics", path, "--draft", "1", "--format", "json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["rho"] == 1.0 and out["rows"][0]["displacement"] == pytest.approx(40.0)
+    assert main(["gz", path, "--mass", "40", "--cog", "5,0,1", "--heel", "0:10:5",
+                 "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out)["rho"] == 1.0
+    # A typed --rho wins, with a note naming both.
+    assert main(["hydrostatics", path, "--draft", "1", "--rho", "1.025", "--format",
+                 "json"]) == 0
+    cap = capsys.readouterr()
+    assert json.loads(cap.out)["rows"][0]["displacement"] == pytest.approx(41.0)
+    assert ("trihydro: note: --rho 1.025 overrides the document text trihydro.rho = 1 of "
+            "box.3dm") in cap.err

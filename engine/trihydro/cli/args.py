@@ -146,8 +146,9 @@ def add_x_origin_argument(p):
 
 
 def add_rho_argument(p):
-    p.add_argument("--rho", type=number, default=RHO_SEA,
-                   help="water density in t/m³ (default %g, sea water)" % RHO_SEA)
+    p.add_argument("--rho", type=number, default=None,
+                   help="water density in t/m³ (default: a .3dm's document text "
+                        "trihydro.rho, else %g, sea water)" % RHO_SEA)
 
 
 def add_mass_arguments(p):

@@ -9,7 +9,7 @@ import math
 import sys
 
 from ..constants import RHO_SEA
-from ..errors import TrihydroError
+from ..errors import TrihydroError, note
 from ..io.output import flatten_plane, format_csv, format_table, to_json
 
 
@@ -94,8 +94,12 @@ def parse_heels(text, what="--heel", limit=None):
 
 
 def check_rho(value, what="--rho", where=None):
-    """A water density in t/m³: positive, and not kg/m³ (above 25 it is)."""
+    """A water density in t/m³: positive, and not kg/m³ (above 25 it is). None (no
+    ``--rho``) passes: :func:`load_model` takes the model's ``trihydro.rho``, else sea
+    water (:func:`document_rho`)."""
     from ..hydro.tanks import check_density_unit
+    if value is None:
+        return
     check_positive(value, what)
     check_density_unit(value, where or "%s %g" % (what, value),
                        option=what if what.startswith("-") else None)
@@ -128,15 +132,27 @@ def load_model(args):
     body = getattr(args, "_body", None)
     if body is None:
         from ..io.loaders import load
-        from ..nurbs.resolution import resolution_from_args
-        opts = dict(units=args.units, resolution=resolution_from_args(args),
-                    mirror=getattr(args, "mirror", None), tanks=getattr(args, "tank_shell", None))
+        from ..nurbs.resolution import resolution_from_args, resolution_text
+        given = [o for o in ("resolution", "tolerance", "max_edge")
+                 if getattr(args, o, None) is not None]
+        # None: a .3dm's own trihydro.resolution, else the default (the plugin's rule).
+        opts = dict(units=args.units, resolution=resolution_from_args(args) if given
+                    else None, mirror=getattr(args, "mirror", None),
+                    tanks=getattr(args, "tank_shell", None))
+        if not given and getattr(args, "max_triangles", None) is not None:
+            opts["max_triangles"] = args.max_triangles
         if getattr(args, "no_cache", False):
             body = load(args.model, **opts)
         else:
             from ..io.modelcache import cached_load
             body = cached_load(load, args.model, **opts)
         args._body = body
+        doc = (body.meta or {}).get("trihydro.resolution")
+        if given and doc is not None:
+            note(None, "%s overrides the document text trihydro.resolution = %s of %s"
+                 % (" and ".join("--" + o.replace("_", "-") for o in given),
+                    resolution_text(doc), body.source))
+    document_rho(args, body)             # also for a body given on args (a batch case)
     from ..hydro.references import check_x_ref
     # Every command that takes --x-ref: the station must lie on the hulls' length.
     check_x_ref(body, getattr(args, "x_ref", None))
@@ -144,6 +160,31 @@ def load_model(args):
     # Round-off below 1e-12 of the body's size is printed as 0 in every output.
     set_snap_scale(float(np.max(body.hi - body.lo)))
     return body
+
+
+def document_rho(args, body):
+    """``args.rho`` of a command with ``--rho``: as given, else the model's document text
+    ``trihydro.rho`` (checked as ``--rho``, blamed on the text), else sea water; a
+    ``--rho`` that differs from the document's gets a note."""
+    if not hasattr(args, "rho") or getattr(args, "_rho_done", False):
+        return
+    args._rho_done = True
+    meta = body.meta or {}
+    if "trihydro.rho" not in meta:
+        args.rho = RHO_SEA if args.rho is None else args.rho
+        return
+    rho = meta["trihydro.rho"]
+    where = "%s: document user text trihydro.rho = %r" % (body.source, rho)
+    if args.rho is not None:
+        if rho != args.rho:
+            note(None, "--rho %g overrides the document text trihydro.rho = %s of %s"
+                 % (args.rho, rho if isinstance(rho, str) else "%g" % rho, body.source))
+        return
+    if isinstance(rho, bool) or not isinstance(rho, (int, float)):
+        raise TrihydroError("%s: expected the water density in t/m³ (sea water 1.025)"
+                            % where)
+    check_rho(float(rho), where, where)
+    args.rho = float(rho)
 
 
 _LOADING_ONLY = ("fluids", "nominally_full", "fsm_trim")

@@ -74,23 +74,8 @@ def cmd_draw(args):
         raise TrihydroError("--loading gives the mass and centre of gravity: leave out "
                             "--equilibrium's MASS,LCG,TCG,VCG (--equilibrium alone draws "
                             "the condition's)")
-    body = load_model(args)
-    if args.rho is None:
-        # As the plugin does: the document's density, else sea water. A bad value is
-        # blamed on the document text, not on a --rho that was never typed.
-        meta = body.meta or {}
-        args.rho = RHO_SEA
-        if "trihydro.rho" in meta:
-            rho = meta["trihydro.rho"]
-            where = "%s: document user text trihydro.rho = %r" % (
-                os.path.basename(args.model), rho)
-            if isinstance(rho, bool) or not isinstance(rho, (int, float)):
-                raise TrihydroError("%s: expected the water density in t/m³ (sea water "
-                                    "1.025)" % where)
-            check_rho(float(rho), where, where)
-            args.rho = float(rho)
-    else:
-        check_rho(args.rho)
+    body = load_model(args)          # args.rho: --rho, else the document's trihydro.rho
+    check_rho(args.rho)
     model = rhino_io.read_3dm(args.model)
     doc = rhino_io.File3dmDocument(model)
     eng = InProcessTransport()

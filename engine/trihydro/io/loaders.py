@@ -25,7 +25,8 @@ from ..units import to_metres
 MESH_EXTENSIONS = (".stl", ".obj", ".ply", ".off")
 
 
-def load(path, units=None, role="hull", resolution=None, mirror=None, tanks=None):
+def load(path, units=None, role="hull", resolution=None, mirror=None, tanks=None,
+         max_triangles=None):
     """Load a model file into a :class:`~trihydro.hydro.body.Body`.
 
     Parameters
@@ -39,13 +40,16 @@ def load(path, units=None, role="hull", resolution=None, mirror=None, tanks=None
     role : str
         Role given to the objects of a mesh file.
     resolution : trihydro.nurbs.sampler.Resolution, optional
-        NURBS sampling options for .3dm files.
+        NURBS sampling options for .3dm files (default: the document's
+        ``trihydro.resolution``, else the default sampling).
     mirror : bool, optional
         Mirror half hulls of a .3dm (None: detect); True for any other format is an
         error (only the .3dm reader mirrors).
     tanks : list of str, optional
         ``NAME=SHELL`` or ``NAME=COMPONENT:SHELL``: inner shells of a mesh file (or a
         payload component) that are tanks named NAME (see :func:`parse_shell_roles`).
+    max_triangles : int, optional
+        A .3dm's sampling budget when ``resolution`` is None.
     """
     path = os.fspath(path)
     if not os.path.exists(path):
@@ -64,7 +68,8 @@ def load(path, units=None, role="hull", resolution=None, mirror=None, tanks=None
         return load_payload_file(path, tanks=tanks, units=units)
     if ext == ".3dm":
         from ..rhino.file3dm import load_3dm
-        body = load_3dm(path, resolution=resolution, mirror=mirror, tanks=tanks)
+        body = load_3dm(path, resolution=resolution, mirror=mirror, tanks=tanks,
+                        max_triangles=max_triangles)
         if units is not None:
             _check_document_units(body, units, path)
         return body

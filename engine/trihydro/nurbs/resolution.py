@@ -219,6 +219,16 @@ def parse_resolution(spec=None, tolerance=None, max_edge=None, max_triangles=Non
     return Resolution(**d)
 
 
+def resolution_text(value):
+    """A document's ``trihydro.resolution`` back as text: the user-text reader made numbers
+    of ``8`` and lists of ``16,8``."""
+    if isinstance(value, (list, tuple)):
+        return ",".join(resolution_text(v) for v in value)
+    if isinstance(value, float):
+        return "%g" % value
+    return str(value)
+
+
 def add_resolution_arguments(parser):
     """Add ``--resolution``, ``--tolerance`` and ``--max-edge`` to an argparse parser."""
     parser.add_argument("--resolution", default=None,

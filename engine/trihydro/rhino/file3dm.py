@@ -169,13 +169,32 @@ def _tolerance(model):
     return tol if tol > 0 else None
 
 
-def _components(path, resolution=None, mirror=None):
+def document_resolution(meta, resolution=None, max_triangles=None, source="model"):
+    """The sampling of a document: ``resolution`` when given, else the document text
+    ``trihydro.resolution`` (as the plugin takes it; errors blamed on it), else the default;
+    ``max_triangles`` (``--max-triangles`` alone) on top of the last two."""
+    from ..nurbs.resolution import parse_resolution, resolution_text
+    if resolution is not None:
+        return resolution
+    text = meta.get("trihydro.resolution")
+    if text is None:
+        return parse_resolution(None, max_triangles=max_triangles)
+    text = resolution_text(text)
+    try:
+        return parse_resolution(text, max_triangles=max_triangles)
+    except TrihydroError as exc:
+        raise TrihydroError("%s: document user text trihydro.resolution = %r: %s"
+                            % (source, text, exc))
+
+
+def _components(path, resolution=None, mirror=None, max_triangles=None):
     """The document pipeline (:mod:`trihydro.rhino.document`) over a .3dm file."""
     r3 = _rhino3dm()
     model, src, scale = _model_and_units(path)
     if not len(model.Objects):
         raise TrihydroError("%s: the document is empty (no objects)" % src)
     meta = document_meta(model)
+    resolution = document_resolution(meta, resolution, max_triangles, src)
     comps, notes, extent = _document.document_components(
         model, r3, adapter(), metres_per_unit=scale, resolution=resolution,
         join_tolerance=_tolerance(model), mirror=mirror, source=src, meta=meta)
@@ -202,7 +221,7 @@ def payload_3dm(path, resolution=None, mirror=None):
     return _document.payload_of(comps, units, src, meta), notes
 
 
-def load_3dm(path, resolution=None, mirror=None, tanks=None):
+def load_3dm(path, resolution=None, mirror=None, tanks=None, max_triangles=None):
     """Read a Rhino .3dm file into a Body.
 
     Parameters
@@ -210,6 +229,7 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
     path : str
     resolution : Resolution, str, dict, optional
         NURBS sampling (:func:`trihydro.nurbs.sampler.parse_resolution`); lengths in metres.
+        Default: the document text ``trihydro.resolution``, else the default sampling.
     mirror : bool or None
         Half hulls: None detects and mirrors them, True mirrors every one-sided
         component, False never mirrors.
@@ -217,6 +237,8 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
         ``NAME=SHELL`` or ``NAME=COMPONENT:SHELL`` (``--tank-shell``): inner shells of a
         component (a mesh object, or a polysurface with an inner shell) that are tanks
         named NAME, as for mesh files (:func:`trihydro.hydro.payload.parse_shell_roles`).
+    max_triangles : int, optional
+        The sampling budget when ``resolution`` is None (``--max-triangles`` alone).
 
     Returns
     -------
@@ -229,7 +251,8 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
         object ids, naked edges (with their Brep edges), patches and whether it was
         mirrored.
     """
-    model, src, scale, meta, comps, notes, extent = _components(path, resolution, mirror)
+    model, src, scale, meta, comps, notes, extent = _components(path, resolution, mirror,
+                                                                max_triangles)
     unit = unit_name(model)
     meta["units"] = unit
     meta["metres_per_unit"] = scale
