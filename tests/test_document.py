@@ -274,3 +274,25 @@ def test_unit_hint_is_one_rule():
     # A 10 mm model in a millimetre document: its numbers (10) look like metres.
     tiny = unit_hint(0.01, "Millimeters", 1e-3)
     assert "tiny" in tiny and "(m)" in tiny
+
+
+@pytest.mark.parametrize("word, flooded", [
+    ("true", True), ("Yes", True), ("1", True), ("on", True), ("Y", True),
+    ("false", False), ("No", False), ("0", False), ("OFF", False), ("n", False),
+    ("open", None), ("ja", None), ("t", None), ("True.", None), ("wahr", None)])
+def test_open_to_sea_takes_known_words_only(tmp_path, word, flooded):
+    # Any word but true/yes/1/on/y meant "not open" in silence: the unsafe side.
+    m = model()
+    add(m, box((0, -2, 0), (10, 2, 3)), "Hull", "Box")
+    add(m, box((0, -2, 0), (3, 2, 3)), "Compartment", "C1", open_to_sea=word)
+    p = str(tmp_path / "ots.3dm")
+    assert m.Write(p, 8)
+    if flooded is None:
+        with pytest.raises(TrihydroError) as e:
+            file3dm.load_3dm(p)
+        assert str(e.value) == (
+            'ots.3dm: object "C1" on layer "Compartment": user text trihydro.open_to_sea = '
+            '%r must be true or false (true/yes/1/on/y; or false/no/0/off/n)' % word)
+    else:
+        c1 = file3dm.load_3dm(p).component("C1")
+        assert bool(c1.extra.get("open_to_sea")) is flooded

@@ -331,7 +331,8 @@ def group_items(items, geometry, source="Rhino"):
         for k in ("space", "cargo"):
             if getattr(it, k):
                 setattr(g, k, str(getattr(it, k)).strip())
-        if it.open_to_sea is not None and rules.truthy(it.open_to_sea):
+        if it.open_to_sea is not None and rules.truthy(it.open_to_sea,
+                                                       rules.KEY_OPEN_TO_SEA, where):
             g.open_to_sea = True
         g.objects.append(_sampler_object(it, geometry, label, where))
         g.ids.append(it.id)

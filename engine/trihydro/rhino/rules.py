@@ -186,11 +186,24 @@ def parse_user_value(text):
     return s
 
 
-def truthy(v):
-    """A user-text flag: true/yes/1/on/y (any case), or a number other than 0."""
-    if isinstance(v, (int, float)):
-        return v != 0
-    return str(v).strip().lower() in ("true", "yes", "1", "on", "y")
+#: The words of a user-text flag (any case).
+TRUE_WORDS = ("true", "yes", "1", "on", "y")
+FALSE_WORDS = ("false", "no", "0", "off", "n")
+
+
+def truthy(v, key="flag", where="object"):
+    """A user-text flag: true/yes/1/on/y or false/no/0/off/n (any case), a bool, or the
+    number 1 or 0; anything else is an error naming the object and the key (a word that
+    is neither, "open" or "ja", must not silently mean false)."""
+    if isinstance(v, bool):
+        return v
+    if isinstance(v, (int, float)) and v in (0, 1):
+        return v == 1
+    s = str(v).strip().lower()
+    if s in TRUE_WORDS or s in FALSE_WORDS:
+        return s in TRUE_WORDS
+    raise TrihydroError("%s: user text %s = %r must be true or false (%s; or %s)"
+                        % (where, key, v, "/".join(TRUE_WORDS), "/".join(FALSE_WORDS)))
 
 
 def user_number(value, key, where):
