@@ -296,3 +296,32 @@ def test_open_to_sea_takes_known_words_only(tmp_path, word, flooded):
     else:
         c1 = file3dm.load_3dm(p).component("C1")
         assert bool(c1.extra.get("open_to_sea")) is flooded
+
+
+def test_document_keys_are_case_insensitive_and_the_design_draft_is_checked(tmp_path):
+    def doc(strings):
+        m = model()
+        add(m, box((0, -2, 0), (10, 2, 3)), "Hull", "Box")
+        for k, v in strings.items():
+            m.Strings[k] = v
+        p = str(tmp_path / "meta.3dm")
+        assert m.Write(p, 8)
+        return p
+    # Capitalised keys were "not in the document": the light ship was reported missing.
+    body = file3dm.load_3dm(doc({"Trihydro.Design_Draft": "1", "TriHydro.Lightship.Mass":
+                                 "41", "TriHydro.Lightship.Cog": "5,0,1"}))
+    assert body.meta["trihydro.design_draft"] == 1.0
+    assert body.meta["trihydro.lightship.mass"] == 41.0
+    assert body.meta["trihydro.lightship.cog"] == [5.0, 0.0, 1.0]
+    class Doc:          # openNURBS merges such keys itself; another document may not
+        Strings = [("trihydro.rho", "1"), ("TriHydro.Rho", "1.025")]
+    with pytest.raises(TrihydroError) as e:
+        document.document_meta(Doc(), "meta.3dm")
+    assert str(e.value) == ("meta.3dm: document user text trihydro.rho and TriHydro.Rho "
+                            "differ only in case: keep one")
+    for text, shown in (("nan", "nan"), ("-1", "-1.0"), ("1 m", "'1 m'")):
+        with pytest.raises(TrihydroError) as e:
+            file3dm.load_3dm(doc({"trihydro.design_draft": text}))
+        assert str(e.value) == ("meta.3dm: document user text trihydro.design_draft = %s is "
+                                "not a finite draft of at least 0 (m above the model's "
+                                "z = 0)" % shown)

@@ -561,10 +561,12 @@ def payload_of(components, units, source, meta=None):
     return pay
 
 
-def document_meta(doc):
+def document_meta(doc, source="Rhino"):
     """The ``trihydro.*`` document user text of a RhinoDoc (``Strings.GetKey/GetValue``)
     or a File3dm (``Strings[i]`` pairs), values parsed by
-    :func:`trihydro.rhino.rules.parse_user_value`."""
+    :func:`trihydro.rhino.rules.parse_user_value`. Keys are compared lower-cased, as
+    object user text is (two that differ only in case are an error naming both); a
+    ``trihydro.design_draft`` that is not a finite draft of at least 0 is an error."""
     st = doc.Strings
     pairs = []
     for i in range(count(st)):
@@ -573,8 +575,23 @@ def document_meta(doc):
             pairs.append((k, st.GetValue(k)))
         else:
             pairs.append(tuple(st[i]))
-    return {str(k): rules.parse_user_value(v) for k, v in pairs
-            if k and v is not None and str(k).lower().startswith("trihydro.")}
+    out, said = {}, {}
+    for k, v in pairs:
+        key = str(k or "").strip()
+        if not key or v is None or not key.lower().startswith("trihydro."):
+            continue
+        low = key.lower()
+        if low in said:
+            raise TrihydroError("%s: document user text %s and %s differ only in case: "
+                                "keep one" % (source, said[low], key))
+        said[low] = key
+        out[low] = rules.parse_user_value(v)
+    d = out.get(rules.KEY_DESIGN_DRAFT)
+    if d is not None and not (isinstance(d, float) and math.isfinite(d) and d >= 0):
+        raise TrihydroError("%s: document user text %s = %r is not a finite draft of at "
+                            "least 0 (m above the model's z = 0)"
+                            % (source, said[rules.KEY_DESIGN_DRAFT], d))
+    return out
 
 
 def design_draft_of(meta):
@@ -681,7 +698,7 @@ def document_components(doc, geometry, adapter, metres_per_unit=1.0, resolution=
     col = read_objects(doc, geometry, picked, source)
     require_hull(col, source)
     notes = list(col.notes)
-    meta = document_meta(doc) if meta is None else meta
+    meta = document_meta(doc, source) if meta is None else meta
     comps, extent = components_from_items(col.items, geometry, adapter, metres_per_unit,
                                           resolution, join_tolerance, mirror, source, meta,
                                           notes)
@@ -705,7 +722,7 @@ def document_payload(doc, geometry, adapter, units, metres_per_unit=1.0, resolut
         ``{"units", "components", "source", "meta"}``.
     notes : list of str
     """
-    meta = document_meta(doc)
+    meta = document_meta(doc, source)
     comps, notes, _ = document_components(doc, geometry, adapter, metres_per_unit,
                                           resolution, join_tolerance, mirror, picked, source,
                                           meta)

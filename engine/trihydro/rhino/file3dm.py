@@ -149,9 +149,10 @@ def layer_paths(model):
     return out
 
 
-def document_meta(model):
-    """``trihydro.*`` document user text, values parsed (numbers, number lists)."""
-    return _document.document_meta(model)
+def document_meta(model, source="model"):
+    """``trihydro.*`` document user text, values parsed (numbers, number lists), keys
+    lower-cased (:func:`trihydro.rhino.document.document_meta`)."""
+    return _document.document_meta(model, source)
 
 
 def _model_and_units(path):
@@ -193,7 +194,7 @@ def _components(path, resolution=None, mirror=None, max_triangles=None):
     model, src, scale = _model_and_units(path)
     if not len(model.Objects):
         raise TrihydroError("%s: the document is empty (no objects)" % src)
-    meta = document_meta(model)
+    meta = document_meta(model, src)
     resolution = document_resolution(meta, resolution, max_triangles, src)
     comps, notes, extent = _document.document_components(
         model, r3, adapter(), metres_per_unit=scale, resolution=resolution,
