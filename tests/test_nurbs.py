@@ -504,3 +504,16 @@ def test_weld_points_merges_within_tolerance():
     p = np.array([[0, 0, 0], [1e-7, 0, 0], [1, 0, 0], [1 + 2e-7, 1e-7, 0], [5, 5, 5]], float)
     lab = S.weld_points(p, 1e-6)
     assert lab[1] == lab[0] and lab[3] == lab[2] and len(set(lab.tolist())) == 3
+
+
+def test_resolution_conflicts_and_empty_specs_are_errors():
+    # One of the two was used in silence; ",,," was the default.
+    with pytest.raises(TrihydroError, match=r"resolution: 'tol=1mm' and --tolerance 1cm both "
+                                            r"give the tolerance; give one"):
+        S.parse_resolution("tol=1mm", tolerance="1cm")
+    with pytest.raises(TrihydroError, match=r"'max_edge=1' and --max-edge 2 both give the "
+                                            r"max edge"):
+        S.parse_resolution("max_edge=1", max_edge="2")
+    with pytest.raises(TrihydroError, match=r"resolution: ',,,' holds no option"):
+        S.parse_resolution(",,,")
+    assert S.parse_resolution("coarse", tolerance="1cm").tolerance == 0.01

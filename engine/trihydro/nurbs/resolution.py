@@ -181,6 +181,10 @@ def parse_resolution(spec=None, tolerance=None, max_edge=None, max_triangles=Non
             d["u_count"] = int(counts.group(1))
             d["v_count"] = int(counts.group(2) or counts.group(1))
         else:
+            if not re.sub(r"[,\s;]+", "", s):
+                raise TrihydroError("resolution: %r holds no option; use a preset (%s), "
+                                    "counts per span like 16,8, or key=value pairs"
+                                    % (spec, ", ".join(PRESETS)))
             for item in re.split(r"[,\s;]+", s):
                 if not item:
                     continue
@@ -210,10 +214,16 @@ def parse_resolution(spec=None, tolerance=None, max_edge=None, max_triangles=Non
                     except ValueError:
                         raise TrihydroError("resolution: %s needs a whole number (got %r)"
                                             % (k, v))
-    if tolerance is not None:
-        d["tolerance"] = parse_length(tolerance)
-    if max_edge is not None:
-        d["max_edge"] = parse_length(max_edge)
+    base = Resolution().as_dict()
+    for key, value, opt in (("tolerance", tolerance, "--tolerance"),
+                            ("max_edge", max_edge, "--max-edge")):
+        if value is None:
+            continue
+        if d[key] != base[key] and not isinstance(spec, Resolution):
+            # Two values of one option: which one is used must not be a guess.
+            raise TrihydroError("resolution: %r and %s %s both give the %s; give one"
+                                % (spec, opt, value, key.replace("_", " ")))
+        d[key] = parse_length(value)
     if max_triangles is not None:
         d["max_triangles"] = max_triangles
     return Resolution(**d)
