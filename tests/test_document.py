@@ -274,3 +274,54 @@ def test_unit_hint_is_one_rule():
     # A 10 mm model in a millimetre document: its numbers (10) look like metres.
     tiny = unit_hint(0.01, "Millimeters", 1e-3)
     assert "tiny" in tiny and "(m)" in tiny
+
+
+@pytest.mark.parametrize("word, flooded", [
+    ("true", True), ("Yes", True), ("1", True), ("on", True), ("Y", True),
+    ("false", False), ("No", False), ("0", False), ("OFF", False), ("n", False),
+    ("open", None), ("ja", None), ("t", None), ("True.", None), ("wahr", None)])
+def test_open_to_sea_takes_known_words_only(tmp_path, word, flooded):
+    # Any word but true/yes/1/on/y meant "not open" in silence: the unsafe side.
+    m = model()
+    add(m, box((0, -2, 0), (10, 2, 3)), "Hull", "Box")
+    add(m, box((0, -2, 0), (3, 2, 3)), "Compartment", "C1", open_to_sea=word)
+    p = str(tmp_path / "ots.3dm")
+    assert m.Write(p, 8)
+    if flooded is None:
+        with pytest.raises(TrihydroError) as e:
+            file3dm.load_3dm(p)
+        assert str(e.value) == (
+            'ots.3dm: object "C1" on layer "Compartment": user text trihydro.open_to_sea = '
+            '%r must be true or false (true/yes/1/on/y; or false/no/0/off/n)' % word)
+    else:
+        c1 = file3dm.load_3dm(p).component("C1")
+        assert bool(c1.extra.get("open_to_sea")) is flooded
+
+
+def test_document_keys_are_case_insensitive_and_the_design_draft_is_checked(tmp_path):
+    def doc(strings):
+        m = model()
+        add(m, box((0, -2, 0), (10, 2, 3)), "Hull", "Box")
+        for k, v in strings.items():
+            m.Strings[k] = v
+        p = str(tmp_path / "meta.3dm")
+        assert m.Write(p, 8)
+        return p
+    # Capitalised keys were "not in the document": the light ship was reported missing.
+    body = file3dm.load_3dm(doc({"Trihydro.Design_Draft": "1", "TriHydro.Lightship.Mass":
+                                 "41", "TriHydro.Lightship.Cog": "5,0,1"}))
+    assert body.meta["trihydro.design_draft"] == 1.0
+    assert body.meta["trihydro.lightship.mass"] == 41.0
+    assert body.meta["trihydro.lightship.cog"] == [5.0, 0.0, 1.0]
+    class Doc:          # openNURBS merges such keys itself; another document may not
+        Strings = [("trihydro.rho", "1"), ("TriHydro.Rho", "1.025")]
+    with pytest.raises(TrihydroError) as e:
+        document.document_meta(Doc(), "meta.3dm")
+    assert str(e.value) == ("meta.3dm: document user text trihydro.rho and TriHydro.Rho "
+                            "differ only in case: keep one")
+    for text, shown in (("nan", "nan"), ("-1", "-1.0"), ("1 m", "'1 m'")):
+        with pytest.raises(TrihydroError) as e:
+            file3dm.load_3dm(doc({"trihydro.design_draft": text}))
+        assert str(e.value) == ("meta.3dm: document user text trihydro.design_draft = %s is "
+                                "not a finite draft of at least 0 (m above the model's "
+                                "z = 0)" % shown)

@@ -6,7 +6,10 @@ Reading: :func:`load_3dm` turns a Rhino file into a :class:`~trihydro.hydro.body
   extrusions (through ``ToBrep``) and meshes are read; NURBS are sampled by
   :mod:`trihydro.nurbs.sampler`. SubD objects cannot be evaluated by rhino3dm: they are listed in
   the notes and skipped (convert them with ``ToNURBS`` or ``Mesh`` in Rhino). Curves,
-  points, annotations and block instances are not bodies and are skipped silently.
+  points and annotations are not bodies and are skipped silently. Block instances are
+  expanded as Rhino shows them, block definitions' own geometry never counts, and hidden
+  objects and objects on layers that are off are left out with a note
+  (:mod:`trihydro.rhino.blocks`).
 - **Units.** The model's unit system (``File3dm.Settings.ModelUnitSystem``) is converted to
   metres. A custom or unset unit system is an error. A model whose size in metres looks
   wrong (a ship drawn in millimetres in a metre document) gets a note naming the likely unit.
@@ -55,7 +58,7 @@ import os
 import numpy as np
 
 from ..hydro.body import Body
-from ..errors import TrihydroError, require
+from ..errors import TrihydroError, note, require
 from ..units import RHINO_METRES, RHINO_UNIT_SYSTEMS
 from ..nurbs import sampler as _sampler
 from . import document as _document
@@ -146,9 +149,10 @@ def layer_paths(model):
     return out
 
 
-def document_meta(model):
-    """``trihydro.*`` document user text, values parsed (numbers, number lists)."""
-    return _document.document_meta(model)
+def document_meta(model, source="model"):
+    """``trihydro.*`` document user text, values parsed (numbers, number lists), keys
+    lower-cased (:func:`trihydro.rhino.document.document_meta`)."""
+    return _document.document_meta(model, source)
 
 
 def _model_and_units(path):
@@ -166,13 +170,32 @@ def _tolerance(model):
     return tol if tol > 0 else None
 
 
-def _components(path, resolution=None, mirror=None):
+def document_resolution(meta, resolution=None, max_triangles=None, source="model"):
+    """The sampling of a document: ``resolution`` when given, else the document text
+    ``trihydro.resolution`` (as the plugin takes it; errors blamed on it), else the default;
+    ``max_triangles`` (``--max-triangles`` alone) on top of the last two."""
+    from ..nurbs.resolution import parse_resolution, resolution_text
+    if resolution is not None:
+        return resolution
+    text = meta.get("trihydro.resolution")
+    if text is None:
+        return parse_resolution(None, max_triangles=max_triangles)
+    text = resolution_text(text)
+    try:
+        return parse_resolution(text, max_triangles=max_triangles)
+    except TrihydroError as exc:
+        raise TrihydroError("%s: document user text trihydro.resolution = %r: %s"
+                            % (source, text, exc))
+
+
+def _components(path, resolution=None, mirror=None, max_triangles=None):
     """The document pipeline (:mod:`trihydro.rhino.document`) over a .3dm file."""
     r3 = _rhino3dm()
     model, src, scale = _model_and_units(path)
     if not len(model.Objects):
         raise TrihydroError("%s: the document is empty (no objects)" % src)
-    meta = document_meta(model)
+    meta = document_meta(model, src)
+    resolution = document_resolution(meta, resolution, max_triangles, src)
     comps, notes, extent = _document.document_components(
         model, r3, adapter(), metres_per_unit=scale, resolution=resolution,
         join_tolerance=_tolerance(model), mirror=mirror, source=src, meta=meta)
@@ -199,7 +222,7 @@ def payload_3dm(path, resolution=None, mirror=None):
     return _document.payload_of(comps, units, src, meta), notes
 
 
-def load_3dm(path, resolution=None, mirror=None, tanks=None):
+def load_3dm(path, resolution=None, mirror=None, tanks=None, max_triangles=None):
     """Read a Rhino .3dm file into a Body.
 
     Parameters
@@ -207,6 +230,7 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
     path : str
     resolution : Resolution, str, dict, optional
         NURBS sampling (:func:`trihydro.nurbs.sampler.parse_resolution`); lengths in metres.
+        Default: the document text ``trihydro.resolution``, else the default sampling.
     mirror : bool or None
         Half hulls: None detects and mirrors them, True mirrors every one-sided
         component, False never mirrors.
@@ -214,6 +238,8 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
         ``NAME=SHELL`` or ``NAME=COMPONENT:SHELL`` (``--tank-shell``): inner shells of a
         component (a mesh object, or a polysurface with an inner shell) that are tanks
         named NAME, as for mesh files (:func:`trihydro.hydro.payload.parse_shell_roles`).
+    max_triangles : int, optional
+        The sampling budget when ``resolution`` is None (``--max-triangles`` alone).
 
     Returns
     -------
@@ -226,11 +252,12 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
         object ids, naked edges (with their Brep edges), patches and whether it was
         mirrored.
     """
-    model, src, scale, meta, comps, notes, extent = _components(path, resolution, mirror)
+    model, src, scale, meta, comps, notes, extent = _components(path, resolution, mirror,
+                                                                max_triangles)
     unit = unit_name(model)
     meta["units"] = unit
     meta["metres_per_unit"] = scale
-    flood = downflooding_points(model, None, scale)
+    flood = downflooding_points(model, None, scale, src, notes)
     if flood:
         meta["downflooding"] = flood
     from ..hydro.payload import (check_role_components, make_components,
@@ -257,11 +284,14 @@ def load_3dm(path, resolution=None, mirror=None, tanks=None):
     return body
 
 
-def downflooding_points(model, layers=None, scale=None):
+def downflooding_points(model, layers=None, scale=None, source="model", notes=None):
     """Point objects on a ``Downflooding`` layer (any level; not under ``TriHydro``), in
     metres: ``[{"name", "point": [x, y, z]}]``, unnamed points numbered. The one rule
     for openings in a .3dm: :func:`load_3dm` puts them in ``Body.meta["downflooding"]``,
-    which ``gz``, ``criteria``, ``draw`` and the plugin all read.
+    which ``gz``, ``criteria``, ``draw`` and the plugin all read. As for the hull
+    (:mod:`trihydro.rhino.blocks`), hidden points, points on a layer that is off and
+    block definitions' points are left out (the plugin's document does not list them),
+    with a note; so are point clouds (give each opening as a point object).
 
     Parameters
     ----------
@@ -270,19 +300,45 @@ def downflooding_points(model, layers=None, scale=None):
         :func:`layer_paths` of the model.
     scale : float, optional
         Metres per model unit (default from the model).
+    source : str
+        Names the file in notes.
+    notes : list, optional
+        Notes are appended here.
 
     Returns
     -------
     list of dict
     """
     r3 = _rhino3dm()
+    from .blocks import is_definition_object, is_hidden, off_layers
     from .convert import downflooding_request
     from .rules import is_downflooding_layer
     layers = layer_paths(model) if layers is None else layers
     scale = metres_per_unit(model, "") if scale is None else scale
-    found = [((o.Attributes.Name or "").strip() or None, o.Geometry.Location)
-             for o in model.Objects if isinstance(o.Geometry, r3.Point)
-             and is_downflooding_layer(layers.get(o.Attributes.LayerIndex, ""))]
+    off = off_layers(model)
+    found, left, clouds = [], [], []
+    for o in model.Objects:
+        a = o.Attributes
+        layer = layers.get(a.LayerIndex, "")
+        if not is_downflooding_layer(layer) or is_definition_object(a):
+            continue
+        name = (a.Name or "").strip() or None
+        if isinstance(o.Geometry, r3.PointCloud):
+            clouds.append('"%s" (layer "%s")' % (name or "unnamed", layer))
+        elif not isinstance(o.Geometry, r3.Point):
+            continue
+        elif is_hidden(a) or a.LayerIndex in off:
+            left.append('"%s" (layer "%s"%s)' % (name or "unnamed", layer,
+                                                ", hidden" if is_hidden(a) else " off"))
+        else:
+            found.append((name, o.Geometry.Location))
+    if left:
+        note(notes, "%s: %d downflooding points that are hidden or on layers that are off "
+                    "were left out, as Rhino leaves them out: %s (show them to use them)"
+             % (source, len(left), ", ".join(left)))
+    if clouds:
+        note(notes, "%s: %d point clouds on a Downflooding layer were not used: %s (give "
+                    "each opening as a point object)" % (source, len(clouds), ", ".join(clouds)))
     return downflooding_request(found, scale)
 
 
