@@ -313,6 +313,25 @@ def test_settings_command_keeps_density_per_document_and_transport_per_user(box,
             "in-process"
 
 
+@pytest.mark.parametrize("text, hint", [("abc", ""), ("1025", "; 1025 looks like kg/m3")])
+def test_a_bad_document_density_stops_the_commands_as_headless(box, text, hint):
+    # The headless engine refuses the document's trihydro.rho = abc; the plugin had
+    # skipped it and used sea water.
+    with rhino_host() as Rhino:
+        doc = _fresh_doc(Rhino, box["m"])
+        doc.Strings.SetString("trihydro.rho", text)
+        assert run_command(Rhino, "TriHydroEquilibrium") == "Failure"
+        assert Rhino.RhinoApp.lines[-1] == (
+            "TriHydroEquilibrium: the document user text trihydro.rho = %r is not a water "
+            "density in t/m3 (sea water 1.025, fresh water 1.000%s): set it with "
+            "TriHydroSettings" % (text, hint))
+        # TriHydroSettings mends it.
+        assert run_command(Rhino, "TriHydroSettings", [],
+                           [1.025, None, None, None, None]) == "Success"
+        assert doc.Strings.GetValue("trihydro.rho") == "1.025"
+        assert run_command(Rhino, "TriHydroEquilibrium", [[]], [None, None]) == "Success"
+
+
 def test_settings_point_the_plugin_at_an_engine_it_cannot_find(box, tmp_path):
     """Without trihydro importable, the commands say how to fix it, and the settings
     command (which needs no engine) takes the engine's folder."""

@@ -39,6 +39,9 @@ def _run(name, body, needs_engine=True):
             ui.message("%s: no document is open" % name)
             return R.Failure
         settings = Settings.load(doc)
+        if settings.problem and needs_engine:
+            ui.message("%s: %s" % (name, settings.problem))
+            return R.Failure
         if needs_engine:
             errors = modules(settings.engine_path)[3]   # first: the rest imports it
             user_mistakes = (errors.TrihydroError, SettingsError)

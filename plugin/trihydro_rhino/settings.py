@@ -10,6 +10,7 @@
   in ``~/.trihydro/rhino.json`` (or the file named by ``TRIHYDRO_RHINO_SETTINGS``).
 """
 import json
+import math
 import os
 
 DEFAULTS = {"rho": 1.025, "resolution": "default", "transport": "auto", "python": "",
@@ -37,6 +38,8 @@ class Settings:
     def __init__(self, **kw):
         for k, v in DEFAULTS.items():
             setattr(self, k, kw.get(k, v))
+        #: What is wrong with the document's settings (the commands stop on it), or None.
+        self.problem = None
 
     def as_dict(self):
         return {k: getattr(self, k) for k in DEFAULTS}
@@ -57,10 +60,20 @@ class Settings:
         if doc is not None:
             rho = doc.Strings.GetValue(DOC_KEYS["rho"])
             if rho:
+                # As the headless engine reads it: a bad value is said, not skipped (the
+                # commands stop on it; TriHydroSettings shows the default and mends it).
                 try:
-                    s.rho = float(rho)
+                    value = float(rho)
                 except ValueError:
-                    pass
+                    value = math.nan
+                if math.isfinite(value) and 0.0 < value <= 25.0:
+                    s.rho = value
+                else:
+                    s.problem = ("the document user text %s = %r is not a water density "
+                                 "in t/m3 (sea water 1.025, fresh water 1.000%s): set it "
+                                 "with TriHydroSettings"
+                                 % (DOC_KEYS["rho"], rho, "; %s looks like kg/m3" % rho
+                                    if math.isfinite(value) and value > 25.0 else ""))
             res = doc.Strings.GetValue(DOC_KEYS["resolution"])
             if res:
                 s.resolution = res
