@@ -155,3 +155,30 @@ def test_ballast_sweep_on_the_sample_trimaran(tmp_path):
     for row in rows:
         assert row["gm"] - row["gm_eff"] == pytest.approx(row["ggv"], abs=1e-12)
         assert 5.0 < row["gm_eff"] < 9.0
+
+
+def test_a_small_tanks_inertia_in_a_big_ship_is_not_printed_as_zero(tmp_path):
+    """G17: a 0.5 m sump in a 330 x 60 x 30 m hull printed It = Il = 0 (below 1e-12 of
+    330⁴) beside its non-zero FSM; a 0.1 m one too in the JSON. They are the tank's."""
+    from trihydro.geometry import shapes
+    comps = []
+    for name, role, dims, origin in (("Hull", "hull", (330.0, 60.0, 30.0), (0, -30, 0)),
+                                     ("Sump", "tank", (0.5, 0.5, 2.0), (100, -0.25, 1)),
+                                     ("Pot", "tank", (0.1, 0.1, 2.0), (120, -0.05, 1))):
+        v, f = shapes.box(*dims, origin=origin)
+        c = {"name": name, "role": role, "vertices": v.tolist(), "faces": f.tolist()}
+        if role == "tank":
+            c["density"] = 0.9
+        comps.append(c)
+    m = tmp_path / "vlcc_sump.json"
+    m.write_text(json.dumps({"units": "m", "components": comps}))
+    r = run("tank", str(m), "--tank", "Sump", "--step", "0.5")
+    assert r.returncode == 0, r.stderr
+    row = [ln.split() for ln in r.stdout.splitlines() if ln.split()[:1] == ["0.5000"]][0]
+    assert row[-3:] == ["0.0052", "0.0052", "0.0047"], r.stdout
+    r = run("tank", str(m), "--step", "0.5", "--format", "json")
+    assert r.returncode == 0, r.stderr
+    pot, = [t for t in json.loads(r.stdout)["tanks"] if t["name"] == "Pot"]
+    assert pot["rows"][1]["it"] == pytest.approx(0.1 ** 4 / 12, rel=1e-9)
+    r = run("tank", str(m), "--tank", "Pot", "--step", "0.5", "--format", "csv")
+    assert "8.33333" in r.stdout.splitlines()[2], r.stdout

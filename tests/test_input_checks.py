@@ -448,20 +448,67 @@ def test_the_largest_coordinates_give_finite_moments():
 
 
 def test_round_off_snaps_on_the_size_but_angles_do_not():
-    """Values below 1e-12 of the body's size (L, L², L³ by quantity) print as 0; an angle
-    is no length: a 1e13 m model's 10° heel stays 10 (it printed 0)."""
+    """Lengths below 1e-12 of the body's size print as 0; an angle is no length: a 1e13 m
+    model's 10° heel stays 10 (it printed 0). A volume is snapped on the volumes beside
+    it, not on L³: the result's only volume is data (G17)."""
     from trihydro.io.output import set_snap_scale, snap
     try:
         set_snap_scale(1e13)
         row = snap({"heel": 10.0, "trim": -3.0, "theta_max": 25.0, "tcb": 4.0,
                     "volume": 1e20, "draft": 5.0})
         assert row == {"heel": 10.0, "trim": -3.0, "theta_max": 25.0, "tcb": 0.0,
-                       "volume": 0.0, "draft": 0.0}
+                       "volume": 1e20, "draft": 0.0}
         set_snap_scale(100.0)
         assert snap({"heel": 4e-13, "tcb": 4e-18, "lcb": 50.0}) == {
             "heel": 0.0, "tcb": 0.0, "lcb": 50.0}
     finally:
         set_snap_scale(None)
+
+
+def test_round_off_snaps_areas_volumes_and_inertias_on_their_own_scale():
+    """G17: values below 1e-12 L^p printed as 0 (L the model's largest extent): a 0.5 m
+    sump's i_T (0.0052 m⁴) in a 330 m ship's tank table printed 0 beside its non-zero FSM,
+    and the 80 m³ of two boxes 50 km apart printed 0. An area, volume or inertia now
+    snaps below 1e-12 of the largest of its kind in the same table or result."""
+    from trihydro.io.output import format_csv, format_table, set_snap_scale, snap, to_json
+    rows = [{"sounding": 0.0, "volume": 0.0, "it": 0.0, "fsm_t": 0.0},
+            {"sounding": 0.5, "volume": 0.125, "it": 0.5 ** 4 / 12, "fsm_t": 0.0047}]
+    try:
+        set_snap_scale(330.0)
+        assert "0.0052" in format_table(rows, ["sounding", "volume", "it", "fsm_t"])
+        assert "0.005208" in format_csv(rows, ["sounding", "volume", "it"])
+        assert '"it": 0.005208' in to_json({"rows": rows})
+        set_snap_scale(50010.0)
+        res = {"volume": 80.0, "displacement": 82.0, "waterplane_area": 80.0,
+               "ixy": 3e-9, "it": 106.67, "il": 1e12, "tcb": 1e-9,
+               "hulls": [{"name": "A", "volume": 40.0}, {"name": "B", "volume": 40.0}]}
+        out = snap(res)
+        assert out["volume"] == 80.0 and out["displacement"] == 82.0
+        assert [h["volume"] for h in out["hulls"]] == [40.0, 40.0]
+        # Round-off is still round-off: against the result's own inertias, and lengths.
+        assert out["ixy"] == 0.0 and out["tcb"] == 0.0
+        # In a table, the column's largest value is the scale (a draft at the keel).
+        assert snap([{"volume": 3e-14}, {"volume": 800.0}]) == [
+            {"volume": 0.0}, {"volume": 800.0}]
+    finally:
+        set_snap_scale(None)
+
+
+def test_a_far_apart_model_prints_its_volume(tmp_path):
+    """G17 through the CLI: two 10 x 4 x 3 m boxes 50 km apart print V = 80 m³ (it was 0)."""
+    import json
+    from conftest import run_cli as run
+    comps = []
+    for n, dx in (("A", 0.0), ("B", 50000.0)):
+        v, f = shapes.box(10.0, 4.0, 3.0, origin=(dx, 0.0, 0.0))
+        comps.append({"name": n, "role": "hull", "vertices": v.tolist(), "faces": f.tolist()})
+    m = tmp_path / "far.json"
+    m.write_text(json.dumps({"units": "m", "components": comps}))
+    r = run("hydrostatics", str(m), "--draft", "1", "--format", "json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    row = out["rows"][0] if "rows" in out else out
+    assert row["volume"] == pytest.approx(80.0) and row["displacement"] == pytest.approx(82.0)
 
 
 @pytest.mark.parametrize("cmd", [

@@ -142,7 +142,7 @@ def load_model(args):
     check_x_ref(body, getattr(args, "x_ref", None))
     from ..io.output import set_snap_scale
     # Round-off below 1e-12 of the body's size is printed as 0 in every output.
-    set_snap_scale(float(np.max(body.hi - body.lo)))
+    set_snap_scale(float(np.max(body.hi - body.lo)), extents=(body.hi - body.lo).tolist())
     return body
 
 

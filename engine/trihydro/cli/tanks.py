@@ -76,6 +76,10 @@ def cmd_tank(args):
         from ..plots.tanks import plot_calibration
         write_plot(args, plot_calibration(tables, heel=args.heel, trim=args.trim))
     keys = [k for k in CALIBRATION_KEYS if k != "fsm_l"]
+    from ..io.output import set_snap_scale
+    # A tank's volume and inertias are round-off only against its own size (G17).
+    set_snap_scale(float(max(body.hi - body.lo)),
+                   extents=[(t.hi - t.lo).tolist() for t in tanks])
     # Table and CSV give x (LCG, the tank's extent, the pipe) from the chosen origin; the
     # JSON keeps body axes and says which origin the others use.
     from ..hydro.references import shift_rows

@@ -28,8 +28,9 @@ def save_figure_atomic(fig, path):
 
 
 #: The body's size (m) for snapping round-off to zero (:func:`set_snap_scale`); None: only
-#: negative zeros are cleaned.
-_SNAP = {"L": None}
+#: negative zeros are cleaned. "floor": the object's own area, volume and second-moment
+#: scales (power of length -> value) from its extents.
+_SNAP = {"L": None, "floor": {}}
 #: Keys whose values are areas (L²), volumes or masses (L³), second moments (L⁴), or
 #: dimensionless directions (L⁰); every other number snaps on the length scale L.
 _POWER = {"waterplane_area": 2, "wetted_area": 2, "midship_area": 2, "windage_area": 2,
@@ -42,36 +43,107 @@ _ANGLE_PREFIX = ("theta_", "phi")
 _KEEP = ("residual", "iterations", "evaluations", "relative_difference")
 
 
-def set_snap_scale(length):
-    """Snap, in every output that follows, values below 1e-12 of the body's size scale
-    (L, L², L³, L⁴ by quantity) to exactly 0: round-off is not data (``tcb 4e-18``)."""
+def set_snap_scale(length, extents=None):
+    """Snap, in every output that follows, lengths below 1e-12 of the body's size
+    ``length`` to exactly 0: round-off is not data (``tcb 4e-18``).
+
+    ``extents``: the extents (x, y, z) of the object the output describes, or a list of
+    them (several tanks: the smallest counts). With e1 >= e2 >= e3, an area below
+    1e-12 e1 e2, a volume or mass below 1e-12 e1 e2 e3 and a second moment below
+    1e-12 e1 e2 e3² are round-off whatever else the table holds (:func:`snap`): the
+    object's own size, not the cube of its length (two boxes 50 km apart hold 80 m³).
+    """
     _SNAP["L"] = None if length is None else float(length) or 1.0
+    floor = {}
+    if extents is not None:
+        many = [extents] if not len(extents) or not hasattr(extents[0], "__len__") \
+            else list(extents)
+        for e in many:
+            e1, e2, e3 = sorted((abs(float(x)) for x in e), reverse=True)
+            for p, v in ((2, e1 * e2), (3, e1 * e2 * e3), (4, e1 * e2 * e3 * e3)):
+                floor[p] = min(floor.get(p, v), v)
+    _SNAP["floor"] = floor
 
 
-def snap(v, key=None, length=None):
+def _power(key):
+    """The power of length of the quantity ``key`` (0 for angles), None: never snapped."""
+    if not isinstance(key, str):
+        return 1
+    if any(w in key for w in _KEEP):
+        return None
+    if key in _ANGLE or key.startswith(_ANGLE_PREFIX):
+        return 0
+    return _POWER.get(key, 1)
+
+
+def _is_float(v):
+    np = sys.modules.get("numpy")
+    return isinstance(v, (float,) if np is None else (np.floating, float)) \
+        and not isinstance(v, bool)
+
+
+def _magnitudes(items, scales):
+    """Add to ``scales`` (power -> largest |value|) the areas, volumes, masses and second
+    moments among ``items`` ((key, value) pairs; a list of numbers counts as its values)."""
+    for key, v in items:
+        p = _power(key)
+        if p is None or p < 2:
+            continue
+        vals = v if isinstance(v, (list, tuple)) else [v]
+        for x in vals:
+            if _is_float(x) and math.isfinite(float(x)):
+                scales[p] = max(scales.get(p, 0.0), abs(float(x)))
+    return scales
+
+
+def snap_scales(rows):
+    """The scales that :func:`snap` uses for ``rows`` (a table: a list of dicts): per power
+    of length >= 2, the largest magnitude of any such quantity in the table."""
+    scales = {}
+    for r in rows:
+        if isinstance(r, dict):
+            _magnitudes(r.items(), scales)
+    return scales
+
+
+def snap(v, key=None, length=None, scales=None):
     """``v`` with round-off snapped to 0 and every -0.0 made 0.0 (recursively).
 
-    |v| < 1e-12 L^p, p from the key (:data:`_POWER`, default 1: lengths; 0 for angles),
-    counts as zero. Residuals are kept as they are.
+    A length (the default) below 1e-12 L, L the body's size (:func:`set_snap_scale`), and
+    an angle below 1e-12 degree count as zero. An area, volume, mass or second moment
+    (:data:`_POWER`) counts as zero below 1e-12 of the largest quantity of its kind in the
+    same table or result (``scales``, :func:`snap_scales`; a dict or a list of dicts is its
+    own table) or of the object's own size (:func:`set_snap_scale` ``extents``), never of
+    L^p: a small tank's i_T beside a 330 m hull is data. Residuals and counts are kept.
     """
     L = _SNAP["L"] if length is None else length
     if isinstance(v, dict):
-        return {k: snap(x, k, L) for k, x in v.items()}
+        # A result nested in another is its own object: its own scale.
+        own = _magnitudes(v.items(), {})
+        return {k: snap(x, k, L, own) for k, x in v.items()}
     if isinstance(v, (list, tuple)):
-        return [snap(x, key, L) for x in v]
+        if v and all(isinstance(x, dict) for x in v):
+            table = snap_scales(v)          # the rows of one table share its scale
+            return [{k: snap(x, k, L, table) for k, x in r.items()} for r in v]
+        if scales is None:
+            scales = _magnitudes([(key, v)], {})
+        return [snap(x, key, L, scales) for x in v]
     np = sys.modules.get("numpy")              # see the top: no numpy, no numpy values
     if np is not None and isinstance(v, np.ndarray):
-        return snap(v.tolist(), key, L)
-    if isinstance(v, (float,) if np is None else (np.floating, float)) \
-            and not isinstance(v, bool):
+        return snap(v.tolist(), key, L, scales)
+    if _is_float(v):
         f = float(v)
         if f == 0.0:
             return 0.0
-        if L is not None and math.isfinite(f) and not (
-                isinstance(key, str) and any(w in key for w in _KEEP)):
-            p = (0 if isinstance(key, str) and (key in _ANGLE or key.startswith(_ANGLE_PREFIX))
-                 else _POWER.get(key, 1))
-            if abs(f) < 1e-12 * L ** p:
+        p = _power(key)
+        if L is not None and math.isfinite(f) and p is not None:
+            if p < 2:
+                zero = abs(f) < 1e-12 * L ** p
+            else:
+                # The largest of its kind beside it, or the object's own size.
+                zero = abs(f) < 1e-12 * max((scales or {}).get(p, 0.0),
+                                            _SNAP["floor"].get(p, 0.0))
+            if zero:
                 return 0.0
         return f
     return v
@@ -136,7 +208,8 @@ def format_table(rows, keys, units=None, title=None, labels=None):
     labels = LABELS if labels is None else labels
     head = [labels.get(k, k) for k in keys]
     unit_row = ["[%s]" % units.get(k, "") if units.get(k) else "" for k in keys]
-    body = [[_fmt(snap(r.get(k), k)) for k in keys] for r in rows]
+    scales = snap_scales(rows)
+    body = [[_fmt(snap(r.get(k), k, scales=scales)) for k in keys] for r in rows]
     widths = [max(len(h), len(u), *(len(b[i]) for b in body)) if body else max(len(h), len(u))
               for i, (h, u) in enumerate(zip(head, unit_row))]
     lines = []
@@ -178,10 +251,11 @@ def format_csv(rows, keys, units=None):
     out = io.StringIO()
     w = csv.writer(out, lineterminator="\n")
     w.writerow([csv_cell("%s [%s]" % (k, units[k]) if units.get(k) else k) for k in keys])
+    scales = snap_scales(rows)
     for r in rows:
         vals = []
         for k in keys:
-            v = plain(snap(r.get(k), k))
+            v = plain(snap(r.get(k), k, scales=scales))
             if isinstance(v, (list, tuple)):
                 # A list of numbers ("-1.0 2.0") is numbers; one with text is text.
                 text = any(isinstance(x, str) for x in v)

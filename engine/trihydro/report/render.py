@@ -133,7 +133,7 @@ def write_xlsx(booklet, path):
 
     The numbers are written in full, round-off below 1e-12 of the body's size snapped to
     0 (and no -0.0), as every other output prints it (:func:`trihydro.io.output.snap`)."""
-    from ..io.output import snap
+    from ..io.output import snap, snap_scales
     openpyxl = require("openpyxl", "the XLSX booklet")
     Font = require("openpyxl.styles", "the XLSX booklet").Font
     wb = openpyxl.Workbook()
@@ -152,13 +152,14 @@ def write_xlsx(booklet, path):
                      for _, label, unit in t["columns"]])
         for c in ws[2]:
             c.font = Font(bold=True)
+        scales = snap_scales(t["rows"])
         for row in t["rows"]:
             out = []
             for key, _, _ in t["columns"]:
                 v = row.get(key)
                 if isinstance(v, float) and not math.isfinite(v):
                     v = None
-                out.append(snap(v, key, booklet.size))
+                out.append(snap(v, key, booklet.size, scales))
             _append(ws, out)
         if t.get("note"):
             ws.append([])
