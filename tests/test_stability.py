@@ -465,6 +465,40 @@ def test_a_points_file_refuses_contradictions_and_unknown_keys(tmp_path, name, t
     assert message in str(e.value)
 
 
+@pytest.mark.parametrize("name,text,message", [
+    # A malformed first row was dropped as a "header": the vent vanished from θf.
+    ("p1.csv", "vent,60,-4\nER,50,0,7\n", "p1.csv: line 1: expected name,x,y,z or x,y,z"),
+    ("p2.json", '{"vent": [60, -4, 6.5], "vent": [10, 0, 12]}',
+     'p2.json: JSON: duplicate key "vent" in one object'),
+    ("p7.json", '[{"name": "vent", "position": [60, -4, 6.5]}, {"name": "vent", "x": 10, '
+     '"y": 0, "z": 12}]', 'p7.json: point 1 and point 2 are both named "vent"'),
+    ("p8.csv", "vent,60,-4,6.5\nER,50,0,7\nvent,10,0,12\n",
+     'p8.csv: line 1 and line 3 are both named "vent"'),
+    ("p6.json", '[{"name": "vent", "x": 60, "y": -4, "z": true}]',
+     'p6.json: point 1 ("vent"): expected three coordinates x, y, z (got [60, -4, True])'),
+    ("p9.json", '{"vent": [60, "-4", 6.5]}',
+     "p9.json: point 1 (\"vent\"): expected three coordinates x, y, z (got [60, '-4', 6.5])"),
+])
+def test_a_points_file_refuses_bad_rows_duplicate_names_and_booleans(tmp_path, name, text,
+                                                                       message):
+    """G9: a bad first row is an error (not a header), a name given twice is an error naming
+    both places, a boolean or a text is no coordinate."""
+    p = tmp_path / name
+    p.write_text(text)
+    with pytest.raises(TrihydroError) as e:
+        read_points(str(p))
+    assert message in str(e.value)
+
+
+def test_a_points_header_after_a_comment_is_a_header(tmp_path):
+    """G9: the header is the first row without a number, after comments too (it was an
+    error on line 2)."""
+    p = tmp_path / "p4.csv"
+    p.write_text("# openings of the trimaran\nname,x,y,z\nvent,60,-4,6.5\n")
+    (n, xyz), = read_points(str(p))
+    assert n == "vent" and xyz.tolist() == [60.0, -4.0, 6.5]
+
+
 @pytest.mark.parametrize("split", ["z", "x"])
 def test_deck_edge_of_a_box_split_into_touching_parts_is_the_whole_ones(split):
     """The top of a lower part under an upper one, or the joint of two parts side by

@@ -201,27 +201,37 @@ def read_points(path):
     except (OSError, UnicodeDecodeError) as exc:
         raise TrihydroError("%s: cannot read the points file (%s)" % (name, exc))
     items = []
+    places = []                         # where each item is, for the messages
     if ext in (".csv", ".txt"):
+        first = True
         for n, row in enumerate(csv.reader(io.StringIO(raw)), 1):
             row = [c.strip() for c in row if c.strip() != ""]
             if not row or row[0].startswith("#"):
                 continue
+            # A header is the first row with no number in it ("name,x,y,z"): a malformed
+            # point ("vent,60,-4") is an error, never skipped as a header.
+            if first and not any(_is_number(c) for c in row):
+                first = False
+                continue
+            first = False
             try:
                 nums = [float(c) for c in row[-3:]]
             except ValueError:
-                if n == 1:
-                    continue            # a header
                 raise TrihydroError("%s: line %d: expected name,x,y,z or x,y,z" % (name, n))
             if len(row) not in (3, 4) or len(nums) != 3:
                 raise TrihydroError("%s: line %d: expected name,x,y,z or x,y,z" % (name, n))
             items.append((row[0] if len(row) == 4 else None, nums))
+            places.append("line %d" % n)
     elif ext in (".json", ".toml"):
+        from ..datafile import DuplicateKeyError, duplicate_message, json_loads
         try:
             if ext == ".json":
-                data = json.loads(raw)
+                data = json_loads(raw)
             else:
                 from .criteria.files import toml as _toml
                 data = _toml.loads(raw)
+        except DuplicateKeyError as exc:   # {"vent": ..., "vent": ...} kept the last
+            raise TrihydroError(duplicate_message(name, exc))
         except Exception as exc:          # syntax errors of either parser
             raise TrihydroError("%s: cannot parse the points file (%s)" % (name, exc))
         if isinstance(data, dict):
@@ -255,22 +265,44 @@ def read_points(path):
                 items.append((it.get("name"), pos))
             else:
                 items.append((None, it))
+            places.append("point %d" % n)
     else:
         raise TrihydroError("%s: unknown points file type %r (use .json, .toml or .csv)"
                             % (name, ext))
     out = []
+    seen = {}
     for n, (nm, pos) in enumerate(items, 1):
         try:
+            # A boolean or a text is no coordinate (numpy reads true as 1, "6" as 6).
+            if not isinstance(pos, (list, tuple)) or not all(_is_coordinate(c) for c in pos):
+                raise TypeError(pos)
             p = np.asarray(pos, dtype=float).reshape(3)
         except (TypeError, ValueError):
             raise TrihydroError("%s: point %d%s: expected three coordinates x, y, z (got %r)"
                                 % (name, n, ' ("%s")' % nm if nm is not None else "", pos))
         if not np.all(np.isfinite(p)):
             raise TrihydroError("%s: point %d: coordinates must be finite" % (name, n))
-        out.append((str(nm) if nm is not None else "P%d" % n, p))
+        label = str(nm) if nm is not None else "P%d" % n
+        if label in seen:
+            raise TrihydroError('%s: %s and %s are both named "%s"; each point needs its own '
+                                "name" % (name, seen[label], places[n - 1], label))
+        seen[label] = places[n - 1]
+        out.append((label, p))
     if not out:
         raise TrihydroError("%s: no points in the file" % name)
     return out
+
+
+def _is_number(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def _is_coordinate(v):
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool)
 
 
 def check_points(body, points, what):
