@@ -81,7 +81,7 @@ def test_crossing_components_are_a_note_above_water_and_an_error_below():
     assert any('"A" and "B" overlap: their faces coincide facing the same way' in n
                for n in body.notes)
     with pytest.raises(TrihydroError, match=r'components "A" and "B" pass through each other '
-                       r'under the waterline .* the deepest at \(-?0.5, -?0.5, 0\.'):
+                       r'under the waterline .* the deepest at \(-?0.5, -?0.5, 0\)'):
         hydrostatics(body, draft=0.5)
     with pytest.raises(TrihydroError, match="pass through each other under the waterline"):
         upright_table(body, [0.5])
@@ -129,6 +129,48 @@ def test_a_hull_through_itself_is_a_note_above_water_and_an_error_below():
     with pytest.raises(TrihydroError, match=r'component "S" passes through itself under the '
                        r'waterline .*the volume is wrong'):
         hydrostatics(body, draft=3.5)
+
+
+def test_a_crossing_is_placed_at_its_lowest_point_not_at_its_piercings():
+    """G12: a wall crossed along its whole height (z = 0 to 1) by a second triangle had its
+    crossing placed where the second's edge pierces it (z = 0.5): the ends of the
+    intersection segment are the crossing's lowest and highest points."""
+    A = np.array([[[0, -1, 0], [0, 1, 0], [0, 1, 1.0]]])       # in x = 0, z 0..1
+    B = np.array([[[-1, 0, 0], [1, 0, 0], [1, 0, 2.0]]])       # in y = 0, crossing it
+    s, ps, g, pg, seg = crossings(np.concatenate([A, B]), np.array([0]), np.array([1]), 2.0,
+                                  ends=True)
+    assert list(s) == [0]
+    assert sorted(map(tuple, seg[0].round(12).tolist())) == [(0, 0, 0), (0, 0, 0.5)]
+
+
+def test_a_moonpool_crossing_its_side_from_the_keel_is_an_error_at_any_draft(tmp_path):
+    """G12, the tester's model: an extrusion whose inner profile (the moon pool) crosses the
+    outer wall y = -4 along its whole height; the crossing was placed at the wall's
+    diagonals (z = 2 to 3) and drafts 1 and 2 printed a volume of a surface with no
+    inside. It reaches z = 0: an error at every draft."""
+    import rhino3dm as r3             # a hard dependency of the tests
+    m = r3.File3dm()
+    m.Settings.ModelUnitSystem = r3.UnitSystem.Meters
+    pts = [(0, -4), (20, -4), (20, 4), (0, 4), (0, -4)]
+    hole = [(8, -1), (8, 1), (12, 1), (12, -1), (8, -1)]
+    ex = r3.Extrusion.Create(
+        r3.Polyline([r3.Point3d(x, y, 0) for x, y in pts]).ToPolylineCurve(), 5.0, True)
+    assert ex.AddInnerProfile(
+        r3.Polyline([r3.Point3d(x, y, 0) for x, y in hole]).ToPolylineCurve())
+    b = ex.ToBrep(True)
+    bb = b.GetBoundingBox()
+    assert (bb.Min.Y, bb.Max.Y) == (-5, 4)        # rhino3dm puts the hole at y -5..-3
+    a = r3.ObjectAttributes()
+    a.Name = "Moonpool"
+    a.SetUserString("trihydro.role", "hull")
+    m.Objects.AddBrep(b, a)
+    p = str(tmp_path / "moonpool_brep.3dm")
+    assert m.Write(p, 8)
+    for draft in ("1", "2", "0.2"):
+        r = run_cli("hydrostatics", p, "--draft", draft)
+        assert r.returncode == 2, r.stdout
+        assert ('component "Moonpool" passes through itself under the waterline' in r.stderr
+                and "the deepest at (8, -4, 0)" in r.stderr), r.stderr
 
 
 def test_a_hollow_hull_and_a_clean_sphere_do_not_cross():
@@ -264,9 +306,9 @@ def test_a_model_far_from_the_origin_is_tested_as_near_it(monkeypatch):
     tested = []
     real = ix.crossings
 
-    def counting(tris, i, j, size):
+    def counting(tris, i, j, size, **kw):
         tested.append(len(i))
-        return real(tris, i, j, size)
+        return real(tris, i, j, size, **kw)
 
     monkeypatch.setattr(ix, "crossings", counting)
     shift = np.array([3e5, 6.7e6, 10.0])

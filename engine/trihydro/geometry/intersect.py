@@ -179,7 +179,7 @@ def _median(x):
     return float((p[h - 1] + p[h]) / 2.0)
 
 
-def crossings(tris, i, j, size):
+def crossings(tris, i, j, size, ends=False):
     """Where edges of triangle i cross triangle j and the other way round.
 
     Parameters
@@ -198,7 +198,22 @@ def crossings(tris, i, j, size):
     graze : ndarray of int, (G,)
         Pairs where an edge only crosses the other's boundary (an edge or a vertex).
     gpoint : ndarray, shape (G, 3)
+    segment : ndarray, shape (S, 2, 3)
+        With ``ends``: the two ends of each strict pair's intersection segment (the
+        candidates farthest apart among the edges through, and vertices on, the other
+        triangle): a crossing reaches down to its lower end, not only to the piercing
+        point (a wall crossed from z = 0 up, pierced by a diagonal at z = 2).
     """
+    strict, point, graze, gpoint = _crossings(tris, i, j, size, False)
+    if not ends:
+        return strict, point, graze, gpoint
+    # The segments only for the strict pairs (a chunk holds up to a million pairs).
+    seg = _crossings(tris, i[strict], j[strict], size, True)
+    return strict, point, graze, gpoint, seg
+
+
+def _crossings(tris, i, j, size, ends):
+    """:func:`crossings`; with ``ends`` only the segments (every pair strict)."""
     A, B = tris[i], tris[j]
     tol = 1e-10 * size
     nA = np.cross(A[:, 1] - A[:, 0], A[:, 2] - A[:, 0])
@@ -212,31 +227,55 @@ def crossings(tris, i, j, size):
     P = len(i)
     best = np.zeros(P, np.int8)                # 2 strict, 1 graze
     pt = np.zeros((P, 3))
-    for X, Y, d, s in ((A, B, dA, sA), (B, A, dB, sB)):
+    # With ends: every point of the intersection found, per pair (12 slots: per side,
+    # 3 edges through the other triangle and 3 vertices on it).
+    cand = np.zeros((P, 12, 3)) if ends else None
+    valid = np.zeros((P, 12), bool) if ends else None
+
+    def bary(Y, n, n2, q, p):
+        lam = np.empty((len(q), 3))
+        for m in range(3):
+            e = Y[q, (m + 2) % 3] - Y[q, (m + 1) % 3]
+            lam[:, m] = np.einsum("pc,pc->p", np.cross(e, p - Y[q, (m + 1) % 3]), n[q]) / n2[q]
+        return lam
+
+    for side, (X, Y, d, s) in enumerate(((A, B, dA, sA), (B, A, dB, sB))):
         # Y's barycentric coordinates from its edge planes.
         n = np.cross(Y[:, 1] - Y[:, 0], Y[:, 2] - Y[:, 0])
         n2 = np.einsum("pc,pc->p", n, n)
         for k in range(3):
             a, b = (k, (k + 1) % 3)
             cr = s[:, a] * s[:, b] < 0
+            if ends and (s[:, k] == 0).any():
+                q = np.nonzero(s[:, k] == 0)[0]          # a vertex in Y's plane
+                on = (bary(Y, n, n2, q, X[q, k]) >= -1e-9).all(axis=1)
+                cand[q, 6 * side + 3 + k] = X[q, k]
+                valid[q, 6 * side + 3 + k] = on
             if not cr.any():
                 continue
             q = np.nonzero(cr)[0]
             t = d[q, a] / (d[q, a] - d[q, b])
             p = X[q, a] + t[:, None] * (X[q, b] - X[q, a])
-            lam = np.empty((len(q), 3))
-            for m in range(3):
-                e = Y[q, (m + 2) % 3] - Y[q, (m + 1) % 3]
-                lam[:, m] = np.einsum("pc,pc->p", np.cross(e, p - Y[q, (m + 1) % 3]), n[q]) / n2[q]
+            lam = bary(Y, n, n2, q, p)
             inside = (lam > 1e-9).all(axis=1)
             on = ~inside & (lam >= -1e-9).all(axis=1)
             lvl = np.where(inside, 2, np.where(on, 1, 0)).astype(np.int8)
             up = lvl > best[q]
             best[q[up]] = lvl[up]
             pt[q[up]] = p[up]
+            if ends:
+                cand[q, 6 * side + k] = p
+                valid[q, 6 * side + k] = lvl > 0
     strict = np.nonzero(best == 2)[0]
     graze = np.nonzero(best == 1)[0]
-    return strict, pt[strict], graze, pt[graze]
+    if not ends:
+        return strict, pt[strict], graze, pt[graze]
+    c, ok = cand, valid                      # every pair given is a strict one
+    dist = np.linalg.norm(c[:, :, None] - c[:, None, :], axis=3)
+    dist[~(ok[:, :, None] & ok[:, None, :])] = -1.0
+    far = np.argmax(dist.reshape(P, 144), axis=1)
+    r = np.arange(P)
+    return np.stack([c[r, far // 12], c[r, far % 12]], axis=1)
 
 
 def quadrants_cross(tris_union, point, nA, nB, delta):
@@ -520,7 +559,8 @@ def find_intersections(tris, faces, label, shell=None, closed=None, m=64,
     -------
     dict {(a, b): points (K, 3)} with a <= b
         Crossing points between meshes a and b (a == b: a mesh crossing itself, or two
-        of its shells crossing).
+        of its shells crossing): where edges pierce faces, and both ends of each pair of
+        triangles' intersection segment (the lowest point of a crossing under any plane).
     """
     tris = np.asarray(tris, float)
     f = np.asarray(faces, np.int64)
@@ -552,7 +592,7 @@ def find_intersections(tris, faces, label, shell=None, closed=None, m=64,
     for i, j in _expand(cpairs, starts, f, boxes, chunk):
         if not len(i):
             continue
-        s, ps, g, pg = crossings(tris, i, j, size)
+        s, ps, g, pg, seg = crossings(tris, i, j, size, ends=True)
         if len(g):
             # A graze between neighbours (a shared vertex) is where the mesh meets itself.
             fi, fj = f[i[g]], f[j[g]]
@@ -565,7 +605,9 @@ def find_intersections(tris, faces, label, shell=None, closed=None, m=64,
             lo_, hi_ = np.minimum(a, b), np.maximum(a, b)
             for k in set(zip(lo_.tolist(), hi_.tolist())):
                 sel = (lo_ == k[0]) & (hi_ == k[1])
-                out.setdefault(k, []).append(ps[sel])
+                # The piercing points and both ends of each crossing segment: the lowest
+                # point of a crossing under any plane is one of its ends.
+                out.setdefault(k, []).extend([ps[sel], seg[sel, 0], seg[sel, 1]])
         if len(g):
             gr_i.append(i[g])
             gr_j.append(j[g])
