@@ -745,3 +745,23 @@ def test_semisub_deck_edge_is_the_intact_curves_rule():
     intact = gz_curve_mass(body, mass, cog, np.arange(0.0, 60.1, 5.0))
     given = gz_curve_mass(body, mass, cog, np.arange(0.0, 60.1, 5.0), deck_edge=corners)
     assert intact.summary["theta_d"] == pytest.approx(given.summary["theta_d"], abs=1e-9)
+
+
+@pytest.mark.parametrize("extra,count", [
+    (["--heel", "0:90:0.01"], "damage: 5 cases × (1 + 9001 heels + θe) (one equilibrium "
+     "solve each): 45015 solves on a model of 12 triangles, more than the limit of 10"),
+    (["--method", "added-weight", "--stages", "200", "--stage-gz"],
+     "damage: 5 cases × (1 + 25 heels + θe + 200 stages × (1 + 25 heels + θe)) (one "
+     "equilibrium solve each): 27135 solves"),
+])
+def test_damage_counts_its_solves_against_max_solves_before_any(extra, count):
+    """G18: damage listed --max-solves and ignored it (heels × cases × stages ran past
+    120 s where gz refuses the same heels at once): counted before the first solve."""
+    import time
+    from conftest import run_cli as run
+    t0 = time.perf_counter()
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", CASES, "--max-solves", "10",
+            *extra)
+    assert r.returncode == 2 and count in r.stderr, r.stderr
+    assert "(raise it with --max-solves N)" in r.stderr
+    assert time.perf_counter() - t0 < 10

@@ -5,8 +5,8 @@ from ..errors import TrihydroError
 from .args import (add_loading_arguments, add_model_arguments, add_output_arguments,
                    add_parallel_arguments, add_perpendicular_arguments, add_rho_argument,
                    number)
-from .common import check_rho, emit, load_model, parse_heels, parse_vector, render, sweep_map, \
-    write_plot
+from .common import check_rho, check_solves, emit, load_model, parse_heels, parse_vector, \
+    render, sweep_map, write_plot
 
 CASE_KEYS = ("case", "status", "compartments", "flooded_volume", "draft", "heel", "trim",
              "draft_ap", "draft_fp", "gm", "gz_max", "range", "s", "stages", "passed")
@@ -80,6 +80,18 @@ def _solve_case(body, item):
     return solve(body, loading, case, **kw)
 
 
+def _solves(cases, heels, args):
+    """The equilibrium solves of ``damage`` (counted before any, as gz counts its heels):
+    per case its equilibrium and the final curve's heels (the equilibrium heel added);
+    added weight, each stage's equilibrium and, with --stage-gz, its curve's heels."""
+    from ..damage.solve import HEELS
+    n = len(HEELS if heels is None else heels)
+    per = 1 + (n + 1)
+    if args.method == "added-weight":
+        per += args.stages * (1 + (n + 1 if args.stage_gz else 0))
+    return cases * per, n
+
+
 def cmd_damage(args):
     from ..damage.cases import read_cases
     from ..damage.solve import to_json
@@ -109,7 +121,18 @@ def cmd_damage(args):
             raise TrihydroError("%s: no case named %s (cases: %s)" % (
                 cf.source, ", ".join(sorted(missing)), ", ".join(c.name for c in cf.cases)))
         cf.cases = [c for c in cf.cases if c.name in want]
+    if args.stage_gz and args.method != "added-weight":
+        raise TrihydroError("--stage-gz needs --method added-weight")
+    heels = None
+    if args.heel is not None:
+        heels = parse_heels(args.heel)
     body = load_model(args)
+    solves, h = _solves(len(cf.cases), heels, args)
+    # Before any solve, as gz: a curve of 9001 heels × 5 cases ran unchecked (G18).
+    check_solves(solves, body, "damage: %d cases × (1 + %d heels + θe%s) (one equilibrium "
+                 "solve each)" % (len(cf.cases), h, " + %d stages%s" % (
+                     args.stages, " × (1 + %d heels + θe)" % h if args.stage_gz else "")
+                     if args.method == "added-weight" else ""))
     for c in cf.cases:
         c.check(body)
     if args.loading is not None:
@@ -122,9 +145,6 @@ def cmd_damage(args):
         loading = (args.mass, g)
     else:
         loading = None
-    heels = None
-    if args.heel is not None:
-        heels = parse_heels(args.heel)
     rules = None
     if args.criteria is not None:
         from ..damage.criteria import load_damage_criteria
@@ -136,8 +156,6 @@ def cmd_damage(args):
     # The intact commands' rule for the draft marks; its note (waterline ends) said once.
     ap, fp, how = perpendiculars(body, args.ap, args.fp)
     intact = solve_equilibrium(body, src.load(body), rho=args.rho, ap=ap, fp=fp)
-    if args.stage_gz and args.method != "added-weight":
-        raise TrihydroError("--stage-gz needs --method added-weight")
     kw = dict(criteria=rules, method=args.method, stages=args.stages, heels=heels,
               openings=openings, rho=args.rho, intact=intact, stage_gz=args.stage_gz,
               x_ap=args.ap, x_fp=args.fp, heeling=cf.heeling)
