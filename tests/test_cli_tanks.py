@@ -182,3 +182,24 @@ def test_a_small_tanks_inertia_in_a_big_ship_is_not_printed_as_zero(tmp_path):
     assert pot["rows"][1]["it"] == pytest.approx(0.1 ** 4 / 12, rel=1e-9)
     r = run("tank", str(m), "--tank", "Pot", "--step", "0.5", "--format", "csv")
     assert "8.33333" in r.stdout.splitlines()[2], r.stdout
+
+
+@pytest.mark.parametrize("attitude,what", [
+    (["--heel", "90"], "at heel 90 deg and trim 0 deg"),
+    (["--heel", "-90"], "at heel -90 deg and trim 0 deg"),
+    (["--trim", "90"], "at heel 0 deg and trim 90 deg"),
+    (["--heel", "90", "--trim", "10"], "at heel 90 deg and trim 10 deg"),
+])
+def test_a_sounding_table_at_90_degrees_is_refused(model, attitude, what):
+    """G10: at heel or trim ±90° the pipe lies in the free surface: every sounding, 0 (an
+    empty pipe) too, read 50 %. Near 90° the table is a sliver of the fills: a note."""
+    r = run("tank", model, "--tank", "Ballast tank", "--step", "1", *attitude)
+    assert r.returncode == 2, r.stdout
+    assert ('tank "Ballast tank": %s the sounding pipe (vertical in the tank) lies in the '
+            "free surface: every sounding gives the same surface" % what) in r.stderr
+    assert "give --heel and --trim away from 90 deg" in r.stderr
+    r = run("tank", model, "--tank", "Ballast tank", "--step", "1", "--heel", "89.9")
+    assert r.returncode == 0, r.stderr
+    assert "the sounding pipe nearly lies in the free surface" in r.stderr
+    r = run("tank", model, "--tank", "Ballast tank", "--step", "1", "--heel", "60")
+    assert r.returncode == 0 and "nearly lies" not in r.stderr, r.stderr

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from ..errors import TrihydroError, muted
+from ..errors import TrihydroError, muted, note
 from ..geometry.plane import Plane, normal_from_angles
 from .tanks import fluid_state
 
@@ -75,6 +75,7 @@ def calibration_table(tank, soundings=None, step=0.1, heel=0.0, trim=0.0, densit
                                tank.foot, tank.head))
     s = np.clip(s, 0.0, H)
     k = normal_from_angles(heel, trim)
+    _check_pipe_crosses(tank, k, heel, trim)
     states = [None] * len(s)
     if heel == 0 and trim == 0:
         from .kernel import upright_table
@@ -109,6 +110,28 @@ def calibration_table(tank, soundings=None, step=0.1, heel=0.0, trim=0.0, densit
             "free_surface": None if st.plane is None else st.plane.as_dict(),
         })
     return out
+
+
+def _check_pipe_crosses(tank, k, heel, trim):
+    """The sounding pipe (along body z) must cross the free surface (normal ``k``): at a
+    heel or trim of ±90° it lies in it and every sounding, 0 too, gives one plane (the
+    table read 50 % throughout); near it the whole pipe moves the surface by a sliver of
+    the tank's depth across it (a note)."""
+    sweep = tank.pipe_height * abs(float(k[2]))
+    # The depth of the tank's box across the surface (its extent along k, at most).
+    depth = float(np.abs(k) @ np.abs(np.asarray(tank.hi) - np.asarray(tank.lo)))
+    what = 'tank "%s": at heel %g deg and trim %g deg' % (tank.name, heel, trim)
+    if not sweep > 1e-9 * depth:
+        raise TrihydroError(
+            "%s the sounding pipe (vertical in the tank) lies in the free surface: every "
+            "sounding gives the same surface, so a sounding measures nothing; give --heel "
+            "and --trim away from 90 deg (cos heel x cos trim = %.3g)"
+            % (what, float(k[2])))
+    if sweep < 0.05 * depth:
+        note(None, "%s the sounding pipe nearly lies in the free surface: its whole "
+             "length moves the surface by %.3g m of the tank's %.4g m across it, so the "
+             "table spans a sliver of the fills; a sounding means little this close to "
+             "90 deg" % (what, sweep, depth))
 
 
 def max_free_surface_moment(tank, upto=0.98, density=None, permeability=None, n=200):
