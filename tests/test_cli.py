@@ -413,3 +413,30 @@ def test_a_vertical_waterplane_says_the_draft_has_no_effect(tmp_path, attitude, 
     assert rows[0]["volume"] == rows[1]["volume"]
     r = run("hydrostatics", box, "--draft", "1", "--heel", "89")
     assert r.returncode == 0 and "vertical" not in r.stderr
+
+
+def test_names_with_newlines_and_tabs_stay_on_one_line(tmp_path):
+    """G15b: a name holding a newline or a tab (a .3dm's trihydro.name; the payload refuses
+    them) split a one-line error in two and a text table's row across lines and columns:
+    they are escaped there (\\n, \\t); CSV and JSON, which quote, keep the name."""
+    import rhino3dm as r3
+    m = r3.File3dm()
+    m.Settings.ModelUnitSystem = r3.UnitSystem.Meters
+    for name, role, lo, hi in (("Box", "hull", (0, -2, 0), (10, 2, 3)),
+                               ("Ama\tport\nnext", "hull", (0, 6, 0), (10, 10, 3)),
+                               ("WB\n1", "tank", (2, -1, 0.5), (4, 1, 1.5))):
+        a = r3.ObjectAttributes()
+        a.SetUserString("trihydro.role", role)
+        a.SetUserString("trihydro.name", name)
+        m.Objects.AddBrep(r3.Brep.CreateFromBoundingBox(
+            r3.BoundingBox(r3.Point3d(*lo), r3.Point3d(*hi))), a)
+    p = str(tmp_path / "names.3dm")
+    assert m.Write(p, 8)
+    r = run("tank", p, "--step", "1")
+    assert r.returncode == 2
+    err = r.stderr.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("trihydro: error: ") and 'tank "WB\\n1"' in err[0]
+    r = run("hydrostatics", p, "--draft", "1")
+    assert r.returncode == 0, r.stderr
+    row = [ln for ln in r.stdout.splitlines() if "Ama" in ln]
+    assert len(row) == 1 and "Ama\\tport\\nnext" in row[0] and "\t" not in r.stdout

@@ -49,7 +49,8 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message):
         self.print_usage(sys.stderr)
         cmd = self.prog.split(" ", 1)[1] if " " in self.prog else None
-        print("trihydro: error: %s%s" % (cmd + ": " if cmd else "", message), file=sys.stderr)
+        print("trihydro: error: %s%s" % (cmd + ": " if cmd else "", _one_line(message)),
+              file=sys.stderr)
         raise SystemExit(2)
 
 
@@ -86,7 +87,14 @@ class _NoteHandler(logging.Handler):
         if msg not in self.seen:
             self.seen.add(msg)
             self.said.append(msg)
-            print("trihydro: note: %s" % msg, file=sys.stderr)
+            print("trihydro: note: %s" % _one_line(msg), file=sys.stderr)
+
+
+def _one_line(text):
+    """An error or note as one line: a name's newline or tab escaped (a batch's list of
+    problems, one a line after two spaces, kept)."""
+    from ..io.output import one_line
+    return one_line(text, lists=True)
 
 
 def _join_negative_ranges(argv):
@@ -145,7 +153,7 @@ def main(argv=None):
         with numeric_warnings_as_errors():       # never numpy's warnings on stderr
             status = args.func(args)
     except TrihydroError as exc:
-        print("trihydro: error: %s" % exc, file=sys.stderr)
+        print("trihydro: error: %s" % _one_line(exc), file=sys.stderr)
         return 2
     except RecursionError:
         # A file nested beyond any model (JSON of 100 000 brackets) reached a reader.

@@ -149,6 +149,26 @@ def snap(v, key=None, length=None, scales=None):
     return v
 
 
+#: Control characters (a newline or a tab in a name) and their escapes, as Python writes
+#: them: a one-line message or a table row stays one line.
+_ESCAPES = {"\n": "\\n", "\t": "\\t", "\r": "\\r"}
+_LIST_BREAK = "\n  "
+
+
+def one_line(text, lists=False):
+    """``text`` with its control characters escaped (``\\n``, ``\\t``, ``\\x1b``): a name
+    holding a newline or a tab (``trihydro.name`` in a .3dm) broke a one-line error and a
+    table's columns. ``lists``: a newline followed by two spaces, the separator of a
+    message that lists problems one a line (the batch's), is kept."""
+    text = str(text)
+    if not any(ord(c) < 32 or ord(c) == 127 for c in text):
+        return text
+    parts = text.split(_LIST_BREAK) if lists else [text]
+    return _LIST_BREAK.join(
+        "".join(_ESCAPES.get(c) or ("\\x%02x" % ord(c) if ord(c) < 32 or ord(c) == 127
+                                    else c) for c in part) for part in parts)
+
+
 def to_json(obj):
     return json.dumps(plain(snap(obj)), indent=2) + "\n"
 
@@ -209,7 +229,9 @@ def format_table(rows, keys, units=None, title=None, labels=None):
     head = [labels.get(k, k) for k in keys]
     unit_row = ["[%s]" % units.get(k, "") if units.get(k) else "" for k in keys]
     scales = snap_scales(rows)
-    body = [[_fmt(snap(r.get(k), k, scales=scales)) for k in keys] for r in rows]
+    # A name with a newline or a tab would split its row: escaped (CSV and JSON keep it).
+    body = [[one_line(_fmt(snap(r.get(k), k, scales=scales))) for k in keys] for r in rows]
+    title = None if title is None else one_line(title)
     widths = [max(len(h), len(u), *(len(b[i]) for b in body)) if body else max(len(h), len(u))
               for i, (h, u) in enumerate(zip(head, unit_row))]
     lines = []
