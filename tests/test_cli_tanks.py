@@ -162,9 +162,10 @@ def test_a_small_tanks_inertia_in_a_big_ship_is_not_printed_as_zero(tmp_path):
     330⁴) beside its non-zero FSM; a 0.1 m one too in the JSON. They are the tank's."""
     from trihydro.geometry import shapes
     comps = []
-    for name, role, dims, origin in (("Hull", "hull", (330.0, 60.0, 30.0), (0, -30, 0)),
-                                     ("Sump", "tank", (0.5, 0.5, 2.0), (100, -0.25, 1)),
-                                     ("Pot", "tank", (0.1, 0.1, 2.0), (120, -0.05, 1))):
+    # shapes.box's origin: x and z from, y about (the hull y -30..30).
+    for name, role, dims, origin in (("Hull", "hull", (330.0, 60.0, 30.0), (0, 0, 0)),
+                                     ("Sump", "tank", (0.5, 0.5, 2.0), (100, 0, 1)),
+                                     ("Pot", "tank", (0.1, 0.1, 2.0), (120, 0, 1))):
         v, f = shapes.box(*dims, origin=origin)
         c = {"name": name, "role": role, "vertices": v.tolist(), "faces": f.tolist()}
         if role == "tank":

@@ -499,3 +499,40 @@ def test_export_refuses_what_it_cannot_write_truly(payload, tmp_path, capsys):
     assert not (tmp_path / "e.xlsx").exists()
     assert main(["compare", payload, data("generic_hydrostatics.csv"), "--x-ref", "200"]) == 2
     assert "--x-ref 200: outside the hulls' length" in capsys.readouterr().err
+
+
+def test_export_checks_its_options_before_any_work_and_writes_no_empty_block(
+        tmp_path, capsys, monkeypatch):
+    """G15c: "one table per file" came once the GZ was computed (its notes printed first);
+    --as maxsurf with a load and no --drafts wrote an "Upright Hydrostatics" block of row
+    labels without values; the trim of an upright curve printed -0."""
+    import trihydro.cli.compare as cc
+    from trihydro.geometry import shapes
+    v, f = shapes.box(10.0, 4.0, 3.0)                      # x 0..10, y -2..2, z 0..3
+    box = tmp_path / "box.json"
+    box.write_text(json.dumps({"units": "m", "components": [
+        {"name": "Box", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
+    calls = []
+    real = cc.load_model
+
+    def counted(args):
+        calls.append(args)
+        return real(args)
+
+    monkeypatch.setattr(cc, "load_model", counted)
+    for layout in ("orca3d", "csv"):
+        assert main(["export", str(box), "--as", layout, "--drafts", "0.5,1", "--mass",
+                     "41", "--cog", "5,0,1.5"]) == 2
+        err = capsys.readouterr().err
+        assert err == ("trihydro: error: export --as %s: one table per file; export the "
+                       "hydrostatics (--drafts) and the GZ (a load) separately\n" % layout)
+    assert calls == []                                # refused before the model was read
+    monkeypatch.setattr(cc, "load_model", real)
+    out = tmp_path / "gz_maxsurf.txt"
+    assert main(["-q", "export", str(box), "--as", "maxsurf", "--mass", "41", "--cog",
+                 "5,0,1.5", "--heel", "0,10", "-o", str(out)]) == 0
+    text = out.read_text()
+    assert text.startswith("Large Angle Stability - box.json\n")
+    assert "Upright Hydrostatics" not in text
+    trim = [ln for ln in text.splitlines() if ln.startswith("Trim angle")][0]
+    assert trim.split()[-2] == "0" and "-0 " not in trim + " "

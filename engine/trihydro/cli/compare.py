@@ -124,6 +124,11 @@ def cmd_export(args):
                             ".txt), not %s" % (args.as_, args.output, ext))
     if args.cog is not None and args.mass is None:
         raise TrihydroError("export: --cog goes with --mass (the load of the GZ table)")
+    if args.as_ != "maxsurf" and drafts and (args.loading or args.mass is not None):
+        # Before any work (it was said once the GZ curve was computed).
+        raise TrihydroError("export --as %s: one table per file; export the "
+                            "hydrostatics (--drafts) and the GZ (a load) separately"
+                            % args.as_)
     body = load_model(args)          # checks --x-ref on the hulls' length
     gz = None
     if args.loading or args.mass is not None:
@@ -148,15 +153,7 @@ def cmd_export(args):
         check_finite_rows(rows, drafts, args.heel_h, args.trim)
     write = WRITERS[args.as_]
     title = os.path.basename(body.source or "model")
-    if args.as_ == "maxsurf":
-        text = write(rows, gz, title=title)
-    else:
-        if rows and gz is not None:
-            raise TrihydroError("export --as %s: one table per file; export the "
-                                "hydrostatics (--drafts) and the GZ (a load) separately"
-                                % args.as_)
-        text = write(rows, gz, title=title)
-    emit(args, text)
+    emit(args, write(rows, gz, title=title))
 
 
 def register(sub):

@@ -21,7 +21,8 @@ FORMATS = ("maxsurf", "orca3d", "csv")
 
 
 def _g(v):
-    return "%.17g" % v
+    # In full; never a negative zero (a trim of 0 by stern printed -0).
+    return "%.17g" % (v + 0.0)
 
 
 def hydro_rows(body, hs, x_ref):
@@ -64,14 +65,17 @@ MAXSURF_ROWS = (
 def write_maxsurf(rows, gz=None, title="trihydro"):
     """MAXSURF Stability text: upright hydrostatics (a column per draft), then large angle."""
     w = max(len(lab) for lab, _, _ in MAXSURF_ROWS) + 2
-    lines = ["Upright Hydrostatics - %s" % title, ""]
-    for label, key, sign in MAXSURF_ROWS:
-        vals = [r[key] * sign for r in rows if math.isfinite(r[key])]
-        if len(vals) == len(rows):
-            lines.append(label.ljust(w) + "  ".join(_g(v) for v in vals))
+    lines = []
+    if rows:            # no drafts: no upright block (it was its labels without values)
+        lines = ["Upright Hydrostatics - %s" % title, ""]
+        for label, key, sign in MAXSURF_ROWS:
+            vals = [r[key] * sign for r in rows if math.isfinite(r[key])]
+            if len(vals) == len(rows):
+                lines.append(label.ljust(w) + "  ".join(_g(v) for v in vals))
     if gz is not None:
         res, mass, cog = gz
-        lines += ["", "Large Angle Stability - %s" % title, ""]
+        lines += ["Large Angle Stability - %s" % title, ""] if not lines else [
+            "", "Large Angle Stability - %s" % title, ""]
         pts = res.points
         lines.append("Displacement t".ljust(w) + _g(mass))
         lines.append("KG m".ljust(w) + _g(cog[2]))
