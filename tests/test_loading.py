@@ -573,3 +573,40 @@ def test_fsm_at_the_equilibrium_trim_notes_only_the_kept_equilibrium(caplog):
     heel, trim = load.equilibrium.heel, load.equilibrium.trim
     assert len(said) == 1
     assert "heel %.4f deg, trim %.4f deg" % (heel, trim) in said[0]
+
+
+def test_many_items_check_the_model_box_once_and_have_a_budget(tmp_path, monkeypatch):
+    """G15g: each item's centre of gravity recomputed the model's bounding box (20 000 items
+    25 s on the trimaran); it is computed once per vertex array. More items than
+    limits.MAX_ITEMS are refused, naming the file."""
+    import trihydro.stability.loads as loads
+    from trihydro.limits import MAX_ITEMS
+    calls = []
+
+    class CountingNumpy:                    # counts the box's reductions over the vertices
+        def __getattr__(self, name):
+            return getattr(np, name)
+
+        def asarray(self, a, *args, **kw):
+            if a is body.vertices:
+                calls.append(1)
+            return np.asarray(a, *args, **kw)
+
+    body = Body([Component("box", "hull", *shapes.box(10.0, 4.0, 3.0))])
+    monkeypatch.setattr(loads, "np", CountingNumpy())
+    for _ in range(3):
+        assert loads.far_outside(body, (5.0, 0.0, 1.0), "item") is None
+    assert len(calls) == 1, calls
+    assert "lies" in loads.far_outside(body, (5.0, 0.0, 1e4), "item")
+    body.vertices = np.asarray(body.vertices) + 100.0          # a new array: a new box
+    assert loads.far_outside(body, (105.0, 100.0, 101.0), "item") is None
+    monkeypatch.undo()
+    text = ("[lightship]\nmass = 1400\ncog = [35.78, 0, 7.5]\n"
+            + "".join('[[items]]\nname = "i%d"\nmass = 0.001\ncog = [30, 0, 5]\n' % i
+                      for i in range(MAX_ITEMS + 1)))
+    p = write(tmp_path, "many.toml", text)
+    with pytest.raises(TrihydroError) as e:
+        read_loading(p)
+    assert str(e.value) == ("many.toml, line 4: [items]: %d items, more than the limit of %d "
+                            "(a condition lists tens to hundreds: group small ones into one "
+                            "item)" % (MAX_ITEMS + 1, MAX_ITEMS))

@@ -33,6 +33,9 @@ MAX_STAGES = 200
 #: of a limiting-KG curve of several displacements (counted as its KG search's most
 #: curves, about three times those it makes).
 MAX_SOLVES = 50000
+#: The most deadweight items a loading condition may list (a ship's condition lists tens
+#: to hundreds; each is checked and listed, and a file of 200 000 ran for minutes).
+MAX_ITEMS = 10000
 SOLVE_TRIANGLES = 10000
 #: The most worker processes of a batch or a sweep (``--workers``): more would only
 #: exhaust the machine's processes and memory (each loads the model).

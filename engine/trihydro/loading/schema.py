@@ -257,6 +257,11 @@ def parse_into(lc, data, source="loading", text="", fmt="json"):
             entries.append((("items", i), it["name"], it))
     else:
         raise W.error(("items",), "must be a table of named items", items)
+    from ..limits import MAX_ITEMS
+    if len(entries) > MAX_ITEMS:
+        raise W.error(("items",), "%d items, more than the limit of %d (a condition lists "
+                      "tens to hundreds: group small ones into one item)"
+                      % (len(entries), MAX_ITEMS), show_value=False)
     seen = set()
     for path, nm, it in entries:
         if not isinstance(it, dict):

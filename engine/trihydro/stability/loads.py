@@ -41,13 +41,26 @@ class FixedWeight:
         return {"method": self.method, "mass": self.mass, "cog": self.cog.tolist()}
 
 
+def _vertex_box(body):
+    """(lo, hi) of the body's vertices, computed once per vertex array: a loading of
+    20 000 items took 25 s recomputing it for each item's centre of gravity."""
+    v = body.vertices
+    cache = getattr(body, "__dict__", {}).get("_vertex_box")
+    if cache is not None and cache[0] is v:
+        return cache[1], cache[2]
+    a = np.asarray(v, dtype=float)
+    lo, hi = a.min(axis=0), a.max(axis=0)
+    if hasattr(body, "__dict__"):
+        body.__dict__["_vertex_box"] = (v, lo, hi)
+    return lo, hi
+
+
 def far_outside(body, point, where):
     """The message for a point beyond the model's bounding box grown by the box's
     largest dimension on every side (with the point in metres when it reads as mm), or
     None when it lies within."""
     g = np.asarray(point, dtype=float).reshape(3)
-    v = np.asarray(body.vertices, dtype=float)
-    lo, hi = v.min(axis=0), v.max(axis=0)
+    lo, hi = _vertex_box(body)
     size = float((hi - lo).max())
     off = np.maximum(lo - g, g - hi).max() if np.all(np.isfinite(g)) else np.inf
     if off <= size:
