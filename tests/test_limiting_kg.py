@@ -291,3 +291,25 @@ def test_max_solves_counts_the_curves_of_the_kg_search(barge, tmp_path, capsys,
     curves = [r["curves"] for r in json.loads(capsys.readouterr().out)["rows"]]
     assert sum(solves) <= bound and len(solves) == sum(curves) + 2
     assert all(2 <= c <= 25 for c in curves), curves
+
+
+def test_a_tolerance_not_finer_than_the_kg_range_is_refused(barge, tmp_path, capsys):
+    """G15h: --tol 100 on a hull a few metres deep gave a limiting KG 0.15 m off with
+    another governing criterion, without a word: not finer than the KG search range is an
+    error; coarser than a hundredth of it, a note."""
+    model = tmp_path / "box.json"
+    model.write_text(json.dumps(barge.to_payload()))
+    crit = tmp_path / "gm.json"
+    crit.write_text(json.dumps(GM_ONLY))
+    base = ["limiting-kg", str(model), "--displacements", "820", "--criteria", str(crit),
+            "--heel", "0:30:10", "--no-deck-edge", "--kg-range", "0,6"]
+    assert main(base + ["--tol", "100"]) == 2
+    assert capsys.readouterr().err == (
+        "trihydro: error: --tol 100: not finer than the KG search range (0 to 6 m, 6 m "
+        "wide): the answer would be any KG of it; give --tol well below 6 m (default "
+        "0.001)\n")
+    assert main(base + ["--tol", "0.5"]) == 0
+    assert ("trihydro: note: --tol 0.5 m is coarser than a hundredth of the KG search range "
+            "(0 to 6 m): the limiting KG is good to 0.5 m only" in capsys.readouterr().err)
+    assert main(base + ["--tol", "0.01"]) == 0
+    assert "coarser" not in capsys.readouterr().err

@@ -46,6 +46,25 @@ def check_tol(tol, what):
                             % (what, tol, MIN_TOL))
 
 
+def check_tol_range(tol, kg_min, kg_max):
+    """--tol against the KG search range: not finer than the range is an error (any KG
+    of it would do: --tol 100 on a 6 m hull gave 4.36 m for 4.5139), coarser than a
+    hundredth of it a note (the governing criterion may not be the one at the limit)."""
+    from ..errors import note
+    width = kg_max - kg_min
+    if not width > 0:
+        return                                  # the search's own error says it
+    if tol >= width:
+        raise TrihydroError("--tol %g: not finer than the KG search range (%g to %g m, "
+                            "%g m wide): the answer would be any KG of it; give --tol "
+                            "well below %g m (default 0.001)" % (tol, kg_min, kg_max,
+                                                                  width, width))
+    if tol > 0.01 * width:
+        note(None, "--tol %g m is coarser than a hundredth of the KG search range (%g to "
+             "%g m): the limiting KG is good to %g m only, and the governing criterion "
+             "may be another than at a finer --tol" % (tol, kg_min, kg_max, tol))
+
+
 def row_notes(rows):
     """The notes of each row (the ends of the search range among them), as the log says
     them: a table on a terminal repeats none the run printed."""
@@ -75,6 +94,7 @@ def cmd_limiting_kg(args):
     # The most curves the KG search can make a point (whatever the verdicts), each of
     # its heels, and the upright solve of the point's centre of buoyancy.
     kg_min, kg_max = kg_search_range(body, opt)
+    check_tol_range(opt.tol, kg_min, kg_max)
     curves = max_curves(kg_min, kg_max, opt.tol)
     check_solves(len(grid) * (curves * len(opt.heels) + 1), body,
                  "limiting-kg: %d displacements × %d trims × (up to %d GZ curves × %d heels "
