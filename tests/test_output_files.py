@@ -327,3 +327,29 @@ def test_a_table_written_with_o_keeps_every_note_of_the_run(tmp_path, capsys):
         assert main(["hydrostatics", str(model), "--draft", "1", "--format", fmt,
                      "-o", str(o)]) == 0
         assert "note: " + said not in o.read_text()
+
+
+def test_dev_stdout_into_a_pipe_is_written_and_a_trailing_slash_is_a_folder(tmp_path):
+    """G15o: -o /dev/stdout with standard output a pipe was refused, blaming /dev ("the
+    folder takes no new files": its link's target, pipe:[N], is no path); it is written
+    directly, as every character device and FIFO. -o out/x.csv/ wrote x.csv and said it
+    wrote "x.csv/": a name ending with a slash names a folder."""
+    import json
+    from conftest import run_subprocess
+    v, f = shapes.box(10.0, 4.0, 3.0)
+    box = tmp_path / "box.json"
+    box.write_text(json.dumps({"units": "m", "components": [
+        {"name": "Box", "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}]}))
+    r = run_subprocess("hydrostatics", box, "--draft", "1", "--format", "csv", "-o",
+                       "/dev/stdout", env={"TRIHYDRO_CACHE": "off"})
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("draft [m],") and "\n1.0,0.0,0.0,40.0,41.0," in r.stdout
+    (tmp_path / "out").mkdir()
+    for target in (tmp_path / "out" / "x.csv", tmp_path / "out"):
+        bad = str(target) + os.sep
+        with pytest.raises(TrihydroError) as e:
+            check_output(bad)
+        assert ("is a folder" in str(e.value) if target.is_dir() else
+                str(e.value) == "-o %s: ends with a slash, so it names a folder; give a "
+                "file name" % bad)
+    assert not (tmp_path / "out" / "x.csv").exists()

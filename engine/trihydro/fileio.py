@@ -65,6 +65,14 @@ def _kind(path):
     """('stdout'|'direct'|'file', the real path to write)."""
     if path == STDOUT:
         return "stdout", path
+    try:
+        # Through links as the kernel opens them: /dev/stdout into a pipe is a link to
+        # /proc/self/fd/1, whose target ("pipe:[123]") is no path realpath can follow.
+        st = os.stat(path)
+        if not (stat.S_ISDIR(st.st_mode) or stat.S_ISREG(st.st_mode)):
+            return "direct", path
+    except OSError:
+        pass
     real = os.path.realpath(path)           # through symbolic links, to the target
     try:
         st = os.stat(real)
@@ -115,6 +123,10 @@ def check_output(path, what="-o", inputs=(), allow_stdout=True, extensions=None)
     kind, real = _kind(path)
     if kind == "folder":
         raise TrihydroError("%s: is a folder; give a file name" % _label(path, what))
+    if path.endswith(tuple(c for c in (os.sep, os.altsep) if c)):
+        # "out/x.csv/" wrote the file x.csv and said it wrote "x.csv/".
+        raise TrihydroError("%s: ends with a slash, so it names a folder; give a file name"
+                            % _label(path, what))
     if extensions is not None:
         ext = os.path.splitext(path)[1].lstrip(".").lower()
         if ext not in extensions:
@@ -264,6 +276,10 @@ def output_file(path, what="-o", binary=True):
     kind, real = _kind(path)
     if kind == "folder":
         raise TrihydroError("%s: is a folder; give a file name" % _label(path, what))
+    if path.endswith(tuple(c for c in (os.sep, os.altsep) if c)):
+        # "out/x.csv/" wrote the file x.csv and said it wrote "x.csv/".
+        raise TrihydroError("%s: ends with a slash, so it names a folder; give a file name"
+                            % _label(path, what))
     with _signals_clean_up():
         tmp = None
         try:
