@@ -765,3 +765,17 @@ def test_damage_counts_its_solves_against_max_solves_before_any(extra, count):
     assert r.returncode == 2 and count in r.stderr, r.stderr
     assert "(raise it with --max-solves N)" in r.stderr
     assert time.perf_counter() - t0 < 10
+
+
+def test_a_range_cut_short_by_the_heels_gets_a_note():
+    """G18 (also): --heel 0:10:5 reported the residual range as 10° (the last heel), with
+    no word that the curve was still righting there."""
+    from conftest import run_cli as run
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", CASES, "--case", "ER",
+            "--heel", "0:10:5")
+    assert r.returncode == 0, r.stderr
+    assert ("case ER: GZ is still positive at the last heel, 10 deg: the range (10 deg) and "
+            "the area are measured to it and are lower bounds; extend the heels (--heel)"
+            in r.stderr)
+    r = run("damage", SAMPLE, "--loading", LOADING, "--cases", CASES, "--case", "ER")
+    assert r.returncode == 0 and "still positive" not in r.stderr, r.stderr

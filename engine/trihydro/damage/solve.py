@@ -413,6 +413,12 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
         return vanishing_on_curve(gz, a, b, side)
 
     tv, rng = dcrit.range_beyond_equilibrium(hh, [q["gz"] for q in gzp], te, vanishing)
+    if tv is None and 0 < rng < 20.0:
+        # The range then ends where the heels end: a lower bound, not the range, and
+        # shorter than the residual rules' ranges (16 deg SOLAS, 20 deg MARPOL, ICLL).
+        note(notes, "case %s: GZ is still positive at the last heel, %g deg: the range "
+             "(%g deg) and the area are measured to it and are lower bounds; extend the "
+             "heels (--heel)" % (case.name, float(hh.max()), rng))
     res["gz"]["theta_v"] = tv
     res["gz"]["range"] = rng
     res["gz"]["area"] = (dcrit.area_under(hh, [q["gz"] for q in gzp], te, te + rng)
