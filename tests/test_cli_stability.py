@@ -618,3 +618,16 @@ def test_criteria_on_a_coarse_heel_grid_get_a_note(box_stl, heels, coarse):
     else:
         assert len(said) == 1 and "the heels computed are up to " + coarse in said[0]
         assert "criteria want a heel step of 5 deg or less" in said[0]
+
+
+def test_a_downflooding_name_given_twice_names_its_places(wigley_stl, tmp_path):
+    """G15k (the options' side): "duplicate names vent" named neither the option nor the
+    file: each duplicate name now comes with the places that give it."""
+    p = tmp_path / "df.csv"
+    p.write_text("vent,50,-4,9\n")
+    r = run("gz", wigley_stl, "--mass", "2500", "--cog", "50,0,5", "--heel", "0,10",
+            "--downflooding", "vent=50,4,9", "--downflooding-file", p)
+    assert r.returncode == 2
+    assert r.stderr.splitlines()[-1] == (
+        'trihydro: error: downflooding points: duplicate names vent ("vent" in '
+        "--downflooding vent=50,4,9 and --downflooding-file %s)" % p)

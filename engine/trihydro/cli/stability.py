@@ -132,16 +132,24 @@ def _downflooding(args, body):
     import numpy as np          # in the commands, not at the top: --help stays numpy-free
     from ..stability.openings import model_downflooding, read_points
     pts = model_downflooding(body)
+    where = ["the model (%s)" % (body.source or "its downflooding points")] * len(pts)
     for i, text in enumerate(args.downflooding, 1):
         name, _, coords = text.rpartition("=")
         pts.append((name.strip() or "DF%d" % i,
                     np.array(parse_vector(coords, 3, "--downflooding"))))
+        where.append("--downflooding %s" % text)
     if args.downflooding_file:
-        pts.extend(read_points(args.downflooding_file))
+        got = read_points(args.downflooding_file)
+        pts.extend(got)
+        where.extend(["--downflooding-file %s" % args.downflooding_file] * len(got))
     names = [n for n, _ in pts]
     if len(set(names)) != len(names):
         dup = sorted({n for n in names if names.count(n) > 1})
-        raise TrihydroError("downflooding points: duplicate names %s" % ", ".join(dup))
+        # Each name with the places that give it (the model, the option, the file).
+        places = "; ".join('"%s" in %s' % (n, " and ".join(
+            dict.fromkeys(w for m, w in zip(names, where) if m == n))) for n in dup)
+        raise TrihydroError("downflooding points: duplicate names %s (%s)"
+                            % (", ".join(dup), places))
     return pts
 
 
