@@ -435,7 +435,8 @@ def test_names_with_newlines_and_tabs_stay_on_one_line(tmp_path):
     r = run("tank", p, "--step", "1")
     assert r.returncode == 2
     err = r.stderr.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("trihydro: error: ") and 'tank "WB\\n1"' in err[0]
+    assert len(err) == 1 and err[0].startswith("trihydro: error: ")
+    assert 'tank "WB\\n1"' in err[0]
     r = run("hydrostatics", p, "--draft", "1")
     assert r.returncode == 0, r.stderr
     row = [ln for ln in r.stdout.splitlines() if "Ama" in ln]
