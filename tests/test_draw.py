@@ -447,3 +447,21 @@ def test_draw_module_needs_neither_numpy_nor_rhino():
     src = open(draw.__file__, encoding="utf-8").read()
     for name in ("numpy", "Rhino", "scriptcontext", "Grasshopper", "System"):
         assert "import %s" % name not in src and "from %s" % name not in src
+
+
+def test_default_gz_heels_are_the_criteria_commands(box_files, tmp_path, capsys):
+    """G15n: draw (and the plugin, through the service) solved every 2° to 60° where
+    ``criteria`` solves every 1°: one condition had two IS 2008 tables."""
+    out, res = tmp_path / "o.3dm", tmp_path / "r.json"
+    assert main(["draw", box_files["m"], "--gz", "-o", str(out), "--results", str(res)]) == 0
+    gz = json.loads(res.read_text())["gz"]
+    assert gz["curve"]["heel"] == pytest.approx([float(h) for h in range(91)])
+    capsys.readouterr()
+    assert main(["criteria", box_files["m"], "--mass", "1000", "--cog", "20,0,3",
+                 "--format", "json"]) == 0
+    crit = json.loads(capsys.readouterr().out)
+    assert [r["id"] for r in gz["criteria"]] == [r["id"] for r in crit["results"]]
+    # Without --weather, criteria leaves the weather rows out; every other row is equal.
+    both = [(a["actual"], b["actual"]) for a, b in zip(gz["criteria"], crit["results"])
+            if b["actual"] is not None]
+    assert len(both) >= 6 and all(a == b for a, b in both)

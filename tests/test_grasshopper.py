@@ -279,7 +279,8 @@ def test_criteria_of_a_listed_loading_condition_with_tanks(box_body, tmp_path):
     cond = tmp_path / "cond.toml"
     cond.write_text('[lightship]\nmass = 1000.0\ncog = [20.0, 0.3, 3.0]\n'
                     '[tanks.WB1]\nfill = 0.5\nfluid = "sea water"\n')
-    heels = [float(h) for h in range(0, 61, 2)]
+    from trihydro.constants import DEFAULT_HEELS       # TH Criteria's own heels
+    heels = list(DEFAULT_HEELS)
     gz = load("TH_GZ").RunScript(box_body["body"], None, None, heels, None, None,
                                  str(cond), None)[5]
     comp = load("TH_Criteria")

@@ -15,7 +15,7 @@ from __future__ import annotations
 import os
 import sys
 
-from ..constants import RHO_SEA
+from ..constants import DEFAULT_HEEL_TEXT, RHO_SEA
 from ..errors import TrihydroError
 
 
@@ -198,7 +198,8 @@ def register(sub):
                    help="floating waterplane, B, G and M for a mass (t) and centre of "
                         "gravity (m); default the light ship in the document user text")
     p.add_argument("--gz", nargs="?", const="auto", default=None, metavar="HEELS",
-                   help="GZ chart with the IS 2008 criteria at HEELS (deg; default 0 to 90)")
+                   help="GZ chart with the IS 2008 criteria at HEELS (deg; default %s, as "
+                        "the criteria command)" % DEFAULT_HEEL_TEXT)
     p.add_argument("--downflooding", action="append", default=[], metavar="[NAME=]X,Y,Z",
                    help="a downflooding point (m; repeatable), for theta_f on the GZ chart; "
                         "point objects on a layer named Downflooding count too")

@@ -6,6 +6,7 @@ from .args import (add_model_arguments, add_output_arguments, add_parallel_argum
                    number)
 from .common import (check_positive, check_rho, load_model, notes_text, parse_numbers,
                      render, sweep_map, write_plot)
+from ..constants import DEFAULT_HEEL_TEXT
 from ..errors import TrihydroError
 from ..io.output import format_table
 
@@ -131,8 +132,8 @@ def register(sub):
                         "trial's displacement, KG, GM, draught, C_B, L_wl and B come from its "
                         "hydrostatics, so a [ship] value of one condition is an error "
                         "(without it the weather checks are left out of the verdict)")
-    p.add_argument("--heel", default="0:90:1", metavar="START:STOP:STEP",
-                   help="heels of each GZ curve (deg; default 0:90:1)")
+    p.add_argument("--heel", default=DEFAULT_HEEL_TEXT, metavar="START:STOP:STEP",
+                   help="heels of each GZ curve (deg; default %s)" % DEFAULT_HEEL_TEXT)
     p.add_argument("--tol", type=number, default=1e-3, metavar="M",
                    help="KG resolution (m; default 0.001)")
     p.add_argument("--kg-range", default=None, metavar="MIN,MAX",

@@ -5,6 +5,7 @@ import sys
 
 from .args import add_model_arguments, add_rho_argument, number
 from .common import check_outputs, check_rho, load_model, parse_numbers, progress
+from ..constants import DEFAULT_HEEL_TEXT
 from ..errors import TrihydroError
 
 
@@ -93,8 +94,8 @@ def register(sub):
                    help="criteria file; default the bundled 2008 IS Code")
     p.add_argument("--weather", default=None, metavar="FILE",
                    help="weather-criterion inputs (heeling arms on the GZ curves)")
-    p.add_argument("--heel", default="0:90:1", metavar="START:STOP:STEP",
-                   help="heels of the GZ curves (deg; default 0:90:1)")
+    p.add_argument("--heel", default=DEFAULT_HEEL_TEXT, metavar="START:STOP:STEP",
+                   help="heels of the GZ curves (deg; default %s)" % DEFAULT_HEEL_TEXT)
     p.add_argument("--downflooding", action="append", default=[], metavar="[NAME=]X,Y,Z",
                    help="a downflooding opening (repeatable)")
     p.add_argument("--downflooding-file", default=None, metavar="FILE",

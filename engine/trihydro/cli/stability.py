@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import sys
 
+from ..constants import DEFAULT_HEEL_TEXT
 from ..errors import TrihydroError
 from ..io.output import format_table
 from .args import (add_loading_arguments, add_mass_arguments, add_model_arguments,
@@ -514,7 +515,7 @@ def register(sub):
     p.add_argument("--check", action="store_true",
                    help="exit with status 1 when a criterion fails, 3 when some could not be "
                         "evaluated (default: 0 whatever the verdict)")
-    add_gz_arguments(p, "0:90:1")
+    add_gz_arguments(p, DEFAULT_HEEL_TEXT)
     add_x_origin_argument(p)
     add_rho_argument(p)
     add_output_arguments(p)

@@ -40,17 +40,13 @@ from __future__ import annotations
 import math
 import sys
 
-from ..constants import RHO_SEA
+from ..constants import DEFAULT_HEELS, RHO_SEA
 from ..errors import TrihydroError
 from .requests import budget, check_fields, check_value, shown
 
 PROTOCOL = 1
 COMMANDS = ("ping", "hydrostatics", "equilibrium", "gz", "tanks", "tank", "criteria",
             "damage")
-
-#: Default heels of a GZ curve (deg): every 2° to 60°, then every 5° to 90°.
-DEFAULT_HEELS = tuple(range(0, 60, 2)) + tuple(range(60, 91, 5))
-
 
 # ---------------------------------------------------------------------------------------
 # Request checking (pure Python)
