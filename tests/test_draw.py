@@ -465,3 +465,24 @@ def test_default_gz_heels_are_the_criteria_commands(box_files, tmp_path, capsys)
     both = [(a["actual"], b["actual"]) for a, b in zip(gz["criteria"], crit["results"])
             if b["actual"] is not None]
     assert len(both) >= 6 and all(a == b for a, b in both)
+
+
+def test_downflooding_without_the_gz_chart_is_an_error(box_files, tmp_path, capsys):
+    """G15m: ``--downflooding`` with options that draw no GZ chart was dropped in silence
+    (even a point 10⁹ m away); now its syntax is checked and the drop is an error."""
+    out = tmp_path / "o.3dm"
+    for opts in (["--hydrostatics"], ["--equilibrium"], ["--hydrostatics", "--equilibrium"]):
+        assert main(["draw", box_files["m"], "--downflooding", "1e9,0,0", "-o", str(out)]
+                    + opts) == 2
+        assert ("draw: --downflooding points are used only on the GZ chart, which these "
+                "options do not draw: add --gz" in capsys.readouterr().err)
+    assert main(["draw", box_files["m"], "--hydrostatics", "--downflooding", "1,2",
+                 "-o", str(out)]) == 2
+    assert "--downflooding '1,2': expected 3 comma-separated numbers" in capsys.readouterr().err
+    # Alone it asks for the chart: on a model without a light ship, the error says so.
+    assert main(["draw", box_files["noship"], "--downflooding", "20,0,5", "-o", str(out)]) == 2
+    assert "has no light ship in its document user text" in capsys.readouterr().err
+    # With --gz a far point is refused as gz refuses it.
+    assert main(["draw", box_files["m"], "--gz", "0:30:10", "--downflooding", "1e9,0,0",
+                 "-o", str(out)]) == 2
+    assert "more than the model's size" in capsys.readouterr().err and not out.exists()

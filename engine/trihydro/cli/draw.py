@@ -55,6 +55,19 @@ def _downflooding(args, body):
     return out
 
 
+def _check_downflooding(args, everything):
+    """``--downflooding`` points: their syntax, as ``gz`` checks it, and an error when no GZ
+    chart is drawn (the points are used only there), as ``--loading`` with
+    ``--equilibrium MASS,...`` is refused rather than one of them ignored."""
+    from .common import parse_vector
+    for text in args.downflooding or []:
+        parse_vector(text.rpartition("=")[2], 3, "--downflooding")
+    if args.downflooding and args.gz is None and not everything:
+        raise TrihydroError("draw: --downflooding points are used only on the GZ chart, which "
+                            "these options do not draw: add --gz (or leave --downflooding "
+                            "out)")
+
+
 def cmd_draw(args):
     from ..rhino import draw
     from ..rhino import file3dm as rhino_io
@@ -74,14 +87,15 @@ def cmd_draw(args):
         raise TrihydroError("--loading gives the mass and centre of gravity: leave out "
                             "--equilibrium's MASS,LCG,TCG,VCG (--equilibrium alone draws "
                             "the condition's)")
+    chosen = [x is not None for x in (args.hydrostatics, args.equilibrium, args.gz,
+                                      args.loading)]
+    everything = not any(chosen)
+    _check_downflooding(args, everything)
     body = load_model(args)          # args.rho: --rho, else the document's trihydro.rho
     check_rho(args.rho)
     model = rhino_io.read_3dm(args.model)
     doc = rhino_io.File3dmDocument(model)
     eng = InProcessTransport()
-    chosen = [x is not None for x in (args.hydrostatics, args.equilibrium, args.gz,
-                                      args.loading)]
-    everything = not any(chosen)
     meta = body.meta or {}
     has_ship = "trihydro.lightship.mass" in meta and "trihydro.lightship.cog" in meta
     load = {}
@@ -101,7 +115,9 @@ def cmd_draw(args):
             len(results["hydrostatics"]["rows"])))
     want_eq = args.equilibrium is not None or args.loading is not None or (everything
                                                                            and can_float)
-    want_gz = args.gz is not None or (everything and can_float)
+    # --downflooding alone asks for the GZ chart (it is drawn only there): without a light
+    # ship that is the "no light ship" error below, not a silent hydrostatics-only drawing.
+    want_gz = args.gz is not None or (everything and (can_float or bool(args.downflooding)))
     if (want_eq or want_gz) and not can_float:
         raise TrihydroError("draw: %s has no light ship in its document user text "
                             "(trihydro.lightship.mass, trihydro.lightship.cog): give "
