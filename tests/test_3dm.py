@@ -514,6 +514,36 @@ def test_downflooding_points_hidden_or_in_clouds_get_a_note(tmp_path):
                for n in body.notes), body.notes
 
 
+def test_two_downflooding_points_of_one_name_are_named_with_file_and_layers(tmp_path):
+    """G15k: "downflooding points: duplicate names vent" named neither file nor layer
+    (and ``draw`` took both points in silence)."""
+    from conftest import run_cli as run
+    m = model()
+    add(m, box((0, -2, 0), (10, 2, 3)), "Hull", "Box")
+    add(m, r3.Point(r3.Point3d(2, 0, 4)), "Downflooding", "vent")
+    add(m, r3.Point(r3.Point3d(8, 1, 4)), "Decks::Downflooding aft", "vent")
+    p = save(m, tmp_path)
+    want = ('m.3dm: two downflooding points are named "vent": the point object at (2, 0, 4) m '
+            'on layer "Downflooding" and the point object at (8, 1, 4) m on layer '
+            '"Decks::Downflooding aft"; theta_f names the opening that floods first, so each '
+            'name must be unique: rename one')
+    with pytest.raises(TrihydroError) as e:
+        io.load_3dm(p)
+    assert str(e.value) == want
+    for cmd in (["gz", "--mass", "41", "--cog", "5,0,1.5"],
+                ["draw", "--equilibrium", "41,5,0,1.5", "-o", str(tmp_path / "o.3dm")]):
+        r = run(cmd[0], p, *cmd[1:])
+        assert r.returncode == 2 and r.stderr == "trihydro: error: %s\n" % want, r.stderr
+    # An unnamed point is numbered; a named one of that number is the same clash.
+    m = model()
+    add(m, box((0, -2, 0), (10, 2, 3)), "Hull", "Box")
+    add(m, r3.Point(r3.Point3d(2, 0, 4)), "Downflooding")
+    add(m, r3.Point(r3.Point3d(8, 1, 4)), "Downflooding", "point 1")
+    with pytest.raises(TrihydroError, match=r'named "point 1": the point object at '
+                       r'\(2, 0, 4\) m on layer "Downflooding" \(unnamed, numbered\)'):
+        io.load_3dm(save(m, tmp_path))
+
+
 def test_the_document_resolution_is_read_by_every_loader(tmp_path):
     from conftest import run_cli as run
     m = model()

@@ -759,3 +759,17 @@ def test_report_command_writes_the_booklet(box, tmp_path):
     wb = openpyxl.load_workbook(str(out))
     assert wb["summary"].cell(row=3, column=1).value == "Box departure"
     assert wb["c1_criteria"].cell(row=3, column=1).value == "area_0_30"
+
+
+def test_gz_command_refuses_two_downflooding_points_of_one_name(tmp_path):
+    """G15k in the plugin: the document's two "vent" points were both taken, in silence."""
+    path = box_model(str(tmp_path / "f.3dm"), flood=[("vent", (20.0, -4.5, 5.0)),
+                                                     ("vent", (30.0, 4.5, 5.0))])
+    with rhino_host() as Rhino:
+        _fresh_doc(Rhino, path)
+        assert run_command(Rhino, "TriHydroGZ", [[]],
+                           [None, None, None, "0:60:2", None]) == "Failure"
+        said = "\n".join(Rhino.RhinoApp.lines)
+    assert ('the document: two downflooding points are named "vent": the point object at '
+            '(20, -4.5, 5) m on layer "Downflooding" and the point object at (30, 4.5, 5) m on '
+            'layer "Downflooding"' in said), said

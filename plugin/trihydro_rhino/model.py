@@ -81,6 +81,8 @@ def downflooding(doc):
         loc = getattr(g, "Location", None)
         if loc is None or not hasattr(loc, "X"):
             continue
-        if rules.is_downflooding_layer(layer_path(doc, obj.Attributes.LayerIndex)):
-            found.append(((obj.Attributes.Name or "").strip() or None, loc))
-    return convert.downflooding_request(found, document_units(doc).metres_per_unit)
+        layer = layer_path(doc, obj.Attributes.LayerIndex)
+        if rules.is_downflooding_layer(layer):
+            found.append(((obj.Attributes.Name or "").strip() or None, loc, layer))
+    return convert.downflooding_request(found, document_units(doc).metres_per_unit,
+                                        "the document")

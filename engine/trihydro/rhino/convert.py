@@ -123,14 +123,34 @@ def mesh_from_rhino(mesh):
 # ---------------------------------------------------------------------------------------
 # Downflooding points and kinds
 
-def downflooding_request(points, metres_per_unit=1.0):
-    """The ``downflooding`` list of a GZ request from ``(name, point)`` pairs in document
-    units: ``[{"name", "point": [x, y, z] (m)}]``, unnamed points numbered."""
-    out = []
-    for i, (name, p) in enumerate(points, 1):
+def downflooding_request(points, metres_per_unit=1.0, source="model"):
+    """The ``downflooding`` list of a GZ request from ``(name, point)`` or ``(name, point,
+    layer)`` tuples in document units: ``[{"name", "point": [x, y, z] (m)}]``, unnamed
+    points numbered.
+
+    Raises
+    ------
+    TrihydroError
+        Two points of one name (theta_f names the opening that floods first, so one name
+        must be one opening), naming ``source``, both objects' places and layers.
+    """
+    out, seen = [], {}
+    for i, item in enumerate(points, 1):
+        name, p = item[0], item[1]
+        layer = item[2] if len(item) > 2 else None
         x, y, z = point_from_rhino(p)
-        out.append({"name": str(name or "point %d" % i),
-                    "point": [x * metres_per_unit, y * metres_per_unit, z * metres_per_unit]})
+        m = [x * metres_per_unit, y * metres_per_unit, z * metres_per_unit]
+        d = {"name": str(name or "point %d" % i), "point": m}
+        where = "the point object at (%.6g, %.6g, %.6g) m%s%s" % (
+            m[0], m[1], m[2], ' on layer "%s"' % layer if layer else "",
+            "" if name else " (unnamed, numbered)")
+        if d["name"] in seen:
+            raise TrihydroError('%s: two downflooding points are named "%s": %s and %s; '
+                                "theta_f names the opening that floods first, so each name "
+                                "must be unique: rename one"
+                                % (source, d["name"], seen[d["name"]], where))
+        seen[d["name"]] = where
+        out.append(d)
     return out
 
 

@@ -331,7 +331,7 @@ def downflooding_points(model, layers=None, scale=None, source="model", notes=No
             left.append('"%s" (layer "%s"%s)' % (name or "unnamed", layer,
                                                 ", hidden" if is_hidden(a) else " off"))
         else:
-            found.append((name, o.Geometry.Location))
+            found.append((name, o.Geometry.Location, layer))
     if left:
         note(notes, "%s: %d downflooding points that are hidden or on layers that are off "
                     "were left out, as Rhino leaves them out: %s (show them to use them)"
@@ -339,7 +339,7 @@ def downflooding_points(model, layers=None, scale=None, source="model", notes=No
     if clouds:
         note(notes, "%s: %d point clouds on a Downflooding layer were not used: %s (give "
                     "each opening as a point object)" % (source, len(clouds), ", ".join(clouds)))
-    return downflooding_request(found, scale)
+    return downflooding_request(found, scale, source)
 
 
 # ---------------------------------------------------------------------------------------
