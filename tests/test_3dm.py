@@ -514,6 +514,26 @@ def test_downflooding_points_hidden_or_in_clouds_get_a_note(tmp_path):
                for n in body.notes), body.notes
 
 
+def test_closed_breps_of_one_name_that_touch_are_touching_shells(tmp_path):
+    """G15j: two closed boxes of one name touching face to face were refused ("3
+    non-manifold edges") after a false "5 of its 6 faces ... were flipped" note; Rhino's
+    Join joins naked edges only, so they are two closed shells, as under two names."""
+    from trihydro import hydrostatics as hs
+    got = {}
+    for names in (("Two", "Two"), ("A", "B")):
+        m = model()
+        add(m, box((0, -2, 0), (5, 2, 3)), "Hull", names[0])
+        add(m, box((5, -2, 0), (10, 2, 3)), "Hull", names[1])
+        body = io.load_3dm(save(m, tmp_path, "%s.3dm" % names[0]))
+        assert not any("flipped" in n for n in body.notes), body.notes
+        r = [hs(body, draft=t) for t in (1.0, 2.5)]
+        got[names[0]] = [(x.volume, x.lcb, x.vcb, x.waterplane_area) for x in r]
+    assert got["Two"][0] == pytest.approx((40.0, 5.0, 0.5, 40.0), rel=1e-12)
+    assert got["Two"][1][0] == pytest.approx(100.0, rel=1e-12)
+    for a, b in zip(got["Two"], got["A"]):
+        assert a == pytest.approx(b, rel=1e-12)
+
+
 def test_two_downflooding_points_of_one_name_are_named_with_file_and_layers(tmp_path):
     """G15k: "downflooding points: duplicate names vent" named neither file nor layer
     (and ``draw`` took both points in silence)."""

@@ -90,8 +90,12 @@ def sample_component(objects, adapter, resolution, join_tol=None, source=None, n
     """
     breps = [(g, label) for kind, g, label in objects if kind == "brep"]
     meshes = [(g, label) for kind, g, label in objects if kind != "brep"]
-    ctx = Context(adapter, resolution, source, [] if notes is None else notes)
+    notes = [] if notes is None else notes
+    ctx = Context(adapter, resolution, source, notes)
     records, lo, hi = topology.read_breps(adapter, breps)
+    closed = [k for k, r in enumerate(records) if len(r.uses) and np.all(r.uses == 2)]
+    if len(objects) > 1 and closed:
+        return _closed_apart(objects, closed, adapter, resolution, join_tol, source, notes)
     mesh_data = meshers.mesh_objects(adapter, meshes)
     ctx.jobs = planning.face_jobs(records, topology.reader(adapter))
     ctx.tol = planning.tolerances(lo, hi, mesh_data, ctx.jobs, resolution, join_tol)
@@ -117,6 +121,43 @@ def sample_component(objects, adapter, resolution, join_tol=None, source=None, n
     F = np.concatenate(tris).astype(np.int64) if tris else np.zeros((0, 3), np.int64)
     PA = np.concatenate(patch) if patch else np.zeros(0, np.int64)
     return finish(ctx, P, F, PA, patches, meshes)
+
+
+def _closed_apart(objects, closed, adapter, resolution, join_tol, source, notes):
+    """The component's closed Breps each sampled alone, the other objects together: one
+    SampledMesh of their shells, side by side.
+
+    Rhino's Join joins naked edges only, so a closed Brep joins nothing: two closed Breps
+    of one name that touch face to face stay two closed shells, as they are under two
+    names. Sampled together, their touching faces welded into coincident triangles (edges
+    of four faces, and a false "faces were flipped" note).
+    """
+    brep_at = [k for k, (kind, _, _) in enumerate(objects) if kind == "brep"]
+    alone = {brep_at[k] for k in closed}
+    groups = [[k for k in range(len(objects)) if k not in alone]] + [[k] for k in sorted(alone)]
+    V, F, PA, patches, naked, flips = [], [], [], [], [], [0, 0]
+    off = 0
+    for ks in groups:
+        if not ks:
+            continue
+        # Brep indices of the group's patches and naked edges back to the component's.
+        bmap = [brep_at.index(k) for k in ks if objects[k][0] == "brep"]
+        m = sample_component([objects[k] for k in ks], adapter, resolution, join_tol,
+                             source, notes)
+        V.append(m.vertices)
+        F.append(m.faces + off)
+        PA.append(m.patch + len(patches))
+        patches.extend(p._replace(brep=bmap[p.brep]) if p.brep >= 0 else p
+                       for p in m.patches)
+        naked.extend(NakedEdge(e.object, bmap[e.brep] if e.brep >= 0 else e.brep, e.edge,
+                               e.points) for e in m.naked_edges)
+        flips[0] += m.face_flips
+        flips[1] += m.shell_flips
+        off += len(m.vertices)
+    out = SampledMesh(np.concatenate(V), np.concatenate(F), np.concatenate(PA), patches,
+                      naked, notes)
+    out.face_flips, out.shell_flips = flips
+    return out
 
 
 def finish(ctx, P, F, PA, patches, meshes):
