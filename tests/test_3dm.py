@@ -534,6 +534,29 @@ def test_closed_breps_of_one_name_that_touch_are_touching_shells(tmp_path):
         assert a == pytest.approx(b, rel=1e-12)
 
 
+def test_a_document_tolerance_on_the_scale_of_the_model_is_named(tmp_path):
+    """G15i: a 2 m absolute tolerance on a 10 x 4 x 3 m box (or Rhino's 0.001 units in a
+    nautical-mile document) welded it flat, and the error blamed cancelling triangles."""
+    from conftest import run_cli as run
+    for units, s, tol, want in (
+            ("Meters", 1.0, 2.0, "the document's absolute tolerance, 2 Meters (2 m), is 18 % "
+                                 'of component "Box" (11.18 m across)'),
+            ("NauticalMiles", 1 / 1852.0, 0.001,
+             "the document's absolute tolerance, 0.001 NauticalMiles (1.852 m), is 17 % of "
+             'component "Box" (11.18 m across)')):
+        m = model(units)
+        m.Settings.ModelAbsoluteTolerance = tol
+        add(m, box((0, -2 * s, 0), (10 * s, 2 * s, 3 * s)), "Hull", "Box")
+        r = run("hydrostatics", save(m, tmp_path), "--draft", "1")
+        assert r.returncode == 2 and want in r.stderr, r.stderr
+        assert "weld the component flat; set a smaller absolute tolerance" in r.stderr
+        assert "cancels" not in r.stderr and r.stderr.count("\n") == 1
+    m.Settings.ModelAbsoluteTolerance = 1e-7                 # fine with a small one
+    r = run("hydrostatics", save(m, tmp_path), "--draft", "1", "--format", "json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["rows"][0]["volume"] == pytest.approx(40.0, rel=1e-9)
+
+
 def test_two_downflooding_points_of_one_name_are_named_with_file_and_layers(tmp_path):
     """G15k: "downflooding points: duplicate names vent" named neither file nor layer
     (and ``draw`` took both points in silence)."""

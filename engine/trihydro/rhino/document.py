@@ -377,19 +377,19 @@ def bounding_box(geom):
     return point_from_rhino(bb.Min), point_from_rhino(bb.Max)
 
 
+def group_box(g):
+    """The bounding box (lo, hi) of a group's objects (document units)."""
+    lo, hi = [math.inf] * 3, [-math.inf] * 3
+    for kind, geom, label in g.objects:
+        a, b = bounding_box(geom)
+        lo = [min(x, y) for x, y in zip(lo, a)]
+        hi = [max(x, y) for x, y in zip(hi, b)]
+    return lo, hi
+
+
 def hull_boxes(groups):
     """The bounding box (lo, hi) of each hull group, for :func:`rules.model_resolution`."""
-    boxes = []
-    for g in groups:
-        if g.role != "hull":
-            continue
-        lo, hi = [math.inf] * 3, [-math.inf] * 3
-        for kind, geom, label in g.objects:
-            a, b = bounding_box(geom)
-            lo = [min(x, y) for x, y in zip(lo, a)]
-            hi = [max(x, y) for x, y in zip(hi, b)]
-        boxes.append((lo, hi))
-    return boxes
+    return [group_box(g) for g in groups if g.role == "hull"]
 
 
 def sample_groups(groups, adapter, resolution=None, metres_per_unit=1.0,
@@ -425,6 +425,8 @@ def sample_groups(groups, adapter, resolution=None, metres_per_unit=1.0,
     from ..nurbs import sampler
 
     notes = [] if notes is None else notes
+    rules.check_join_tolerance([(g.name, group_box(g)) for g in groups], join_tolerance,
+                               metres_per_unit, source)
     res = resolution if isinstance(resolution, sampler.Resolution) else \
         sampler.parse_resolution(resolution)
     res_model = rules.model_resolution(res.scaled(1.0 / float(metres_per_unit)),

@@ -299,3 +299,50 @@ def model_resolution(res_model, hull_boxes):
     d = res_model.as_dict()
     d["tolerance"] = res_model.rel_tolerance * best[1]
     return type(res_model)(**d)
+
+
+#: The largest document absolute tolerance, as a fraction of a component's box diagonal,
+#: that joins and welds its surfaces without merging its own corners.
+MAX_JOIN_FRACTION = 0.05
+
+
+def check_join_tolerance(boxes, join_tolerance, metres_per_unit=1.0, source="Rhino"):
+    """Refuse a document absolute tolerance on the scale of a component itself.
+
+    Points within the tolerance are one (the join of surfaces, the weld of meshes and
+    half hulls): 2 m on a 10 m box, or Rhino's 0.001 units in a nautical-mile document
+    (1.852 m), weld the component flat, and the sampler's error would blame its triangles.
+
+    An object smaller than the tolerance itself (a speck) is left to the sampler, whose
+    "sample to no triangles" error says so.
+
+    Parameters
+    ----------
+    boxes : list of (name, (lo, hi))
+        Each component's name and bounding box (document units).
+    join_tolerance : float or None
+        The document's absolute tolerance (document units).
+    metres_per_unit : float
+    source : str
+
+    Raises
+    ------
+    TrihydroError
+        Naming the tolerance (document units and metres) and the component's size.
+    """
+    if not join_tolerance:
+        return
+    from ..units import RHINO_METRES
+    unit = next((k for k, v in RHINO_METRES.items() if v == metres_per_unit), None)
+    for name, (lo, hi) in boxes:
+        size = math.dist(lo, hi) if all(map(math.isfinite, list(lo) + list(hi))) else None
+        if size and MAX_JOIN_FRACTION * size < join_tolerance < size:
+            m = float(metres_per_unit)
+            raise TrihydroError(
+                '%s: the document\'s absolute tolerance, %g %s (%.4g m), is %.0f %% of '
+                'component "%s" (%.4g m across): points within it are joined into one, '
+                "which would weld the component flat; set a smaller absolute tolerance "
+                "(Rhino: Document Properties > Units), under %g %% of the component"
+                % (source, join_tolerance, unit or "model units", join_tolerance * m,
+                   100.0 * join_tolerance / size, name, size * m,
+                   100 * MAX_JOIN_FRACTION))
