@@ -514,6 +514,79 @@ def test_downflooding_points_hidden_or_in_clouds_get_a_note(tmp_path):
                for n in body.notes), body.notes
 
 
+def test_closed_breps_of_one_name_that_touch_are_touching_shells(tmp_path):
+    """G15j: two closed boxes of one name touching face to face were refused ("3
+    non-manifold edges") after a false "5 of its 6 faces ... were flipped" note; Rhino's
+    Join joins naked edges only, so they are two closed shells, as under two names."""
+    from trihydro import hydrostatics as hs
+    got = {}
+    for names in (("Two", "Two"), ("A", "B")):
+        m = model()
+        add(m, box((0, -2, 0), (5, 2, 3)), "Hull", names[0])
+        add(m, box((5, -2, 0), (10, 2, 3)), "Hull", names[1])
+        body = io.load_3dm(save(m, tmp_path, "%s.3dm" % names[0]))
+        assert not any("flipped" in n for n in body.notes), body.notes
+        r = [hs(body, draft=t) for t in (1.0, 2.5)]
+        got[names[0]] = [(x.volume, x.lcb, x.vcb, x.waterplane_area) for x in r]
+    assert got["Two"][0] == pytest.approx((40.0, 5.0, 0.5, 40.0), rel=1e-12)
+    assert got["Two"][1][0] == pytest.approx(100.0, rel=1e-12)
+    for a, b in zip(got["Two"], got["A"]):
+        assert a == pytest.approx(b, rel=1e-12)
+
+
+def test_a_document_tolerance_on_the_scale_of_the_model_is_named(tmp_path):
+    """G15i: a 2 m absolute tolerance on a 10 x 4 x 3 m box (or Rhino's 0.001 units in a
+    nautical-mile document) welded it flat, and the error blamed cancelling triangles."""
+    from conftest import run_cli as run
+    for units, s, tol, want in (
+            ("Meters", 1.0, 2.0, "the document's absolute tolerance, 2 Meters (2 m), is 18 % "
+                                 'of component "Box" (11.18 m across)'),
+            ("NauticalMiles", 1 / 1852.0, 0.001,
+             "the document's absolute tolerance, 0.001 NauticalMiles (1.852 m), is 17 % of "
+             'component "Box" (11.18 m across)')):
+        m = model(units)
+        m.Settings.ModelAbsoluteTolerance = tol
+        add(m, box((0, -2 * s, 0), (10 * s, 2 * s, 3 * s)), "Hull", "Box")
+        r = run("hydrostatics", save(m, tmp_path), "--draft", "1")
+        assert r.returncode == 2 and want in r.stderr, r.stderr
+        assert "weld the component flat; set a smaller absolute tolerance" in r.stderr
+        assert "cancels" not in r.stderr and r.stderr.count("\n") == 1
+    m.Settings.ModelAbsoluteTolerance = 1e-7                 # fine with a small one
+    r = run("hydrostatics", save(m, tmp_path), "--draft", "1", "--format", "json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["rows"][0]["volume"] == pytest.approx(40.0, rel=1e-9)
+
+
+def test_two_downflooding_points_of_one_name_are_named_with_file_and_layers(tmp_path):
+    """G15k: "downflooding points: duplicate names vent" named neither file nor layer
+    (and ``draw`` took both points in silence)."""
+    from conftest import run_cli as run
+    m = model()
+    add(m, box((0, -2, 0), (10, 2, 3)), "Hull", "Box")
+    add(m, r3.Point(r3.Point3d(2, 0, 4)), "Downflooding", "vent")
+    add(m, r3.Point(r3.Point3d(8, 1, 4)), "Decks::Downflooding aft", "vent")
+    p = save(m, tmp_path)
+    want = ('m.3dm: two downflooding points are named "vent": the point object at (2, 0, 4) m '
+            'on layer "Downflooding" and the point object at (8, 1, 4) m on layer '
+            '"Decks::Downflooding aft"; theta_f names the opening that floods first, so each '
+            'name must be unique: rename one')
+    with pytest.raises(TrihydroError) as e:
+        io.load_3dm(p)
+    assert str(e.value) == want
+    for cmd in (["gz", "--mass", "41", "--cog", "5,0,1.5"],
+                ["draw", "--equilibrium", "41,5,0,1.5", "-o", str(tmp_path / "o.3dm")]):
+        r = run(cmd[0], p, *cmd[1:])
+        assert r.returncode == 2 and r.stderr == "trihydro: error: %s\n" % want, r.stderr
+    # An unnamed point is numbered; a named one of that number is the same clash.
+    m = model()
+    add(m, box((0, -2, 0), (10, 2, 3)), "Hull", "Box")
+    add(m, r3.Point(r3.Point3d(2, 0, 4)), "Downflooding")
+    add(m, r3.Point(r3.Point3d(8, 1, 4)), "Downflooding", "point 1")
+    with pytest.raises(TrihydroError, match=r'named "point 1": the point object at '
+                       r'\(2, 0, 4\) m on layer "Downflooding" \(unnamed, numbered\)'):
+        io.load_3dm(save(m, tmp_path))
+
+
 def test_the_document_resolution_is_read_by_every_loader(tmp_path):
     from conftest import run_cli as run
     m = model()

@@ -447,3 +447,42 @@ def test_draw_module_needs_neither_numpy_nor_rhino():
     src = open(draw.__file__, encoding="utf-8").read()
     for name in ("numpy", "Rhino", "scriptcontext", "Grasshopper", "System"):
         assert "import %s" % name not in src and "from %s" % name not in src
+
+
+def test_default_gz_heels_are_the_criteria_commands(box_files, tmp_path, capsys):
+    """G15n: draw (and the plugin, through the service) solved every 2° to 60° where
+    ``criteria`` solves every 1°: one condition had two IS 2008 tables."""
+    out, res = tmp_path / "o.3dm", tmp_path / "r.json"
+    assert main(["draw", box_files["m"], "--gz", "-o", str(out), "--results", str(res)]) == 0
+    gz = json.loads(res.read_text())["gz"]
+    assert gz["curve"]["heel"] == pytest.approx([float(h) for h in range(91)])
+    capsys.readouterr()
+    assert main(["criteria", box_files["m"], "--mass", "1000", "--cog", "20,0,3",
+                 "--format", "json"]) == 0
+    crit = json.loads(capsys.readouterr().out)
+    assert [r["id"] for r in gz["criteria"]] == [r["id"] for r in crit["results"]]
+    # Without --weather, criteria leaves the weather rows out; every other row is equal.
+    both = [(a["actual"], b["actual"]) for a, b in zip(gz["criteria"], crit["results"])
+            if b["actual"] is not None]
+    assert len(both) >= 6 and all(a == b for a, b in both)
+
+
+def test_downflooding_without_the_gz_chart_is_an_error(box_files, tmp_path, capsys):
+    """G15m: ``--downflooding`` with options that draw no GZ chart was dropped in silence
+    (even a point 10⁹ m away); now its syntax is checked and the drop is an error."""
+    out = tmp_path / "o.3dm"
+    for opts in (["--hydrostatics"], ["--equilibrium"], ["--hydrostatics", "--equilibrium"]):
+        assert main(["draw", box_files["m"], "--downflooding", "1e9,0,0", "-o", str(out)]
+                    + opts) == 2
+        assert ("draw: --downflooding points are used only on the GZ chart, which these "
+                "options do not draw: add --gz" in capsys.readouterr().err)
+    assert main(["draw", box_files["m"], "--hydrostatics", "--downflooding", "1,2",
+                 "-o", str(out)]) == 2
+    assert "--downflooding '1,2': expected 3 comma-separated numbers" in capsys.readouterr().err
+    # Alone it asks for the chart: on a model without a light ship, the error says so.
+    assert main(["draw", box_files["noship"], "--downflooding", "20,0,5", "-o", str(out)]) == 2
+    assert "has no light ship in its document user text" in capsys.readouterr().err
+    # With --gz a far point is refused as gz refuses it.
+    assert main(["draw", box_files["m"], "--gz", "0:30:10", "--downflooding", "1e9,0,0",
+                 "-o", str(out)]) == 2
+    assert "more than the model's size" in capsys.readouterr().err and not out.exists()
