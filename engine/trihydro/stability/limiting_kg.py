@@ -43,7 +43,7 @@ from typing import Any, Optional, Tuple
 import numpy as np
 
 from ..errors import TrihydroError, muted, note
-from ..constants import RHO_SEA
+from ..constants import DEFAULT_HEELS, RHO_SEA
 from .criteria import GZCurve, evaluate, load_criteria, load_weather
 from .equilibrium import Counter, check_mass, normal_rad, solve_offset
 from .loads import FixedWeight
@@ -79,7 +79,7 @@ class LimitingKGOptions:
     """
 
     rho: float = RHO_SEA
-    heels: Tuple[float, ...] = tuple(float(h) for h in range(0, 91))
+    heels: Tuple[float, ...] = DEFAULT_HEELS
     weather: Any = None
     downflooding: Tuple[Any, ...] = ()
     deck_edge: Any = "auto"
