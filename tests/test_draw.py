@@ -251,6 +251,19 @@ def test_explicit_options_draw_only_what_is_asked(box_files, tmp_path):
         assert shoelace(o["points"]) == pytest.approx(400.0, rel=1e-12)
 
 
+def test_the_drawn_copy_keeps_the_model_s_rhino_version(box_files, tmp_path):
+    # A Rhino 5 model drawn into stays a Rhino 5 file (it was written as Rhino 8, which
+    # Rhino 5 to 7 cannot open).
+    import rhino3dm
+    v5 = tmp_path / "v5.3dm"
+    assert rhino3dm.File3dm.Read(box_files["m"]).Write(str(v5), 5)
+    for src, archive in ((str(v5), 50), (box_files["m"], 80)):
+        out = tmp_path / "o.3dm"
+        assert main(["draw", src, "--hydrostatics", "1:2:1", "-o", str(out)]) == 0
+        assert rhino3dm.File3dm.ReadArchiveVersion(str(out)) == archive
+        assert by_layer(read_objects(str(out))[0], "TriHydro::Hydrostatics::Waterlines")
+
+
 def test_gz_solves_are_budgeted(box_files, tmp_path, capsys):
     out = tmp_path / "o.3dm"
     assert main(["draw", box_files["noship"], "--equilibrium", "820,20,0,2.5",
