@@ -16,7 +16,7 @@ import os
 import sys
 
 from ..constants import DEFAULT_HEEL_TEXT, RHO_SEA
-from ..errors import TrihydroError, note
+from ..errors import TrihydroError
 
 
 def _drafts(text):
@@ -150,25 +150,12 @@ def cmd_draw(args):
         said.append("free surfaces of %d tanks" % sum(
             1 for t in results["tanks"]["tanks"] if t.get("loops")))
     draw.draw_all(doc, results)
-    rhino_io.save_3dm_atomic(model, args.output, version=_version(args.model))
+    rhino_io.save_3dm_atomic(model, args.output,
+                             version=rhino_io.rhino_version(args.model))
     if args.results:
         write_output(args.results, to_json(results), what="--results")
     print("trihydro: drew %s into %s" % ("; ".join(said) or "nothing", args.output),
           file=sys.stderr)
-
-
-def _version(path):
-    """The Rhino version of the .3dm at ``path`` (rhino3dm's archive version 50 is Rhino 5),
-    for a drawn copy that opens where the model opened; 8 (the newest rhino3dm writes) for
-    one it cannot tell or write, with a note."""
-    import rhino3dm
-    archive = int(rhino3dm.File3dm.ReadArchiveVersion(path))
-    version = archive // 10 if archive >= 10 else archive
-    if 2 <= version <= 8:
-        return version
-    note(None, "%s: archive version %d: the drawn copy is written as a Rhino 8 file"
-         % (path, archive))
-    return 8
 
 
 def cmd_run(args):

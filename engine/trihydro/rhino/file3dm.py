@@ -549,6 +549,19 @@ class File3dmDocument(Document):
 
 
 
+def rhino_version(path):
+    """The Rhino version of the .3dm at ``path`` (rhino3dm's archive version 50 is Rhino
+    5), for a copy that opens where the model opened; 8 (the newest rhino3dm writes) for
+    one it cannot tell or write, with a note."""
+    archive = int(_rhino3dm().File3dm.ReadArchiveVersion(os.fspath(path)))
+    version = archive // 10 if archive >= 10 else archive
+    if 2 <= version <= 8:
+        return version
+    note(None, "%s: archive version %d: the drawn copy is written as a Rhino 8 file"
+         % (path, archive))
+    return 8
+
+
 def save_3dm_atomic(model, path, version=8, what="-o"):
     """Write a File3dm to ``path`` through :func:`trihydro.fileio.output_file`.
 
