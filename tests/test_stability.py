@@ -734,3 +734,14 @@ def test_an_open_boat_that_floods_before_30_deg_fails_the_checks_beyond():
     assert short.summary["floods_at_end"] is False
     with pytest.raises(TrihydroError, match="extend the heels"):
         evaluate(None, short.curve())
+
+
+def test_cross_curves_get_no_note_on_a_coarse_heel_step():
+    # KN at the usual heels (15 deg apart beyond 60) is read at its points, never for
+    # criteria: the note on a step too coarse for criteria belonged to GZ curves only (a
+    # booklet printed it for its KN table).
+    box = make_body(shapes.box(10.0, 4.0, 3.0))
+    kn = kn_curves(box, [30.0], [0.0, 30.0, 60.0, 75.0, 90.0])
+    assert not any("heels computed are up to" in n for n in kn.notes), kn.notes
+    gz = gz_curve_mass(box, 30.0, (5.0, 0.0, 1.0), [0.0, 30.0, 60.0, 75.0, 90.0])
+    assert any("heels computed are up to" in n for n in gz.notes)

@@ -471,7 +471,8 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     gm_slope : bool
         Compare GM with the exact slopes of the curve beside the equilibrium (two more
         solves; a note at a kink). The cross curves leave it out: G on the baseline has
-        no GM to report, and no heel grid changes a KN value.
+        no GM to report, and no heel grid changes a KN value (nor do they get the note
+        on a heel step too coarse for criteria: none are read off them).
     open_edges : {"error", "end"}
         A hull with open edges (an open boat's rim) whose edges reach the water at some
         heel: "error" refuses that heel (``TrihydroError``); "end" ends the curve there,
@@ -623,7 +624,7 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     # The areas are trapezoids on the computed points and GZ max, θv are read off them: a
     # step over 5 deg where criteria look (to 90 deg) is too coarse for their verdicts.
     crit = h_pos[h_pos <= 90.0 + 1e-9]
-    if len(crit) >= 2 and float(np.diff(crit).max()) > MAX_CRITERIA_STEP:
+    if gm_slope and len(crit) >= 2 and float(np.diff(crit).max()) > MAX_CRITERIA_STEP:
         k = int(np.argmax(np.diff(crit)))
         note(notes, "the heels computed are up to %g deg apart (%g to %g deg): the areas "
              "under GZ (trapezoids on the computed points), GZ max and the angles read off "
