@@ -662,3 +662,33 @@ def test_the_xlsx_booklet_writes_round_off_as_zero_as_every_output_does(tmp_path
             for c in row if isinstance(c.value, float)
             and (0.0 < abs(c.value) < 1e-12 or math.copysign(1.0, c.value) < 0 == c.value)]
     assert tiny == []
+
+
+def test_an_open_boat_s_booklet_ends_its_curves_at_the_rim(tmp_path):
+    # An open 40 x 10 x 6 m box (no deck) at T = 3 m: its rim goes under at
+    # atan((6 - 3)/5) = 31 deg upright-wall-sided; the booklet's KN table stopped it
+    # with an open-edge error at 35 deg. Its GZ curve ends at the rim, its KN cells
+    # beyond are empty, its criteria judged (those past the rim fail).
+    import math as m
+    from conftest import make_body
+    from trihydro.geometry.shapes import box
+    from trihydro.report.booklet import BookletOptions, build_booklet
+    v, f = box(40.0, 10.0, 6.0)
+    f = f[~np.all(v[f][:, :, 2] == 6.0, axis=1)]
+    p = tmp_path / "open.toml"
+    p.write_text('[meta]\nname = "A"\n[lightship]\nmass = 1230\ncog = [20.0, 0.0, 3.2]\n')
+    opt = BookletOptions(heels=tuple(float(h) for h in range(0, 61, 5)), kn_masses=(1230.0,),
+                         lkg_displacements=(1230.0,), lkg_tol=0.05, drafts=(3.0,),
+                         figures=False)
+    bk = build_booklet(make_body((v, f), name="open"), [str(p)], opt)
+    c = bk.conditions[0]
+    rim = m.degrees(m.atan(3.0 / 5.0))
+    assert abs(c.gz.summary["theta_f"] - rim) <= 1e-9
+    assert c.gz.summary["theta_f_point"] == 'open edges of "open"'
+    kn = next(t for t in bk.tables() if t["id"] == "kn")["rows"][0]
+    assert kn["kn_30"] is not None and kn["kn_40"] is None and kn["kn_90"] is None
+    crit = {r["id"]: r["verdict"] for r in
+            next(t for t in c.tables if t["id"].endswith("_criteria"))["rows"]}
+    assert crit["area_0_30"] == "pass"
+    assert all(crit[k] in ("pass", "FAIL") for k in ("area_0_40", "area_30_40", "gz_30",
+                                                    "angle_gz_max", "gm0")), crit

@@ -745,3 +745,17 @@ def test_cross_curves_get_no_note_on_a_coarse_heel_step():
     assert not any("heels computed are up to" in n for n in kn.notes), kn.notes
     gz = gz_curve_mass(box, 30.0, (5.0, 0.0, 1.0), [0.0, 30.0, 60.0, 75.0, 90.0])
     assert any("heels computed are up to" in n for n in gz.notes)
+
+
+def test_an_open_boat_s_cross_curves_stop_at_its_rim():
+    # Each displacement's KN ends where its rim reaches the water: NaN beyond (printed
+    # "-"), the points stop; with open_edges="error" (the default) the heel is refused.
+    masses, heels = [20.0, 30.0, 40.0], np.arange(0.0, 61.0, 10.0)
+    with pytest.raises(TrihydroError, match="open edges are under the waterline"):
+        kn_curves(_open_boat(), masses, heels)
+    kn = kn_curves(_open_boat(), masses, heels, open_edges="end")
+    for i, mass in enumerate(masses):
+        rim = math.degrees(math.atan(1.0 / (2.0 * mass / RHO / 40.0)))
+        ok = heels <= rim
+        assert np.all(np.isfinite(kn.kn[i][ok])) and np.all(np.isnan(kn.kn[i][~ok]))
+        assert [p.heel for p in kn.points[i]] == heels[ok].tolist()

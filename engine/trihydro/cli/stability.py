@@ -7,6 +7,7 @@ loading condition.
 """
 from __future__ import annotations
 
+import math
 import sys
 
 from ..constants import DEFAULT_HEEL_TEXT
@@ -321,7 +322,8 @@ def cmd_kn(args):
     if args.lcg is not None:
         _check_lcg(body, args.lcg, getattr(args, "allow_outside_cog", False))
     res = kn_curves(body, masses, heels, rho=args.rho, lcg=args.lcg, x_ref=args.x_ref,
-                    progress=_progress("masses") if len(masses) > 1 else None)
+                    progress=_progress("masses") if len(masses) > 1 else None,
+                    open_edges="end")
     units = {"displacement": "t", "lcg": "m"}
     wide, keys = [], ["displacement", "lcg"]
     for j, h in enumerate(res.heels):
@@ -331,7 +333,8 @@ def cmd_kn(args):
     for i, m in enumerate(res.masses):
         r = {"displacement": float(m), "lcg": float(res.lcg[i])}
         for j, h in enumerate(res.heels):
-            r["kn_%g" % h] = float(res.kn[i, j])
+            v = float(res.kn[i, j])
+            r["kn_%g" % h] = v if math.isfinite(v) else None    # past an open boat's rim
         wide.append(r)
     long_rows = []
     for i, m in enumerate(res.masses):

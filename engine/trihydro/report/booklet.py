@@ -476,13 +476,15 @@ def _build_booklet(body, loadings, opt, title, tick):
     disps = [c.equilibrium.displacement for c in conds]
     masses = list(opt.kn_masses) if opt.kn_masses else [
         _round_mass(v) for v in np.linspace(0.8 * min(disps), 1.2 * max(disps), 5)]
-    kn = kn_curves(body, masses, list(opt.kn_heels), rho=opt.rho, x_ref=x_ref)
+    kn = kn_curves(body, masses, list(opt.kn_heels), rho=opt.rho, x_ref=x_ref,
+                   open_edges="end")
     tick()
     kn_rows = []
     for i, m in enumerate(kn.masses):
         r = {"displacement": float(m), "lcg": float(kn.lcg[i])}
         for j, hh in enumerate(kn.heels):
-            r["kn_%g" % hh] = float(kn.kn[i, j])
+            v = float(kn.kn[i, j])
+            r["kn_%g" % hh] = v if math.isfinite(v) else None     # past an open rim
         kn_rows.append(r)
     kn_t = table("kn", "KN cross curves (free trim, G on the baseline at the upright LCB)",
                  [("displacement", "Δ", "t"), ("lcg", "LCG", "m")]

@@ -23,7 +23,9 @@ class KNResult:
 
     G is at the baseline, K = (lcg[i], 0, 0), so KN = GZ; ``lcg[i]`` defaults to the LCB
     of the upright, level floating condition at that mass. ``trim`` and ``draft`` are the
-    free-trim attitude at each point; ``points[i][j]`` the full :class:`GZPoint`.
+    free-trim attitude at each point; ``points[i][j]`` the full :class:`GZPoint`. Where an
+    open boat's curve ended at its rim (``open_edges="end"``) the values beyond are NaN
+    and ``points[i]`` stops there.
     """
 
     masses: np.ndarray
@@ -57,7 +59,7 @@ def upright_lcb(body, mass, rho=RHO_SEA):
 
 
 def kn_curves(body, masses, heels, rho=RHO_SEA, lcg=None, x_ref=None, tol_force=TOL_FORCE,
-              tol_lever=TOL_LEVER, progress=None):
+              tol_lever=TOL_LEVER, progress=None, open_edges="error"):
     """KN cross curves over masses (t) and heels (deg), free trim, G at the baseline.
 
     Parameters
@@ -70,6 +72,9 @@ def kn_curves(body, masses, heels, rho=RHO_SEA, lcg=None, x_ref=None, tol_force=
         x of G (m) for every mass; default the upright LCB of each mass (trim stays small).
     progress : callable, optional
         As in :func:`gz_curve`, wrapped around the masses.
+    open_edges : {"error", "end"}
+        As in :func:`gz_curve`: "end" ends each mass's curve where an open boat's rim
+        reaches the water; its KN (and trim, draft) beyond are NaN, its ``points`` stop.
 
     Returns
     -------
@@ -90,15 +95,22 @@ def kn_curves(body, masses, heels, rho=RHO_SEA, lcg=None, x_ref=None, tol_force=
         xg = upright_lcb(body, float(m[i]), rho) if lcg is None else float(lcg)
         res = gz_curve(body, FixedWeight(float(m[i]), [xg, 0.0, 0.0]), heels, rho=rho,
                        x_ref=x_ref, deck_edge=None, tol_force=tol_force, tol_lever=tol_lever,
-                       gm_slope=False)
-        rows.append(res.points)
+                       gm_slope=False, open_edges=open_edges)
+        # The asked heels only (a curve that ends at a rim has its end as a point too).
+        rows.append([p for p in res.points if p.heel in set(heels.tolist())])
         lcgs.append(xg)
         notes.extend(n for n in res.notes if n not in notes)
         if bar is not None:
             bar.update(1)
     if bar is not None:
         bar.close()
-    return KNResult(masses=m, heels=heels, kn=np.array([[p.kn for p in r] for r in rows]),
-                    trim=np.array([[p.trim for p in r] for r in rows]),
-                    draft=np.array([[p.draft for p in r] for r in rows]),
+    def grid(q):
+        out = np.full((len(rows), len(heels)), np.nan)
+        for i, r in enumerate(rows):
+            at = {p.heel: getattr(p, q) for p in r}
+            out[i] = [at.get(float(h), np.nan) for h in heels]
+        return out
+
+    return KNResult(masses=m, heels=heels, kn=grid("kn"), trim=grid("trim"),
+                    draft=grid("draft"),
                     lcg=np.array(lcgs), points=rows, rho=float(rho), notes=notes)
