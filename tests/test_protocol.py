@@ -420,3 +420,27 @@ def test_requests_are_held_to_the_solves_budget(payload):
     assert env["ok"] is False and env["error"].startswith(
         "request 'damage': 2 cases × 13 solves (the heels of the residual curve, the "
         "equilibrium, the stages): 26 solves")
+
+
+def test_an_open_boat_s_curve_is_judged_alike_by_th_gz_and_th_criteria():
+    # TH Criteria judges TH GZ's curve (rhino.convert.criteria_request): an open boat's
+    # curve ends at its rim, so its checks at 30 deg fail in both; TH Criteria had no way
+    # to say so (floods_at_end was refused as a curve key) and asked for more heels.
+    import numpy as np
+    from trihydro.rhino.convert import criteria_request
+    v, f = shapes.box(10.0, 4.0, 2.0)
+    f = f[~np.all(v[f][:, :, 2] == 2.0, axis=1)]
+    body = Body([Component("boat", "hull", v, f)])
+    gz = unwrap(handle({"command": "gz", "mass": 40.0, "cog": [5.0, 0.0, 0.8],
+                        "heels": [float(h) for h in range(0, 91)], "weather": "none"},
+                       body=body))
+    assert gz["summary"]["floods_at_end"] is True and gz["passed"] is False
+    req = criteria_request(gz, None, None, "none")
+    assert req["curve"]["floods_at_end"] is True
+    cr = unwrap(handle(req, body=body))
+    rows = {r["id"]: (r["actual"], r["passed"]) for r in cr["criteria"]}
+    assert rows == {r["id"]: (r["actual"], r["passed"]) for r in gz["criteria"]}
+    assert rows["area_0_30"] == (None, False) and rows["gz_30"] == (None, False)
+    bad = dict(req, curve=dict(req["curve"], floods_at_end="yes"))
+    with pytest.raises(TrihydroError, match="floods_at_end must be true or false"):
+        unwrap(handle(bad, body=body))

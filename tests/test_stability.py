@@ -702,16 +702,21 @@ def test_an_open_boat_s_curve_ends_where_its_rim_reaches_the_water():
     assert abs(s["area_40_theta_f"] - s["area_theta_f"]) <= 1e-15
 
 
-def test_an_open_boat_listed_past_its_rim_is_still_an_error():
-    # G 0.5 m to starboard lists it 28 deg, past the rim's 15 deg: it floods at its list.
-    heels = np.arange(0.0, 61.0, 5.0)
-    with pytest.raises(TrihydroError, match="open edges are under the waterline"):
-        gz_curve_mass(_open_boat(), 60.0, (5.0, -0.5, 0.8), heels, open_edges="end")
-    # 1.5 m: no list within the heels (it capsizes); the curve still ends at the rim.
-    r = gz_curve_mass(_open_boat(), 60.0, (5.0, -1.5, 0.8), heels, open_edges="end")
-    assert r.summary["list_angle"] == 0.0 and r.summary["theta_f_point"] == 'open edges of "boat"'
+def test_an_open_boat_listed_past_its_rim_floods_whatever_the_heels():
+    # G 0.5 m to starboard lists it 28 deg, past the rim's 15 deg: it floods before it
+    # comes to rest, one error on every grid (it had blamed the farthest heel, or with
+    # heels short of the list reported a 0 deg "equilibrium" and its GM).
+    for heels in (np.arange(0.0, 61.0, 5.0), np.arange(0.0, 21.0, 1.0),
+                  np.arange(-40.0, 41.0, 5.0)):
+        with pytest.raises(TrihydroError, match=r'^the open edges of "boat" reach the water '
+                                                r'at heel 15\.\d+ deg \(starboard down\), '
+                                                r'before the body comes to rest at its list '
+                                                r'to starboard \(') as err:
+            gz_curve_mass(_open_boat(), 60.0, (5.0, -0.5, 0.8), heels, open_edges="end")
+        assert "floods over them" in str(err.value)
     # 0.2 m: lists 13 deg, and the curve ends at the rim, 15 deg.
-    r = gz_curve_mass(_open_boat(), 60.0, (5.0, -0.2, 0.8), heels, open_edges="end")
+    r = gz_curve_mass(_open_boat(), 60.0, (5.0, -0.2, 0.8), np.arange(0.0, 61.0, 5.0),
+                      open_edges="end")
     assert 12.9 < r.summary["list_angle"] < r.summary["theta_f"] == r.heel[-1] < 15.1
 
 

@@ -284,7 +284,8 @@ def criteria_request(gz, rules=None, loading=None, weather=None, have_body=False
     s = gz.get("summary") or {}
     curve = dict(gz["curve"], gm0=s.get("gm0"), theta_f=s.get("theta_f"),
                  theta_d=s.get("theta_d"), displacement=s.get("displacement"),
-                 list_angle=s.get("list_angle") or 0.0, side=gz.get("side", 1))
+                 list_angle=s.get("list_angle") or 0.0, side=gz.get("side", 1),
+                 floods_at_end=bool(s.get("floods_at_end")))
     req = {"command": "criteria", "curve": curve, "rules": rules, "weather": weather}
     if gz.get("weather_defaults") is not None:
         req["weather_defaults"] = gz["weather_defaults"]

@@ -437,7 +437,8 @@ def _criteria(req):
         heel, gz = [h for h, _ in pairs], [g for _, g in pairs]
     curve = GZCurve(heel, gz, gm0=c.get("gm0"), theta_f=c.get("theta_f"),
                     theta_d=c.get("theta_d"), displacement=c.get("displacement"),
-                    list_angle=abs(_number(dict(c, command="criteria"), "list_angle", 0.0)))
+                    list_angle=abs(_number(dict(c, command="criteria"), "list_angle", 0.0)),
+                    floods_at_end=bool(c.get("floods_at_end")))
     out, winput = {"notes": []}, None
     src = req.get("weather")
     wd = req.get("weather_defaults")

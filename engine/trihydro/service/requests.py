@@ -40,7 +40,7 @@ REQUEST_KEYS = {
 CURVE_CRITERIA_KEYS = ("curve", "rules", "weather", "weather_defaults", "wind")
 #: The keys of a finished curve (a criteria request's "curve").
 CURVE_KEYS = ("heel", "gz", "gm0", "theta_f", "theta_d", "displacement", "list_angle",
-              "side")
+              "side", "floods_at_end")
 #: The numbers of a curve's condition (a criteria request's "weather_defaults").
 WEATHER_DEFAULT_NUMBERS = ("length_wl", "breadth", "draft", "block_coefficient",
                            "displacement", "gm", "kg")
@@ -202,6 +202,8 @@ def check_fields(req):
                 continue
             if k in ("heel", "gz"):
                 check_value(v, "numbers", where, "curve." + k)
+            elif k == "floods_at_end":
+                check_value(v, "bool", where, "curve." + k)
             elif k == "side":
                 if v not in (-1, 1) or isinstance(v, bool):
                     raise TrihydroError("%s: curve.side must be 1 or -1 (the side of the "

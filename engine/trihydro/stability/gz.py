@@ -576,7 +576,8 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
                      "it" if areas_from == "equilibrium" else "0 deg"))
     rims = {}
     if open_edges == "end":
-        rims = end_at_open_edges(sw, sols, theta, list_angle or 0.0, notes)
+        rims = end_at_open_edges(sw, sols, theta, list_angle if listed else 0.0, notes,
+                                 side if listed else None)
         for t, _ in rims.values():
             wanted.add(t)
         all_heels = unique_sorted(np.array(sorted(sols)))

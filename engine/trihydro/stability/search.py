@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ..errors import ConvergenceError, note
+from ..errors import ConvergenceError, TrihydroError, note
 from .equilibrium import gm_matrix, virtual_rise
 from .openings import immersion_angle
 from .rootfind import illinois
@@ -205,7 +205,7 @@ def vanishing_angle(sw, sols, side, theta, linear, start=0.0):
     return None
 
 
-def end_at_open_edges(sw, sols, theta, keep, notes):
+def end_at_open_edges(sw, sols, theta, keep, notes, list_side=None):
     """End each side of the curve at the heel where the hull's open edges reach the water.
 
     On each side s (+1, −1), the first computed heel at which the lowest open-edge vertex
@@ -213,8 +213,10 @@ def end_at_open_edges(sw, sols, theta, keep, notes):
     solved on the curve (:func:`trihydro.stability.search.refine`, to a height in
     [0, 2·10⁻¹² L]: the rim on the water is dry, as a sill is), the heels beyond are
     dropped from ``sols`` and the root added. Nothing is done (the points' own check
-    then refuses the heels) for an unwelded mesh, open edges under water at 0°, or
-    at the equilibrium ``keep`` (a list). Returns {s: (heel, what)}.
+    then refuses the heels) for an unwelded mesh or open edges under water at 0°. A body
+    that lists to ``list_side`` and whose rim goes under on that side before its
+    equilibrium heel ``keep`` (None: not found) floods before it floats there: an error.
+    Both sides are decided before either is cut. Returns {s: (heel, what)}.
     """
     body = sw.body
     oe = body.open_edges
@@ -229,7 +231,7 @@ def end_at_open_edges(sw, sols, theta, keep, notes):
     def low(r):
         return float(r.state.plane.heights(P).min())
 
-    ends = {}
+    plan = {}
     for s in (1, -1):
         hs = sorted((h for h in sols if s * h >= 0.0), key=lambda h: s * h)
         m = [low(sols[h]) for h in hs]
@@ -238,27 +240,31 @@ def end_at_open_edges(sw, sols, theta, keep, notes):
         i = next((k for k, v in enumerate(m) if v < 0.0), None)
         if i is None:
             continue
-        if s * keep >= s * hs[i]:
-            return {}
         a, b = hs[i - 1], hs[i]
         t, r = a, sols[a]
         if m[i - 1] > tol:
             t, r = refine(sw, a, sols[a], b, sols[b], theta, lambda q: low(q) - tol, tol)
             if low(r) < 0.0:                # the bracket ran out first: its dry end
                 t, r = a, sols[a]
-        gone = hs[i:]
+        if s == list_side and (keep is None or s * keep >= s * t):
+            side = "starboard" if s > 0 else "port"
+            raise TrihydroError(
+                "the %s reach the water at heel %.4f deg (%s down), before the body comes "
+                "to rest at its list to %s (%s): it floods over them" % (
+                    what, t, side, side, "no equilibrium heel short of that" if keep is None
+                    else "the equilibrium heel %.4f deg is beyond" % keep))
+        plan[s] = (float(t), r, hs[i:])
+    for s, (t, r, gone) in plan.items():
         for h in gone:
             del sols[h]
         sols[t] = r
-        ends[s] = (float(t), what)
-        z = P[:, 2]
         note(notes, "the %s (z = %.4g to %.4g m) reach the water at heel %.4f deg (%s "
              "down): the body floods over them there, so the curve ends at that heel, "
              "taken as a downflooding angle (not computed: %s)"
-             % (what, z.min(), z.max(), t, "starboard" if s > 0 else "port",
+             % (what, P[:, 2].min(), P[:, 2].max(), t, "starboard" if s > 0 else "port",
                 "heel %g deg" % gone[0] if len(gone) == 1 else
                 "heels %g to %g deg" % (gone[0], gone[-1])))
-    return ends
+    return {s: (t, what) for s, (t, _, _) in plan.items()}
 
 
 def exact_immersion(sw, sols, theta, s, hm, angle, q):
