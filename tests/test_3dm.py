@@ -606,6 +606,9 @@ def test_the_document_resolution_is_read_by_every_loader(tmp_path):
     assert v == volume(plain)[0]
     assert ("trihydro: note: --resolution overrides the document text trihydro.resolution "
             "= coarse of coarse.3dm") in err
+    # The same sampling typed again overrides nothing: no note (findingsH H4).
+    v, err = volume(coarse, "--resolution", "coarse")
+    assert v == v_doc and "overrides" not in err
     # --max-triangles alone keeps the document's sampling.
     assert volume(coarse, "--max-triangles", "4000000")[0] == v_doc
     m.Strings["trihydro.resolution"] = "grainy"

@@ -148,7 +148,7 @@ def load_model(args):
             body = cached_load(load, args.model, **opts)
         args._body = body
         doc = (body.meta or {}).get("trihydro.resolution")
-        if given and doc is not None:
+        if given and doc is not None and not _same_resolution(opts["resolution"], doc):
             note(None, "%s overrides the document text trihydro.resolution = %s of %s"
                  % (" and ".join("--" + o.replace("_", "-") for o in given),
                     resolution_text(doc), body.source))
@@ -160,6 +160,17 @@ def load_model(args):
     # Round-off below 1e-12 of the body's size is printed as 0 in every output.
     set_snap_scale(float(np.max(body.hi - body.lo)), extents=(body.hi - body.lo).tolist())
     return body
+
+
+def _same_resolution(res, text):
+    """Whether the document's trihydro.resolution ``text`` asks for the sampling ``res``
+    (an override that changes nothing gets no note)."""
+    from ..nurbs.resolution import parse_resolution, resolution_text
+    try:
+        doc = parse_resolution(resolution_text(text))
+    except TrihydroError:
+        return False
+    return all(getattr(res, k) == getattr(doc, k) for k in type(res).__slots__)
 
 
 def document_rho(args, body):
