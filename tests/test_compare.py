@@ -536,3 +536,17 @@ def test_export_checks_its_options_before_any_work_and_writes_no_empty_block(
     assert "Upright Hydrostatics" not in text
     trim = [ln for ln in text.splitlines() if ln.startswith("Trim angle")][0]
     assert trim.split()[-2] == "0" and "-0 " not in trim + " "
+
+
+def test_exported_numbers_snap_round_off_as_every_output_does(tmp_path):
+    # The trimaran's GZ at 0 deg is -4.6e-15 m of round-off on a 102 m model: written as
+    # it came (%.17g), where every table, CSV and JSON prints 0.
+    import re
+    out = tmp_path / "ours.txt"
+    assert main(["-q", "export", os.path.join(ROOT, "samples", "trimaran.3dm"), "--as",
+                 "maxsurf", "--drafts", "2.5:4.5:0.5", "--mass", "1400", "--cog",
+                 "35.78,0,7.5", "-o", str(out)]) == 0
+    text = out.read_text()
+    gz = [ln for ln in text.splitlines() if ln.startswith("GZ m")][0]
+    assert gz.split()[2] == "0"
+    assert not re.search(r"e-1[0-9]\b", text)

@@ -15,14 +15,15 @@ import math
 
 import numpy as np
 
-from .output import csv_cell
+from .output import csv_cell, snap
 
 FORMATS = ("maxsurf", "orca3d", "csv")
 
 
-def _g(v):
-    # In full; never a negative zero (a trim of 0 by stern printed -0).
-    return "%.17g" % (v + 0.0)
+def _g(v, key=None):
+    # In full, round-off snapped to 0 as in every output (a GZ of -4.6e-15 m at 0 deg),
+    # never a negative zero (a trim of 0 by stern printed -0).
+    return "%.17g" % (snap(float(v), key) + 0.0)
 
 
 def hydro_rows(body, hs, x_ref):
