@@ -764,3 +764,12 @@ def test_an_open_boat_s_cross_curves_stop_at_its_rim():
         ok = heels <= rim
         assert np.all(np.isfinite(kn.kn[i][ok])) and np.all(np.isnan(kn.kn[i][~ok]))
         assert [p.heel for p in kn.points[i]] == heels[ok].tolist()
+
+
+def test_a_trim_fixed_at_a_capsized_equilibrium_is_refused():
+    # G 5 m high over a 2 m deep box: the free equilibrium floats upside down; its trim,
+    # held for an upright curve, gave drafts of hundreds of metres (findingsI F3).
+    box = make_body(shapes.box(10.0, 4.0, 2.0))
+    with pytest.raises(TrihydroError, match=r"^GZ at the equilibrium's trim \(--fixed-trim\): "
+                                            r"the free-floating equilibrium is capsized"):
+        gz_curve_mass(box, 30.0, (7.0, 0.5, 5.0), [0.0, 10.0], fixed_trim="equilibrium")

@@ -55,7 +55,7 @@ from ..hydro.kernel import check_open_edges
 from ..hydro.references import draft_marks, perpendiculars
 from .loads import FixedWeight
 from .openings import check_points, dry_deck_edge, immersion_angle, unique_sorted
-from .records import GZPoint, GZResult, describe_load
+from .records import GZPoint, GZResult, describe_load, is_capsized
 from .rootfind import illinois
 from .search import (SLOPE_STEP, end_at_open_edges, exact_immersion, gz_of, hermite,
                      list_heel, slope_at, upright_slope, vanishing_angle)
@@ -515,6 +515,14 @@ def gz_curve(body, load, heels, rho=RHO_SEA, fixed_trim=None, downflooding=None,
     elif isinstance(fixed_trim, str):
         eq = solve_equilibrium(body, load, rho=rho, x_ref=x_ref, tol_force=tol_force,
                                tol_lever=tol_lever)
+        if is_capsized(eq.heel, eq.trim):
+            # Its trim belongs to a state upside down or on end: held upright, it gives
+            # drafts of hundreds of metres.
+            raise TrihydroError(
+                "GZ at the equilibrium's trim (--fixed-trim): the free-floating equilibrium "
+                "is capsized (heel %.4f deg, trim %.4f deg), so it has no trim to hold for "
+                "an upright curve; give the trim in degrees (--fixed-trim DEG), or leave "
+                "the trim free" % (eq.heel, eq.trim))
         theta = math.radians(eq.trim)
         mode = "fixed at the equilibrium trim %.4f deg" % eq.trim
         # The upright offset at that trim is next to the equilibrium's.
