@@ -467,7 +467,9 @@ def register(sub):
     p = sub.add_parser(
         "gz", help="righting-lever (GZ) curve, free or fixed trim",
         description="GZ at each heel: sinkage and trim solved so that rho*V = mass and the "
-                    "trimming moment vanishes (or trim fixed). GZ > 0 rights the body; "
+                    "trimming moment vanishes (or trim fixed). GZ is signed in body axes: > 0 "
+                    "turns the body towards port, righting at a starboard heel (> 0) and "
+                    "heeling further at a port one; "
                     "KN = GZ + KG sin(heel) - TCG cos(heel).")
     add_model_arguments(p)
     add_mass_arguments(p)
