@@ -90,6 +90,27 @@ def test_stage_vanishing_angle_is_solved_on_the_exact_curve():
     assert np.allclose(got[0], got[1], atol=1e-6, rtol=0)
 
 
+def test_the_last_stage_is_the_lost_buoyancy_equilibrium_with_half_full_tanks():
+    # The damage barge's loading has half-full wing tanks (fsm: their fluids at the
+    # equilibrium's trim). The stages took them at the intact ship's trim, so the last
+    # stage of the engine-room case floated 0.025 m higher and 0.145 deg less by the
+    # stern than the lost-buoyancy equilibrium docs/damage.md says it is (findingsI F1).
+    import os
+    from conftest import ROOT
+    from trihydro import load
+    from trihydro.damage.cases import read_cases
+    model = load(os.path.join(ROOT, "samples", "damage_barge.json"))
+    cf = read_cases(os.path.join(ROOT, "samples", "damage", "barge_cases.toml"))
+    loading = os.path.join(ROOT, "samples", "damage", "barge_loading.toml")
+    for name in ("ER", "WB1P+HOLD1"):
+        case = next(c for c in cf.cases if c.name == name)
+        r = damage.solve(model, loading, case, method="added-weight", stages=3,
+                         openings=cf.openings)
+        lb, aw = r["equilibrium_lost_buoyancy"], r["equilibrium"]
+        assert abs(aw["draft"] - lb["draft"]) <= 1e-7, name
+        assert abs(aw["heel"] - lb["heel"]) <= 1e-6 and abs(aw["trim"] - lb["trim"]) <= 1e-6
+
+
 def test_the_heel_limit_splits_the_stages(solved):
     heels = [abs(s["equilibrium"]["heel"]) for s in solved["stages"]]
     limit = 0.5 * (heels[1] + heels[2])

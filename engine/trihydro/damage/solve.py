@@ -103,15 +103,23 @@ class _Source:
         return {t.name: (t.mass, t.upright.cog.copy()) for t in self.loading.tanks
                 if t.mass > 0}
 
-    def load(self, body, without=()):
-        """The solver's load on ``body`` with the tanks ``without`` emptied."""
+    def load(self, body, without=(), trim=None):
+        """The solver's load on ``body`` with the tanks ``without`` emptied; ``trim``
+        (deg): the fsm method's fluids taken at that trim instead of its own rule."""
         if not self.is_condition:
             return self.loading
         from ..loading.resolve import Loading
         ld = self.loading
         lc = _condition_without(ld, set(without)) if without else ld.condition
-        res = Loading(lc, body, ld.method, ld.nominally_full, fsm_trim=ld.fsm_trim)
+        res = Loading(lc, body, ld.method, ld.nominally_full,
+                      fsm_trim=ld.fsm_trim if trim is None else float(trim))
         return res.load(rho=RHO_SEA)
+
+    def fsm_at_equilibrium(self):
+        """Whether the fsm method takes the fluids at the trim of the equilibrium itself
+        (then a load with more weights on it needs its own fixed point)."""
+        return (self.is_condition and self.loading.method == "fsm"
+                and self.loading.fsm_trim == "equilibrium")
 
 
 # ---------------------------------------------------------------------------------------

@@ -166,21 +166,25 @@ def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap,
     stage judged on its own curve (``criteria``, ``passed``, ``s_intermediate``)."""
     if not flooded:
         return []
-    base = src.load(body, without=lost)
+    # With fsm at the equilibrium, each stage takes its own (_stage_equilibrium).
+    base = None if src.fsm_at_equilibrium() else src.load(body, without=lost)
     tanks = [(_as_tank(c, mu, rho), f["wet_volume"]) for (c, mu), f in
              zip(flooded, res["flooded"])]
     out = []
     prev = intact.plane.normal
     deck = dry_deck_edge(body, intact.plane)        # the intact curve's rule (solve.py)
+    trim = intact.trim
     for i in range(1, n + 1):
         f = i / n
-        load = StageLoad(base, [(t, f * v) for t, v in tanks],
-                         [(contents[t][0] * (1 - f), contents[t][1]) for t in lost])
         row = {"stage": i, "fraction": f, "floodwater_mass": f * final_mass,
                "cargo_remaining": sum(contents[t][0] * (1 - f) for t in lost)}
+
+        def stage_load(stage_base):
+            return StageLoad(stage_base, [(t, f * v) for t, v in tanks],
+                             [(contents[t][0] * (1 - f), contents[t][1]) for t in lost])
         try:
-            eq = solve_equilibrium(body, load, rho=rho, x_ref=x_ref, normal0=prev,
-                                   tol_lever=TOL_LEVER, ap=x_ap, fp=x_fp)
+            load, eq = _stage_equilibrium(body, src, lost, base, stage_load, trim, rho,
+                                          x_ref, prev, x_ap, x_fp)
         except (ConvergenceError, TrihydroError) as exc:
             row["status"] = "no equilibrium"
             if judge is not None:
@@ -198,7 +202,7 @@ def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap,
                  % (i, n, eq.heel, eq.trim))
             out.append(row)
             break
-        prev = eq.plane.normal
+        prev, trim = eq.plane.normal, eq.trim
         row["status"] = "floats"
         row["equilibrium"] = _equilibrium_dict(eq, x_ap, x_fp)
         row["gm"] = eq.gmt
@@ -212,6 +216,31 @@ def _stages(body, src, flooded, lost, contents, n, final_mass, rho, x_ref, x_ap,
             _judge_stage(row, eq, judge, deck)
         out.append(row)
     return out
+
+
+def _stage_equilibrium(body, src, lost, base, stage_load, trim, rho, x_ref, prev, x_ap,
+                       x_fp, tol=1e-7, max_pass=20):
+    """(load, equilibrium) of one stage. With the fsm method taking the fluids at the
+    equilibrium's own trim, the intact tanks' fluids are taken at the trim the stage
+    floats at (fixed-point passes from ``trim``, to ``tol`` deg, as the loading's own
+    rule does for the ship without floodwater), so that the last stage is the
+    lost-buoyancy equilibrium; otherwise the ``base`` load as it is."""
+    def solve(load):
+        return solve_equilibrium(body, load, rho=rho, x_ref=x_ref, normal0=prev,
+                                 tol_lever=TOL_LEVER, ap=x_ap, fp=x_fp)
+    if not src.fsm_at_equilibrium():
+        load = stage_load(base)
+        return load, solve(load)
+    for _ in range(max_pass):
+        load = stage_load(src.load(body, without=lost, trim=trim))
+        eq = solve(load)
+        if abs(eq.trim - trim) <= tol:
+            return load, eq
+        trim = eq.trim
+    raise ConvergenceError("the trim at which the tanks' free surfaces are taken (fsm at "
+                           "the equilibrium) did not settle in %d passes (last %.9g deg); "
+                           "set [fluids] fsm_trim = \"level\" or a trim, or use the shift "
+                           "method" % (max_pass, eq.trim))
 
 
 def _judge_stage(row, eq, judge, deck):
