@@ -779,3 +779,24 @@ def test_a_range_cut_short_by_the_heels_gets_a_note():
             in r.stderr)
     r = run("damage", SAMPLE, "--loading", LOADING, "--cases", CASES, "--case", "ER")
     assert r.returncode == 0 and "still positive" not in r.stderr, r.stderr
+
+
+def test_a_deck_awash_and_each_note_s_case_are_said(caplog):
+    # The damage barge's engine room flooded puts the aft deck 2.3 m under water: no word
+    # had said so (T AP 10.3 m on an 8 m deep barge); and the log's notes of several
+    # cases did not say which case each was about.
+    import logging
+    from trihydro import load
+    from trihydro.damage.cases import read_cases
+    caplog.set_level(logging.WARNING, logger="trihydro")
+    model = load(os.path.join(ROOT, "samples", "damage_barge.json"))
+    cf = read_cases(os.path.join(ROOT, "samples", "damage", "barge_cases.toml"))
+    case = next(c for c in cf.cases if c.name == "ER")
+    r = damage.solve(model, os.path.join(ROOT, "samples", "damage", "barge_loading.toml"),
+                     case, openings=cf.openings)
+    assert r["deck_edge_height"] < -2.0
+    mine = [n for n in r["notes"] if n.startswith("the deck edge is under water at the "
+                                                  "damaged equilibrium (%.3f m at x = 0 m"
+                                                  % r["deck_edge_height"])]
+    assert len(mine) == 1
+    assert 'damage case "ER": ' + mine[0] in caplog.messages

@@ -36,7 +36,9 @@ def test_said_once_where_the_waterplane_lies_in_the_compartment_top(caplog):
     mine = [n for n in r["notes"] if "is not the slope of its GZ curve" in n]
     assert len(mine) == 1 and not any("kink" in n for n in r["notes"])
     logged = [m for m in caplog.messages if "slope" in m or "kink" in m]
-    assert logged == mine                        # once on the log too, not per stage
+    # Once on the log too, not per stage, naming its case (the result's own notes are
+    # the case's already).
+    assert logged == ['damage case "%s": %s' % (CASE["name"], m) for m in mine]
     # Hydrostatic GM counts the whole top of C out of the waterplane:
     # KB + (I_hull − I_C)/V − KG = 1.2 + (5000 − 833.3)/1200 − 3.
     gm = 1.2 + (60 * 10 ** 3 / 12 - 10 * 10 ** 3 / 12) / 1200 - KG

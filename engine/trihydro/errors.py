@@ -68,6 +68,28 @@ def muted(containing=None):
         log.removeFilter(f)
 
 
+class _Prefix(logging.Filter):
+    def __init__(self, text):
+        super().__init__()
+        self.text = text
+
+    def filter(self, record):
+        record.msg, record.args = self.text + record.getMessage(), ()
+        return True
+
+
+@contextlib.contextmanager
+def prefixed(text):
+    """Begin every note logged for a while with ``text`` (which case of several a note
+    is about, e.g. ``damage case "ER": ``); the objects' own ``notes`` keep them bare."""
+    f = _Prefix(text)
+    log.addFilter(f)
+    try:
+        yield
+    finally:
+        log.removeFilter(f)
+
+
 class _Grab(logging.Handler):
     def __init__(self, into):
         logging.Handler.__init__(self)

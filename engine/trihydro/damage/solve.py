@@ -31,7 +31,7 @@ import os
 
 import numpy as np
 
-from ..errors import ConvergenceError, TrihydroError, note
+from ..errors import ConvergenceError, TrihydroError, note, prefixed
 from ..constants import RHO_SEA
 from ..hydro.body import Body
 from ..hydro.kernel import wet_state
@@ -246,9 +246,10 @@ def solve(body, loading, case, criteria=None, method="lost-buoyancy", stages=5, 
     results = []
     for j in range(width):
         mus = [c[min(j, len(c) - 1)] for c in cands]
-        results.append(_solve_one(body, src, case, names, mus, criteria, method, stages,
-                                  heels, ops, rho, x_ref, x_ap, x_fp, intact, list(notes),
-                                  stage_gz, heeling))
+        with prefixed('damage case "%s": ' % case.name):
+            results.append(_solve_one(body, src, case, names, mus, criteria, method,
+                                      stages, heels, ops, rho, x_ref, x_ap, x_fp, intact,
+                                      list(notes), stage_gz, heeling))
     res = results[0]
     if len(results) > 1:
         res = min(results, key=_severity)
@@ -410,6 +411,11 @@ def _solve_one(body, src, case, names, mus, criteria, method, stages, heels, ops
     # The deck edge at the damaged equilibrium itself.
     res["deck_edge_height"] = float(plane.heights(deck).min()) if len(deck) else None
     deck_dry = res["deck_edge_height"] is None or res["deck_edge_height"] >= 0
+    if not deck_dry:
+        low = deck[int(np.argmin(plane.heights(deck)))]
+        note(notes, "the deck edge is under water at the damaged equilibrium (%.3f m at x = "
+             "%.4g m, y = %.4g m): the deck is awash there, and water over it is not in "
+             "the computation" % (res["deck_edge_height"], low[0], low[1]))
     res["gz"] = {"side": "starboard" if side > 0 else "port", "points": gzp,
                  "theta_e": te, "theta_f": theta_f, "theta_d": s.get("theta_d"),
                  "gm0": s.get("gm0"), "gm_slope": s.get("gm0_slope"),

@@ -138,8 +138,9 @@ def case_report(res, condition, index, table):
                 "unit": "deg"},
                {"quantity": "θf (first opening to progressive flooding)",
                 "value": gz.get("theta_f"), "unit": "deg"},
-               {"quantity": "range of positive GZ beyond θe", "value": gz.get("range"),
-                "unit": "deg"},
+               {"quantity": "range of positive GZ beyond θe (to θv, or to the last heel "
+                            "when GZ is still positive there; the criteria stop at θf)",
+                "value": gz.get("range"), "unit": "deg"},
                {"quantity": "GZmax beyond θe (at %s°)" % ("–" if at is None else "%.1f" % at),
                 "value": gmax, "unit": "m"},
                {"quantity": "area under GZ over the range", "value": gz.get("area"),
@@ -266,7 +267,7 @@ def summary_table(reports, table):
          ("flooded", "flooded spaces", ""), ("flooded_volume", "Σ μ·V", "m³"),
          ("draft", "T mid", "m"), ("heel", "heel", "deg"), ("trim", "trim", "deg"),
          ("draft_ap", "T AP", "m"), ("draft_fp", "T FP", "m"), ("gm", "GM_T", "m"),
-         ("gz_max", "GZmax", "m"), ("range", "range to θv", "deg"), ("s", "s", "-"),
+         ("gz_max", "GZmax", "m"), ("range", "range of GZ > 0 (to θv or the last heel)", "deg"), ("s", "s", "-"),
          ("stages", "stages", ""), ("verdict", "criteria", "")],
         [r.summary for r in reports])
 
