@@ -271,6 +271,23 @@ def test_hydrostatics_of_one_hull_says_nothing_of_other_hulls(wigley_stl):
     assert len(row["hulls"]) == 1 and row["coefficient_notes"] == []
 
 
+def test_a_hull_s_coefficient_above_one_is_said_as_the_overall_ones_are():
+    # The trimaran's amas just touch the water at 2.6 m: an ama's Cp is 1.34 (its mid
+    # section smaller than its mean section), with no note where an overall one has one.
+    row = json.loads(run("hydrostatics", os.path.join(ROOT, "samples", "trimaran.3dm"),
+                         "--draft", "2.6", "--format", "json").stdout)["rows"][0]
+    ama = next(h for h in row["hulls"] if h["name"] == "Ama port")
+    assert ama["cp"] > 1.3
+    said = [n for n in row["coefficient_notes"] if n.startswith('hull "Ama port": Cp = ')]
+    assert said == ['hull "Ama port": Cp = %.4g > 1 at draft 2.6 m has no meaning as a '
+                    "fullness: its section at its mid-length (Ax = %.4g m2) is smaller than "
+                    "its mean section V/LWL (%.4g m2)"
+                    % (ama["cp"], ama["midship_area"], ama["volume"] / ama["lwl"])]
+    main_hull = next(h for h in row["hulls"] if h["name"] == "Main hull")
+    assert not any(n.startswith('hull "Main hull"') for n in row["coefficient_notes"])
+    assert all(main_hull[k] < 1 for k in ("cb", "cm", "cp", "cwp"))
+
+
 def test_the_service_reports_the_same_coefficients_per_hull(tmp_path):
     """What the plugin and TH Hydrostatics get: the command line's per-hull records."""
     from trihydro.io.loaders import load

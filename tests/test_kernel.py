@@ -301,7 +301,15 @@ def test_a_catamaran_meshed_as_one_component_has_the_two_components_coefficients
         assert r1["cb_criteria"] == pytest.approx(r0["cb_criteria"], rel=1e-11)
         assert r0["cb_criteria_from"] == 'hull "port"'
         assert r1["cb_criteria_from"] == 'hull "cat:0"'
-        assert r1["coefficient_notes"] == r0["coefficient_notes"]
+        # The same notes, each hull's under its name in each model.
+        names = {'hull "%s"' % h1["name"]: 'hull "%s"' % h0["name"]
+                 for h0, h1 in zip(r0["hulls"], r1["hulls"])}
+        same = []
+        for n in r1["coefficient_notes"]:
+            for a, b in names.items():
+                n = n.replace(a, b)
+            same.append(n)
+        assert same == r0["coefficient_notes"]
         assert r1["coefficient_notes"][0].startswith("2 hulls in the water")
 
 

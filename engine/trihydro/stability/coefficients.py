@@ -265,6 +265,21 @@ def overall_coefficient_notes(row, hulls, body=None):
                "cwp": "the waterplane exceeds LWL x BWL"}[k]
         out.append("overall %s = %.4g > 1 has no meaning as a fullness: %s"
                    % (k.capitalize(), v, why))
+    for hr in hulls if len(hulls) > 1 else ():
+        for k in ("cb", "cm", "cp", "cwp"):
+            v = hr.get(k)
+            if v is None or not (v > 1.0 + 1e-9 if body is None
+                                 else above_one(body, hr.get("volume", 0.0), v)):
+                continue
+            why = {"cp": "its section at its mid-length (Ax = %.4g m2) is smaller than its "
+                         "mean section V/LWL (%.4g m2)" % (
+                             hr["midship_area"], hr["volume"] / hr["lwl"]),
+                   "cm": "its Ax exceeds its BWL x T_i (T_i = %.4g m)" % hr["draft"],
+                   "cb": "its V exceeds its LWL x BWL x T_i (T_i = %.4g m)" % hr["draft"],
+                   "cwp": "its waterplane exceeds its LWL x BWL"}[k]
+            out.append('hull "%s": %s = %.4g > 1 at draft %.4g m has no meaning as a '
+                       "fullness: %s" % (hr["name"], k.capitalize(), v,
+                                         row.get("draft", math.nan), why))
     return out
 
 
