@@ -268,6 +268,29 @@ def test_plots_one_png_per_quantity(body, tmp_path):
     assert all(os.path.getsize(p) > 5000 for p in paths)
 
 
+def test_a_one_record_plot_shows_our_value_too(body, tmp_path, monkeypatch):
+    # One draft compared: "ours" was a line of one point, drawn as nothing, under an axis
+    # offset (+1.4004e3) (findingsI F15).
+    from trihydro.plots import compare as pc
+    t = tmp_path / "one.csv"
+    t.write_text("Draft (m),Displacement (t)\n3.3,1400.449\n")
+    cmp = compare(body, [read_theirs(str(t))])
+    figs = []
+    real = pc.subplots
+
+    def keep(*a, **k):
+        fig, axes = real(*a, **k)
+        figs.append((fig, axes))
+        return fig, axes
+    monkeypatch.setattr(pc, "subplots", keep)
+    pc.plot_comparison(cmp, str(tmp_path / "plots"))
+    fig, (ax, _) = next(f for f in figs if "displacement" in f[0].axes[0].get_title())
+    ours = next(ln for ln in ax.get_lines() if ln.get_label().startswith("trihydro"))
+    assert len(ours.get_xdata()) == 1 and ours.get_marker() not in ("None", "", None)
+    fig.canvas.draw()
+    assert ax.yaxis.get_offset_text().get_text() == ""
+
+
 def test_bad_input(body, payload, tmp_path, capsys):
     junk = tmp_path / "notes.txt"
     junk.write_text("hello\nthis is no results file\n")

@@ -38,7 +38,8 @@ def plot_comparison(cmp, directory, title=None):
             rs = sorted((r for r in rows if r.series == s), key=lambda r: r.x)
             x = [r.x for r in rs]
             col = "C%d" % (i % 10)
-            ax.plot(x, [r.ours for r in rs], "-", color=col, lw=1.8,
+            # A line, and a filled mark at each point (one record draws no line).
+            ax.plot(x, [r.ours for r in rs], "-", marker=".", color=col, lw=1.8, ms=7,
                     label="trihydro (%s)" % s)
             ax.plot(x, [r.theirs for r in rs], "o", mfc="none", color=col, ms=6,
                     label="theirs: %s" % s)
@@ -46,6 +47,8 @@ def plot_comparison(cmp, directory, title=None):
             ax2.plot(x, ratio, "o-", color=col, ms=3, lw=1)
         ax2.axhline(1.0, color="C3", ls="--", lw=1, label="band edge")
         ax2.set_ylabel("|diff| / band")
+        # Values as they are (1400.45 t), not an offset above the axis (+1.4004e3).
+        ax.ticklabel_format(axis="y", useOffset=False, style="plain")
         ax2.set_ylim(bottom=0)
         ax2.legend(fontsize=7, loc="upper right")
         unit = {"length": "m", "mass": "t", "volume": "m³", "area": "m²", "angle": "deg",
