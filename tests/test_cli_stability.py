@@ -631,3 +631,21 @@ def test_a_downflooding_name_given_twice_names_its_places(wigley_stl, tmp_path):
     assert r.stderr.splitlines()[-1] == (
         'trihydro: error: downflooding points: duplicate names vent ("vent" in '
         "--downflooding vent=50,4,9 and --downflooding-file %s)" % p)
+
+
+def test_a_listed_equilibrium_says_its_gm_with_the_trim_free(capsys):
+    # The trimaran listed 10.9 deg: equilibrium printed GMt 4.2042 m (trim held), criteria
+    # and gz GM0 3.9116 m (the free-trim curve's slope), and neither said why (findingsI F6).
+    import json
+    from trihydro.cli.main import main
+    model = os.path.join(ROOT, "samples", "trimaran.3dm")
+    load = ["--mass", "1400", "--cog", "35.78,-0.8,7.5"]
+    assert main(["-q", "equilibrium", model] + load + ["--format", "json"]) == 0
+    eq = json.loads(capsys.readouterr().out)
+    assert main(["-q", "criteria", model] + load + ["--format", "json"]) == 0
+    gm0 = json.loads(capsys.readouterr().out)["summary"]["gm0"]
+    said = [n for n in eq["notes"] if "with the trim free to follow" in n]
+    assert said == ["GMt = %.4f m at the list is the stiffness with the trim held; with the "
+                    "trim free to follow (the slope of the free-trim GZ curve there, the GM0 "
+                    "of criteria and gz) it is %.4f m" % (eq["gmt"], gm0)]
+    assert abs(eq["gmt"] - gm0) > 0.2

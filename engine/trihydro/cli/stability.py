@@ -48,6 +48,13 @@ def cmd_equilibrium(args):
     _say_perpendiculars(args, body)
     res = solve_equilibrium(body, load, rho=args.rho, heel0=args.heel0, trim0=args.trim0,
                             x_ref=args.x_ref, ap=args.ap, fp=args.fp)
+    free = res.gmt_free_trim
+    if abs(res.heel) > 1e-3 and not res.capsized and abs(free - res.gmt) > 1e-3 * abs(res.gmt):
+        # At a list (I_xy/V not 0) GM with the trim held is not the free-trim curve's slope.
+        from ..errors import note
+        note(res.notes, "GMt = %.4f m at the list is the stiffness with the trim held; with "
+             "the trim free to follow (the slope of the free-trim GZ curve there, the GM0 "
+             "of criteria and gz) it is %.4f m" % (res.gmt, free))
     from ..hydro.references import shift_rows, x_origin
     pp = res.perpendiculars
     origin = x_origin(args.x_origin, pp["ap"], pp["fp"])

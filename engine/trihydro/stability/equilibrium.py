@@ -565,8 +565,11 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
         note(notes, "the equilibrium is nearly neutral (smallest GM %.3g m): nearby "
              "attitudes are almost equilibria too" % lam[0])
     gmt, gml = float(H[0, 0]), float(H[1, 1])
+    # GM_T with the trim free to follow (the Schur complement): at a list, where I_xy/V
+    # is not 0, the slope of the free-trim GZ curve (criteria's GM0), not gmt.
+    free = gmt - float(H[0, 1]) ** 2 / gml if gml > 0 else gmt
     a, f, how = perpendiculars(body, ap, fp, say=False)   # the source says how
-    return Equilibrium(
+    eq = Equilibrium(
         marks=draft_marks(plane, a, f, float(hyd.lcf)),
         perpendiculars={"ap": a, "fp": f, "lpp": f - a, "source": how},
         plane=plane, draft=plane.draft_at(x_ref), heel=heel, trim=trim,
@@ -576,6 +579,8 @@ def solve_equilibrium(body, load, rho=RHO_SEA, heel0=None, trim0=None, normal0=N
         iterations=it, evaluations=ev.evaluations, hydrostatics=hyd,
         load=describe_load(load), rho=float(rho), x_ref=x_ref, stable=stable,
         energy=cur.U, notes=notes)
+    eq.gmt_free_trim = free
+    return eq
 
 
 class _Lighter:
