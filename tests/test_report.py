@@ -692,3 +692,16 @@ def test_an_open_boat_s_booklet_ends_its_curves_at_the_rim(tmp_path):
     assert crit["area_0_30"] == "pass"
     assert all(crit[k] in ("pass", "FAIL") for k in ("area_0_40", "area_30_40", "gz_30",
                                                     "angle_gz_max", "gm0")), crit
+
+
+def test_the_default_hydrostatic_table_runs_on_a_round_step():
+    # The booklet's default drafts were 13 equal parts of the conditions' range (2.12,
+    # 2.33, ... m); a table is drawn up on a round step (findingsI F9).
+    from trihydro.report.booklet import _round_range
+    for lo, hi in ((1.98, 4.12), (0.05, 0.3), (0.8, 7.0), (10.3, 14.9)):
+        d = _round_range(lo, hi, 13)
+        step = d[1] - d[0]
+        mant = step / 10.0 ** np.floor(np.log10(step))
+        assert any(abs(mant - m) < 1e-9 for m in (1.0, 2.0, 2.5, 5.0)), (lo, hi, step)
+        assert np.allclose(np.diff(d), step) and lo - 1e-9 <= d[0] and d[-1] <= hi + 1e-9
+        assert d[0] - step < lo and d[-1] + step > hi and 7 <= len(d) <= 13

@@ -48,8 +48,8 @@ class BookletOptions:
 
     ``heels``: the GZ curves (deg; the standard heels are added); ``criteria``: a
     criteria set (None: the 2008 IS Code); ``weather``: its weather input; ``downflooding``:
-    ((name, (3,)), ...); ``drafts``: the hydrostatic table's drafts (default 13 drafts
-    around the conditions'); ``kn_masses``, ``lkg_displacements``: the KN and limiting-KG
+    ((name, (3,)), ...); ``drafts``: the hydrostatic table's drafts (default at most 13,
+    on a round step, around the conditions'); ``kn_masses``, ``lkg_displacements``: the KN and limiting-KG
     displacements (default around the conditions'); ``lkg_tol``: the KG resolution;
     ``tank_rows``: soundings per tank table. ``damage_cases``: a damage cases file (the
     damage chapter, for every condition); ``damage_criteria``: its residual criteria (a
@@ -135,7 +135,15 @@ class Booklet:
 
 
 def _round_range(lo, hi, n):
-    return [float(round(v, 2)) for v in np.linspace(lo, hi, n)]
+    """About ``n`` drafts on a round step (1, 2, 2.5 or 5 × 10^k m) from lo up to hi, at
+    the step's multiples, as a table is drawn up by hand (0.25 m, not 2.12, 2.33, ...)."""
+    raw = (hi - lo) / max(n - 1, 1)
+    if not raw > 0:
+        return [float(round(lo, 2))]
+    e = 10.0 ** math.floor(math.log10(raw))
+    step = next(m * e for m in (1.0, 2.0, 2.5, 5.0, 10.0) if m * e >= raw)
+    k0, k1 = math.ceil(lo / step - 1e-9), math.floor(hi / step + 1e-9)
+    return [float(round(k * step, 6)) for k in range(k0, k1 + 1)] or [float(round(lo, 2))]
 
 
 def _criteria_rows(results):
