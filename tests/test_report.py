@@ -705,3 +705,18 @@ def test_the_default_hydrostatic_table_runs_on_a_round_step():
         assert any(abs(mant - m) < 1e-9 for m in (1.0, 2.0, 2.5, 5.0)), (lo, hi, step)
         assert np.allclose(np.diff(d), step) and lo - 1e-9 <= d[0] and d[-1] <= hi + 1e-9
         assert d[0] - step < lo and d[-1] + step > hi and 7 <= len(d) <= 13
+
+
+def test_the_intact_chapter_gives_trim_by_the_stern_as_the_damage_chapter_does(booklet,
+                                                                              files):
+    # The intact chapter printed T_FP - T_AP (> 0 by the bow), the damage chapter and the
+    # command line trim by the stern (findingsI F7).
+    for c in booklet[1].conditions:
+        eq = next(t for t in c.tables if t["id"].endswith("_eq"))
+        rows = {r["quantity"].split(" (")[0]: r["value"] for r in eq["rows"]}
+        assert rows["trim by the stern T_AP − T_FP"] == pytest.approx(
+            rows["draft at AP"] - rows["draft at FP"], abs=1e-12)
+        assert c.summary["trim_by_stern_m"] == -c.summary["trim_m"]
+    html = open(files["html"], encoding="utf-8").read()
+    assert html.count("trim by the stern ") >= len(booklet[1].conditions)
+    assert "by the bow)" not in html

@@ -272,7 +272,8 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     t_lcf = eq.plane.draft_at(float(h.cof[0]))
     summ = {"condition": name, "displacement": eq.displacement, "draft_mid": eq.draft,
             "draft_ap": t_ap, "draft_fp": t_fp, "draft_lcf": t_lcf,
-            "trim_m": t_fp - t_ap, "trim": eq.trim, "list": eq.heel,
+            "trim_m": t_fp - t_ap, "trim_by_stern_m": t_ap - t_fp, "trim": eq.trim,
+            "list": eq.heel,
             "lcb": float(h.cob[0]), "lcg": float(fl.cog[0]), "lcf": float(h.cof[0]),
             "tcg": float(fl.cog[1]), "mct": h.mct, "kmt": kmt_up, "kg": fl.kg,
             "fs_correction": fl.ggv, "kg_v": fl.kg_v, "gm": gm_up, "gm0": gm0,
@@ -286,7 +287,8 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
         {"quantity": "draft at AP (x = %.3f m)" % x_ap, "value": t_ap, "unit": "m"},
         {"quantity": "draft at FP (x = %.3f m)" % x_fp, "value": t_fp, "unit": "m"},
         {"quantity": "draft at LCF", "value": t_lcf, "unit": "m"},
-        {"quantity": "trim T_FP − T_AP (> 0 by the bow)", "value": t_fp - t_ap, "unit": "m"},
+        # Trim by the stern, as the command line's tables and the damage chapter give it.
+        {"quantity": "trim by the stern T_AP − T_FP", "value": t_ap - t_fp, "unit": "m"},
         {"quantity": "trim angle (> 0 bow down)", "value": eq.trim, "unit": "deg"},
         {"quantity": "list (heel, > 0 starboard down)", "value": eq.heel, "unit": "deg"},
         {"quantity": "LCG / TCG / KG (fluids solid)",
@@ -527,7 +529,7 @@ def _build_booklet(body, loadings, opt, title, tick):
                    [("condition", "condition", ""), ("displacement", "Δ", "t"),
                     ("draft_mid", "T mid", "m"), ("draft_ap", "T AP", "m"),
                     ("draft_fp", "T FP", "m"), ("draft_lcf", "T LCF", "m"),
-                    ("trim_m", "trim (+ bow)", "m"), ("list", "list", "deg"),
+                    ("trim_by_stern_m", "trim by stern", "m"), ("list", "list", "deg"),
                     ("lcg", "LCG", "m"), ("lcb", "LCB", "m"), ("lcf", "LCF", "m"),
                     ("mct", "MCT", "t·m/cm"), ("kmt", "KM_T upright", "m"),
                     ("kg", "KG", "m"), ("fs_correction", "FS corr.", "m"),
