@@ -20,10 +20,10 @@ from .output import csv_cell, snap
 FORMATS = ("maxsurf", "orca3d", "csv")
 
 
-def _g(v, key=None):
+def _g(v):
     # In full, round-off snapped to 0 as in every output (a GZ of -4.6e-15 m at 0 deg),
     # never a negative zero (a trim of 0 by stern printed -0).
-    return "%.17g" % (snap(float(v), key) + 0.0)
+    return "%.17g" % (snap(float(v)) + 0.0)
 
 
 def hydro_rows(body, hs, x_ref):

@@ -89,6 +89,7 @@ def kn_curves(body, masses, heels, rho=RHO_SEA, lcg=None, x_ref=None, tol_force=
     heels = validate_heels(heels)
     x_ref = body.x_mid if x_ref is None else float(x_ref)
     rows, lcgs, notes = [], [], []
+    asked = set(heels.tolist())
     it = range(len(m))
     bar = progress(total=len(m)) if progress else None
     for i in it:
@@ -97,7 +98,7 @@ def kn_curves(body, masses, heels, rho=RHO_SEA, lcg=None, x_ref=None, tol_force=
                        x_ref=x_ref, deck_edge=None, tol_force=tol_force, tol_lever=tol_lever,
                        gm_slope=False, open_edges=open_edges)
         # The asked heels only (a curve that ends at a rim has its end as a point too).
-        rows.append([p for p in res.points if p.heel in set(heels.tolist())])
+        rows.append([p for p in res.points if p.heel in asked])
         lcgs.append(xg)
         notes.extend(n for n in res.notes if n not in notes)
         if bar is not None:

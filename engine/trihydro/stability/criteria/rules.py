@@ -528,6 +528,18 @@ _EVALUATORS = {"area": _eval_area, "gz_at": _eval_gz_at, "angle_of_max": _eval_a
                "weather": _eval_weather}
 
 
+def _unmeasured(crit, ctx, passed, why):
+    """The result of a check with no actual value: not evaluated (``passed`` None) or
+    not met (False), for the reason ``why``; its required value where it can be had."""
+    req = crit.params.get("required")
+    try:
+        req = ctx.bound(req) if isinstance(req, tuple) else req
+    except _Skip:
+        req = None
+    return CriterionResult(crit.id, crit.description, crit.reference, req, None, crit.unit,
+                           None, passed, crit.compare, {}, [why])
+
+
 def evaluate(rules, curve, weather=None, weather_defaults=None, areas_from="equilibrium",
              wind=None, heels_from=None):
     """Evaluate every check of a criteria set on a GZ curve.
@@ -580,27 +592,14 @@ def evaluate(rules, curve, weather=None, weather_defaults=None, areas_from="equi
         try:
             res = _EVALUATORS[crit.type](crit, ctx)
         except _Skip as why:
-            req = crit.params.get("required")
-            try:
-                req = ctx.bound(req) if isinstance(req, tuple) else req
-            except _Skip:
-                req = None
-            res = CriterionResult(crit.id, crit.description, crit.reference, req, None,
-                                  crit.unit, None, None, crit.compare, {}, [str(why)])
+            res = _unmeasured(crit, ctx, None, str(why))
         except CurveRangeError as exc:
             if exc.angle > exc.hi and curve.floods_at_end:
                 # An open boat's curve ends where it floods over its rim: it never heels
                 # to that angle upright in the water, so the check is not met.
-                req = crit.params.get("required")
-                try:
-                    req = ctx.bound(req) if isinstance(req, tuple) else req
-                except _Skip:
-                    req = None
-                out.append(CriterionResult(
-                    crit.id, crit.description, crit.reference, req, None, crit.unit, None,
-                    False, crit.compare, {}, [f"the curve ends at {exc.hi:g}°, where the "
-                                              f"body floods over its open edges (θf): it "
-                                              f"does not reach {exc.angle:g}°"]))
+                out.append(_unmeasured(crit, ctx, False, (
+                    f"the curve ends at {exc.hi:g}°, where the body floods over its open "
+                    f"edges (θf): it does not reach {exc.angle:g}°")))
                 continue
             # The heels asked for are at fault, not the criteria file.
             end = (f"stops at {exc.hi:g}°" if exc.angle > exc.hi else
