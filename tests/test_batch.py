@@ -248,20 +248,28 @@ def test_relative_paths_are_from_the_jobs_file_and_inputs_are_shipped(tmp_path):
     assert rec["result"]["summary"]["theta_f"] is not None   # the opening was read
 
 
-def test_resume_after_a_kill_neither_recomputes_nor_duplicates(tmp_path):
-    lines = ['[defaults]\ncommand = "gz"\nheel = "0:90:2"\nmodel = "%s"\n' % WIGLEY,
+def _start_sweep(tmp_path, heel, cases, workers, records):
+    """(process, jobs, results path) of `trihydro batch` over ``cases`` GZ curves of the
+    Wigley hull at heels ``heel`` on ``workers`` workers, in its own session, once its
+    results hold ``records`` lines (or after 120 s)."""
+    lines = ['[defaults]\ncommand = "gz"\nheel = "%s"\nmodel = "%s"\n' % (heel, WIGLEY),
              '[sweep]\nmass = [%s]\ncog = "50,0,4"\n' % ", ".join(str(2300 + 20 * i)
-                                                              for i in range(10))]
+                                                              for i in range(cases))]
     jobs = write_jobs(tmp_path, "".join(lines))
     out = tmp_path / "r.jsonl"
     p = subprocess.Popen([sys.executable, "-m", "trihydro.cli", "batch", jobs, "-o", str(out),
-                          "--workers", "1"], env=ENV, start_new_session=True,
+                          "--workers", str(workers)], env=ENV, start_new_session=True,
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     t0 = time.time()
     while time.time() - t0 < 120:
-        if out.exists() and len(out.read_text().splitlines()) >= 2:
+        if out.exists() and len(out.read_text().splitlines()) >= records:
             break
         time.sleep(0.05)
+    return p, jobs, out
+
+
+def test_resume_after_a_kill_neither_recomputes_nor_duplicates(tmp_path):
+    p, jobs, out = _start_sweep(tmp_path, "0:90:2", 10, 1, 2)
     os.killpg(p.pid, signal.SIGKILL)
     p.wait()
     before = {json.loads(x)["case"]: json.loads(x) for x in out.read_text().splitlines()
@@ -294,20 +302,8 @@ def _children(pid):
 def test_workers_end_when_the_batch_is_killed(tmp_path):
     """SIGKILL of the batch alone (not its process group): its pool's workers, which
     would be reparented and sleep forever, notice and end."""
-    lines = ['[defaults]\ncommand = "gz"\nheel = "0:90:1"\nmodel = "%s"\n' % WIGLEY,
-             '[sweep]\nmass = [%s]\ncog = "50,0,4"\n' % ", ".join(str(2300 + 20 * i)
-                                                              for i in range(40))]
-    jobs = write_jobs(tmp_path, "".join(lines))
-    out = tmp_path / "r.jsonl"
-    p = subprocess.Popen([sys.executable, "-m", "trihydro.cli", "batch", jobs, "-o", str(out),
-                          "--workers", "2"], env=ENV, start_new_session=True,
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    p, _, _ = _start_sweep(tmp_path, "0:90:1", 40, 2, 1)
     try:
-        t0 = time.time()
-        while time.time() - t0 < 120:
-            if out.exists() and len(out.read_text().splitlines()) >= 1:
-                break
-            time.sleep(0.05)
         workers = _children(p.pid)
         assert workers, "no worker processes"
         os.kill(p.pid, signal.SIGKILL)

@@ -539,6 +539,19 @@ def test_a_hull_split_into_touching_parts_has_the_whole_ones_criteria(tmp_path, 
     _same_results(a, b)
 
 
+def _weather_criteria(tmp_path, key, parts):
+    """`criteria --weather --format json` of the hull components ``parts`` ((name,
+    vertices, faces), ...) written as the payload ``KEY.json``: 41 t at (5, 0, 1.5)."""
+    path = tmp_path / ("%s.json" % key)
+    path.write_text(json.dumps({"units": "m", "components": [
+        {"name": n, "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}
+        for n, v, f in parts]}))
+    r = run("criteria", path, "--mass", 41, "--cog", "5,0,1.5", "--weather",
+            "--format", "json")
+    assert r.returncode == 0, r.stderr
+    return r
+
+
 def test_a_catamaran_meshed_as_one_component_has_the_two_components_criteria(tmp_path):
     """Two closed shells of one component are two hulls: the weather criterion takes the
     main hull's C_B (not the envelope's 0.5) and every criterion is the same as with the
@@ -548,16 +561,8 @@ def test_a_catamaran_meshed_as_one_component_has_the_two_components_criteria(tmp
     comps = {"two": [("port", *port), ("stbd", *stbd)],
              "one": [("cat", np.concatenate([port[0], stbd[0]]),
                       np.concatenate([port[1], stbd[1] + len(port[0])]))]}
-    out = {}
-    for key, parts in comps.items():
-        path = tmp_path / ("%s.json" % key)
-        path.write_text(json.dumps({"units": "m", "components": [
-            {"name": n, "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}
-            for n, v, f in parts]}))
-        r = run("criteria", path, "--mass", 41, "--cog", "5,0,1.5", "--weather",
-                "--format", "json")
-        assert r.returncode == 0, r.stderr
-        out[key] = json.loads(r.stdout)
+    out = {key: json.loads(_weather_criteria(tmp_path, key, parts).stdout)
+           for key, parts in comps.items()}
     a, b = out["two"], out["one"]
     assert b["weather_defaults"]["block_coefficient"] == pytest.approx(1.0, rel=1e-12)
     assert b["weather_defaults"]["block_coefficient_from"] == 'hull "cat:0"'
@@ -579,13 +584,7 @@ def test_a_catamaran_with_its_dry_bridge_deck_has_the_bare_ones_criteria(tmp_pat
     out = {}
     for key, parts in {"bare": [("port", *port), ("stbd", *stbd)],
                        "deck": [("port", *port), ("stbd", *stbd), ("deck", *deck)]}.items():
-        path = tmp_path / ("%s.json" % key)
-        path.write_text(json.dumps({"units": "m", "components": [
-            {"name": n, "role": "hull", "vertices": v.tolist(), "faces": f.tolist()}
-            for n, v, f in parts]}))
-        r = run("criteria", path, "--mass", 41, "--cog", "5,0,1.5", "--weather",
-                "--format", "json")
-        assert r.returncode == 0, r.stderr
+        r = _weather_criteria(tmp_path, key, parts)
         notes = [m for m in r.stderr.splitlines() if "hulls are in the water" in m]
         out[key] = (json.loads(r.stdout), notes)
     (a, na), (b, nb) = out["bare"], out["deck"]

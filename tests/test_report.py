@@ -385,26 +385,32 @@ def test_xlsx_text_beginning_with_an_equals_sign_is_text_not_a_formula(tmp_path,
     assert items["A4"].value == '=HYPERLINK("http://x","click")' and items["A4"].quotePrefix
 
 
-def test_a_listed_condition_s_gms_are_each_named_and_agree_with_criteria(tmp_path, capsys):
-    """A condition listing 10.9 deg: the booklet prints GM_T upright = KM_T − KG_v (the
-    criteria JSON's gm_upright) and GM0, the GZ slope at the list that the criteria judge
-    (its gm0), each under its own name; not the equilibrium's GM along the heeled normal
-    (4.2042 m, which was printed as "GM_T corrected" beside a criteria GM0 of 3.9116 m)."""
+def _listed_booklet_and_criteria(tmp_path, capsys, name, tcg):
+    """(XLSX path, stderr, criteria JSON) of the trimaran's light ship with its G at TCG
+    ``tcg`` (> 0 lists it to port): its booklet (heels 0:90:5, limiting KG at 1500 t)
+    and `trihydro criteria` at the same heels."""
     import json
-
-    import openpyxl
-    cond = tmp_path / "list.toml"
-    cond.write_text('[meta]\nname = "listed"\n[lightship]\nmass = 1400\n'
-                    'cog = [35.78, -0.8, 7.5]\n')
-    out = tmp_path / "list.xlsx"
+    cond = tmp_path / ("%s.toml" % name)
+    cond.write_text('[meta]\nname = "%s"\n[lightship]\nmass = 1400\n'
+                    'cog = [35.78, %r, 7.5]\n' % (name, tcg))
+    out = tmp_path / ("%s.xlsx" % name)
     assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:5",
                  "--lkg-displacements", "1500", "-o", str(out)]) == 0
     err = capsys.readouterr().err
     assert main(["criteria", MODEL, "--loading", str(cond), "--heel", "0:90:5", "--format",
                  "json"]) == 0
-    stdout = capsys.readouterr().out
-    summ = json.loads(stdout)["summary"]
-    crit = {x["id"]: x for x in json.loads(stdout)["results"]}
+    return out, err, json.loads(capsys.readouterr().out)
+
+
+def test_a_listed_condition_s_gms_are_each_named_and_agree_with_criteria(tmp_path, capsys):
+    """A condition listing 10.9 deg: the booklet prints GM_T upright = KM_T − KG_v (the
+    criteria JSON's gm_upright) and GM0, the GZ slope at the list that the criteria judge
+    (its gm0), each under its own name; not the equilibrium's GM along the heeled normal
+    (4.2042 m, which was printed as "GM_T corrected" beside a criteria GM0 of 3.9116 m)."""
+    import openpyxl
+    out, err, data = _listed_booklet_and_criteria(tmp_path, capsys, "listed", -0.8)
+    summ = data["summary"]
+    crit = {x["id"]: x for x in data["results"]}
     assert summ["list_angle"] == pytest.approx(10.9425, abs=1e-4)
     assert "GM_T upright %.4f m, GM0 %.4f m)" % (summ["gm_upright"], summ["gm0"]) in err
     wb = openpyxl.load_workbook(str(out))
@@ -428,19 +434,9 @@ def test_a_condition_listing_to_port_is_read_to_port_as_criteria_reads_it(tmp_pa
     """The booklet computes a port-listed condition's curve on the side of the list, as
     `trihydro criteria` does (to_list_side): its criteria equal the command's, and its GZ
     table gives heel, GZ and KN to port as magnitudes (righting > 0), as the figure does."""
-    import json
-
     import openpyxl
-    cond = tmp_path / "port.toml"
-    cond.write_text('[meta]\nname = "port"\n[lightship]\nmass = 1400\n'
-                    'cog = [35.78, 0.8, 7.5]\n')
-    out = tmp_path / "port.xlsx"
-    assert main(["report", MODEL, "--loading", str(cond), "--heel", "0:90:5",
-                 "--lkg-displacements", "1500", "-o", str(out)]) == 0
-    assert "the curve is computed on the side of the list" in capsys.readouterr().err
-    assert main(["criteria", MODEL, "--loading", str(cond), "--heel", "0:90:5", "--format",
-                 "json"]) == 0
-    data = json.loads(capsys.readouterr().out)
+    out, err, data = _listed_booklet_and_criteria(tmp_path, capsys, "port", 0.8)
+    assert "the curve is computed on the side of the list" in err
     assert data["summary"]["list_side"] == "port"
     want = {x["id"]: x["actual"] for x in data["results"]}
     wb = openpyxl.load_workbook(str(out))
