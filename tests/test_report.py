@@ -712,7 +712,7 @@ def test_the_intact_chapter_gives_trim_by_the_stern_as_the_damage_chapter_does(b
         rows = {r["quantity"].split(" (")[0]: r["value"] for r in eq["rows"]}
         assert rows["trim by the stern T_AP − T_FP"] == pytest.approx(
             rows["draft at AP"] - rows["draft at FP"], abs=1e-12)
-        assert c.summary["trim_by_stern_m"] == -c.summary["trim_m"]
+        assert c.summary["trim_by_stern_m"] == rows["trim by the stern T_AP − T_FP"]
     html = open(files["html"], encoding="utf-8").read()
     assert html.count("trim by the stern ") >= len(booklet[1].conditions)
     assert "by the bow)" not in html

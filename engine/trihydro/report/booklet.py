@@ -272,8 +272,7 @@ def _condition(body, path, rules, opt, heels, x_ap, x_fp, x_ref):
     t_lcf = eq.plane.draft_at(float(h.cof[0]))
     summ = {"condition": name, "displacement": eq.displacement, "draft_mid": eq.draft,
             "draft_ap": t_ap, "draft_fp": t_fp, "draft_lcf": t_lcf,
-            "trim_m": t_fp - t_ap, "trim_by_stern_m": t_ap - t_fp, "trim": eq.trim,
-            "list": eq.heel,
+            "trim_by_stern_m": t_ap - t_fp, "trim": eq.trim, "list": eq.heel,
             "lcb": float(h.cob[0]), "lcg": float(fl.cog[0]), "lcf": float(h.cof[0]),
             "tcg": float(fl.cog[1]), "mct": h.mct, "kmt": kmt_up, "kg": fl.kg,
             "fs_correction": fl.ggv, "kg_v": fl.kg_v, "gm": gm_up, "gm0": gm0,
